@@ -1,0 +1,35 @@
+"""pollenpde: the physics of pollen-tube tip growth on py-pde.
+
+The model of Kroeger, Bou Daher, Grant & Geitmann (Biophys. J. 97:1822, 2009),
+one module per part:
+
+- :mod:`pollenpde.wall`: shape of the cell wall, stresses and deposition rate
+- :mod:`pollenpde.fringe`: the fringe front (inverted cone) and its tail
+
+Lengths are in µm and times in s unless a name or docstring says otherwise.
+"""
+
+from .fringe import (
+    FringeFront,
+    FringeParameters,
+    fringe_front,
+    linear_orientation,
+    sigmoid_orientation,
+    surface_tension,
+)
+from .wall import WallParameters, WallShape, mean_fusion_rate, solve_wall_shape
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "FringeFront",
+    "FringeParameters",
+    "WallParameters",
+    "WallShape",
+    "fringe_front",
+    "linear_orientation",
+    "mean_fusion_rate",
+    "sigmoid_orientation",
+    "solve_wall_shape",
+    "surface_tension",
+]

@@ -1,0 +1,7 @@
+"""Run the ``pollenpde`` command as ``python -m pollenpde``."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

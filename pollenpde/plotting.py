@@ -1,0 +1,134 @@
+"""Figures of the model, in the layout of the paper's figures.
+
+Each function draws into a matplotlib axes (a new figure when none is given)
+and returns the axes. Nothing here computes physics: pass the results of
+:mod:`pollenpde.wall` and :mod:`pollenpde.fringe`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _axes(ax):
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(5, 4), layout="constrained")
+    return ax
+
+
+def plot_wall_shape(shape, deposition=None, ax=None, shank_length=None):
+    """Outline of the tube tip, both halves of the meridian (main Fig. 2A).
+
+    Args:
+        shape: A :class:`~pollenpde.wall.WallShape`.
+        deposition: Optional R(s) in µm/min to colour the dome with.
+        ax: Axes to draw into.
+        shank_length: Length of shank drawn below the dome in µm (default a).
+    """
+    ax = _axes(ax)
+    shank = shape.radius if shank_length is None else shank_length
+    z_end = shape.z[-1] - shank
+    for sign in (-1, 1):
+        if deposition is None:
+            ax.plot(sign * shape.r, shape.z, color="k")
+        else:
+            points = ax.scatter(
+                sign * shape.r, shape.z, c=deposition, s=6, cmap="viridis", zorder=3
+            )
+        ax.plot([sign * shape.radius] * 2, [shape.z[-1], z_end], color="k")
+    if deposition is not None:
+        ax.figure.colorbar(points, ax=ax, label="deposition rate R (µm/min)")
+    ax.axhline(shape.z[-1], color="0.6", ls=":", lw=1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("z (µm)")
+    ax.set_title("cell wall of the tip")
+    return ax
+
+
+def plot_wall_curvatures(shape, ax=None):
+    """Curvatures κs, κθ (µm⁻¹) and the flow coupling ν along the arc length."""
+    ax = _axes(ax)
+    ax.plot(shape.s, shape.kappa_s, label=r"$\kappa_s$")
+    ax.plot(shape.s, shape.kappa_theta, label=r"$\kappa_\theta$")
+    ax.set_xlabel("arc length s from the pole (µm)")
+    ax.set_ylabel(r"curvature (µm$^{-1}$)")
+    twin = ax.twinx()
+    twin.plot(shape.s, shape.nu, color="C2", ls="--", label=r"$\nu$")
+    twin.set_ylabel(r"flow coupling $\nu$")
+    twin.set_ylim(0, 0.55)
+    lines = ax.get_lines() + twin.get_lines()
+    ax.legend(lines, [line.get_label() for line in lines], loc="center left")
+    return ax
+
+
+def plot_wall_stresses(shape, pressure, thickness, ax=None):
+    """Wall stresses σs, σθ and σe (MPa) along the arc length."""
+    ax = _axes(ax)
+    sigma_s, sigma_theta = shape.stresses(pressure, thickness)
+    ax.plot(shape.s, sigma_s, label=r"$\sigma_s$")
+    ax.plot(shape.s, sigma_theta, label=r"$\sigma_\theta$")
+    ax.plot(shape.s, shape.effective_stress(pressure, thickness), label=r"$\sigma_e$")
+    ax.set_xlabel("arc length s from the pole (µm)")
+    ax.set_ylabel("stress (MPa)")
+    ax.legend()
+    return ax
+
+
+def plot_deposition(shape, deposition, mean_rate=None, ax=None):
+    """Deposition rate R(s) along the arc length (main Fig. 2B).
+
+    Args:
+        shape: The wall shape.
+        deposition: R(s) in µm/min.
+        mean_rate: Dome average R̄ in µm/min, drawn as a line.
+    """
+    ax = _axes(ax)
+    ax.plot(shape.s, deposition, color="C3")
+    if mean_rate is not None:
+        ax.axhline(mean_rate, color="0.5", ls="--", label=f"dome average {mean_rate:.4f}")
+        ax.legend()
+    ax.set_xlabel("arc length s from the pole (µm)")
+    ax.set_ylabel("deposition rate R (µm/min)")
+    ax.set_ylim(bottom=0)
+    return ax
+
+
+def plot_fringe_front(front, ax=None, others=(), inset=True):
+    """The fringe front, mirrored about the axis, with its capillary tail (main Fig. 2C).
+
+    Args:
+        front: A :class:`~pollenpde.fringe.FringeFront`.
+        ax: Axes to draw into.
+        others: (label, front) pairs drawn for comparison as dashed lines.
+        inset: Whether to add an inset that zooms onto the rounded tail.
+    """
+    ax = _axes(ax)
+    x = np.concatenate([-front.x[::-1], front.x])
+    y = np.concatenate([front.y[::-1], front.y])
+    ax.plot(x, y, color="k", label="front")
+    for label, other in others:
+        xo = np.concatenate([-other.x[::-1], other.x])
+        ax.plot(xo, np.concatenate([other.y[::-1], other.y]), ls="--", label=label)
+    ax.fill_between(x, y, 0, color="gold", alpha=0.3, label="clear zone")
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("y (µm)")
+    ax.set_aspect("equal")
+    lowest = min([front.depth] + [other.depth for _, other in others])
+    ax.set_ylim(-1.8 * lowest, 0.5)
+    ax.legend(loc="lower left", fontsize="small")
+    if inset:
+        zoom = ax.inset_axes([0.66, 0.03, 0.32, 0.42])
+        zoom.plot(x, y, color="k")
+        mask = np.abs(front.x) <= front.x_join
+        xt = np.concatenate([-front.x[mask][::-1], front.x[mask]])
+        zoom.plot(xt, front(xt), color="C1", lw=2, label="capillary circle")
+        span = 2 * front.capillary_length
+        zoom.set_xlim(-span, span)
+        zoom.set_ylim(-front.depth - 0.3 * span, -front.depth + 1.5 * span)
+        zoom.set_aspect("equal")
+        zoom.tick_params(labelsize="x-small")
+        zoom.set_title("tail", fontsize="small")
+    return ax
