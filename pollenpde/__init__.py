@@ -4,11 +4,23 @@ The model of Kroeger, Bou Daher, Grant & Geitmann (Biophys. J. 97:1822, 2009),
 one module per part:
 
 - :mod:`pollenpde.wall`: shape of the cell wall, stresses and deposition rate
+- :mod:`pollenpde.actin`: network and free actin filaments over (x, Θ)
 - :mod:`pollenpde.fringe`: the fringe front (inverted cone) and its tail
+- :mod:`pollenpde.trackers`, :mod:`pollenpde.storage`: recording, storing and
+  replaying runs
 
 Lengths are in µm and times in s unless a name or docstring says otherwise.
 """
 
+from .actin import (
+    ActinNetworkPDE,
+    ActinParameters,
+    actin_grid,
+    fit_orientation_line,
+    initial_actin_state,
+    mean_orientation,
+    simulate_actin,
+)
 from .fringe import (
     FringeFront,
     FringeParameters,
@@ -22,6 +34,13 @@ from .wall import WallParameters, WallShape, mean_fusion_rate, solve_wall_shape
 __version__ = "0.1.0"
 
 __all__ = [
+    "ActinNetworkPDE",
+    "ActinParameters",
+    "actin_grid",
+    "fit_orientation_line",
+    "initial_actin_state",
+    "mean_orientation",
+    "simulate_actin",
     "FringeFront",
     "FringeParameters",
     "WallParameters",

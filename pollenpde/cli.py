@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import fringe, wall
+from . import actin, fringe, wall
 
 
 def _figure(path: Path, draw, *args, size=(5.5, 4.5), **kwargs):
@@ -167,6 +167,131 @@ def run_fringe(params: fringe.FringeParameters, out: Path) -> dict:
     return values
 
 
+def actin_report(params: actin.ActinParameters, history, storage, out: Path) -> dict:
+    """Analyse a recorded actin run, draw SI Fig. 1 and write ``summary.json``.
+
+    Used both after a run and by ``pollenpde replay``, so both give the same
+    figures and numbers.
+    """
+    from . import plotting
+
+    if len(history.times) != len(storage):
+        raise ValueError("the history and the storage must hold the same frames")
+    fringe_time = history.fringe
+    index = fringe_time.index
+    grid = storage[0].grid
+    x = grid.axes_coords[0]
+    theta = history.orientation[index]
+    line = actin.fit_orientation_line(x, theta)
+    try:
+        sigmoid = actin.fit_orientation_sigmoid(x, theta)
+    except RuntimeError:  # curve_fit found no optimum
+        sigmoid = None
+    density = actin.density_profile(storage[index])
+    late = actin.wrap_angle(history.orientation[-1])
+    length = params.length
+    values = {
+        "length": length,
+        "fringe_time": fringe_time.time,
+        "fringe_step": fringe_time.steps(params.dt),
+        "transient_end": fringe_time.transient_end,
+        "slope": line.slope,
+        "intercept": line.intercept,
+        "r_squared": line.r_squared,
+        "slope_over_pi_per_length": line.slope * length / np.pi,
+        "sigmoid_r_squared": sigmoid.r_squared if sigmoid else float("nan"),
+        "sigmoid_width": sigmoid.width if sigmoid else float("nan"),
+        "network_fraction_initial": history.network_fraction[0],
+        "network_fraction_at_fringe": history.network_fraction[index],
+        "network_fraction_final": history.network_fraction[-1],
+        "density_variation_at_fringe": float(density.std() / density.mean()),
+        "nematic_order_at_fringe": history.order[index],
+        "late_orientation_axis": float(late[0]),
+        "late_orientation_cortex": float(late[-1]),
+        "mass_drift": history.mass_drift,
+        "t_end": history.times[-1],
+    }
+    units = {
+        "length": "SI length units", "fringe_time": "model time",
+        "fringe_step": "Δt (SI: 10000)", "transient_end": "model time",
+        "slope": "rad per length", "intercept": "rad (eq. 22: −π/2)",
+        "slope_over_pi_per_length": "eq. 22: −1, mirror: +1",
+        "density_variation_at_fringe": "std/mean of ∫N dΘ along x",
+        "late_orientation_axis": "rad (bundles: −π/2)",
+        "late_orientation_cortex": "rad (bundles: +π/2)",
+        "mass_drift": "|Δ∫∫(N+F)| / ∫∫(N+F)", "t_end": "model time",
+    }  # fmt: skip
+
+    import matplotlib.pyplot as plt
+
+    figures = [
+        _figure(
+            out / "actin_network_total.png",
+            plotting.plot_network_total,
+            history.times,
+            history.network_total,
+            fringe_time,
+        ),
+        _figure(
+            out / "actin_orientation.png",
+            plotting.plot_orientation,
+            grid,
+            theta,
+            [(f"line, R² = {line.r_squared:.2f}", line)]
+            + ([(f"sigmoid, R² = {sigmoid.r_squared:.3f}", sigmoid)] if sigmoid else []),
+            title=f"Θ̄(x) at t_i = {fringe_time.time:g}",
+        ),
+    ]
+    early = int(np.searchsorted(history.times, fringe_time.transient_end))
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4), layout="constrained")
+    for ax, (label, k) in zip(axes, [("early", early), ("t_i", index), ("late", -1)]):
+        plotting.plot_network_state(
+            storage[k], ax=ax, title=f"{label}: t = {history.times[k]:g}"
+        )
+    fig.savefig(out / "actin_states.png", dpi=100)
+    plt.close(fig)
+    figures.append("actin_states.png")
+    write_summary(out, values, units, figures)
+    print_table("actin network (part 2)", values, units)
+    return values
+
+
+def run_actin(params: actin.ActinParameters, out: Path) -> dict:
+    """Run the actin model into ``actin.h5`` and report it."""
+    from .storage import actin_storage, open_actin_run
+    from .trackers import NetworkTracker
+
+    path = out / "actin.h5"
+    storage = actin_storage(path, params)
+    history = NetworkTracker(params.interval)
+    _, timing = actin.simulate_actin(
+        params, [history, storage.tracker(params.interval)]
+    )
+    storage.close()
+    _, _, stored = open_actin_run(path)
+    values = actin_report(params, history, stored, out)
+    timing_units = {"compilation": "s", "stepping": "s", "steps": "Δt"}
+    print_table("run time", timing, timing_units)
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    summary.update({f"time_{k}": v for k, v in timing.items()}, storage=path.name)
+    (out / "summary.json").write_text(
+        json.dumps(summary, indent=2, ensure_ascii=False) + "\n", encoding="utf-8"
+    )
+    return values | timing
+
+
+def run_replay(path: Path, out: Path, movie: Path | None = None) -> dict:
+    """Redraw the figures of a stored run (and optionally a movie) without recomputing."""
+    from .storage import open_actin_run, write_actin_movie
+
+    params, history, storage = open_actin_run(path)
+    values = actin_report(params, history, storage, out)
+    if movie is not None:
+        write_actin_movie(storage, history, movie)
+        print(f"movie written to {movie}")
+    return values
+
+
 def _add_out(parser, name):
     parser.add_argument(
         "--out",
@@ -196,6 +321,18 @@ def build_parser() -> argparse.ArgumentParser:
     fringe_parser.set_defaults(
         run=lambda args: run_fringe(fringe.FringeParameters(), args.out)
     )
+    actin_parser = commands.add_parser(
+        "actin", help="actin network and free filaments over (x, Θ) (part 2, SI Fig. 1)"
+    )
+    _add_out(actin_parser, "actin")
+    actin_parser.set_defaults(run=lambda args: run_actin(actin.ActinParameters(), args.out))
+    replay_parser = commands.add_parser(
+        "replay", help="redraw the figures of a stored run, or write a movie, without recomputing"
+    )
+    replay_parser.add_argument("file", type=Path, help="storage file of a run (e.g. actin.h5)")
+    _add_out(replay_parser, "replay")
+    replay_parser.add_argument("--movie", type=Path, help="also write a movie (.gif)")
+    replay_parser.set_defaults(run=lambda args: run_replay(args.file, args.out, args.movie))
     return parser
 
 

@@ -132,3 +132,82 @@ def plot_fringe_front(front, ax=None, others=(), inset=True):
         zoom.tick_params(labelsize="x-small")
         zoom.set_title("tail", fontsize="small")
     return ax
+
+
+def plot_network_state(state, ax=None, title=None):
+    """Network density N(x, Θ) as an image (SI Fig. 1A).
+
+    Args:
+        state: Actin state (FieldCollection of N and F).
+        ax: Axes to draw into.
+        title: Title of the panel.
+    """
+    ax = _axes(ax)
+    (x0, x1), (t0, t1) = state.grid.axes_bounds
+    image = ax.imshow(
+        state[0].data.T, origin="lower", aspect="auto", extent=(x0, x1, t0, t1), cmap="magma"
+    )
+    ax.figure.colorbar(image, ax=ax, label="N")
+    ax.set_xlabel("x (axis → cortex)")
+    ax.set_ylabel("Θ (rad)")
+    ax.set_yticks([-np.pi, -np.pi / 2, 0, np.pi / 2, np.pi], ["−π", "−π/2", "0", "π/2", "π"])
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_orientation(grid, theta, fits=(), ax=None, title=None):
+    """Mean orientation Θ̄(x) with the line of SI eq. 22 and its mirror (SI Fig. 1B).
+
+    Args:
+        grid: The actin grid.
+        theta: Θ̄(x) in rad, unwrapped along x.
+        fits: (label, fit) pairs to draw, e.g. a :class:`~pollenpde.actin.LineFit`.
+        ax: Axes to draw into.
+        title: Title of the panel.
+    """
+    ax = _axes(ax)
+    x = grid.axes_coords[0]
+    length = grid.axes_bounds[0][1]
+    # draw Θ̄ on the branch of eq. 22 (start near −π/2)
+    shift = 2 * np.pi * np.round((theta[0] + np.pi / 2) / (2 * np.pi))
+    ax.plot(x, theta - shift, "o", ms=3, label="Θ̄(x) simulated")
+    for label, fit in fits:
+        ax.plot(x, fit(x) - shift, "-", label=label)
+    ax.plot(x, -np.pi / length * x - np.pi / 2, "k--", lw=1, label="eq. 22: −πx/L − π/2")
+    ax.plot(x, np.pi / length * x - np.pi / 2, "k:", lw=1, label="mirror: +πx/L − π/2")
+    ax.set_xlabel("x (axis → cortex)")
+    ax.set_ylabel("Θ̄ (rad)")
+    ax.legend(fontsize="x-small")
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def plot_network_total(times, network_total, fringe=None, ax=None):
+    """Total network population ∫∫N over time with the fringe time t_i (SI Fig. 1C).
+
+    Args:
+        times: Recorded times.
+        network_total: ∫∫N at those times.
+        fringe: Optional :class:`~pollenpde.actin.FringeTime` to mark.
+        ax: Axes to draw into.
+    """
+    ax = _axes(ax)
+    ax.plot(times, network_total, color="C0")
+    if fringe is not None:
+        ax.axvline(fringe.time, color="C3", ls="--", label=f"t_i = {fringe.time:g}")
+        ax.axvspan(times[0], fringe.transient_end, color="0.9", label="binding transient")
+        ax.legend(fontsize="small", loc="lower right")
+        # zoom onto the slow phase; the inset shows the whole curve
+        slow = np.asarray(network_total)[np.asarray(times) >= fringe.transient_end]
+        margin = 0.1 * (slow.max() - slow.min())
+        ax.set_ylim(slow.min() - margin, slow.max() + margin)
+        whole = ax.inset_axes([0.55, 0.3, 0.4, 0.3])
+        whole.plot(times, network_total, color="C0")
+        whole.axvline(fringe.time, color="C3", ls="--")
+        whole.tick_params(labelsize="x-small")
+        whole.set_title("whole run", fontsize="x-small")
+    ax.set_xlabel("t")
+    ax.set_ylabel("∫∫N dx dΘ")
+    return ax
