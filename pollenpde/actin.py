@@ -446,10 +446,14 @@ def fit_orientation_line(x, theta) -> LineFit:
     """
     x, theta = np.asarray(x, dtype=float), np.asarray(theta, dtype=float)
     slope, intercept = np.polyfit(x, theta, 1)
-    residual = np.sum((theta - (slope * x + intercept)) ** 2)
-    total = np.sum((theta - theta.mean()) ** 2)
-    r_squared = 1 - residual / total if total > 0 else 0.0
-    return LineFit(float(slope), float(intercept), float(r_squared))
+    r_squared = _r_squared(theta, slope * x + intercept)
+    return LineFit(float(slope), float(intercept), r_squared)
+
+
+def _r_squared(data, model) -> float:
+    """Coefficient of determination 1 − Σ(data − model)² / Σ(data − mean)²."""
+    total = np.sum((data - data.mean()) ** 2)
+    return float(1 - np.sum((data - model) ** 2) / total) if total > 0 else 0.0
 
 
 @dataclass(frozen=True)
@@ -478,11 +482,8 @@ def fit_orientation_sigmoid(x, theta) -> SigmoidFit:
     span = x[-1] - x[0]
     guess = (theta[0], theta[-1] - theta[0], x[0] + span / 2, span / 10)
     params, _ = curve_fit(model, x, theta, p0=guess, maxfev=20_000)
-    residual = np.sum((theta - model(x, *params)) ** 2)
-    total = np.sum((theta - theta.mean()) ** 2)
-    r_squared = 1 - residual / total if total > 0 else 0.0
     start, turn, center, width = (float(p) for p in params)
-    return SigmoidFit(start, turn, center, abs(width), float(r_squared))
+    return SigmoidFit(start, turn, center, abs(width), _r_squared(theta, model(x, *params)))
 
 
 @dataclass(frozen=True)

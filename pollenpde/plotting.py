@@ -211,3 +211,53 @@ def plot_network_total(times, network_total, fringe=None, ax=None):
     ax.set_xlabel("t")
     ax.set_ylabel("∫∫N dx dΘ")
     return ax
+
+
+def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None):
+    """Vesicle density with the wall, the fringe front and flux arrows (main Fig. 4).
+
+    Args:
+        model: The :class:`~pollenpde.vesicles.VesicleTransportPDE`.
+        state: The density (ScalarField, vesicles/µm³).
+        ax: Axes to draw into.
+        title: Title of the panel.
+        arrows: Number of flux arrows across the tube.
+        vmax: Upper end of the colour scale (default: the maximum).
+    """
+    ax = _axes(ax)
+    grid, geometry = model.grid, model.geometry
+    (x0, x1), (y0, y1) = grid.axes_bounds
+    density = np.where(model.domain_mask, state.data, np.nan)
+    mirrored = x0 >= 0  # axisymmetric: draw r ≥ 0 mirrored to both sides
+    if mirrored:
+        density = np.concatenate([density[::-1], density])
+        x0 = -x1
+    image = ax.imshow(
+        density.T, origin="lower", extent=(x0, x1, y0, y1), cmap="viridis", vmin=0, vmax=vmax
+    )
+    ax.figure.colorbar(image, ax=ax, label="vesicles / µm³")
+    wall = model.wall
+    y_wall = np.concatenate([wall.z, [y0]])
+    r_wall = np.concatenate([wall.r, [wall.radius]])
+    front_x = np.linspace(0, geometry.front.length, 200)
+    for side in (-1, 1):
+        ax.plot(side * r_wall, y_wall, color="w", lw=1.5)
+        ax.plot(side * front_x, geometry.front_position(front_x), color="orange", lw=1.2)
+    flux = model.flux(state).data
+    step = max(1, grid.shape[0] // arrows)
+    lateral, axial = np.meshgrid(*grid.axes_coords, indexing="ij")
+    pick = (slice(step // 2, None, step), slice(step // 2, None, step))
+    inside = model.domain_mask[pick]
+    jx, jy = flux[0][pick][inside], flux[1][pick][inside]
+    px, py = lateral[pick][inside], axial[pick][inside]
+    if mirrored:
+        px, py, jx, jy = np.r_[px, -px], np.r_[py, py], np.r_[jx, -jx], np.r_[jy, jy]
+    norm = np.hypot(jx, jy)
+    scale = np.where(norm > 0, norm ** -0.5, 0)  # shorten long arrows: length ∝ |J|^½
+    ax.quiver(px, py, jx * scale, jy * scale, color="w", alpha=0.8, width=0.004)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("y (µm)")
+    if title:
+        ax.set_title(title)
+    return ax
