@@ -29,8 +29,10 @@ def main():
     print(f"{'case':<40} {'time (ms)':>10} {'ratio':>8}")
     for name, time, ratio in rows:
         print(f"{name:<40} {1e3 * time:>10.2f} {ratio:>8.2f}")
-    print("ratio: wall rows against shooting at the same number of points, "
-          "fringe rows against the linear profile")
+    print(
+        "ratio: wall rows against shooting at the same number of points, "
+        "fringe rows against the linear profile"
+    )
 
 
 if __name__ == "__main__":

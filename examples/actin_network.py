@@ -19,5 +19,7 @@ fringe = history.fringe
 x = final.grid.axes_coords[0]
 line = fit_orientation_line(x, history.orientation[fringe.index])
 print(f"t_i = {fringe.time:g} ({fringe.steps(params.dt)} steps)")
-print(f"slope · L/π = {line.slope * params.length / np.pi:.2f} (eq. 22: -1), R² = {line.r_squared:.2f}")
+print(
+    f"slope · L/π = {line.slope * params.length / np.pi:.2f} (eq. 22: -1), R² = {line.r_squared:.2f}"
+)
 print(f"compiled in {timing['compilation']:.1f} s, stepped in {timing['stepping']:.1f} s")

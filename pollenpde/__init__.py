@@ -6,6 +6,8 @@ one module per part:
 - :mod:`pollenpde.wall`: shape of the cell wall, stresses and deposition rate
 - :mod:`pollenpde.actin`: network and free actin filaments over (x, Θ)
 - :mod:`pollenpde.fringe`: the fringe front (inverted cone) and its tail
+- :mod:`pollenpde.geometry`, :mod:`pollenpde.vesicles`: the tube interior and
+  the vesicle transport in it
 - :mod:`pollenpde.trackers`, :mod:`pollenpde.storage`: recording, storing and
   replaying runs
 
@@ -29,6 +31,12 @@ from .fringe import (
     sigmoid_orientation,
     surface_tension,
 )
+from .vesicles import (
+    VesicleParameters,
+    VesicleTransportPDE,
+    build_vesicle_model,
+    simulate_vesicles,
+)
 from .wall import WallParameters, WallShape, mean_fusion_rate, solve_wall_shape
 
 __version__ = "0.1.0"
@@ -51,4 +59,8 @@ __all__ = [
     "sigmoid_orientation",
     "solve_wall_shape",
     "surface_tension",
+    "VesicleParameters",
+    "VesicleTransportPDE",
+    "build_vesicle_model",
+    "simulate_vesicles",
 ]

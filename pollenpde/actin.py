@@ -120,9 +120,9 @@ class BindingKernel:
         self.spatial_matrix = np.ascontiguousarray(
             spatial_kernel(x[:, None] - x[None, :], width) * dx
         )
-        self.angular_matrix = angular_kernel(
-            theta[:, None] - theta[None, :], strength, window
-        ) * dtheta
+        self.angular_matrix = (
+            angular_kernel(theta[:, None] - theta[None, :], strength, window) * dtheta
+        )
         num = len(theta)
         inside = angular_kernel(np.arange(num) * dtheta, strength, window) > 0
         self.offset_ranges = self._ranges(inside)
@@ -160,9 +160,10 @@ class BindingKernel:
         result = np.empty_like(data, dtype=float)
         for i, xi in enumerate(x):
             for j, tj in enumerate(theta):
-                kernel = spatial_kernel(xi - x, self.width)[:, None] * angular_kernel(
-                    tj - theta, self.strength, self.window
-                )[None, :]
+                kernel = (
+                    spatial_kernel(xi - x, self.width)[:, None]
+                    * angular_kernel(tj - theta, self.strength, self.window)[None, :]
+                )
                 result[i, j] = np.sum(kernel * data) * dx * dtheta
         return result
 
@@ -312,7 +313,9 @@ class ActinNetworkPDE(PDEBase):
         dx, dtheta = state.grid.discretization
         padded = np.pad(free, ((1, 1), (0, 0)), mode="edge")  # no flux in x
         laplace_x = (padded[:-2] - 2 * free + padded[2:]) / dx**2
-        laplace_theta = (np.roll(free, 1, axis=1) - 2 * free + np.roll(free, -1, axis=1)) / dtheta**2
+        laplace_theta = (
+            np.roll(free, 1, axis=1) - 2 * free + np.roll(free, -1, axis=1)
+        ) / dtheta**2
         rate = state.copy(label="evolution rate")
         rate[0].data = self.beta1 * free * kf + self.beta2 * network * kf - self.gamma * network
         rate[1].data = (
@@ -545,12 +548,27 @@ def detect_fringe_time(times, network_total) -> FringeTime:
 class ActinParameters:
     """Parameters of an actin simulation (part 2) and their defaults.
 
-    Model rates (SI): beta1, beta2, gamma, mu1, mu2. Kernel (SI eqs. 19–21):
-    kernel_width (SI: 20), kernel_strength (SI: 0.4), window_low and
-    window_high in rad (reading of the garbled eq. 20: (0, π/2)). The rest are
-    choices documented in the README: length L (axis to cortex, SI units),
-    grid num_x × num_theta, noise_mean ξ̄, time step dt, duration t_end,
-    interval between recorded frames, and the seed of the noise.
+    Lengths and times are in the SI's model units.
+
+    Attributes:
+        beta1: Association rate β1 of free filaments with free ones (SI: 0.5).
+        beta2: Association rate β2 of free filaments with the network (SI: 0.5).
+        gamma: Dissociation rate γ of network filaments (SI: 0.1).
+        mu1: Rotational diffusivity μ1 of free filaments (SI: 1.0).
+        mu2: Translational diffusivity μ2 of free filaments (SI: 0.5).
+        kernel_width: Width of K1(x) = exp(−(x/w)²) (SI: 20).
+        kernel_strength: Value k2 of K2 on its window (SI: 0.4).
+        window_low: Lower bound of |Θ − Θ′| in rad where K2 = k2 (reading of
+            the garbled SI eq. 20: 0).
+        window_high: Upper bound of |Θ − Θ′| in rad (reading of eq. 20: π/2).
+        length: Distance L from the axis to the cortex (choice: 40, see README).
+        num_x: Cells along x (choice: 40).
+        num_theta: Cells along Θ (choice: 30, not a multiple of 4).
+        noise_mean: Mean ξ̄ of the uniform noise of the initial state (choice: 0.05).
+        dt: Explicit Euler time step Δt (choice: 0.01; stability limit 0.022).
+        t_end: Duration of the run (choice: 600).
+        interval: Time between recorded frames (choice: 2).
+        seed: Seed of the noise (choice: 1).
     """
 
     beta1: float = SI_RATES[0]

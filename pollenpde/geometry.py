@@ -229,8 +229,10 @@ class TubeGeometry:
         volume = per_axis[0][:, None] * per_axis[1][None, :]
 
         interior, boundary = _faces(grid, mask, index, cylindrical)
-        is_cut = (boundary.axis == 1) & (boundary.sign < 0) & np.isclose(
-            boundary.axial, -self.shank_length
+        is_cut = (
+            (boundary.axis == 1)
+            & (boundary.sign < 0)
+            & np.isclose(boundary.axial, -self.shank_length)
         )
         wall = boundary.subset(~is_cut)
         arc_length, projection = self._wall_contact(wall)
@@ -287,8 +289,7 @@ def _face_areas(grid, cylindrical: bool):
 def _edges(grid):
     """Cell edges along both axes of a uniform grid."""
     return [
-        np.linspace(low, high, num + 1)
-        for (low, high), num in zip(grid.axes_bounds, grid.shape)
+        np.linspace(low, high, num + 1) for (low, high), num in zip(grid.axes_bounds, grid.shape)
     ]
 
 

@@ -253,11 +253,23 @@ def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None):
     if mirrored:
         px, py, jx, jy = np.r_[px, -px], np.r_[py, py], np.r_[jx, -jx], np.r_[jy, jy]
     norm = np.hypot(jx, jy)
-    scale = np.where(norm > 0, norm ** -0.5, 0)  # shorten long arrows: length ∝ |J|^½
+    # shorten long arrows: length ∝ |J|^½ (and no arrow where J = 0)
+    scale = np.divide(1, np.sqrt(norm), out=np.zeros_like(norm), where=norm > 0)
     ax.quiver(px, py, jx * scale, jy * scale, color="w", alpha=0.8, width=0.004)
     ax.set_aspect("equal")
     ax.set_xlabel("x (µm)")
     ax.set_ylabel("y (µm)")
     if title:
         ax.set_title(title)
+    return ax
+
+
+def plot_budget(times, data, ax=None):
+    """Vesicle budget over time: inflow, outflow, secretion, delivery, retrieval (1/s)."""
+    ax = _axes(ax)
+    for key in ("inflow", "outflow", "secretion", "delivered", "retrieved"):
+        ax.plot(times, data[key], label=key)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("vesicles / s")
+    ax.legend(fontsize="small")
     return ax

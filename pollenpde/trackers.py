@@ -5,6 +5,9 @@
 - :class:`NetworkPlotTracker` draws N(x, Θ), Θ̄(x) with the line of SI eq. 22,
   and ∫∫N(t) through py-pde's :class:`~pde.trackers.PlotTracker`, so it can
   show them live, update an image file or write a movie.
+- :class:`TubeTracker` records the vesicle budget of a run and, when asked,
+  draws the density with the wall, the front and flux arrows
+  (:class:`TubePlotTracker`).
 """
 
 from __future__ import annotations
@@ -106,3 +109,83 @@ class NetworkPlotTracker(PlotTracker):
     def _transform(self, field, t: float) -> NetworkView:
         """The frame to draw: the state with the recorded ∫∫N(t)."""
         return NetworkView(field, t, self.history.times, self.history.network_total)
+
+
+class TubeView:
+    """One frame of a vesicle run for drawing."""
+
+    def __init__(self, model, state, t: float):
+        self.model, self.state, self.time = model, state, t
+
+    @plot_on_figure
+    def plot(self, fig, **kwargs):
+        """Draw the vesicle density with the wall, the fringe front and flux arrows."""
+        from . import plotting
+
+        fig.set_size_inches(5, 8)
+        fig.set_layout_engine("constrained")
+        ax = fig.subplots()
+        plotting.plot_vesicles(self.model, self.state, ax=ax, title=f"t = {self.time:g} s")
+
+
+class TubePlotTracker(PlotTracker):
+    """Draws a vesicle run live (or to a file or movie) with py-pde's PlotTracker."""
+
+    def __init__(self, model, interrupts=10.0, **kwargs):
+        """
+        Args:
+            model: The :class:`~pollenpde.vesicles.VesicleTransportPDE` of the run.
+            interrupts: When to draw (s).
+            **kwargs: Passed to :class:`~pde.trackers.PlotTracker`.
+        """
+        kwargs.setdefault("title", "vesicles, t = {time:g} s")
+        super().__init__(interrupts, **kwargs)
+        self.model = model
+
+    def _transform(self, field, t: float) -> TubeView:
+        """The frame to draw."""
+        return TubeView(self.model, field, t)
+
+
+class TubeTracker(TrackerBase):
+    """Records the vesicle budget of a run over time (see ``model.balance``).
+
+    `times` holds the recorded times (s) and `data` a list per budget entry
+    (``inflow``, ``outflow``, ``secretion``, ``delivered``, ``retrieved``,
+    ``residual``, ``content``, ``clear_zone_content``, ...).
+    """
+
+    def __init__(self, model, interrupts=10.0, *, live: dict | None = None):
+        """
+        Args:
+            model: The :class:`~pollenpde.vesicles.VesicleTransportPDE` of the run.
+            interrupts: When to record (a number is the interval in s).
+            live: Options of a :class:`TubePlotTracker` (``show``,
+                ``output_file``, ``movie``, ...) to draw the density at the same
+                times, or None for no drawing.
+        """
+        super().__init__(interrupts=interrupts)
+        self.model = model
+        self.times: list[float] = []
+        self.data: dict[str, list[float]] = {}
+        self.live = None if live is None else TubePlotTracker(model, interrupts, **live)
+
+    def initialize(self, field, info=None) -> float:
+        """Set up the drawing, if asked for, and the first recording time."""
+        if self.live is not None:
+            self.live.initialize(field, info)
+        return super().initialize(field, info)
+
+    def handle(self, field, t: float) -> None:
+        """Record the budget of the density `field` at time t (and draw it)."""
+        self.times.append(float(t))
+        for key, value in self.model.balance(field).items():
+            self.data.setdefault(key, []).append(value)
+        if self.live is not None:
+            self.live.handle(field, t)
+
+    def finalize(self, info=None) -> None:
+        """Finish the drawing (write a movie, close the figure)."""
+        super().finalize(info)
+        if self.live is not None:
+            self.live.finalize(info)

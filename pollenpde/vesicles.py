@@ -278,17 +278,23 @@ class VesicleTransportPDE(PDEBase):
     def make_evolution_rate(self, state: ScalarField, backend):
         """Compiled dρ/dt = A ρ + b (a CSR product in numba) for py-pde's numba backend."""
         op = self._operator
-        indptr, indices, values = op.matrix.indptr, op.matrix.indices, op.matrix.data
-        source = op.source
-        cells = np.flatnonzero(self.domain_mask.ravel())
+        cells = np.flatnonzero(self.domain_mask.ravel())  # grid index of each domain cell
+        indptr, values, source = op.matrix.indptr, op.matrix.data, op.source
+        columns = cells[op.matrix.indices]  # grid index of each matrix column
         shape = self.grid.shape
 
         def evolution_rate(state_data, t=0):
             out = np.zeros(shape)
-            _csr_rate(indptr, indices, values, source, cells, state_data.ravel(), out.ravel())
+            _csr_rate(indptr, columns, values, source, cells, state_data.ravel(), out.ravel())
             return out
 
         return evolution_rate
+
+    def stable_time_step(self) -> float:
+        """A stable explicit-Euler step in s: 0.9 / (2D Σ 1/h² + Σ |v|max / h)."""
+        spacings = np.asarray(self.grid.discretization, dtype=float)
+        speed = np.abs(self.velocity).reshape(2, -1).max(axis=1)
+        return 0.9 / (2 * self.params.diffusivity * np.sum(spacings**-2) + np.sum(speed / spacings))
 
     def initial_state(self) -> ScalarField:
         """An empty tube, ρ = 0 (vesicles/µm³)."""
@@ -399,12 +405,15 @@ def _scatter(cells, face_matrix, count):
 
 
 @numba.njit(cache=True)
-def _csr_rate(indptr, indices, values, source, cells, state, out):
-    """out[cells[k]] = Σ_m A[k, m] state[cells[m]] + source[k] (CSR product)."""
+def _csr_rate(indptr, columns, values, source, cells, state, out):
+    """out[cells[k]] = Σ A[k, ·] state + source[k], a CSR product on grid indices.
+
+    `columns` are the grid indices of the matrix's columns, `cells` those of its rows.
+    """
     for row in range(len(indptr) - 1):
         total = source[row]
         for pos in range(indptr[row], indptr[row + 1]):
-            total += values[pos] * state[cells[indices[pos]]]
+            total += values[pos] * state[columns[pos]]
         out[cells[row]] = total
 
 
@@ -487,3 +496,39 @@ def pattern_difference(model_a, state_a, model_b, state_b) -> dict:
         "density_l2": float(density_l2),
         "flux_angle": float(np.sum(weight * angle) / np.sum(weight)),
     }
+
+
+def simulate_vesicles(model, t_end: float = 30000.0, trackers=(), *, tolerance=1e-9, progress=True):
+    """Step the density from an empty tube towards the steady state with py-pde.
+
+    Explicit Euler with :meth:`VesicleTransportPDE.stable_time_step` on the numba
+    backend; stops at `t_end` or when py-pde's SteadyStateTracker finds the
+    state steady (|dρ/dt| ≤ tolerance (1 + ρ) everywhere, per second). The
+    default tube reaches that after about 3400 s (2-D) or 17 000 s (3-D).
+
+    Returns:
+        (final state, info) with the seconds spent compiling and stepping, the
+        number of steps and the final time.
+    """
+    from pde.trackers import SteadyStateTracker
+
+    check_positive("t_end", t_end)
+    steady = SteadyStateTracker(interrupts=t_end / 500, atol=tolerance, rtol=tolerance)
+    trackers = list(trackers) + [steady] + (["progress"] if progress else [])
+    final = model.solve(
+        model.initial_state(),
+        t_range=t_end,
+        dt=model.stable_time_step(),
+        solver="euler",
+        adaptive=False,
+        backend="numba",
+        tracker=trackers,
+    )
+    controller = model.diagnostics["controller"]
+    info = {
+        "compilation": float(controller["profiler"].get("compilation", 0.0)),
+        "stepping": float(controller["profiler"]["solver"]),
+        "steps": int(model.diagnostics["solver"]["steps"]),
+        "t_final": float(controller["t_final"]),
+    }
+    return final, info

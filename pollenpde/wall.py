@@ -247,9 +247,7 @@ class WallShape:
         """
         sigma_s, sigma_theta = self.stresses(pressure, thickness)
         nu = self.nu
-        return np.sqrt(
-            nu * (sigma_theta - sigma_s) ** 2 + (1 - nu) * (sigma_theta**2 + sigma_s**2)
-        )
+        return np.sqrt(nu * (sigma_theta - sigma_s) ** 2 + (1 - nu) * (sigma_theta**2 + sigma_s**2))
 
     def flow_norm(self, pressure: float, thickness: float) -> np.ndarray:
         r"""Norm K of the flow rule (SI eqs. 2–4) in MPa.

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from pollenpde import cli
+from pollenpde import cli, jobs
 from pollenpde.actin import ActinParameters, simulate_actin
 from pollenpde.storage import actin_storage, open_actin_run, write_actin_movie
 from pollenpde.trackers import NetworkPlotTracker, NetworkTracker
@@ -65,7 +65,9 @@ def test_storage_round_trip_and_replay(small_run, tmp_path):
     np.testing.assert_allclose(replayed.network_total, history.network_total, rtol=1e-14)
     np.testing.assert_allclose(storage[-1].data, final.data, rtol=1e-14)
     assert replayed.fringe == history.fringe
-    values = cli.run_replay(out / "run.h5", tmp_path, movie=tmp_path / "run.gif")
+    values = (
+        jobs.run_replay(out / "run.h5", tmp_path, movie=tmp_path / "run.gif").write(tmp_path).values
+    )
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["fringe_time"] == history.fringe.time == values["fringe_time"]
     for name in summary["figures"]:

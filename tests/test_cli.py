@@ -35,7 +35,7 @@ def test_fringe_command(tmp_path, capsys):
     assert "J/m²" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("command", [[], ["wall"], ["fringe"]])
+@pytest.mark.parametrize("command", [[], ["wall"], ["fringe"], ["actin"], ["vesicles"], ["replay"]])
 def test_help(command):
     result = subprocess.run(
         [sys.executable, "-m", "pollenpde", *command, "--help"],

@@ -51,7 +51,9 @@ def test_time_stepping_converges_to_direct_steady_state(coarse):
         backend="numba", tracker=[pde.SteadyStateTracker(interrupts=10, atol=1e-9, rtol=1e-9)],
     )  # fmt: skip
     mask = model.domain_mask
-    error = np.linalg.norm(result.data[mask] - steady.data[mask]) / np.linalg.norm(steady.data[mask])
+    error = np.linalg.norm(result.data[mask] - steady.data[mask]) / np.linalg.norm(
+        steady.data[mask]
+    )
     assert error <= 1e-4
 
 

@@ -20,10 +20,13 @@ from pollenpde.wall import (
 def _agree(a, b):
     """Max difference of r and z between two shapes, relative to the radius."""
     s = np.linspace(0, a.arc_length, 301)
-    return max(
-        np.max(np.abs(np.interp(s, a.s, qa) - np.interp(s, b.s, qb)))
-        for qa, qb in ((a.r, b.r), (a.z, b.z))
-    ) / a.radius
+    return (
+        max(
+            np.max(np.abs(np.interp(s, a.s, qa) - np.interp(s, b.s, qb)))
+            for qa, qb in ((a.r, b.r), (a.z, b.z))
+        )
+        / a.radius
+    )
 
 
 @pytest.mark.parametrize("nu", sorted(NU_PROFILES))

@@ -1,0 +1,83 @@
+"""The reproduction report: each computed number beside the value the SI states.
+
+:func:`write_report` turns the summary of ``pollenpde reproduce`` into
+``report.md``; every number in it is taken from the summary, printed with
+six significant digits.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+
+def number(value) -> str:
+    """A number as the report prints it (six significant digits)."""
+    return f"{value:.6g}"
+
+
+def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
+    """Rows (quantity, computed, SI value, difference, what it means) of the report."""
+    wall, fringe = summary["wall"], summary["fringe"]
+    actin, ves = summary["actin"], summary["vesicles"]
+    slope = actin["slope_over_pi_per_length"]
+    branch = -1 if slope < 0 else 1
+
+    def relative(computed, stated):
+        return f"{100 * (computed / stated - 1):+.1f} %"
+
+    return [
+        ("mean fusion rate R̄ (µm/min)", wall["mean_fusion_rate"], "0.0244",
+         relative(wall["mean_fusion_rate"], 0.0244),
+         "N_V V_ves / S_A with the SI's own numbers; the printed value is 1 % lower, "
+         "a rounding slip in the SI."),
+        ("dome area (µm²)", wall["dome_area"], "415", relative(wall["dome_area"], 415),
+         "The default ν profile and tube radius are chosen to give the SI's apex area."),
+        ("surface tension (J/m²)", fringe["surface_tension"], "≈ 4e-5",
+         relative(fringe["surface_tension"], 4e-5),
+         "L_c G k_B T with the SI's numbers; the SI quotes only the order of magnitude."),
+        ("fringe time t_i (Δt)", actin["fringe_step"], "10000",
+         relative(actin["fringe_step"], 10000),
+         "Our t_i is the steepest rise of ∫∫N after the binding transient; the SI read it "
+         "off its Fig. 1C. It depends on L, ξ̄ and the grid, which the SI does not give."),
+        ("eq. 22 slope × L/π", slope, f"{branch} ({'eq. 22' if branch < 0 else 'mirror'})",
+         f"{slope - branch:+.3g}",
+         f"Θ̄(x) at t_i turns through {abs(slope):.2f} π across the tube (eq. 22: π), on the "
+         f"{'branch of eq. 22' if branch < 0 else 'mirror branch'}."),
+        ("eq. 22 fit R²", actin["r_squared"], "(fitted)", "–",
+         f"A line explains {100 * actin['r_squared']:.0f} % of the variance of Θ̄(x); "
+         f"a sigmoid explains {100 * actin['sigmoid_r_squared']:.1f} %."),
+        ("eq. 22 intercept (rad)", actin["intercept"], f"{-math.pi / 2:.4f}",
+         f"{actin['intercept'] + math.pi / 2:+.3g}",
+         "Θ̄ at the axis: barbed ends backward, as the SI's initial bundle."),
+        ("growth arrest: flux angle (rad)", ves["arrest_flux_angle"],
+         "not significantly different", "–",
+         "‖J‖-weighted mean angle between the flux of normal growth and of growth arrest "
+         f"({math.degrees(ves['arrest_flux_angle']):.1f}°)."),
+        ("growth arrest: density L2", ves["arrest_density_l2"],
+         "not significantly different", "–",
+         "Relative L2 difference of the normalised densities of normal growth and "
+         "growth arrest (without secretion the clear zone fills)."),
+        ("delivered flux / secretion", ves["delivered_over_secretion"], "≫ 1 (qualitative)",
+         "–",
+         f"Vesicles delivered across the front per vesicle secreted by the dome; "
+         f"{'above 1, so the streaming, not the secretion, sets the flux pattern, as the SI argues' if ves['delivered_over_secretion'] > 1 else 'not above 1, against the SI'}."),
+    ]  # fmt: skip
+
+
+def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
+    """Write ``report.md``: the comparison table and the figures."""
+    rows = comparisons(summary)
+    lines = [
+        "# pollenpde: reproduction of Kroeger et al. (Biophys. J. 2009)",
+        "",
+        f"Fringe orientation used downstream: {summary['orientation_source']}.",
+        "",
+        "| quantity | computed | SI | difference | meaning |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [f"| {q} | {number(c)} | {si} | {d} | {m} |" for q, c, si, d, m in rows]
+    lines += ["", "## Figures", ""]
+    lines += [f"![{name}]({name})" for name in figures if name.endswith(".png")]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path

@@ -1,0 +1,83 @@
+"""Tests of vesicle time runs: tracker, storage, replay and the command (part 4)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from pollenpde import cli, jobs
+from pollenpde.storage import open_vesicle_run, run_kind, vesicle_storage
+from pollenpde.trackers import TubeTracker
+from pollenpde.vesicles import build_vesicle_model, simulate_vesicles
+
+
+@pytest.fixture(scope="module")
+def time_run(tmp_path_factory):
+    """A coarse axisymmetric time run with a budget tracker, a live plot and storage."""
+    out = tmp_path_factory.mktemp("vesicles")
+    model = build_vesicle_model(geometry="axisymmetric", spacing=0.5)
+    storage = vesicle_storage(out / "run.h5", model)
+    live = {"output_file": str(out / "live.png"), "show": False}
+    history = TubeTracker(model, 1000.0, live=live)
+    final, info = simulate_vesicles(
+        model, 30000.0, [history, storage.tracker(1000.0)], progress=False
+    )
+    storage.close()
+    return model, history, final, info, out
+
+
+def test_tracker_records_the_budget(time_run):
+    model, history, final, info, out = time_run
+    data = history.data
+    assert len(history.times) == len(data["inflow"]) >= 5
+    assert np.allclose(data["inflow"], data["inflow"][0])  # fixed supply
+    content = np.array(data["content"])
+    assert content[0] == 0 and np.all(np.diff(content) >= -1e-9 * content[-1])  # filling up
+    scale = np.array(data["inflow"]) + np.array(data["outflow"]) + np.array(data["secretion"])
+    assert np.all(np.abs(data["residual"]) <= 1e-12 * scale)
+    assert (out / "live.png").stat().st_size > 10_000
+
+
+def test_time_run_reaches_the_direct_steady_state(time_run):
+    model, _, final, info, _ = time_run
+    steady = model.steady_state()
+    mask = model.domain_mask
+    error = np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(steady.data[mask])
+    assert error <= 1e-4
+    assert info["t_final"] < 30000  # stopped by the steady-state tracker
+    assert info["steps"] > 0
+
+
+def test_storage_round_trip_and_replay(time_run, tmp_path):
+    model, history, final, _, out = time_run
+    assert run_kind(out / "run.h5") == "vesicles"
+    replayed_model, replayed, storage = open_vesicle_run(out / "run.h5")
+    assert replayed_model.params == model.params
+    np.testing.assert_array_equal(replayed_model.domain_mask, model.domain_mask)
+    np.testing.assert_allclose(replayed.times, history.times)
+    np.testing.assert_allclose(replayed.data["content"], history.data["content"], rtol=1e-12)
+    assert len(storage) == len(history.times)
+    result = jobs.run_replay(out / "run.h5", tmp_path, movie=tmp_path / "run.gif")
+    values = result.write(tmp_path).values
+    assert values["inflow"] == pytest.approx(history.data["inflow"][-1])
+    assert (tmp_path / "vesicles_final.png").stat().st_size > 10_000
+    assert (tmp_path / "run.gif").stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_vesicles_command(tmp_path):
+    config = tmp_path / "coarse.toml"
+    config.write_text("[vesicles]\nspacing = 0.4\n")
+    assert cli.main(["vesicles", "--config", str(config), "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    for key in ("inflow", "outflow", "secretion", "delivered", "retrieved",
+                "clear_zone_content", "delivered_over_secretion", "clear_zone_over_shank",
+                "arrest_density_l2", "arrest_flux_angle"):  # fmt: skip
+        assert key in summary
+    assert abs(summary["residual"]) < 1e-10 * summary["inflow"]
+    assert summary["time_run_difference"] < 1e-4
+    assert summary["delivered_over_secretion"] > 1
+    assert summary["secretion"] == pytest.approx(summary["secretion_continuous"], rel=0.01)
+    assert (tmp_path / "vesicles.h5").is_file()
+    for name in summary["figures"]:
+        assert (tmp_path / name).stat().st_size > 10_000
