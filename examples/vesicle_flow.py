@@ -1,7 +1,7 @@
 """Vesicle flow in the tip (main Fig. 4), stepped in time with a live plot.
 
-Builds the 2-D section of the default tube, steps the density from an empty
-tube until it is steady while `vesicle_flow_live.png` is redrawn (set
+Builds the 2-D section of the default tube, steps the density from a tube
+filled at the inflow density until it is steady while `vesicle_flow_live.png` is redrawn (set
 show=True for a window), and compares with the direct steady state.
 """
 

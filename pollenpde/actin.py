@@ -632,25 +632,36 @@ class ActinParameters:
         return initial_actin_state(self.make_grid(), self.noise_mean, rng=rng)
 
 
-def simulate_actin(params: ActinParameters, trackers=(), *, progress: bool = True):
+def simulate_actin(params: ActinParameters, trackers=(), *, progress: bool = True, start=None):
     """Run the actin model with explicit Euler steps on py-pde's numba backend.
+
+    A :class:`~pollenpde.trackers.HealthTracker` stops the run if the state
+    turns NaN, infinite or negative.
 
     Args:
         params: The simulation's parameters.
         trackers: Extra py-pde trackers (e.g. a :class:`~pollenpde.trackers.NetworkTracker`
             and a storage tracker).
         progress: Whether to show a progress bar.
+        start: (t, state) to continue from (a resumed run), or None for the
+            SI's initial state at t = 0.
 
     Returns:
         (final state, diagnostics of the run), the diagnostics with the
         seconds spent compiling (``"compilation"``) and stepping (``"stepping"``).
     """
+    from .trackers import HealthTracker
+
     eq = params.make_pde()
-    state = params.make_initial_state()
-    trackers = list(trackers) + (["progress"] if progress else [])
+    if start is None:
+        state, t_start = params.make_initial_state(), 0.0
+    else:
+        t_start, state = start
+    health = HealthTracker(params.interval, dt=params.dt, stable_dt=params.stable_time_step())
+    trackers = [health, *trackers] + (["progress"] if progress else [])
     final = eq.solve(
         state,
-        t_range=params.t_end,
+        t_range=(t_start, params.t_end),
         dt=params.dt,
         solver="euler",
         adaptive=False,

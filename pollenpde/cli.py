@@ -24,13 +24,23 @@ def _add_common(parser, name):
     parser.add_argument(
         "--out",
         type=Path,
-        default=Path("pollenpde-output") if name == "reproduce" else Path("pollenpde-output") / name,
+        default=Path("pollenpde-output")
+        if name == "reproduce"
+        else Path("pollenpde-output") / name,
         help="folder for figures and summary.json (default: ./pollenpde-output/"
         + ("" if name == "reproduce" else f"{name}/")
         + ")",
     )
     parser.add_argument(
         "--config", type=Path, help="TOML file of parameters (see `pollenpde config --dump`)"
+    )
+
+
+def _add_resume(parser):
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue an interrupted time run from its storage file in --out",
     )
 
 
@@ -63,7 +73,10 @@ def build_parser() -> argparse.ArgumentParser:
         "actin", help="actin network and free filaments over (x, Θ) (part 2, SI Fig. 1)"
     )
     _add_common(sub, "actin")
-    sub.set_defaults(run=lambda args, config: run_actin(config.actin, args.out).write(args.out))
+    sub.set_defaults(
+        run=lambda args, config: run_actin(config.actin, args.out, args.resume).write(args.out)
+    )
+    _add_resume(sub)
 
     sub = commands.add_parser(
         "vesicles", help="vesicle density and flux in the tube (part 4, main Fig. 4, SI Fig. 2)"
@@ -97,8 +110,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="feed the actin run's Θ̄(x) into the fringe front and the vesicle flow",
     )
     sub.set_defaults(
-        run=lambda args, config: run_reproduce(config, args.out, args.actin_orientation)
+        run=lambda args, config: run_reproduce(
+            config, args.out, args.actin_orientation, args.resume
+        )
     )
+    _add_resume(sub)
 
     sub = commands.add_parser("config", help="print the configuration with units and sources")
     sub.add_argument("--dump", action="store_true", help="print all parameters as TOML")

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 from pde import CartesianGrid
+from pde.trackers.interrupts import ConstantInterrupts, parse_interrupt
 
 from . import actin, fringe, vesicles, wall
 from .config import Config
@@ -283,17 +284,34 @@ def actin_report(params: actin.ActinParameters, history, storage, out: Path):
     return values, units, figures
 
 
-def run_actin(params: actin.ActinParameters, out: Path) -> JobResult:
-    """Run the actin model into ``actin.h5`` and report it."""
-    from .storage import actin_storage, open_actin_run
+def _after(start, interval: float):
+    """Tracker interrupts every `interval`, from the first frame after `start`."""
+    if start is None:
+        return interval
+    return ConstantInterrupts(interval, t_start=start[0] + interval)
+
+
+def run_actin(params: actin.ActinParameters, out: Path, resume: bool = False) -> JobResult:
+    """Run the actin model into ``actin.h5`` (or continue it, `resume`) and report it."""
+    from . import storage as runs
     from .trackers import NetworkTracker
 
     path = out / "actin.h5"
-    storage = actin_storage(path, params)
-    history = NetworkTracker(params.interval)
-    _, timing = actin.simulate_actin(params, [history, storage.tracker(params.interval)])
+    start = None
+    if resume and path.is_file():
+        _, history, previous = runs.open_actin_run(path)
+        previous.close()
+        storage, start = runs.resume_storage(path, runs.actin_info(params))
+        print(f"resuming {path} from t = {start[0]:g}")
+    else:
+        storage, history = runs.actin_storage(path, params), NetworkTracker()
+    history.interrupt = parse_interrupt(_after(start, params.interval))
+    timing = {"compilation": 0.0, "stepping": 0.0, "steps": 0}
+    if start is None or start[0] < params.t_end - params.dt / 2:
+        trackers = [history, storage.tracker(_after(start, params.interval))]
+        _, timing = actin.simulate_actin(params, trackers, start=start)
     storage.close()
-    _, _, stored = open_actin_run(path)
+    _, _, stored = runs.open_actin_run(path)
     values, units, figures = actin_report(params, history, stored, out)
     values.update({f"time_{key}": value for key, value in timing.items()}, storage=path.name)
     units.update(time_compilation="s", time_stepping="s", time_steps="Δt")
@@ -380,24 +398,33 @@ def _vesicle_model(config: Config, scenario: str, geometry: str, orientation=Non
 
 
 def run_vesicles(
-    config: Config, scenario: str, geometry: str, out: Path, orientation=None
+    config: Config, scenario: str, geometry: str, out: Path, orientation=None, resume=False
 ) -> JobResult:
-    """Steady state, a time run into ``vesicles.h5``, the arrest comparison; report."""
+    """Steady state, a time run into ``vesicles.h5`` (continued, `resume`), the arrest
+    comparison; report."""
     import time
 
-    from .storage import vesicle_storage
+    from . import storage as runs
     from .trackers import TubeTracker
 
     model = _vesicle_model(config, scenario, geometry, orientation)
-    start = time.perf_counter()
+    clock = time.perf_counter()
     steady = model.steady_state()
-    direct_time = time.perf_counter() - start
+    direct_time = time.perf_counter() - clock
     other_scenario = "arrest" if scenario == "normal" else "normal"
     other = _vesicle_model(config, other_scenario, geometry, orientation)
-    path = out / "vesicles.h5"
-    storage = vesicle_storage(path, model)
-    history = TubeTracker(model, 200.0)
-    final, timing = vesicles.simulate_vesicles(model, 30000.0, [history, storage.tracker(200.0)])
+    path, interval = out / "vesicles.h5", 200.0
+    start = None
+    if resume and path.is_file():
+        _, history, previous = runs.open_vesicle_run(path)
+        previous.close()
+        storage, start = runs.resume_storage(path, runs.vesicle_info(model))
+        print(f"resuming {path} from t = {start[0]:g}")
+    else:
+        storage, history = runs.vesicle_storage(path, model), TubeTracker(model)
+    history.interrupt = parse_interrupt(_after(start, interval))
+    trackers = [history, storage.tracker(_after(start, interval))]
+    final, timing = vesicles.simulate_vesicles(model, 30000.0, trackers, start=start)
     storage.close()
     values, units, figures = vesicle_report(
         model, steady, other, other.steady_state(), history, out
@@ -456,7 +483,9 @@ def measured_orientation(x, length: float, theta, half_width: float):
     return lambda distance: np.interp(distance, scaled, branch)
 
 
-def run_reproduce(config: Config, out: Path, actin_orientation: bool = False) -> JobResult:
+def run_reproduce(
+    config: Config, out: Path, actin_orientation: bool = False, resume: bool = False
+) -> JobResult:
     """The whole model: wall → actin → fringe → vesicles; writes summary.json and report.md.
 
     Args:
@@ -464,13 +493,14 @@ def run_reproduce(config: Config, out: Path, actin_orientation: bool = False) ->
         out: Output folder (figures, storage files, summary.json, report.md).
         actin_orientation: Feed the actin run's Θ̄(x) at t_i into the fringe
             front and the vesicle velocity field instead of the linear eq. 22.
+        resume: Continue the time runs from their storage files in `out`.
     """
     from .geometry import TubeGeometry
     from .report import write_report
 
     parts = {}
     parts["wall"] = run_wall(config.wall, out)
-    parts["actin"] = run_actin(config.actin, out)
+    parts["actin"] = run_actin(config.actin, out, resume)
     front_profile = vesicle_profile = None
     if actin_orientation:
         profile = parts["actin"].data["orientation"]
@@ -479,7 +509,7 @@ def run_reproduce(config: Config, out: Path, actin_orientation: bool = False) ->
         half_width = TubeGeometry.fringe_half_width(shape, config.vesicles.fringe_distance)
         vesicle_profile = measured_orientation(*profile, half_width)
     parts["fringe"] = run_fringe(config.fringe, out, orientation=front_profile)
-    parts["vesicles"] = run_vesicles(config, "normal", "cartesian", out, vesicle_profile)
+    parts["vesicles"] = run_vesicles(config, "normal", "cartesian", out, vesicle_profile, resume)
     values = {name: dict(part.values, units=part.units) for name, part in parts.items()}
     values["orientation_source"] = "actin run" if actin_orientation else "eq. 22"
     figures = [name for part in parts.values() for name in part.figures]
@@ -489,4 +519,3 @@ def run_reproduce(config: Config, out: Path, actin_orientation: bool = False) ->
         print_table(part.title, part.values, part.units)
     print(f"summary.json and report.md written to {out}")
     return JobResult("pollenpde reproduce", values, {}, figures + ["report.md"])
-

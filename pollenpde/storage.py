@@ -2,12 +2,16 @@
 
 A time run writes its frames to a py-pde :class:`~pde.storage.FileStorage`
 (HDF5) whose `info` holds the parameters, so that a run can be analysed and
-drawn again later, or made into a movie, without recomputing it.
+drawn again later, or made into a movie, without recomputing it. The file is
+closed after every frame (``keep_opened=False``), so a run that is killed
+keeps every frame it stored and can be resumed from the last one
+(:func:`resume_storage`).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 from pathlib import Path
 
 from pde import CartesianGrid, FileStorage
@@ -16,10 +20,32 @@ from .actin import ActinParameters
 from .trackers import NetworkTracker, NetworkView, TubeTracker, TubeView
 
 
+class RunStorage(FileStorage):
+    """A py-pde FileStorage that closes its file after every frame.
+
+    So a killed run keeps every frame it stored. py-pde's ``end_writing``
+    writes the final attributes through the open file handle, which this mode
+    has already closed; we reopen it for appending first.
+    """
+
+    def __init__(self, path: str | Path, info: dict, write_mode: str):
+        super().__init__(str(path), info=info, write_mode=write_mode, keep_opened=False)
+
+    def end_writing(self) -> None:
+        """Write the final attributes, reopening the closed file first."""
+        if self._is_writing and self._file is None:
+            self._open("appending")
+        super().end_writing()
+
+
 def actin_storage(path: str | Path, params: ActinParameters) -> FileStorage:
     """A new file storage for an actin run, recording its parameters."""
-    info = {"model": "actin", "parameters": dataclasses.asdict(params)}
-    return FileStorage(str(path), info=info, write_mode="truncate")
+    return RunStorage(path, actin_info(params), "truncate")
+
+
+def actin_info(params: ActinParameters) -> dict:
+    """What an actin storage file records about its run."""
+    return {"model": "actin", "parameters": dataclasses.asdict(params)}
 
 
 def run_kind(path: str | Path) -> str:
@@ -31,7 +57,9 @@ def run_kind(path: str | Path) -> str:
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"no storage file at {path}")
-    kind = FileStorage(str(path), write_mode="read_only").info.get("model")
+    storage = FileStorage(str(path), write_mode="read_only")
+    kind = storage.info.get("model")
+    storage.close()
     if kind not in ("actin", "vesicles"):
         raise ValueError(f"{path} holds no pollenpde run")
     return kind
@@ -39,13 +67,46 @@ def run_kind(path: str | Path) -> str:
 
 def vesicle_storage(path: str | Path, model) -> FileStorage:
     """A new file storage for a vesicle run, recording how to rebuild its model."""
-    info = {
+    return RunStorage(path, vesicle_info(model), "truncate")
+
+
+def vesicle_info(model) -> dict:
+    """What a vesicle storage file records about its run."""
+    return {
         "model": "vesicles",
         "geometry": "cartesian" if isinstance(model.grid, CartesianGrid) else "axisymmetric",
         "scenario": model.scenario,
         "parameters": dataclasses.asdict(model.params),
     }
-    return FileStorage(str(path), info=info, write_mode="truncate")
+
+
+def resume_storage(path: str | Path, info: dict):
+    """Continue writing a run's storage file after its last frame.
+
+    Args:
+        path: The storage file of an interrupted run.
+        info: What the new run would record (:func:`actin_info`,
+            :func:`vesicle_info`); it must match the stored run.
+
+    Returns:
+        (storage, (t, state)): the storage, appending with the same info, and
+        the last stored frame to continue from.
+
+    Raises:
+        ValueError: if the file holds no frames or another run.
+    """
+    stored = FileStorage(str(path), write_mode="read_only")
+    recorded = {key: stored.info.get(key) for key in info}
+    if recorded != json.loads(json.dumps(info)):
+        raise ValueError(
+            f"{path} holds a run with other parameters; rerun without --resume to replace it"
+        )
+    if len(stored) == 0:
+        raise ValueError(f"{path} holds no frame to resume from; rerun without --resume")
+    start = (float(stored.times[-1]), stored[-1])
+    stored.close()  # h5py cannot append to a file that is open for reading
+    storage = RunStorage(path, info, "append")
+    return storage, start
 
 
 def open_vesicle_run(path: str | Path):

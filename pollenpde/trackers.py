@@ -8,6 +8,8 @@
 - :class:`TubeTracker` records the vesicle budget of a run and, when asked,
   draws the density with the wall, the front and flux arrows
   (:class:`TubePlotTracker`).
+- :class:`HealthTracker` stops a run whose state turned NaN, infinite or
+  negative, and says when and why.
 """
 
 from __future__ import annotations
@@ -18,6 +20,46 @@ from pde.trackers.trackers import PlotTracker
 from pde.tools.plotting import plot_on_figure
 
 from . import actin
+
+
+class UnstableRunError(RuntimeError):
+    """A run stopped because its state became NaN, infinite or negative."""
+
+
+class HealthTracker(TrackerBase):
+    """Stops a run whose state has NaN or Inf, or a negative density.
+
+    The error names the time and the step and the likely cause: a time step
+    above the stability limit, or a grid too coarse for the model.
+    """
+
+    def __init__(self, interrupts=1.0, *, dt: float, stable_dt: float | None = None):
+        """
+        Args:
+            interrupts: When to check (a number is the interval in model time).
+            dt: The run's time step (for the step count in the message).
+            stable_dt: The stability limit of the explicit step, if known.
+        """
+        super().__init__(interrupts=interrupts)
+        self.dt, self.stable_dt = dt, stable_dt
+
+    def handle(self, field, t: float) -> None:
+        """Check the state `field` at time t; raise UnstableRunError if it is broken."""
+        data = field.data
+        finite = np.isfinite(data)
+        if finite.all():
+            lowest = data.min()
+            if lowest >= -1e-9 * max(np.abs(data).max(), 1e-300):
+                return
+            problem = f"a negative density ({lowest:.3g})"
+        else:
+            problem = "NaN" if np.isnan(data).any() else "infinite values"
+        limit = "" if self.stable_dt is None else f" (stable limit {self.stable_dt:.3g})"
+        raise UnstableRunError(
+            f"the run stopped: the state has {problem} at t = {t:g}, step "
+            f"{round(t / self.dt)}. Likely cause: the time step dt = {self.dt:g} is too "
+            f"large{limit}, or the grid is too coarse; reduce dt or refine the grid"
+        )
 
 
 class NetworkTracker(TrackerBase):

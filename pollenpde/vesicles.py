@@ -297,8 +297,13 @@ class VesicleTransportPDE(PDEBase):
         return 0.9 / (2 * self.params.diffusivity * np.sum(spacings**-2) + np.sum(speed / spacings))
 
     def initial_state(self) -> ScalarField:
-        """An empty tube, ρ = 0 (vesicles/µm³)."""
-        return ScalarField(self.grid, 0.0, label="vesicle density")
+        """A tube filled at the inflow density, ρ = ρ_s inside the wall (vesicles/µm³).
+
+        (An empty tube would go negative at the dome under prescribed secretion
+        before the first vesicles arrive.)
+        """
+        density = self.params.inflow_density * self.domain_mask
+        return ScalarField(self.grid, density.astype(float), label="vesicle density")
 
     def steady_state(self) -> ScalarField:
         """The steady density by a direct sparse solve of A ρ = −b.
@@ -498,11 +503,15 @@ def pattern_difference(model_a, state_a, model_b, state_b) -> dict:
     }
 
 
-def simulate_vesicles(model, t_end: float = 30000.0, trackers=(), *, tolerance=1e-9, progress=True):
-    """Step the density from an empty tube towards the steady state with py-pde.
+def simulate_vesicles(
+    model, t_end=30000.0, trackers=(), *, tolerance=1e-9, progress=True, start=None, dt=None
+):
+    """Step the density towards the steady state with py-pde.
 
-    Explicit Euler with :meth:`VesicleTransportPDE.stable_time_step` on the numba
-    backend; stops at `t_end` or when py-pde's SteadyStateTracker finds the
+    Explicit Euler with :meth:`VesicleTransportPDE.stable_time_step` (or `dt`)
+    on the numba backend, from a tube filled at ρ_s (or from `start` = (t, state) of
+    a resumed run). A HealthTracker stops the run if the density turns NaN or
+    negative. Stops at `t_end` or when py-pde's SteadyStateTracker finds the
     state steady (|dρ/dt| ≤ tolerance (1 + ρ) everywhere, per second). The
     default tube reaches that after about 3400 s (2-D) or 17 000 s (3-D).
 
@@ -512,13 +521,19 @@ def simulate_vesicles(model, t_end: float = 30000.0, trackers=(), *, tolerance=1
     """
     from pde.trackers import SteadyStateTracker
 
+    from .trackers import HealthTracker
+
     check_positive("t_end", t_end)
+    stable = model.stable_time_step()
+    dt = stable if dt is None else check_positive("dt", dt)
+    t_start, state = (0.0, model.initial_state()) if start is None else start
     steady = SteadyStateTracker(interrupts=t_end / 500, atol=tolerance, rtol=tolerance)
-    trackers = list(trackers) + [steady] + (["progress"] if progress else [])
+    health = HealthTracker(t_end / 500, dt=dt, stable_dt=stable)
+    trackers = [health, *trackers, steady] + (["progress"] if progress else [])
     final = model.solve(
-        model.initial_state(),
-        t_range=t_end,
-        dt=model.stable_time_step(),
+        state,
+        t_range=(t_start, t_end),
+        dt=dt,
         solver="euler",
         adaptive=False,
         backend="numba",

@@ -32,7 +32,10 @@ def test_tracker_records_the_budget(time_run):
     assert len(history.times) == len(data["inflow"]) >= 5
     assert np.allclose(data["inflow"], data["inflow"][0])  # fixed supply
     content = np.array(data["content"])
-    assert content[0] == 0 and np.all(np.diff(content) >= -1e-9 * content[-1])  # filling up
+    filled = model.params.inflow_density * model.raster.cell_volume.sum()
+    assert content[0] == pytest.approx(filled)  # starts filled at ρ_s
+    steady_content = model.balance(model.steady_state())["content"]
+    assert content[-1] == pytest.approx(steady_content, rel=1e-4)  # last record before the stop
     scale = np.array(data["inflow"]) + np.array(data["outflow"]) + np.array(data["secretion"])
     assert np.all(np.abs(data["residual"]) <= 1e-12 * scale)
     assert (out / "live.png").stat().st_size > 10_000
