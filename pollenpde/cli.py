@@ -16,6 +16,7 @@ from pathlib import Path
 
 from .config import ConfigError, dump_config, load_config
 from .jobs import run_actin, run_fringe, run_replay, run_reproduce, run_vesicles, run_wall
+from .trackers import UnstableRunError
 from .vesicles import SCENARIOS
 
 
@@ -42,6 +43,18 @@ def _add_resume(parser):
         action="store_true",
         help="continue an interrupted time run from its storage file in --out",
     )
+
+
+def _run_sweep(args) -> int:
+    from .sweep import load_spec, run_sweep
+
+    spec = load_spec(args.spec)  # a bad specification stops here (exit status 2)
+    if args.workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+    rows = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler)
+    failed = [row["point"] for row in rows if row["status"] == "failed"]
+    print(f"{len(rows)} points, {len(failed)} failed; results in {args.out / 'results.csv'}")
+    return 1 if failed else 0
 
 
 def _run_config(args) -> int:
@@ -116,6 +129,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_resume(sub)
 
+    sub = commands.add_parser(
+        "sweep", help="a parameter sweep on Dask, gathered into one table (see pollenpde.sweep)"
+    )
+    sub.add_argument("spec", type=Path, help="sweep specification (TOML)")
+    where = sub.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=2, help="workers of a local cluster")
+    where.add_argument("--scheduler", help="address of an existing Dask scheduler")
+    sub.add_argument(
+        "--out",
+        type=Path,
+        default=Path("pollenpde-output") / "sweep",
+        help="folder for the points, results.csv and plots (default: ./pollenpde-output/sweep/)",
+    )
+    sub.set_defaults(direct=_run_sweep)
+
     sub = commands.add_parser("config", help="print the configuration with units and sources")
     sub.add_argument("--dump", action="store_true", help="print all parameters as TOML")
     sub.add_argument("file", nargs="?", type=Path, help="a configuration to merge first")
@@ -137,7 +165,11 @@ def main(argv=None) -> int:
         print(f"pollenpde: configuration error: {err}", file=sys.stderr)
         return 2
     args.out.mkdir(parents=True, exist_ok=True)
-    args.run(args, config)
+    try:
+        args.run(args, config)
+    except (UnstableRunError, ValueError) as err:
+        print(f"pollenpde: {err}", file=sys.stderr)
+        return 1
     return 0
 
 

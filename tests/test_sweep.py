@@ -1,0 +1,110 @@
+"""Tests of parameter sweeps on Dask and of the reproduction report."""
+
+import csv
+import json
+import re
+
+import pytest
+
+from pollenpde import cli
+from pollenpde.config import ConfigError
+from pollenpde.report import number
+from pollenpde.sweep import load_spec
+
+SPEC = """
+job = "vesicles"
+
+[base.vesicles]
+spacing = 0.8
+
+[product.vesicles]
+diffusivity = [0.1, 0.2, 0.3, 0.4]
+"""
+
+
+@pytest.mark.slow
+def test_sweep_on_a_local_cluster(tmp_path):
+    spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+    spec.write_text(SPEC)
+    command = ["sweep", str(spec), "--workers", "2", "--out", str(out)]
+    assert cli.main(command) == 1  # one point fails: D = 0.1 cannot supply the secretion
+    with (out / "results.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert [row["status"] for row in rows] == ["failed", "done", "done", "done"]
+    assert "prescribed secretion takes more vesicles" in rows[0]["error"]
+    assert (out / "point-000" / "error.txt").is_file()
+    diffusivities = [float(row["vesicles.diffusivity"]) for row in rows]
+    assert diffusivities == [0.1, 0.2, 0.3, 0.4]
+    for row in rows[1:]:
+        summary = json.loads((out / f"point-{int(row['point']):03d}" / "summary.json").read_text())
+        assert float(row["delivered"]) == pytest.approx(summary["delivered"])
+    assert (out / "sweep_vesicles_diffusivity.png").stat().st_size > 10_000
+    finished = [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)]
+
+    assert cli.main(command) == 1  # the rerun skips the finished points
+    with (out / "results.csv").open() as stream:
+        again = list(csv.DictReader(stream))
+    assert [row["status"] for row in again] == ["failed", "skipped", "skipped", "skipped"]
+    assert [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)] == finished
+    assert again[2]["delivered"] == rows[2]["delivered"]
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ('job = "dance"\n[product.wall]\nradius = [1.0]\n', "job must be one of"),
+        ('job = "wall"\n[product.wall]\ncolour = [1.0]\n', r"\[wall\] has no key 'colour'"),
+        ('job = "wall"\n[product.leaf]\nsize = [1.0]\n', r"unknown section \[leaf\]"),
+        ('job = "wall"\n[product.wall]\nradius = 3.0\n', "must be a non-empty list"),
+        ('job = "wall"\n', "either"),
+        ('job = "wall"\n[base.wall]\nradius = -1.0\n[product.wall]\nnu = ["sine"]\n', "radius"),
+    ],
+)
+def test_bad_sweep_specs(tmp_path, text, match):
+    path = tmp_path / "spec.toml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=match):
+        load_spec(path)
+
+
+def test_explicit_points(tmp_path):
+    path = tmp_path / "spec.toml"
+    path.write_text(
+        'job = "fringe"\n[[points]]\nfringe.length = 4.0\n'
+        "[[points]]\nfringe.length = 6.0\nfringe.orientation = 'sigmoid'\n"
+    )
+    spec = load_spec(path)
+    assert spec.points == [
+        {"fringe.length": 4.0},
+        {"fringe.length": 6.0, "fringe.orientation": "sigmoid"},
+    ]
+    assert spec.parameters == ["fringe.length", "fringe.orientation"]
+
+
+@pytest.mark.slow
+def test_reproduce_report_matches_summary(tmp_path):
+    config = tmp_path / "quick.toml"
+    config.write_text("[actin]\nnum_x = 20\nnum_theta = 18\ndt = 0.02\n[vesicles]\nspacing = 0.5\n")
+    assert cli.main(["reproduce", "--config", str(config), "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    report = (tmp_path / "report.md").read_text()
+    computed = {}
+    for line in report.splitlines():
+        cells = [cell.strip() for cell in line.strip("|").split("|")]
+        if len(cells) == 5 and cells[0] not in ("quantity", "---"):
+            computed[cells[0]] = cells[1]
+    expected = {
+        "mean fusion rate R̄ (µm/min)": summary["wall"]["mean_fusion_rate"],
+        "surface tension (J/m²)": summary["fringe"]["surface_tension"],
+        "fringe time t_i (Δt)": summary["actin"]["fringe_step"],
+        "eq. 22 slope × L/π": summary["actin"]["slope_over_pi_per_length"],
+        "eq. 22 fit R²": summary["actin"]["r_squared"],
+        "growth arrest: flux angle (rad)": summary["vesicles"]["arrest_flux_angle"],
+        "growth arrest: density L2": summary["vesicles"]["arrest_density_l2"],
+        "delivered flux / secretion": summary["vesicles"]["delivered_over_secretion"],
+    }
+    for quantity, value in expected.items():
+        assert computed[quantity] == number(value), quantity
+    for name in re.findall(r"!\[[^]]*\]\(([^)]+)\)", report):
+        assert (tmp_path / name).stat().st_size > 10_000
+    assert len(re.findall(r"!\[", report)) >= 10  # main Figs. 2A-C, 4, SI Figs. 1, 2
