@@ -104,6 +104,17 @@ def _check_type(section, key, annotation, value):
     )
 
 
+def read_toml(path: str | Path, what: str) -> dict:
+    """The contents of a TOML file; ConfigError if it is missing or not TOML."""
+    path = Path(path)
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError as err:
+        raise ConfigError(f"no {what} at {path}") from err
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(f"{path} is not valid TOML: {err}") from err
+
+
 def load_config(path: str | Path | None = None) -> Config:
     """Read a configuration file; None gives the defaults.
 
@@ -112,13 +123,7 @@ def load_config(path: str | Path | None = None) -> Config:
     """
     if path is None:
         return Config()
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError as err:
-        raise ConfigError(f"no configuration file at {path}") from err
-    except tomllib.TOMLDecodeError as err:
-        raise ConfigError(f"{path} is not valid TOML: {err}") from err
+    data = read_toml(path, "configuration file")
     for section, values in data.items():
         if not isinstance(values, dict):
             raise ConfigError(f"'{section}' must be a section [{section}], got a value")

@@ -291,20 +291,39 @@ def _after(start, interval: float):
     return ConstantInterrupts(interval, t_start=start[0] + interval)
 
 
+def _time_run_storage(path: Path, resume: bool, info: dict, reopen, fresh):
+    """Storage and history of a time run, and the frame (t, state) to start from.
+
+    With `resume` and an existing file, the stored run continues: its
+    history is rebuilt from the frames (`reopen`) and the storage appends
+    after its last frame. Otherwise `fresh()` gives a new storage and history
+    and the start is None (the initial state).
+    """
+    from . import storage as runs
+
+    if not (resume and path.is_file()):
+        storage, history = fresh()
+        return storage, history, None
+    _, history, previous = reopen(path)
+    previous.close()
+    storage, start = runs.resume_storage(path, info)
+    print(f"resuming {path} from t = {start[0]:g}")
+    return storage, history, start
+
+
 def run_actin(params: actin.ActinParameters, out: Path, resume: bool = False) -> JobResult:
     """Run the actin model into ``actin.h5`` (or continue it, `resume`) and report it."""
     from . import storage as runs
     from .trackers import NetworkTracker
 
     path = out / "actin.h5"
-    start = None
-    if resume and path.is_file():
-        _, history, previous = runs.open_actin_run(path)
-        previous.close()
-        storage, start = runs.resume_storage(path, runs.actin_info(params))
-        print(f"resuming {path} from t = {start[0]:g}")
-    else:
-        storage, history = runs.actin_storage(path, params), NetworkTracker()
+    storage, history, start = _time_run_storage(
+        path,
+        resume,
+        runs.actin_info(params),
+        reopen=runs.open_actin_run,
+        fresh=lambda: (runs.actin_storage(path, params), NetworkTracker()),
+    )
     history.interrupt = parse_interrupt(_after(start, params.interval))
     timing = {"compilation": 0.0, "stepping": 0.0, "steps": 0}
     if start is None or start[0] < params.t_end - params.dt / 2:
@@ -414,14 +433,13 @@ def run_vesicles(
     other_scenario = "arrest" if scenario == "normal" else "normal"
     other = _vesicle_model(config, other_scenario, geometry, orientation)
     path, interval = out / "vesicles.h5", 200.0
-    start = None
-    if resume and path.is_file():
-        _, history, previous = runs.open_vesicle_run(path)
-        previous.close()
-        storage, start = runs.resume_storage(path, runs.vesicle_info(model))
-        print(f"resuming {path} from t = {start[0]:g}")
-    else:
-        storage, history = runs.vesicle_storage(path, model), TubeTracker(model)
+    storage, history, start = _time_run_storage(
+        path,
+        resume,
+        runs.vesicle_info(model),
+        reopen=runs.open_vesicle_run,
+        fresh=lambda: (runs.vesicle_storage(path, model), TubeTracker(model)),
+    )
     history.interrupt = parse_interrupt(_after(start, interval))
     trackers = [history, storage.tracker(_after(start, interval))]
     final, timing = vesicles.simulate_vesicles(model, 30000.0, trackers, start=start)

@@ -32,11 +32,10 @@ import dataclasses
 import itertools
 import json
 import math
-import tomllib
 import traceback
 from pathlib import Path
 
-from .config import SECTIONS, Config, ConfigError
+from .config import SECTIONS, Config, ConfigError, read_toml
 
 JOBS = ("wall", "fringe", "actin", "vesicles")
 
@@ -90,13 +89,7 @@ def load_spec(path: str | Path) -> SweepSpec:
         ConfigError: for an unknown job, section or key, a base configuration
             that does not load, or no points.
     """
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError as err:
-        raise ConfigError(f"no sweep specification at {path}") from err
-    except tomllib.TOMLDecodeError as err:
-        raise ConfigError(f"{path} is not valid TOML: {err}") from err
+    data = read_toml(path, "sweep specification")
     unknown = set(data) - {"job", "base", "product", "points"}
     if unknown:
         raise ConfigError(f"unknown entries {sorted(unknown)}; allowed: job, base, product, points")
@@ -256,7 +249,7 @@ def plot_sweep(out: Path, parameters: list[str], rows: list[dict]) -> list[Path]
             ax.set_xlabel(parameter, fontsize="small")
             ax.set_title(output, fontsize="small")
             ax.tick_params(labelsize="x-small")
-        for ax in list(axes.flat)[len(outputs):]:
+        for ax in list(axes.flat)[len(outputs) :]:
             ax.axis("off")
         path = out / f"sweep_{parameter.replace('.', '_')}.png"
         fig.savefig(path, dpi=90)

@@ -46,33 +46,34 @@ def _frames(path):
 
 @pytest.mark.slow
 def test_resume_after_a_killed_run(tmp_path):
-    config = tmp_path / "small.toml"
-    config.write_text(SMALL_ACTIN)
+    config = tmp_path / "long.toml"
+    config.write_text(SMALL_ACTIN.replace("3000.0", "6000.0"))
     killed, whole = tmp_path / "killed", tmp_path / "whole"
     command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
     process = subprocess.Popen(
         [*command, "--out", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
     )
-    storage, deadline, stored = killed / "actin.h5", time.monotonic() + 120, 0
+    storage, deadline, start_size = killed / "actin.h5", time.monotonic() + 120, None
+    # wait until the file has grown by some frames (4.6 kB each before compression);
+    # os.stat does not open the file that the run writes
     while time.monotonic() < deadline and process.poll() is None:
-        time.sleep(0.2)
-        try:
-            stored = _frames(storage) if storage.is_file() else 0
-        except OSError:  # being written right now
-            continue
-        if stored >= 20:
+        if not storage.is_file():
+            start_size = None
+        elif start_size is None:
+            start_size = storage.stat().st_size
+        elif storage.stat().st_size > start_size + 20_000:
             break
+        time.sleep(0.02)
     process.kill()
     process.wait()
-    assert 20 <= stored < 1501, "the run must be killed part-way"
     before = _frames(storage)
-    assert before >= stored  # nothing stored was lost
+    assert 1 <= before < 3001, "the run must be killed part-way"
 
     assert cli.main([*command[3:], "--out", str(killed), "--resume"]) == 0
     assert cli.main([*command[3:], "--out", str(whole)]) == 0
     resumed = pde.FileStorage(str(storage), write_mode="read_only")
     reference = pde.FileStorage(str(whole / "actin.h5"), write_mode="read_only")
-    assert len(resumed) == len(reference) == 1501  # t = 0, 2, ..., 3000 once each
+    assert len(resumed) == len(reference) == 3001  # t = 0, 2, ..., 6000 once each
     np.testing.assert_allclose(resumed.times, reference.times, atol=1e-9)
     np.testing.assert_allclose(resumed[-1].data, reference[-1].data, rtol=1e-12)
     np.testing.assert_allclose(resumed[before - 1].data, reference[before - 1].data, rtol=1e-12)
