@@ -355,8 +355,19 @@ def _vesicle_figure(path: Path, panels):
     return path.name
 
 
-def vesicle_report(model, steady, other, other_steady, history, out: Path) -> dict:
-    """Numbers and figures of a vesicle run (main Fig. 4, SI Fig. 2)."""
+def vesicle_report(model, steady, other, other_steady, history, out: Path):
+    """Numbers and figures of a vesicle run (main Fig. 4, SI Fig. 2).
+
+    Args:
+        model, steady: The run's model and its steady state.
+        other, other_steady: The comparison scenario (arrest, or normal
+            growth when the run is a perturbation) and its steady state.
+        history: The run's :class:`~pollenpde.trackers.TubeTracker`, or None.
+        out: Folder for the figures.
+
+    Returns:
+        (values, units, figure file names)
+    """
     from . import plotting
 
     budget = model.balance(steady)

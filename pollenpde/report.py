@@ -29,8 +29,7 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
     return [
         ("mean fusion rate R̄ (µm/min)", wall["mean_fusion_rate"], "0.0244",
          relative(wall["mean_fusion_rate"], 0.0244),
-         "N_V V_ves / S_A with the SI's own numbers; the printed value is 1 % lower, "
-         "a rounding slip in the SI."),
+         "N_V V_ves / S_A with the SI's own numbers; the SI prints a value 1 % lower."),
         ("dome area (µm²)", wall["dome_area"], "415", relative(wall["dome_area"], 415),
          "The default ν profile and tube radius are chosen to give the SI's apex area."),
         ("surface tension (J/m²)", fringe["surface_tension"], "≈ 4e-5",
@@ -42,7 +41,8 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
          "off its Fig. 1C. It depends on L, ξ̄ and the grid, which the SI does not give."),
         ("eq. 22 slope × L/π", slope, f"{branch} ({'eq. 22' if branch < 0 else 'mirror'})",
          f"{slope - branch:+.3g}",
-         f"Θ̄(x) at t_i turns through {abs(slope):.2f} π across the tube (eq. 22: π), on the "
+         f"The line fitted to Θ̄(x) at t_i has the slope {slope:.2f} π/L (eq. 22: −π/L, "
+         f"its mirror: +π/L); the run chose the "
          f"{'branch of eq. 22' if branch < 0 else 'mirror branch'}."),
         ("eq. 22 fit R²", actin["r_squared"], "(fitted)", "–",
          f"A line explains {100 * actin['r_squared']:.0f} % of the variance of Θ̄(x); "

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 from pde import CartesianGrid, PDEBase, ScalarField, VectorField
-from scipy import sparse
+from scipy import integrate, sparse
 from scipy.sparse import linalg as sparse_linalg
 
 from ._validation import check_choice, check_non_negative, check_positive
@@ -171,6 +171,15 @@ class VesicleTransportPDE(PDEBase):
     explicit_time_dependence = False
 
     def __init__(self, geometry, raster: Raster, orientation, params, deposition_rate, scenario):
+        """
+        Args:
+            geometry: The :class:`~pollenpde.geometry.TubeGeometry`.
+            raster: The tube rasterised on the model's grid.
+            orientation: Θ(|x|) in rad in the fringe band, |x| in µm.
+            params: The :class:`VesicleParameters`.
+            deposition_rate: R(s) in µm/s at the wall's arc lengths `wall.s`.
+            scenario: Name of the scenario (``"normal"``, ``"arrest"``, ...).
+        """
         super().__init__()
         self.geometry, self.raster, self.params = geometry, raster, params
         self.orientation, self.scenario = orientation, scenario
@@ -395,7 +404,7 @@ class VesicleTransportPDE(PDEBase):
         (per µm of depth); on the axisymmetric one the surface integral.
         """
         if isinstance(self.grid, CartesianGrid):
-            total = 2 * np.trapezoid(self.deposition_rate, self.wall.s)
+            total = 2 * integrate.simpson(self.deposition_rate, x=self.wall.s)
         else:
             total = self.wall.integrate(self.deposition_rate)
         return total / self.params.vesicle_volume
