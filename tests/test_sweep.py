@@ -39,6 +39,11 @@ def test_sweep_on_a_local_cluster(tmp_path):
         summary = json.loads((out / f"point-{int(row['point']):03d}" / "summary.json").read_text())
         assert float(row["delivered"]) == pytest.approx(summary["delivered"])
     assert (out / "sweep_vesicles_diffusivity.png").stat().st_size > 10_000
+    import pyarrow.parquet
+
+    table = pyarrow.parquet.read_table(out / "results.parquet").to_pylist()
+    assert [row["status"] for row in table] == [row["status"] for row in rows]
+    assert table[1]["delivered"] == pytest.approx(float(rows[1]["delivered"]))
     finished = [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)]
 
     assert cli.main(command) == 1  # the rerun skips the finished points
@@ -47,6 +52,24 @@ def test_sweep_on_a_local_cluster(tmp_path):
     assert [row["status"] for row in again] == ["failed", "skipped", "skipped", "skipped"]
     assert [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)] == finished
     assert again[2]["delivered"] == rows[2]["delivered"]
+
+
+@pytest.mark.slow
+def test_sweep_on_an_existing_cluster(tmp_path):
+    from distributed import LocalCluster
+
+    spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+    spec.write_text('job = "wall"\n[product.wall]\nradius = [4.0, 6.0]\nnu = ["sine", "linear"]\n')
+    with LocalCluster(n_workers=1, processes=True, dashboard_address=None) as cluster:
+        command = ["sweep", str(spec), "--scheduler", cluster.scheduler_address, "--out", str(out)]
+        assert cli.main(command) == 0
+    with (out / "results.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == 4 and {row["status"] for row in rows} == {"done"}
+    for row in rows:  # the dome scales with the radius squared
+        assert float(row["radius"]) == float(row["wall.radius"])
+    areas = {(float(r["wall.radius"]), r["wall.nu"]): float(r["dome_area"]) for r in rows}
+    assert areas[(6.0, "sine")] / areas[(4.0, "sine")] == pytest.approx(2.25, rel=1e-9)
 
 
 @pytest.mark.parametrize(
