@@ -81,6 +81,9 @@ class VesicleParameters:
             and the forward cortical bundle, in µm (choice: 0.5).
         spacing: Grid spacing in µm (choice: 0.2).
         secretion: ``"prescribed"`` (SI) or ``"first-order"``.
+        advection: Face fluxes by ``"upwind"`` differences (choice: first
+            order, monotone) or ``"exponential"`` fitting (Scharfetter–Gummel,
+            exact for a constant 1-D drift, also monotone).
     """
 
     diffusivity: float = 0.25
@@ -97,6 +100,7 @@ class VesicleParameters:
     shank_smoothing: float = 0.5
     spacing: float = 0.2
     secretion: str = "prescribed"
+    advection: str = "upwind"
 
     def __post_init__(self):
         for name in ("diffusivity", "motor_speed", "inflow_density", "vesicle_volume",
@@ -105,6 +109,7 @@ class VesicleParameters:
             check_positive(name, getattr(self, name))
         check_non_negative("mean_fusion_rate", self.mean_fusion_rate)
         check_choice("secretion", self.secretion, SECRETION_LAWS)
+        check_choice("advection", self.advection, ("upwind", "exponential"))
         if isinstance(self.orientation, str):
             check_choice("orientation", self.orientation, ("linear", "sigmoid"))
 
@@ -208,9 +213,14 @@ class VesicleTransportPDE(PDEBase):
         normal = self._face_velocity(faces)
         low, high = faces.cell, faces.neighbor
         diffusive = D * faces.area / faces.distance
-        # flux low → high = (diffusive + A u⁺) ρ_low − (diffusive + A u⁻) ρ_high
-        out_low = diffusive + faces.area * np.maximum(normal, 0)
-        out_high = diffusive + faces.area * np.maximum(-normal, 0)
+        if params.advection == "upwind":
+            # flux low → high = (diffusive + A u⁺) ρ_low − (diffusive + A u⁻) ρ_high
+            out_low = diffusive + faces.area * np.maximum(normal, 0)
+            out_high = diffusive + faces.area * np.maximum(-normal, 0)
+        else:  # exponential fitting (Scharfetter–Gummel), Pe = u h / D
+            peclet = normal * faces.distance / D
+            out_low = diffusive * _bernoulli(-peclet)
+            out_high = diffusive * _bernoulli(peclet)
         rows = np.arange(len(faces))
         interior_flux = sparse.csr_matrix(
             (np.concatenate([out_low, -out_high]),
@@ -408,6 +418,15 @@ class VesicleTransportPDE(PDEBase):
         else:
             total = self.wall.integrate(self.deposition_rate)
         return total / self.params.vesicle_volume
+
+
+def _bernoulli(x):
+    """B(x) = x / (eˣ − 1), with B(0) = 1 (the Scharfetter–Gummel weight)."""
+    x = np.asarray(x, dtype=float)
+    small = np.abs(x) < 1e-6
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        value = x / np.expm1(x)
+    return np.where(small, 1 - x / 2, np.where(x > 700, 0.0, value))
 
 
 def _scatter(cells, face_matrix, count):

@@ -168,3 +168,31 @@ def test_bad_input():
     model = build_vesicle_model(spacing=0.4)
     with pytest.raises(ValueError, match="fringe_distance"):
         TubeGeometry(model.wall, model.geometry.front, fringe_distance=50.0)
+
+
+@pytest.mark.slow
+def test_exponential_fitting_converges_faster():
+    """Scharfetter–Gummel fluxes: same budget identities, far smaller grid error."""
+    change = {}
+    for advection in ("upwind", "exponential"):
+        contents = []
+        for spacing in (0.2, 0.1):
+            model = build_vesicle_model(spacing=spacing, advection=advection)
+            steady = model.steady_state()
+            budget = model.balance(steady)
+            assert abs(budget["residual"]) <= 1e-12 * budget["inflow"]
+            assert steady.data[model.domain_mask].min() > 0
+            contents.append(budget["content"])
+        change[advection] = abs(contents[1] - contents[0]) / contents[1]
+    # measured: upwind 2.6e-3, exponential 6e-5 from 0.2 to 0.1 µm
+    assert change["exponential"] < change["upwind"] / 10
+
+
+def test_bernoulli_weight():
+    from pollenpde.vesicles import _bernoulli
+
+    x = np.array([-800.0, -5.0, -1e-9, 0.0, 1e-9, 5.0, 800.0])
+    expected = [800.0, -5 / np.expm1(-5.0), 1.0, 1.0, 1.0, 5 / np.expm1(5.0), 0.0]
+    np.testing.assert_allclose(_bernoulli(x), expected, rtol=1e-9, atol=1e-300)
+    # B(−x) − B(x) = x: the drift part of the flux is exactly u A ρ for a uniform ρ
+    np.testing.assert_allclose(_bernoulli(-x[1:-1]) - _bernoulli(x[1:-1]), x[1:-1], atol=1e-12)
