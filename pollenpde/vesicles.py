@@ -21,11 +21,11 @@ first-order, J·n = k(s) ρ with k = R(s)/(V_ves ρ_s); at the shank cut inflow
 of density ρ_s where v_y > 0 (cortex) and free advective outflow where
 v_y < 0 (axis), no diffusive flux.
 
-The finite-volume operator (diffusion, upwind advection, masked faces, the
-boundary fluxes) is assembled once as a sparse matrix A and a vector b with
-dρ/dt = A ρ + b over the domain cells; the py-pde right-hand side, the direct
-steady-state solve and the balance all use it, so mass balance closes to
-round-off.
+The finite-volume operator (diffusion, upwind or exponentially fitted
+advection, masked faces, the boundary fluxes) is assembled once as a sparse
+matrix A and a vector b with dρ/dt = A ρ + b over the domain cells; the py-pde
+right-hand side, the direct steady-state solve and the balance all use it, so
+mass balance closes to round-off.
 
 Units: µm, s; ρ in vesicles/µm³. On the Cartesian grid (the 2-D section)
 areas and contents are per µm of depth.
