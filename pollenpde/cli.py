@@ -48,7 +48,7 @@ def _add_resume(parser):
 def _run_sweep(args) -> int:
     from .sweep import load_spec, run_sweep
 
-    spec = load_spec(args.spec)  # a bad specification stops here (exit status 2)
+    spec = load_spec(args.spec, base=args.config)  # a bad one stops here (exit status 2)
     if args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
     rows = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler)
@@ -141,6 +141,9 @@ def build_parser() -> argparse.ArgumentParser:
         type=Path,
         default=Path("pollenpde-output") / "sweep",
         help="folder for the points, results.csv and plots (default: ./pollenpde-output/sweep/)",
+    )
+    sub.add_argument(
+        "--config", type=Path, help="base configuration (TOML); the spec's [base] goes on top"
     )
     sub.set_defaults(direct=_run_sweep)
 

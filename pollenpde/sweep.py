@@ -82,8 +82,13 @@ def _check_keys(keys) -> None:
             raise ConfigError(f"[{section}] has no key '{key}'; allowed: {', '.join(fields)}")
 
 
-def load_spec(path: str | Path) -> SweepSpec:
+def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
     """Read and check a sweep specification (see the module docstring).
+
+    Args:
+        path: The specification (TOML).
+        base: A configuration file applied to every point under the spec's
+            own ``[base]`` tables (which win where both set a key).
 
     Raises:
         ConfigError: for an unknown job, section or key, a base configuration
@@ -96,7 +101,10 @@ def load_spec(path: str | Path) -> SweepSpec:
     job = data.get("job")
     if job not in JOBS:
         raise ConfigError(f"job must be one of {', '.join(JOBS)}, got {job!r}")
-    base = data.get("base", {})
+    sections = read_toml(base, "configuration file") if base is not None else {}
+    for section, values in data.get("base", {}).items():
+        sections[section] = {**sections.get(section, {}), **values}
+    base = sections
     Config().updated(base)  # the base must load on its own
     if ("product" in data) == ("points" in data):
         raise ConfigError("give either [product.<section>] lists or [[points]], not both or none")

@@ -90,6 +90,20 @@ def test_bad_sweep_specs(tmp_path, text, match):
         load_spec(path)
 
 
+def test_base_configuration_file(tmp_path):
+    config, spec = tmp_path / "base.toml", tmp_path / "spec.toml"
+    config.write_text("[vesicles]\nspacing = 0.5\nmotor_speed = 0.6\n")
+    spec.write_text(
+        'job = "vesicles"\n[base.vesicles]\nspacing = 0.8\n'
+        "[product.vesicles]\ndiffusivity = [0.2]\n"
+    )
+    loaded = load_spec(spec, base=config)
+    assert loaded.base == {"vesicles": {"spacing": 0.8, "motor_speed": 0.6}}  # the spec wins
+    config.write_text("[vesicles]\nspeed = 1.0\n")
+    with pytest.raises(ConfigError, match="has no key 'speed'"):
+        load_spec(spec, base=config)
+
+
 def test_explicit_points(tmp_path):
     path = tmp_path / "spec.toml"
     path.write_text(
