@@ -44,7 +44,7 @@ from scipy import integrate, sparse
 from scipy.sparse import linalg as sparse_linalg
 
 from ._validation import check_choice, check_non_negative, check_positive
-from .fringe import fringe_front, orientation_profile
+from .fringe import ORIENTATIONS, fringe_front, orientation_profile
 from .geometry import GEOMETRIES, Raster, TubeGeometry
 from .wall import VESICLE_VOLUME, WallShape, mean_fusion_rate, solve_wall_shape
 
@@ -71,7 +71,8 @@ class VesicleParameters:
             in µm (choice: 5; Lovy-Wheeler et al. 2005: 1–5).
         band_width: W, vertical width of the fringe band, in µm (choice: 5).
         orientation: Filament orientation in the band, ``"linear"`` (eq. 22)
-            or ``"sigmoid"`` (or a callable Θ(|x|) given to build_vesicle_model).
+            or ``"sigmoid"``; a measured profile is a callable Θ(|x|) given to
+            build_vesicle_model instead.
         capillary_length: L_c of the front's tail in µm (SI: 1.5).
         smoothing: δ, width over which the velocity switches off at the front
             and between band and shank, in µm (choice: 0.5, about two cells
@@ -110,8 +111,7 @@ class VesicleParameters:
         check_non_negative("mean_fusion_rate", self.mean_fusion_rate)
         check_choice("secretion", self.secretion, SECRETION_LAWS)
         check_choice("advection", self.advection, ("upwind", "exponential"))
-        if isinstance(self.orientation, str):
-            check_choice("orientation", self.orientation, ("linear", "sigmoid"))
+        check_choice("orientation", self.orientation, ORIENTATIONS)
 
 
 def _smooth_step(value, width):
