@@ -18,7 +18,8 @@ import time
 
 import numpy as np
 
-from pollenpde.vesicles import build_vesicle_model, simulate_vesicles
+from pollenpde.simulation import simulate_vesicles
+from pollenpde.vesicles import balance, build_vesicle_model
 
 MODEL_TIME_TO_STEADY = 3400.0  # s, measured at 0.2 and 0.1 µm
 
@@ -35,13 +36,13 @@ def direct_solve_time(model, repeat=3):
 def stepping_time(model, steady, full: bool):
     """Seconds of py-pde stepping to the steady state (measured or extrapolated)."""
     if full:
-        final, info = simulate_vesicles(model, 30000.0, progress=False)
+        final, info = simulate_vesicles(model, progress=False)
         mask = model.domain_mask
         error = np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(
             steady.data[mask]
         )
         return info["stepping"], f"measured, L2 error {error:.0e}"
-    dt = model.stable_time_step()
+    dt = model.params.time_step_fraction * model.stable_time_step()
     steps = 2000
     model.solve(model.initial_state(), t_range=steps * dt, dt=dt, solver="euler",
                 adaptive=False, backend="numba", tracker=None)  # fmt: skip

@@ -8,16 +8,17 @@ show=True for a window), and compares with the direct steady state.
 import numpy as np
 
 from pollenpde.trackers import TubeTracker
-from pollenpde.vesicles import build_vesicle_model, simulate_vesicles
+from pollenpde.simulation import simulate_vesicles
+from pollenpde.vesicles import balance, build_vesicle_model
 
 model = build_vesicle_model(geometry="cartesian", spacing=0.3, diffusivity=0.25, motor_speed=0.8)
 history = TubeTracker(model, 200.0, live={"output_file": "vesicle_flow_live.png", "show": False})
-final, info = simulate_vesicles(model, 30000.0, [history])
+final, info = simulate_vesicles(model, [history])
 
 steady = model.steady_state()
 mask = model.domain_mask
 error = np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(steady.data[mask])
-budget = model.balance(steady)
+budget = balance(model, steady)
 print(f"steady after {info['t_final']:.0f} s; differs from the direct solve by {error:.1e}")
 print(
     f"delivered {budget['delivered']:.1f}, retrieved {budget['retrieved']:.1f}, "

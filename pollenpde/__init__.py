@@ -8,8 +8,12 @@ one module per part:
 - :mod:`pollenpde.fringe`: the fringe front (inverted cone) and its tail
 - :mod:`pollenpde.geometry`, :mod:`pollenpde.vesicles`: the tube interior and
   the vesicle transport in it
-- :mod:`pollenpde.trackers`, :mod:`pollenpde.storage`: recording, storing and
-  replaying runs
+- :mod:`pollenpde.finite_volume`: the transport operator on a rasterised domain
+- :mod:`pollenpde.parameters`: parameter metadata (unit, source, range)
+- :mod:`pollenpde.runs`: run definitions, one per job
+- :mod:`pollenpde.simulation`, :mod:`pollenpde.health`, :mod:`pollenpde.trackers`,
+  :mod:`pollenpde.storage`: time runs, their health check, recording, storing and
+  replaying
 
 Lengths are in µm and times in s unless a name or docstring says otherwise.
 """
@@ -21,7 +25,6 @@ from .actin import (
     fit_orientation_line,
     initial_actin_state,
     mean_orientation,
-    simulate_actin,
 )
 from .fringe import (
     FringeFront,
@@ -31,11 +34,14 @@ from .fringe import (
     sigmoid_orientation,
     surface_tension,
 )
+from .runs import ActinRun, FringeRun, ReproduceRun, VesicleRun, WallRun
+from .simulation import simulate_actin, simulate_vesicles
 from .vesicles import (
     VesicleParameters,
     VesicleTransportPDE,
+    balance,
     build_vesicle_model,
-    simulate_vesicles,
+    flux,
 )
 from .wall import WallParameters, WallShape, mean_fusion_rate, solve_wall_shape
 
@@ -44,6 +50,13 @@ __version__ = "0.1.0"
 __all__ = [
     "ActinNetworkPDE",
     "ActinParameters",
+    "ActinRun",
+    "FringeRun",
+    "ReproduceRun",
+    "VesicleRun",
+    "WallRun",
+    "balance",
+    "flux",
     "actin_grid",
     "fit_orientation_line",
     "initial_actin_state",

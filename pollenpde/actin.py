@@ -43,9 +43,16 @@ import numpy as np
 from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
 
 from ._validation import check_count, check_non_negative, check_positive
+from .parameters import check_memory, parameter, positive, validate
 
 #: Rates (β1, β2, γ, μ1, μ2) of the SI (text after eq. 18).
 SI_RATES = (0.5, 0.5, 0.1, 1.0, 0.5)
+#: Width of the spatial kernel K1(x) = exp(−(x/w)²) (SI eq. 21).
+KERNEL_WIDTH = 20.0
+#: Value k2 of the angular kernel K2 on its window (SI eq. 20).
+KERNEL_STRENGTH = 0.4
+#: The SI's fringe time t_i in time steps, read off its Fig. 1C.
+SI_FRINGE_STEPS = 10000
 
 
 def actin_grid(length: float, num_x: int, num_theta: int) -> CartesianGrid:
@@ -84,7 +91,7 @@ def wrap_angle(angle):
     return np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2 * np.pi)
 
 
-def angular_kernel(delta, strength: float = 0.4, window=(0.0, np.pi / 2)):
+def angular_kernel(delta, strength: float = KERNEL_STRENGTH, window=(0.0, np.pi / 2)):
     """K2(Δ) = strength for w_lo ≤ |Δ| < w_hi (Δ wrapped to (−π, π]), else 0."""
     magnitude = np.abs(wrap_angle(delta))
     low, high = window
@@ -93,7 +100,7 @@ def angular_kernel(delta, strength: float = 0.4, window=(0.0, np.pi / 2)):
     return np.where((magnitude >= low - tol) & (magnitude < high - tol), strength, 0.0)
 
 
-def spatial_kernel(distance, width: float = 20.0):
+def spatial_kernel(distance, width: float = KERNEL_WIDTH):
     """K1(x) = exp(−(x/w)²)."""
     return np.exp(-((np.asarray(distance, dtype=float) / width) ** 2))
 
@@ -250,13 +257,13 @@ class ActinNetworkPDE(PDEBase):
 
     def __init__(
         self,
-        beta1: float = 0.5,
-        beta2: float = 0.5,
-        gamma: float = 0.1,
-        mu1: float = 1.0,
-        mu2: float = 0.5,
-        kernel_width: float = 20.0,
-        kernel_strength: float = 0.4,
+        beta1: float = SI_RATES[0],
+        beta2: float = SI_RATES[1],
+        gamma: float = SI_RATES[2],
+        mu1: float = SI_RATES[3],
+        mu2: float = SI_RATES[4],
+        kernel_width: float = KERNEL_WIDTH,
+        kernel_strength: float = KERNEL_STRENGTH,
         window: tuple[float, float] = (0.0, math.pi / 2),
         *,
         rng: np.random.Generator | None = None,
@@ -546,61 +553,76 @@ def detect_fringe_time(times, network_total) -> FringeTime:
 
 @dataclass(frozen=True)
 class ActinParameters:
-    """Parameters of an actin simulation (part 2) and their defaults.
+    """Parameters of an actin simulation (part 2); see :mod:`pollenpde.parameters`.
 
     Lengths and times are in the SI's model units.
-
-    Attributes:
-        beta1: Association rate β1 of free filaments with free ones (SI: 0.5).
-        beta2: Association rate β2 of free filaments with the network (SI: 0.5).
-        gamma: Dissociation rate γ of network filaments (SI: 0.1).
-        mu1: Rotational diffusivity μ1 of free filaments (SI: 1.0).
-        mu2: Translational diffusivity μ2 of free filaments (SI: 0.5).
-        kernel_width: Width of K1(x) = exp(−(x/w)²) (SI: 20).
-        kernel_strength: Value k2 of K2 on its window (SI: 0.4).
-        window_low: Lower bound of |Θ − Θ′| in rad where K2 = k2 (reading of
-            the garbled SI eq. 20: 0).
-        window_high: Upper bound of |Θ − Θ′| in rad (reading of eq. 20: π/2).
-        length: Distance L from the axis to the cortex (choice: 40, see README).
-        num_x: Cells along x (choice: 40).
-        num_theta: Cells along Θ (choice: 30, not a multiple of 4).
-        noise_mean: Mean ξ̄ of the uniform noise of the initial state (choice: 0.05).
-        dt: Explicit Euler time step Δt (choice: 0.01; stability limit 0.022).
-        t_end: Duration of the run (choice: 600).
-        interval: Time between recorded frames (choice: 2).
-        seed: Seed of the noise (choice: 1).
     """
 
-    beta1: float = SI_RATES[0]
-    beta2: float = SI_RATES[1]
-    gamma: float = SI_RATES[2]
-    mu1: float = SI_RATES[3]
-    mu2: float = SI_RATES[4]
-    kernel_width: float = 20.0
-    kernel_strength: float = 0.4
-    window_low: float = 0.0
-    window_high: float = math.pi / 2
-    length: float = 40.0
-    num_x: int = 40
-    num_theta: int = 30
-    noise_mean: float = 0.05
-    dt: float = 0.01
-    t_end: float = 600.0
-    interval: float = 2.0
-    seed: int = 1
+    beta1: float = parameter(
+        SI_RATES[0], "Association rate β1 of free filaments with free ones",
+        unit="1/time", source="SI", low=0.0,
+    )
+    beta2: float = parameter(
+        SI_RATES[1], "Association rate β2 of free filaments with the network",
+        unit="1/time", source="SI", low=0.0,
+    )
+    gamma: float = parameter(
+        SI_RATES[2], "Dissociation rate γ of network filaments", unit="1/time", source="SI",
+        low=0.0,
+    )
+    mu1: float = parameter(
+        SI_RATES[3], "Rotational diffusivity μ1 of free filaments", unit="rad²/time",
+        source="SI", low=0.0,
+    )
+    mu2: float = parameter(
+        SI_RATES[4], "Translational diffusivity μ2 of free filaments along x",
+        unit="length²/time", source="SI", low=0.0,
+    )
+    kernel_width: float = positive(
+        KERNEL_WIDTH, "Width w of K1(x) = exp(−(x/w)²)", unit="length", source="SI"
+    )
+    kernel_strength: float = parameter(
+        KERNEL_STRENGTH, "Value k2 of K2 on its window", source="SI", low=0.0
+    )
+    window_low: float = parameter(
+        0.0, "Lower bound w_lo of |Θ − Θ′| where K2 = k2", unit="rad",
+        source="reading of the garbled SI eq. 20", low=0.0, high=math.pi,
+    )
+    window_high: float = parameter(
+        math.pi / 2, "Upper bound w_hi of |Θ − Θ′| where K2 = k2", unit="rad",
+        source="reading of the garbled SI eq. 20", low=0.0, high=math.pi,
+    )
+    length: float = positive(
+        40.0, "Distance L from the axis to the cortex", unit="length",
+        source="choice: see docs/model.md, part 2",
+    )
+    num_x: int = parameter(40, "Cells along x", unit="cells", source="choice", low=3)
+    num_theta: int = parameter(
+        30, "Cells along Θ", unit="cells", source="choice: not a multiple of 4", low=4
+    )
+    noise_mean: float = positive(
+        0.05, "Mean ξ̄ of the uniform noise of the initial state", unit="–", source="choice"
+    )
+    dt: float = positive(
+        0.01, "Explicit Euler time step Δt", unit="time",
+        source="choice: below the stability limit 0.022 of the default grid",
+    )
+    t_end: float = positive(600.0, "Duration of the run", unit="time", source="choice")
+    interval: float = positive(2.0, "Time between stored frames", unit="time", source="choice")
+    seed: int = parameter(1, "Seed of the noise", source="choice", low=0)  # fmt: skip
 
     def __post_init__(self):
-        self.make_pde()  # validates the model parameters
-        actin_grid(self.length, self.num_x, self.num_theta)
-        check_positive("noise_mean", self.noise_mean)
-        check_positive("dt", self.dt)
-        check_positive("t_end", self.t_end)
-        check_positive("interval", self.interval)
+        validate(self)
+        if self.window_low >= self.window_high:
+            raise ValueError(
+                f"window_low must be smaller than window_high, got {self.window_low} "
+                f">= {self.window_high}"
+            )
+        check_memory("the actin grid", self.memory_estimate())
         if self.interval < self.dt or self.interval > self.t_end:
             raise ValueError(
                 f"interval must lie in [dt, t_end] = [{self.dt}, {self.t_end}], got {self.interval}"
             )
-        check_count("seed", self.seed, 0)
         limit = self.stable_time_step()
         if self.dt > limit:
             raise ValueError(
@@ -609,9 +631,17 @@ class ActinParameters:
             )
 
     def stable_time_step(self) -> float:
-        """Largest stable explicit-Euler step of the diffusion terms: 1/(2μ1/ΔΘ² + 2μ2/Δx²)."""
+        """Largest stable explicit-Euler step of the diffusion terms: 1/(2μ1/ΔΘ² + 2μ2/Δx²).
+
+        Infinite without diffusion (μ1 = μ2 = 0).
+        """
         dx, dtheta = self.length / self.num_x, 2 * math.pi / self.num_theta
-        return 1 / (2 * self.mu1 / dtheta**2 + 2 * self.mu2 / dx**2)
+        rate = 2 * self.mu1 / dtheta**2 + 2 * self.mu2 / dx**2
+        return math.inf if rate == 0 else 1 / rate
+
+    def memory_estimate(self) -> float:
+        """Bytes the run needs: the K1 matrix, the state, its copies and the buffers."""
+        return 8.0 * (self.num_x**2 + 12 * self.num_x * self.num_theta)
 
     def make_pde(self) -> ActinNetworkPDE:
         """The :class:`ActinNetworkPDE` with these parameters."""
@@ -632,46 +662,60 @@ class ActinParameters:
         return initial_actin_state(self.make_grid(), self.noise_mean, rng=rng)
 
 
-def simulate_actin(params: ActinParameters, trackers=(), *, progress: bool = True, start=None):
-    """Run the actin model with explicit Euler steps on py-pde's numba backend.
-
-    A :class:`~pollenpde.trackers.HealthTracker` stops the run if the state
-    turns NaN, infinite or negative.
+def run_summary(params: ActinParameters, history, storage) -> tuple[dict, dict]:
+    """The numbers of a recorded actin run (SI Fig. 1), with units.
 
     Args:
-        params: The simulation's parameters.
-        trackers: Extra py-pde trackers (e.g. a :class:`~pollenpde.trackers.NetworkTracker`
-            and a storage tracker).
-        progress: Whether to show a progress bar.
-        start: (t, state) to continue from (a resumed run), or None for the
-            SI's initial state at t = 0.
+        params: The run's parameters.
+        history: Its :class:`~pollenpde.trackers.NetworkTracker`.
+        storage: Its frames (the same times as `history`).
 
     Returns:
-        (final state, diagnostics of the run), the diagnostics with the
-        seconds spent compiling (``"compilation"``) and stepping (``"stepping"``).
+        (values, units)
     """
-    from .trackers import HealthTracker
-
-    eq = params.make_pde()
-    if start is None:
-        state, t_start = params.make_initial_state(), 0.0
-    else:
-        t_start, state = start
-    health = HealthTracker(params.interval, dt=params.dt, stable_dt=params.stable_time_step())
-    trackers = [health, *trackers] + (["progress"] if progress else [])
-    final = eq.solve(
-        state,
-        t_range=(t_start, params.t_end),
-        dt=params.dt,
-        solver="euler",
-        adaptive=False,
-        backend="numba",
-        tracker=trackers,
-    )
-    profile = eq.diagnostics["controller"]["profiler"]
-    info = {
-        "compilation": float(profile.get("compilation", 0.0)),
-        "stepping": float(profile["solver"]),
-        "steps": int(eq.diagnostics["solver"]["steps"]),
+    if len(history.times) != len(storage):
+        raise ValueError("the history and the storage must hold the same frames")
+    fringe_time = history.fringe
+    index = fringe_time.index
+    x = storage[0].grid.axes_coords[0]
+    theta = history.orientation[index]
+    line = fit_orientation_line(x, theta)
+    try:
+        sigmoid = fit_orientation_sigmoid(x, theta)
+        sigmoid_values = (sigmoid.r_squared, sigmoid.width)
+    except RuntimeError:  # curve_fit found no optimum
+        sigmoid_values = (float("nan"), float("nan"))
+    density = density_profile(storage[index])
+    late = wrap_angle(history.orientation[-1])
+    values = {
+        "length": params.length,
+        "fringe_time": fringe_time.time,
+        "fringe_step": fringe_time.steps(params.dt),
+        "transient_end": fringe_time.transient_end,
+        "slope": line.slope,
+        "intercept": line.intercept,
+        "r_squared": line.r_squared,
+        "slope_over_pi_per_length": line.slope * params.length / np.pi,
+        "sigmoid_r_squared": sigmoid_values[0],
+        "sigmoid_width": sigmoid_values[1],
+        "network_fraction_initial": history.network_fraction[0],
+        "network_fraction_at_fringe": history.network_fraction[index],
+        "network_fraction_final": history.network_fraction[-1],
+        "density_variation_at_fringe": float(density.std() / density.mean()),
+        "nematic_order_at_fringe": history.order[index],
+        "late_orientation_axis": float(late[0]),
+        "late_orientation_cortex": float(late[-1]),
+        "mass_drift": history.mass_drift,
+        "t_end": history.times[-1],
     }
-    return final, info
+    units = {
+        "length": "SI length units", "fringe_time": "model time",
+        "fringe_step": f"Δt (SI: {SI_FRINGE_STEPS})", "transient_end": "model time",
+        "slope": "rad per length", "intercept": "rad (eq. 22: −π/2)",
+        "slope_over_pi_per_length": "eq. 22: −1, mirror: +1",
+        "density_variation_at_fringe": "std/mean of ∫N dΘ along x",
+        "late_orientation_axis": "rad (bundles: −π/2)",
+        "late_orientation_cortex": "rad (bundles: +π/2)",
+        "mass_drift": "|Δ∫∫(N+F)| / ∫∫(N+F)", "t_end": "model time",
+    }  # fmt: skip
+    return values, units

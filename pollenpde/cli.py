@@ -1,48 +1,120 @@
-"""The ``pollenpde`` command: one subcommand per part of the model.
+"""The ``pollenpde`` command: one subcommand per job of :data:`pollenpde.jobs.JOBS`.
 
-Each subcommand runs a job of :mod:`pollenpde.jobs`, which writes its figures
-(PNG) and a ``summary.json`` of its numbers into ``--out`` (default
-``./pollenpde-output/<subcommand>/``) and prints a table of the key numbers
-with their units. Every job reads its parameters from ``--config FILE``
-(TOML, see :mod:`pollenpde.config`); a bad configuration stops it before
-anything runs, with exit status 2.
+Each job subcommand reads ``--config FILE`` (TOML, see :mod:`pollenpde.config`)
+and its own options into the job's run definition, claims ``--out`` (default
+``./pollenpde-output/<job>/``) and runs. Exit status:
+
+- 0: done;
+- 1: the model failed (an unstable run, a supply that cannot meet the secretion);
+- 2: bad input, found before anything is computed (configuration, ``--out``
+  in use or not writable, a ``--resume`` of another run definition, a
+  scheduler out of reach);
+- 130: interrupted (Ctrl-C); the message says how to continue.
 """
 
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 from pathlib import Path
 
 from .config import ConfigError, dump_config, load_config
-from .jobs import run_actin, run_fringe, run_replay, run_reproduce, run_vesicles, run_wall
-from .trackers import UnstableRunError
-from .vesicles import SCENARIOS
+from .health import UnstableRunError
+from .jobs import JOBS, run_replay
+from .simulation import RunInterrupted
+from .storage import RunFileError, claim_output
+
+OUTPUT = Path("pollenpde-output")
 
 
-def _add_common(parser, name):
-    """The options every job has: --out and --config."""
-    parser.add_argument(
-        "--out",
-        type=Path,
-        default=Path("pollenpde-output")
-        if name == "reproduce"
-        else Path("pollenpde-output") / name,
-        help="folder for figures and summary.json (default: ./pollenpde-output/"
-        + ("" if name == "reproduce" else f"{name}/")
-        + ")",
+def _add_job(commands, job) -> None:
+    """The subcommand of one registered job."""
+    sub = commands.add_parser(job.name, help=job.help)
+    default = OUTPUT if job.name == "reproduce" else OUTPUT / job.name
+    sub.add_argument("--out", type=Path, default=default,
+                     help=f"folder for figures and summary.json (default: ./{default}/)")  # fmt: skip
+    sub.add_argument("--config", type=Path, help="TOML file of parameters (pollenpde config --dump)")
+    for option in job.options:
+        if option.boolean:
+            sub.add_argument(option.flag, action="store_const", const=True, help=option.help)
+        else:
+            sub.add_argument(option.flag, choices=option.choices, help=option.help)
+    if job.resumable:
+        sub.add_argument("--resume", action="store_true",
+                         help="continue an interrupted time run from its storage file in --out")  # fmt: skip
+    sub.set_defaults(job=job)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``pollenpde`` command."""
+    parser = argparse.ArgumentParser(
+        prog="pollenpde",
+        description="Actin fringe, clear zone and vesicle flow in growing pollen tubes "
+        "(Kroeger et al., Biophys. J. 2009).",
     )
-    parser.add_argument(
-        "--config", type=Path, help="TOML file of parameters (see `pollenpde config --dump`)"
+    commands = parser.add_subparsers(dest="command", required=True)
+    for job in JOBS.values():
+        _add_job(commands, job)
+
+    sub = commands.add_parser(
+        "replay", help="redraw the figures of a stored run, or write a movie, without recomputing"
     )
+    sub.add_argument("file", type=Path, help="storage file of a run (actin.h5 or vesicles.h5)")
+    sub.add_argument("--out", type=Path, default=OUTPUT / "replay",
+                     help=f"folder for the figures (default: ./{OUTPUT / 'replay'}/)")  # fmt: skip
+    sub.add_argument("--movie", type=Path, help="also write a movie (.gif)")
+    sub.set_defaults(direct=_run_replay)
+
+    sub = commands.add_parser(
+        "sweep", help="a parameter sweep on Dask, gathered into one table (see pollenpde.sweep)"
+    )
+    sub.add_argument("spec", type=Path, help="sweep specification (TOML)")
+    where = sub.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=2, help="workers of a local cluster")
+    where.add_argument("--scheduler", help="address of an existing Dask scheduler")
+    sub.add_argument("--out", type=Path, default=OUTPUT / "sweep",
+                     help=f"folder for the points, results.csv and plots (default: ./{OUTPUT / 'sweep'}/)")  # fmt: skip
+    sub.add_argument("--config", type=Path, help="base configuration (TOML); the spec's [base] wins")
+    sub.set_defaults(direct=_run_sweep)
+
+    sub = commands.add_parser("config", help="print the configuration with units and sources")
+    sub.add_argument("--dump", action="store_true", help="print all parameters as TOML")
+    sub.add_argument("file", nargs="?", type=Path, help="a configuration to merge first")
+    sub.set_defaults(direct=_run_config)
+    return parser
 
 
-def _add_resume(parser):
-    parser.add_argument(
-        "--resume",
-        action="store_true",
-        help="continue an interrupted time run from its storage file in --out",
-    )
+def definition_of(args):
+    """The run definition of a job's arguments: its configuration and options.
+
+    Raises:
+        ConfigError: for a bad configuration or a definition that is refused.
+    """
+    config = load_config(args.config)
+    changes = {
+        option.key: getattr(args, option.flag.lstrip("-").replace("-", "_"))
+        for option in args.job.options
+    }
+    config = config.updated({key: value for key, value in changes.items() if value is not None})
+    try:
+        return args.job.definition.from_config(config)
+    except ValueError as err:
+        where = f"{args.config}: " if args.config else ""
+        raise ConfigError(f"{where}{err}") from err
+
+
+def _run_job(args) -> int:
+    definition = definition_of(args)
+    with claim_output(args.out):
+        args.job.execute(definition, args.out, getattr(args, "resume", False))
+    return 0
+
+
+def _run_replay(args) -> int:
+    with claim_output(args.out):
+        run_replay(args.file, args.out, args.movie).write(args.out)
+    return 0
 
 
 def _run_sweep(args) -> int:
@@ -51,7 +123,8 @@ def _run_sweep(args) -> int:
     spec = load_spec(args.spec, base=args.config)  # a bad one stops here (exit status 2)
     if args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
-    rows = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler)
+    with claim_output(args.out):
+        rows = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler)
     failed = [row["point"] for row in rows if row["status"] == "failed"]
     print(f"{len(rows)} points, {len(failed)} failed; results in {args.out / 'results.csv'}")
     return 1 if failed else 0
@@ -65,93 +138,12 @@ def _run_config(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``pollenpde`` command."""
-    parser = argparse.ArgumentParser(
-        prog="pollenpde",
-        description="Actin fringe, clear zone and vesicle flow in growing pollen tubes "
-        "(Kroeger et al., Biophys. J. 2009).",
-    )
-    commands = parser.add_subparsers(dest="command", required=True)
-
-    sub = commands.add_parser("wall", help="cell-wall shape, stresses and deposition rate (part 1)")
-    _add_common(sub, "wall")
-    sub.set_defaults(run=lambda args, config: run_wall(config.wall, args.out).write(args.out))
-
-    sub = commands.add_parser("fringe", help="fringe front with its capillary tail (part 3)")
-    _add_common(sub, "fringe")
-    sub.set_defaults(run=lambda args, config: run_fringe(config.fringe, args.out).write(args.out))
-
-    sub = commands.add_parser(
-        "actin", help="actin network and free filaments over (x, Θ) (part 2, SI Fig. 1)"
-    )
-    _add_common(sub, "actin")
-    sub.set_defaults(
-        run=lambda args, config: run_actin(config.actin, args.out, args.resume).write(args.out)
-    )
-    _add_resume(sub)
-
-    sub = commands.add_parser(
-        "vesicles", help="vesicle density and flux in the tube (part 4, main Fig. 4, SI Fig. 2)"
-    )
-    sub.add_argument("--scenario", choices=SCENARIOS, default="normal")
-    sub.add_argument("--geometry", choices=("cartesian", "axisymmetric"), default="cartesian")
-    _add_common(sub, "vesicles")
-    sub.set_defaults(
-        run=lambda args, config: run_vesicles(config, args.scenario, args.geometry, args.out).write(
-            args.out
-        )
-    )
-
-    sub = commands.add_parser(
-        "replay", help="redraw the figures of a stored run, or write a movie, without recomputing"
-    )
-    sub.add_argument("file", type=Path, help="storage file of a run (actin.h5 or vesicles.h5)")
-    _add_common(sub, "replay")
-    sub.add_argument("--movie", type=Path, help="also write a movie (.gif)")
-    sub.set_defaults(
-        run=lambda args, config: run_replay(args.file, args.out, args.movie).write(args.out)
-    )
-
-    sub = commands.add_parser(
-        "reproduce", help="the whole model: every figure, summary.json and report.md"
-    )
-    _add_common(sub, "reproduce")
-    sub.add_argument(
-        "--actin-orientation",
-        action="store_true",
-        help="feed the actin run's Θ̄(x) into the fringe front and the vesicle flow",
-    )
-    sub.set_defaults(
-        run=lambda args, config: run_reproduce(
-            config, args.out, args.actin_orientation, args.resume
-        )
-    )
-    _add_resume(sub)
-
-    sub = commands.add_parser(
-        "sweep", help="a parameter sweep on Dask, gathered into one table (see pollenpde.sweep)"
-    )
-    sub.add_argument("spec", type=Path, help="sweep specification (TOML)")
-    where = sub.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=2, help="workers of a local cluster")
-    where.add_argument("--scheduler", help="address of an existing Dask scheduler")
-    sub.add_argument(
-        "--out",
-        type=Path,
-        default=Path("pollenpde-output") / "sweep",
-        help="folder for the points, results.csv and plots (default: ./pollenpde-output/sweep/)",
-    )
-    sub.add_argument(
-        "--config", type=Path, help="base configuration (TOML); the spec's [base] goes on top"
-    )
-    sub.set_defaults(direct=_run_sweep)
-
-    sub = commands.add_parser("config", help="print the configuration with units and sources")
-    sub.add_argument("--dump", action="store_true", help="print all parameters as TOML")
-    sub.add_argument("file", nargs="?", type=Path, help="a configuration to merge first")
-    sub.set_defaults(direct=_run_config)
-    return parser
+def _resume_hint(argv) -> str:
+    """The command that continues an interrupted run."""
+    words = list(sys.argv[1:] if argv is None else argv)
+    if "--resume" not in words:
+        words.append("--resume")
+    return "pollenpde " + shlex.join(words)
 
 
 def main(argv=None) -> int:
@@ -160,20 +152,24 @@ def main(argv=None) -> int:
 
     matplotlib.use("Agg")
     args = build_parser().parse_args(argv)
+    run = getattr(args, "direct", _run_job)
     try:
-        if hasattr(args, "direct"):
-            return args.direct(args)
-        config = load_config(args.config)
-    except ConfigError as err:
-        print(f"pollenpde: configuration error: {err}", file=sys.stderr)
+        return run(args)
+    except (ConfigError, RunFileError) as err:
+        print(f"pollenpde: {err}", file=sys.stderr)
         return 2
-    args.out.mkdir(parents=True, exist_ok=True)
-    try:
-        args.run(args, config)
+    except RunInterrupted as err:
+        resumable = getattr(args, "job", None) is not None and args.job.resumable
+        hint = f"; continue with: {_resume_hint(argv)}" if resumable else ""
+        print(f"pollenpde: {err}, every frame up to it is stored in {args.out}{hint}",
+              file=sys.stderr)  # fmt: skip
+        return 130
+    except KeyboardInterrupt:
+        print("pollenpde: interrupted", file=sys.stderr)
+        return 130
     except (UnstableRunError, ValueError) as err:
         print(f"pollenpde: {err}", file=sys.stderr)
         return 1
-    return 0
 
 
 if __name__ == "__main__":

@@ -37,7 +37,8 @@ import numpy as np
 from scipy import constants, interpolate, optimize
 
 from ._validation import check_choice, check_count, check_positive
-from .wall import DEFAULT_RADIUS
+from .parameters import parameter, positive, validate
+from .wall import DEFAULT_RADIUS, NUM_POINTS
 
 #: Capillary length L_c of the tail in µm (SI, from the cone width in main Fig. 1F).
 CAPILLARY_LENGTH = 1.5
@@ -45,6 +46,8 @@ CAPILLARY_LENGTH = 1.5
 ACTIN_CONCENTRATION = 10.0
 #: Temperature T in K (choice: room temperature).
 TEMPERATURE = 298.0
+#: The SI's estimate of the fringe's surface tension in J/m² ("of the order of").
+SI_SURFACE_TENSION = 4e-5
 
 
 def linear_orientation(x, length: float):
@@ -106,37 +109,38 @@ ORIENTATIONS = ("linear", "sigmoid")
 
 @dataclass(frozen=True)
 class FringeParameters:
-    """Parameters of the fringe front (part 3).
+    """Parameters of the fringe front (part 3); see :mod:`pollenpde.parameters`."""
 
-    Attributes:
-        length: Half-width L of the fringe, axis to cortex, in µm (choice:
-            the default tube radius, 5.65 µm).
-        orientation: ``"linear"`` (SI eq. 22) or ``"sigmoid"``.
-        sigmoid_width: Width w of the sigmoid turn in µm (choice: L/10 = 0.565).
-        speed_ratio: ρ = v_p / v_MF in (0, 1] (choice: 1, the tail advances
-            at the polymerisation speed, SI after eq. 23).
-        capillary_length: L_c in µm (SI: 1.5 µm), smaller than `length`.
-        actin_concentration: G-actin concentration G in µM (SI: 10 µM).
-        temperature: Temperature T in K (choice: 298 K).
-        num_points: Points of the front outside the tail.
-    """
-
-    length: float = DEFAULT_RADIUS
-    orientation: str = "linear"
-    sigmoid_width: float = 0.565
-    speed_ratio: float = 1.0
-    capillary_length: float = CAPILLARY_LENGTH
-    actin_concentration: float = ACTIN_CONCENTRATION
-    temperature: float = TEMPERATURE
-    num_points: int = 401
+    length: float = positive(
+        DEFAULT_RADIUS, "Half-width L of the fringe, axis to cortex", unit="µm",
+        source="choice: the default tube radius",
+    )
+    orientation: str = parameter(
+        "linear", "Filament orientation Θ(x) across the fringe", source="SI eq. 22",
+        choices=ORIENTATIONS,
+    )
+    sigmoid_width: float = positive(
+        0.565, "Width w of the sigmoid turn", unit="µm", source="choice: L/10"
+    )
+    speed_ratio: float = parameter(
+        1.0, "ρ = v_p / v_MF, tube speed over polymerisation speed",
+        source="SI (the tail advances with the tube)", low=0.0, low_open=True, high=1.0,
+    )
+    capillary_length: float = positive(
+        CAPILLARY_LENGTH, "Capillary length L_c of the tail, < L", unit="µm", source="SI"
+    )
+    actin_concentration: float = positive(
+        ACTIN_CONCENTRATION, "G-actin concentration G", unit="µM", source="SI"
+    )
+    temperature: float = positive(TEMPERATURE, "Temperature T", unit="K", source="choice")
+    num_points: int = parameter(
+        NUM_POINTS, "Points of the front outside the tail", unit="points", source="choice",
+        low=11,
+    )  # fmt: skip
 
     def __post_init__(self):
+        validate(self)
         _check_front_parameters(self.length, self.speed_ratio, self.capillary_length)
-        check_choice("orientation", self.orientation, ORIENTATIONS)
-        check_positive("sigmoid_width", self.sigmoid_width)
-        check_positive("actin_concentration", self.actin_concentration)
-        check_positive("temperature", self.temperature)
-        check_count("num_points", self.num_points, 11)
 
 
 def orientation_profile(
@@ -286,7 +290,7 @@ def fringe_front(
     *,
     speed_ratio: float = 1.0,
     capillary_length: float = CAPILLARY_LENGTH,
-    num_points: int = 401,
+    num_points: int = NUM_POINTS,
     sigmoid_width: float | None = None,
 ) -> FringeFront:
     """Compute the steady fringe front with its capillary tail.
@@ -370,3 +374,31 @@ def surface_tension(
     molecules_per_m3 = actin_concentration * constants.micro / constants.liter * constants.N_A
     energy = constants.k * temperature
     return capillary_length * constants.micro * molecules_per_m3 * energy
+
+
+def front_summary(params: FringeParameters, main: FringeFront, others: dict) -> tuple[dict, dict]:
+    """The numbers of a fringe front (main Fig. 2C), with units.
+
+    Args:
+        params: The front's parameters.
+        main: The front.
+        others: Fronts of other orientation profiles, by name, for comparison.
+
+    Returns:
+        (values, units)
+    """
+    tension = surface_tension(
+        params.capillary_length, params.actin_concentration, params.temperature
+    )
+    values = {
+        "length": main.length,
+        "depth": main.depth,
+        "x_join": main.x_join,
+        "tail_center": main.tail_center,
+        **{f"depth_{name}": front.depth for name, front in others.items()},
+        "surface_tension": tension,
+        "surface_tension_si": SI_SURFACE_TENSION,
+    }
+    units = {key: "µm" for key in values}
+    units.update(surface_tension="J/m²", surface_tension_si="J/m² (order of magnitude)")
+    return values, units

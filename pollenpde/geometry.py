@@ -32,6 +32,7 @@ import numpy as np
 from pde import CartesianGrid, CylindricalSymGrid
 
 from ._validation import check_choice, check_positive
+from .parameters import check_memory
 from .fringe import FringeFront
 from .wall import WallShape
 
@@ -120,6 +121,37 @@ class Raster:
         return data
 
 
+#: Cells across the tube radius that a grid must have at least.
+MIN_CELLS_PER_RADIUS = 4
+#: Bytes per domain cell of a vesicle model: masks, faces, the sparse operator
+#: and the fill-in of the direct solve (measured: about 1.3 kB at 0.1 µm).
+BYTES_PER_CELL = 2000
+
+
+def grid_shape(geometry: str, radius: float, shank_length: float, spacing: float):
+    """Cells (lateral, axial) of the tube's grid, checked before anything is allocated.
+
+    Raises:
+        ValueError: if the spacing leaves fewer than four cells across the
+            radius, or if the grid would need more than half of the memory.
+    """
+    check_choice("geometry", geometry, GEOMETRIES)
+    check_positive("spacing", spacing)
+    if spacing > radius / MIN_CELLS_PER_RADIUS:
+        raise ValueError(
+            f"spacing = {spacing} µm is too coarse for the tube of radius {radius:.4g} µm: "
+            f"it needs at least {MIN_CELLS_PER_RADIUS} cells across the radius, "
+            f"spacing <= {radius / MIN_CELLS_PER_RADIUS:.4g} µm"
+        )
+    per_radius, num_axial = round(radius / spacing), round(shank_length / spacing)
+    num_lateral = 2 * per_radius if geometry == "cartesian" else per_radius
+    check_memory(
+        f"a vesicle grid of {num_lateral} × {num_axial} cells (spacing {spacing} µm)",
+        float(num_lateral) * num_axial * BYTES_PER_CELL,
+    )
+    return num_lateral, num_axial
+
+
 class TubeGeometry:
     """The tube interior: wall, fringe front and regions (MODEL.md part 4).
 
@@ -191,7 +223,7 @@ class TubeGeometry:
         """y − y_f(|x|): positive in the clear zone, negative below the front (µm)."""
         return np.asarray(axial) - self.front_position(lateral)
 
-    def make_grid(self, geometry: str = "cartesian", spacing: float = 0.2):
+    def make_grid(self, geometry: str, spacing: float):
         """A grid over the tube with cells of about `spacing` µm.
 
         Args:
@@ -200,14 +232,10 @@ class TubeGeometry:
             spacing: Requested cell size in µm; the actual one divides the
                 extents exactly.
         """
-        check_choice("geometry", geometry, GEOMETRIES)
-        check_positive("spacing", spacing)
         a, length = self.radius, self.shank_length
-        num_axial = max(4, round(length / spacing))
+        num_lateral, num_axial = grid_shape(geometry, a, length, spacing)
         if geometry == "cartesian":
-            num_lateral = max(4, 2 * round(a / spacing))  # even: symmetric about x = 0
             return CartesianGrid([(-a, a), (-length, 0.0)], [num_lateral, num_axial])
-        num_lateral = max(2, round(a / spacing))
         return CylindricalSymGrid(a, (-length, 0.0), (num_lateral, num_axial))
 
     def rasterize(self, grid) -> Raster:

@@ -1,11 +1,14 @@
 """Figures of the model, in the layout of the paper's figures.
 
-Each function draws into a matplotlib axes (a new figure when none is given)
-and returns the axes. Nothing here computes physics: pass the results of
-:mod:`pollenpde.wall` and :mod:`pollenpde.fringe`.
+Each ``plot_*`` function draws into a matplotlib axes (a new figure when none
+is given) and returns the axes; the ``save_*`` and ``write_*`` functions lay out
+and write whole figures and movies for the jobs. Nothing here computes physics:
+pass the results of the physics modules.
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -243,7 +246,9 @@ def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None):
     for side in (-1, 1):
         ax.plot(side * r_wall, y_wall, color="w", lw=1.5)
         ax.plot(side * front_x, geometry.front_position(front_x), color="orange", lw=1.2)
-    flux = model.flux(state).data
+    from .vesicles import flux as vesicle_flux
+
+    flux = vesicle_flux(model, state).data
     step = max(1, grid.shape[0] // arrows)
     lateral, axial = np.meshgrid(*grid.axes_coords, indexing="ij")
     pick = (slice(step // 2, None, step), slice(step // 2, None, step))
@@ -273,3 +278,85 @@ def plot_budget(times, data, ax=None):
     ax.set_ylabel("vesicles / s")
     ax.legend(fontsize="small")
     return ax
+
+
+def save_figure(path, draw, *args, size=(5.5, 4.5), **kwargs) -> str:
+    """Draw one figure with ``draw(*args, ax=ax, **kwargs)``, save it as PNG; its file name."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=size, layout="constrained")
+    draw(*args, ax=ax, **kwargs)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def save_vesicle_panels(path, panels) -> str:
+    """Save (model, state, title) panels side by side, cropped to the fringe region."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 8), layout="constrained")
+    top = max(state.data.max() for _, state, _ in panels)
+    for ax, (model, state, title) in zip(np.atleast_1d(axes), panels):
+        plot_vesicles(model, state, ax=ax, title=title, vmax=top)
+        ax.set_ylim(-25, 0.5)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path.name
+
+
+def save_actin_states(path, storage, times, indices) -> str:
+    """N(x, Θ) at labelled frames side by side (SI Fig. 1A–C); ``indices`` is (label, k) pairs."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(indices), figsize=(14, 4), layout="constrained")
+    for ax, (label, k) in zip(axes, indices):
+        plot_network_state(storage[k], ax=ax, title=f"{label}: t = {times[k]:g}")
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path.name
+
+
+def write_movie(views, path, size, fps: float = 10):
+    """Draw each view (an object with ``plot(fig=...)``) on one figure, as an animated GIF."""
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import PillowWriter
+
+    path = Path(path)
+    if path.suffix.lower() != ".gif":
+        raise ValueError(f"movie must be a .gif file (no ffmpeg needed), got {path.name}")
+    fig = plt.figure(figsize=size, layout="constrained")
+    writer = PillowWriter(fps=fps)
+    with writer.saving(fig, str(path), dpi=80):
+        for view in views:
+            fig.clear()
+            view.plot(fig=fig, action="none")
+            writer.grab_frame()
+    plt.close(fig)
+    return path
+
+
+def write_actin_movie(storage, history, path, fps: float = 10):
+    """The stored frames of an actin run as a GIF (N(x, Θ), Θ̄(x), ∫∫N(t)).
+
+    Args:
+        storage: The run's frames.
+        history: Its :class:`~pollenpde.trackers.NetworkTracker`.
+        path: Output file; must end in ``.gif``.
+        fps: Frames per second.
+    """
+    from .trackers import NetworkView
+
+    views = (
+        NetworkView(field, t, history.times[: k + 1], history.network_total[: k + 1])
+        for k, (t, field) in enumerate(storage.items())
+    )
+    return write_movie(views, path, (14, 4), fps)
+
+
+def write_vesicle_movie(model, storage, path, fps: float = 10):
+    """The stored frames of a vesicle run as a GIF."""
+    from .trackers import TubeView
+
+    views = (TubeView(model, field, t) for t, field in storage.items())
+    return write_movie(views, path, (5, 8), fps)

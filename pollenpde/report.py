@@ -10,6 +10,10 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from .actin import SI_FRINGE_STEPS
+from .fringe import SI_SURFACE_TENSION
+from .wall import APEX_AREA, SI_MEAN_FUSION_RATE
+
 
 def number(value) -> str:
     """A number as the report prints it (six significant digits)."""
@@ -27,16 +31,16 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
         return f"{100 * (computed / stated - 1):+.1f} %"
 
     return [
-        ("mean fusion rate R̄ (µm/min)", wall["mean_fusion_rate"], "0.0244",
-         relative(wall["mean_fusion_rate"], 0.0244),
+        ("mean fusion rate R̄ (µm/min)", wall["mean_fusion_rate"], f"{SI_MEAN_FUSION_RATE:g}",
+         relative(wall["mean_fusion_rate"], SI_MEAN_FUSION_RATE),
          "N_V V_ves / S_A with the SI's own numbers; the SI prints a value 1 % lower."),
-        ("dome area (µm²)", wall["dome_area"], "415", relative(wall["dome_area"], 415),
+        ("dome area (µm²)", wall["dome_area"], f"{APEX_AREA:g}", relative(wall["dome_area"], APEX_AREA),
          "The default ν profile and tube radius are chosen to give the SI's apex area."),
-        ("surface tension (J/m²)", fringe["surface_tension"], "≈ 4e-5",
-         relative(fringe["surface_tension"], 4e-5),
+        ("surface tension (J/m²)", fringe["surface_tension"], f"≈ {SI_SURFACE_TENSION:g}",
+         relative(fringe["surface_tension"], SI_SURFACE_TENSION),
          "L_c G k_B T with the SI's numbers; the SI quotes only the order of magnitude."),
-        ("fringe time t_i (Δt)", actin["fringe_step"], "10000",
-         relative(actin["fringe_step"], 10000),
+        ("fringe time t_i (Δt)", actin["fringe_step"], f"{SI_FRINGE_STEPS}",
+         relative(actin["fringe_step"], SI_FRINGE_STEPS),
          "Our t_i is the steepest rise of ∫∫N after the binding transient; the SI read it "
          "off its Fig. 1C. It depends on L, ξ̄ and the grid, which the SI does not give."),
         ("eq. 22 slope × L/π", slope, f"{branch} ({'eq. 22' if branch < 0 else 'mirror'})",

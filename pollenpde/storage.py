@@ -1,196 +1,202 @@
-"""Runs on disk: py-pde file storage with the run's parameters, and replay.
+"""Runs on disk: py-pde file storage that records the complete run definition.
 
-A time run writes its frames to a py-pde :class:`~pde.storage.FileStorage`
-(HDF5) whose `info` holds the parameters, so that a run can be analysed and
-drawn again later, or made into a movie, without recomputing it. The file is
-closed after every frame (``keep_opened=False``), so a run that is killed
-keeps every frame it stored and can be resumed from the last one
-(:func:`resume_storage`).
+A time run writes its frames to a :class:`RunStorage`, a py-pde
+:class:`~pde.storage.FileStorage` (HDF5) whose `info` holds the job, the
+run definition's :meth:`~pollenpde.runs.RunDefinition.to_dict` and its
+fingerprint. So :func:`read_run` rebuilds exactly the model that wrote a
+file, and :func:`start_time_run` resumes a run only with the same definition.
+
+Consistency on disk:
+
+- The file is closed after every frame, so a killed run keeps every frame it
+  stored. The frame count is taken from the datasets, never from a stale
+  attribute.
+- Every write takes an exclusive lock on the sidecar ``<file>.lock``;
+  :func:`read_run` takes a shared one while it copies the file, so a replay
+  can read a run that is still being written without disturbing it.
+- :func:`claim_output` gives one process at a time an output folder.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import json
+import contextlib
+import fcntl
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
-from pde import CartesianGrid, FileStorage
+from pde import FileStorage, MemoryStorage
 
-from .actin import ActinParameters
-from .trackers import NetworkTracker, NetworkView, TubeTracker, TubeView
+from .runs import RunDefinition, definition_from_dict
+
+
+class RunFileError(ValueError):
+    """A storage file or output folder that cannot be used as asked (exit status 2)."""
+
+
+@contextlib.contextmanager
+def frame_lock(path: str | Path, exclusive: bool):
+    """Hold a lock on ``<path>.lock``: exclusive to write, shared to read."""
+    lock = Path(f"{path}.lock")
+    with open(lock, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 class RunStorage(FileStorage):
-    """A py-pde FileStorage that closes its file after every frame.
+    """A py-pde FileStorage that closes its file after every frame, under a lock.
 
-    So a killed run keeps every frame it stored. py-pde's ``end_writing``
-    writes the final attributes through the open file handle, which this mode
-    has already closed; we reopen it for appending first.
+    py-pde's ``end_writing`` writes the final attributes through the open file
+    handle, which this mode has already closed; we reopen it for appending
+    first.
     """
 
-    def __init__(self, path: str | Path, info: dict, write_mode: str):
-        super().__init__(str(path), info=info, write_mode=write_mode, keep_opened=False)
+    def __init__(self, path: str | Path, definition: RunDefinition, write_mode: str):
+        super().__init__(
+            str(path), info=run_info(definition), write_mode=write_mode, keep_opened=False
+        )
+
+    def _open(self, mode="reading", info=None) -> None:
+        super()._open(mode, info)
+        if mode == "appending":  # the frames really stored, not a stale attribute
+            self._data_length = len(self._times)
+            self.info["data_length"] = self._data_length
+
+    def start_writing(self, field, info=None) -> None:
+        """Open the file (truncated or appending) and close it again, under the lock."""
+        with frame_lock(self.filename, exclusive=True):
+            super().start_writing(field, info)
+            self.close()
+
+    def _append_data(self, data, time: float) -> None:
+        with frame_lock(self.filename, exclusive=True):
+            super()._append_data(data, time)
 
     def end_writing(self) -> None:
         """Write the final attributes, reopening the closed file first."""
-        if self._is_writing and self._file is None:
-            self._open("appending")
-        super().end_writing()
+        if not self._is_writing:
+            return
+        with frame_lock(self.filename, exclusive=True):
+            if self._file is None:
+                self._open("appending")
+            super().end_writing()
 
 
-def actin_storage(path: str | Path, params: ActinParameters) -> FileStorage:
-    """A new file storage for an actin run, recording its parameters."""
-    return RunStorage(path, actin_info(params), "truncate")
-
-
-def actin_info(params: ActinParameters) -> dict:
-    """What an actin storage file records about its run."""
-    return {"model": "actin", "parameters": dataclasses.asdict(params)}
-
-
-def run_kind(path: str | Path) -> str:
-    """Which model a storage file holds: ``"actin"`` or ``"vesicles"``.
-
-    Raises:
-        ValueError: if there is no such file or it holds no run of this package.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"no storage file at {path}")
-    storage = FileStorage(str(path), write_mode="read_only")
-    kind = storage.info.get("model")
-    storage.close()
-    if kind not in ("actin", "vesicles"):
-        raise ValueError(f"{path} holds no pollenpde run")
-    return kind
-
-
-def vesicle_storage(path: str | Path, model) -> FileStorage:
-    """A new file storage for a vesicle run, recording how to rebuild its model."""
-    return RunStorage(path, vesicle_info(model), "truncate")
-
-
-def vesicle_info(model) -> dict:
-    """What a vesicle storage file records about its run."""
+def run_info(definition: RunDefinition) -> dict:
+    """What a storage file records: the job, the complete definition and its fingerprint."""
     return {
-        "model": "vesicles",
-        "geometry": "cartesian" if isinstance(model.grid, CartesianGrid) else "axisymmetric",
-        "scenario": model.scenario,
-        "parameters": dataclasses.asdict(model.params),
+        "job": definition.job,
+        "definition": definition.to_dict(),
+        "fingerprint": definition.fingerprint(),
     }
 
 
-def resume_storage(path: str | Path, info: dict):
-    """Continue writing a run's storage file after its last frame.
+def read_run(path: str | Path) -> tuple[RunDefinition, MemoryStorage]:
+    """The run definition and the frames of a storage file, read into memory.
 
-    Args:
-        path: The storage file of an interrupted run.
-        info: What the new run would record (:func:`actin_info`,
-            :func:`vesicle_info`); it must match the stored run.
-
-    Returns:
-        (storage, (t, state)): the storage, appending with the same info, and
-        the last stored frame to continue from.
+    The file is copied under a shared lock, so a run that is still writing it
+    is not disturbed and no half-written frame is read.
 
     Raises:
-        ValueError: if the file holds no frames or another run.
+        RunFileError: if there is no such file or it holds no pollenpde run.
     """
-    stored = FileStorage(str(path), write_mode="read_only")
-    recorded = {key: stored.info.get(key) for key in info}
-    if recorded != json.loads(json.dumps(info)):
-        raise ValueError(
-            f"{path} holds a run with other parameters; rerun without --resume to replace it"
-        )
-    if len(stored) == 0:
-        raise ValueError(f"{path} holds no frame to resume from; rerun without --resume")
-    start = (float(stored.times[-1]), stored[-1])
-    stored.close()  # h5py cannot append to a file that is open for reading
-    storage = RunStorage(path, info, "append")
-    return storage, start
-
-
-def open_vesicle_run(path: str | Path):
-    """Read a vesicle run back: (model, history, storage).
-
-    The model is rebuilt from the stored parameters (cheap: no time stepping);
-    the :class:`~pollenpde.trackers.TubeTracker` history is filled from the
-    stored frames.
-    """
-    from .vesicles import build_vesicle_model
-
-    if run_kind(path) != "vesicles":
-        raise ValueError(f"{path} holds no vesicle run")
-    storage = FileStorage(str(path), write_mode="read_only")
-    info = storage.info
-    model = build_vesicle_model(
-        geometry=info["geometry"], scenario=info["scenario"], **info["parameters"]
-    )
-    history = TubeTracker(model)
-    for t, field in storage.items():
-        history.handle(field, t)
-    return model, history, storage
-
-
-def write_vesicle_movie(model, storage, path: str | Path, fps: float = 10):
-    """Write the stored frames of a vesicle run as an animated GIF."""
-    _write_movie(((TubeView(model, field, t)) for t, field in storage.items()), path, (5, 8), fps)
-    return Path(path)
-
-
-def _write_movie(views, path, size, fps):
-    """Draw each view on one figure and grab it as a GIF frame."""
-    import matplotlib.pyplot as plt
-    from matplotlib.animation import PillowWriter
-
     path = Path(path)
-    if path.suffix.lower() != ".gif":
-        raise ValueError(f"movie must be a .gif file (no ffmpeg needed), got {path.name}")
-    fig = plt.figure(figsize=size, layout="constrained")
-    writer = PillowWriter(fps=fps)
-    with writer.saving(fig, str(path), dpi=80):
-        for view in views:
-            fig.clear()
-            view.plot(fig=fig, action="none")
-            writer.grab_frame()
-    plt.close(fig)
+    if not path.is_file():
+        raise RunFileError(f"no storage file at {path}")
+    with tempfile.TemporaryDirectory() as folder:
+        copy = Path(folder) / path.name
+        with frame_lock(path, exclusive=False):
+            shutil.copyfile(path, copy)
+        try:
+            stored = FileStorage(str(copy), write_mode="read_only")
+        except OSError as err:
+            raise RunFileError(f"{path} is not an HDF5 storage file: {err}") from err
+        info = dict(stored.info)
+        if "definition" not in info:
+            stored.close()
+            raise RunFileError(f"{path} holds no pollenpde run (no run definition)")
+        frames = MemoryStorage(
+            times=list(stored.times[:]), data=list(stored.data[:]),
+            field_obj=stored[0] if len(stored) else None, info=info,
+        )  # fmt: skip
+        stored.close()
+    return definition_from_dict(info["definition"]), frames
 
 
-def open_actin_run(path: str | Path):
-    """Read an actin run back from its storage file.
+def start_time_run(path: Path, definition: RunDefinition, resume: bool):
+    """The storage of a time run and the stored frame (t, state) to continue from.
 
-    Args:
-        path: The HDF5 file that ``pollenpde actin`` (or :func:`actin_storage`) wrote.
-
-    Returns:
-        (parameters, history, storage): the :class:`~pollenpde.actin.ActinParameters`,
-        a :class:`~pollenpde.trackers.NetworkTracker` filled from the stored
-        frames, and the read-only storage.
+    Without `resume` (or without a file) a new file is written and the start
+    is None. With `resume`, the stored definition must equal `definition`;
+    the storage then appends after the last stored frame.
 
     Raises:
-        ValueError: if the file holds no actin run.
+        RunFileError: if the stored run has another definition (naming the keys
+            that differ) or no frame.
     """
-    if run_kind(path) != "actin":
-        raise ValueError(f"{path} holds no actin run")
-    storage = FileStorage(str(path), write_mode="read_only")
-    params = ActinParameters(**storage.info["parameters"])
-    history = NetworkTracker()
-    for t, field in storage.items():
-        history.handle(field, t)
-    return params, history, storage
+    if not (resume and path.is_file()):
+        return RunStorage(path, definition, "truncate"), None
+    frames = check_resume(path, definition)
+    print(f"resuming {path} from t = {frames.times[-1]:g}")
+    return RunStorage(path, definition, "append"), (float(frames.times[-1]), frames[-1])
 
 
-def write_actin_movie(storage, history: NetworkTracker, path: str | Path, fps: float = 10):
-    """Write the stored frames as an animated GIF (N(x, Θ), Θ̄(x), ∫∫N(t)).
+def check_resume(path: Path, definition: RunDefinition) -> MemoryStorage | None:
+    """The stored frames of `path` if a run of `definition` can resume from them.
 
-    Args:
-        storage: The run's storage.
-        history: Its recorded history (from :func:`open_actin_run`).
-        path: Output file; must end in ``.gif``.
-        fps: Frames per second.
+    Returns None if there is no file (the run starts afresh).
+
+    Raises:
+        RunFileError: if the stored definition differs (naming the keys) or
+            the file holds no frame.
     """
-    views = (
-        NetworkView(field, t, history.times[: k + 1], history.network_total[: k + 1])
-        for k, (t, field) in enumerate(storage.items())
-    )
-    _write_movie(views, path, (14, 4), fps)
-    return Path(path)
+    if not path.is_file():
+        return None
+    stored, frames = read_run(path)
+    if stored.fingerprint() != definition.fingerprint():
+        changes = "; ".join(stored.differences(definition)) or "another pollenpde version"
+        raise RunFileError(
+            f"{path} holds a run with another definition ({changes}); rerun without "
+            f"--resume to replace it, or resume with the stored parameters"
+        )
+    if len(frames) == 0:
+        raise RunFileError(f"{path} holds no frame to resume from; rerun without --resume")
+    return frames
+
+
+@contextlib.contextmanager
+def claim_output(folder: Path):
+    """Hold `folder` for this process: create it, check it is writable, lock it.
+
+    Raises:
+        RunFileError: if `folder` is a file, cannot be created or written, or
+            another pollenpde process is writing into it.
+    """
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise RunFileError(f"--out {folder} is a file, not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle = open(folder / ".pollenpde.lock", "a+")
+    except OSError as err:
+        raise RunFileError(f"cannot write into --out {folder}: {err.strerror}") from err
+    with handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError as err:
+            handle.seek(0)
+            owner = handle.read().strip() or "another process"
+            raise RunFileError(
+                f"--out {folder} is in use by a running pollenpde job ({owner}); wait for it "
+                f"to finish or choose another --out"
+            ) from err
+        if not os.access(folder, os.W_OK):
+            raise RunFileError(f"cannot write into --out {folder}: permission denied")
+        handle.truncate(0)
+        handle.write(f"process {os.getpid()}\n")
+        handle.flush()
+        yield folder

@@ -2,7 +2,7 @@
 
 A sweep specification is a TOML file::
 
-    job = "vesicles"              # wall, fringe, actin or vesicles
+    job = "vesicles"              # any job of pollenpde.jobs.JOBS
 
     [base.vesicles]               # configuration applied to every point
     spacing = 0.8
@@ -14,15 +14,19 @@ A sweep specification is a TOML file::
     # [[points]]
     # vesicles.diffusivity = 0.1
 
-Every point runs in its own folder ``point-NNN/`` of the output folder (its
-``point.json``, the job's figures and ``summary.json``) on a
-``dask.distributed`` cluster: a :class:`~distributed.LocalCluster` with N
-workers, or an existing cluster by its scheduler address. A point whose
-folder already holds a summary of the same point is skipped, so rerunning a
-sweep continues it. A failing point is recorded with its error (in
-``error.txt`` and the table) and does not stop the others. The results go
-into ``results.csv`` (and ``results.parquet`` where pyarrow is installed) and
-one plot per swept parameter, each output against it.
+Every point is checked when the specification is read: its complete run
+definition (:mod:`pollenpde.runs`) is built, so a bad value stops the sweep
+before anything runs. Each point runs in its own folder ``point-NNN/`` of
+the output folder on a ``dask.distributed`` cluster: a
+:class:`~distributed.LocalCluster` with N workers, or an existing cluster by
+its scheduler address. A point is skipped only when its folder holds a
+finished summary with the same job and run-definition fingerprint, so a
+rerun continues a sweep, and a change of ``[base]``, ``--config`` or ``job``
+recomputes every point it touches. A failing point is recorded with its error
+(in ``error.txt`` and the table), never with stale numbers, and does not stop
+the others. The results go into ``results.csv`` (and ``results.parquet``
+where pyarrow is installed), with each point's fingerprint, and one plot per
+swept parameter, each output against it.
 """
 
 from __future__ import annotations
@@ -35,9 +39,7 @@ import math
 import traceback
 from pathlib import Path
 
-from .config import SECTIONS, Config, ConfigError, read_toml
-
-JOBS = ("wall", "fringe", "actin", "vesicles")
+from .config import Config, ConfigError, read_toml
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,12 +49,15 @@ class SweepSpec:
     Attributes:
         job: Which job each point runs.
         base: ``{section: {key: value}}`` applied to every point.
-        points: One ``{"section.key": value}`` dict per point.
+        points: One ``{"section.key": value}`` dict per point, with the values
+            as the run definition holds them (an int given for a float is a float).
+        definitions: The complete run definition of each point, as dicts.
     """
 
     job: str
     base: dict
     points: list
+    definitions: list
 
     @property
     def parameters(self) -> list[str]:
@@ -60,26 +65,30 @@ class SweepSpec:
         return list(dict.fromkeys(key for point in self.points for key in point))
 
 
-def _flatten(table: dict) -> dict:
+def _flatten(table: dict, what: str) -> dict:
     """{"vesicles": {"diffusivity": x}} → {"vesicles.diffusivity": x}."""
     flat = {}
     for section, values in table.items():
         if not isinstance(values, dict):
-            raise ConfigError(f"'{section}' must be a table of keys, got {values!r}")
+            raise ConfigError(f"{what}: '{section}' must be a table of keys, got {values!r}")
         for key, value in values.items():
             flat[f"{section}.{key}"] = value
     return flat
 
 
-def _check_keys(keys) -> None:
-    """Raise ConfigError for a key that names no parameter."""
-    for name in keys:
-        section, _, key = name.partition(".")
-        if section not in SECTIONS:
-            raise ConfigError(f"unknown section [{section}]; allowed: {', '.join(SECTIONS)}")
-        fields = [field.name for field in dataclasses.fields(SECTIONS[section])]
-        if key not in fields:
-            raise ConfigError(f"[{section}] has no key '{key}'; allowed: {', '.join(fields)}")
+def _points(data: dict, where: str) -> list[dict]:
+    """The points of a specification's ``[product]`` or ``[[points]]``."""
+    if ("product" in data) == ("points" in data):
+        raise ConfigError(
+            f"{where}give either [product.<section>] lists or [[points]], not both or none"
+        )
+    if "product" in data:
+        product = _flatten(data["product"], f"{where}[product]")
+        for key, values in product.items():
+            if not isinstance(values, list) or not values:
+                raise ConfigError(f"{where}product value of {key} must be a non-empty list")
+        return [dict(zip(product, combo)) for combo in itertools.product(*product.values())]
+    return [_flatten(point, f"{where}[[points]]") for point in data["points"]]
 
 
 def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
@@ -91,72 +100,95 @@ def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
             own ``[base]`` tables (which win where both set a key).
 
     Raises:
-        ConfigError: for an unknown job, section or key, a base configuration
-            that does not load, or no points.
+        ConfigError: for an unknown job, section or key, a bad value at any
+            point, a base configuration that does not load, or no points.
     """
+    from .jobs import JOBS
+
+    where = f"{path}: "
     data = read_toml(path, "sweep specification")
     unknown = set(data) - {"job", "base", "product", "points"}
     if unknown:
-        raise ConfigError(f"unknown entries {sorted(unknown)}; allowed: job, base, product, points")
+        raise ConfigError(f"{where}unknown entries {sorted(unknown)}; allowed: job, base, product, points")
     job = data.get("job")
     if job not in JOBS:
-        raise ConfigError(f"job must be one of {', '.join(JOBS)}, got {job!r}")
+        raise ConfigError(f"{where}job must be one of {', '.join(JOBS)}, got {job!r}")
     sections = read_toml(base, "configuration file") if base is not None else {}
     for section, values in data.get("base", {}).items():
         sections[section] = {**sections.get(section, {}), **values}
-    base = sections
-    Config().updated(base)  # the base must load on its own
-    if ("product" in data) == ("points" in data):
-        raise ConfigError("give either [product.<section>] lists or [[points]], not both or none")
-    if "product" in data:
-        product = _flatten(data["product"])
-        for key, values in product.items():
-            if not isinstance(values, list) or not values:
-                raise ConfigError(f"product value of {key} must be a non-empty list")
-        points = [dict(zip(product, combo)) for combo in itertools.product(*product.values())]
-    else:
-        points = [_flatten(point) for point in data["points"]]
+    config = Config().updated(sections, f"{where}[base] ")
+    points = _points(data, where)
     if not points:
-        raise ConfigError("the sweep has no points")
-    _check_keys({key for point in points for key in point})
-    return SweepSpec(job, base, points)
+        raise ConfigError(f"{where}the sweep has no points")
+    checked, definitions = [], []
+    for index, point in enumerate(points):
+        label = f"{where}point {index} "
+        point_config = config.updated(point, label)
+        try:
+            definition = JOBS[job].definition.from_config(point_config)
+        except ValueError as err:
+            raise ConfigError(f"{label}{err}") from err
+        checked.append({key: _value(point_config, key) for key in point})
+        definitions.append(definition.to_dict())
+    return SweepSpec(job, sections, checked, definitions)
 
 
-def run_point(job: str, base: dict, point: dict, folder: str) -> dict:
+def _value(config: Config, key: str):
+    section, _, name = key.partition(".")
+    return getattr(getattr(config, section), name)
+
+
+def run_point(definition: dict, folder: str) -> dict:
     """Run one point of a sweep in `folder` (on a Dask worker); never raises.
+
+    The point is skipped when the folder's ``summary.json`` is finished and
+    carries the same fingerprint; otherwise any old summary is removed first,
+    so a failure can never leave stale numbers behind.
 
     Returns:
         dict with ``status`` (``"done"``, ``"skipped"`` or ``"failed"``),
-        ``error`` (the message of a failure) and ``values`` (the job's numbers).
+        ``error`` (the message of a failure), ``fingerprint`` and ``values``.
     """
     import matplotlib
 
     matplotlib.use("Agg")
-    from . import jobs
+    from .jobs import JOBS
+    from .runs import definition_from_dict
 
+    run = definition_from_dict(definition)
+    fingerprint = run.fingerprint()
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    record = folder / "point.json"
-    summary = folder / "summary.json"
-    if summary.is_file() and record.is_file() and json.loads(record.read_text()) == point:
-        return {"status": "skipped", "error": "", "values": json.loads(summary.read_text())}
-    record.write_text(json.dumps(point))
-    (folder / "error.txt").unlink(missing_ok=True)
+    summary, error = folder / "summary.json", folder / "error.txt"
+    outcome = {"status": "skipped", "error": "", "fingerprint": fingerprint, "values": {}}
+    if summary.is_file() and not error.is_file():
+        values = json.loads(summary.read_text())
+        if values.get("fingerprint") == fingerprint:
+            return dict(outcome, values=values)
+    summary.unlink(missing_ok=True)
+    error.unlink(missing_ok=True)
+    (folder / "point.json").write_text(json.dumps(definition, indent=2) + "\n")
     try:
-        config = Config().updated(base).updated(point)
-        if job == "wall":
-            result = jobs.run_wall(config.wall, folder)
-        elif job == "fringe":
-            result = jobs.run_fringe(config.fringe, folder)
-        elif job == "actin":
-            result = jobs.run_actin(config.actin, folder)
-        else:
-            result = jobs.run_vesicles(config, "normal", "cartesian", folder)
-        result.write(folder)
+        JOBS[run.job].execute(run, folder)
     except Exception as err:  # a failing point is recorded, not raised
-        (folder / "error.txt").write_text(traceback.format_exc())
-        return {"status": "failed", "error": f"{type(err).__name__}: {err}", "values": {}}
-    return {"status": "done", "error": "", "values": json.loads(summary.read_text())}
+        error.write_text(traceback.format_exc())
+        return dict(outcome, status="failed", error=f"{type(err).__name__}: {err}")
+    return dict(outcome, status="done", values=json.loads(summary.read_text()))
+
+
+def _client(workers: int, scheduler: str | None):
+    """(client, cluster or None): a local cluster of `workers`, or the scheduler's."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout="10s"), None
+        except (OSError, TimeoutError) as err:
+            raise ConfigError(f"--scheduler {scheduler} cannot be reached: {err}") from err
+    cluster = LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    return Client(cluster), cluster
 
 
 def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | None = None):
@@ -170,24 +202,21 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
 
     Returns:
         The rows of the results table (one dict per point).
+
+    Raises:
+        ConfigError: if the scheduler cannot be reached.
     """
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import as_completed
 
     out.mkdir(parents=True, exist_ok=True)
     folders = [str(out / f"point-{index:03d}") for index in range(len(spec.points))]
-    if scheduler is None:
-        cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
-        )
-        client = Client(cluster)
-    else:
-        cluster, client = None, Client(scheduler)
+    client, cluster = _client(workers, scheduler)
     try:
         futures = {
-            client.submit(run_point, spec.job, spec.base, point, folder, pure=False): index
-            for index, (point, folder) in enumerate(zip(spec.points, folders))
+            client.submit(run_point, definition, folder, pure=False): index
+            for index, (definition, folder) in enumerate(zip(spec.definitions, folders))
         }
-        outcomes = [None] * len(futures)
+        outcomes: list = [None] * len(futures)
         for done, future in enumerate(as_completed(futures), start=1):
             index = futures[future]
             outcomes[index] = future.result()
@@ -205,8 +234,9 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
 
 
 def _row(index: int, point: dict, outcome: dict) -> dict:
-    """One row of the results: the point, its status and its numeric outputs."""
-    row = {"point": index, "status": outcome["status"], "error": outcome["error"]}
+    """One row of the results: the point, its status, fingerprint and numeric outputs."""
+    row = {"point": index, "status": outcome["status"], "error": outcome["error"],
+           "fingerprint": outcome["fingerprint"]}  # fmt: skip
     row.update(point)
     for key, value in outcome["values"].items():
         if isinstance(value, (int, float)) and not isinstance(value, bool):
@@ -238,7 +268,7 @@ def plot_sweep(out: Path, parameters: list[str], rows: list[dict]) -> list[Path]
     import matplotlib.pyplot as plt
 
     finished = [row for row in rows if row["status"] != "failed"]
-    skip = {"point", "status", "error", *parameters}
+    skip = {"point", "status", "error", "fingerprint", *parameters}
     outputs = [key for key in dict.fromkeys(k for row in finished for k in row) if key not in skip]
     paths = []
     for parameter in parameters:

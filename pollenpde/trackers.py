@@ -8,8 +8,8 @@
 - :class:`TubeTracker` records the vesicle budget of a run and, when asked,
   draws the density with the wall, the front and flux arrows
   (:class:`TubePlotTracker`).
-- :class:`HealthTracker` stops a run whose state turned NaN, infinite or
-  negative, and says when and why.
+- :class:`InterruptTracker` ends a run at a stored frame after Ctrl-C
+  (SIGINT), so that the storage stays consistent and the run can be resumed.
 """
 
 from __future__ import annotations
@@ -20,46 +20,7 @@ from pde.trackers.trackers import PlotTracker
 from pde.tools.plotting import plot_on_figure
 
 from . import actin
-
-
-class UnstableRunError(RuntimeError):
-    """A run stopped because its state became NaN, infinite or negative."""
-
-
-class HealthTracker(TrackerBase):
-    """Stops a run whose state has NaN or Inf, or a negative density.
-
-    The error names the time and the step and the likely cause: a time step
-    above the stability limit, or a grid too coarse for the model.
-    """
-
-    def __init__(self, interrupts=1.0, *, dt: float, stable_dt: float | None = None):
-        """
-        Args:
-            interrupts: When to check (a number is the interval in model time).
-            dt: The run's time step (for the step count in the message).
-            stable_dt: The stability limit of the explicit step, if known.
-        """
-        super().__init__(interrupts=interrupts)
-        self.dt, self.stable_dt = dt, stable_dt
-
-    def handle(self, field, t: float) -> None:
-        """Check the state `field` at time t; raise UnstableRunError if it is broken."""
-        data = field.data
-        finite = np.isfinite(data)
-        if finite.all():
-            lowest = data.min()
-            if lowest >= -1e-9 * max(np.abs(data).max(), 1e-300):
-                return
-            problem = f"a negative density ({lowest:.3g})"
-        else:
-            problem = "NaN" if np.isnan(data).any() else "infinite values"
-        limit = "" if self.stable_dt is None else f" (stable limit {self.stable_dt:.3g})"
-        raise UnstableRunError(
-            f"the run stopped: the state has {problem} at t = {t:g}, step "
-            f"{round(t / self.dt)}. Likely cause: the time step dt = {self.dt:g} is too "
-            f"large{limit}, or the grid is too coarse; reduce dt or refine the grid"
-        )
+from .vesicles import balance
 
 
 class NetworkTracker(TrackerBase):
@@ -190,11 +151,12 @@ class TubePlotTracker(PlotTracker):
 
 
 class TubeTracker(TrackerBase):
-    """Records the vesicle budget of a run over time (see ``model.balance``).
+    """Records the vesicle budget of a run over time.
 
     `times` holds the recorded times (s) and `data` a list per budget entry
     (``inflow``, ``outflow``, ``secretion``, ``delivered``, ``retrieved``,
-    ``residual``, ``content``, ``clear_zone_content``, ...).
+    ``residual``, ``content``, ``clear_zone_content``, ...), see
+    :func:`~pollenpde.vesicles.balance`.
     """
 
     def __init__(self, model, interrupts=10.0, *, live: dict | None = None):
@@ -221,7 +183,7 @@ class TubeTracker(TrackerBase):
     def handle(self, field, t: float) -> None:
         """Record the budget of the density `field` at time t (and draw it)."""
         self.times.append(float(t))
-        for key, value in self.model.balance(field).items():
+        for key, value in balance(self.model, field).items():
             self.data.setdefault(key, []).append(value)
         if self.live is not None:
             self.live.handle(field, t)
@@ -231,3 +193,27 @@ class TubeTracker(TrackerBase):
         super().finalize(info)
         if self.live is not None:
             self.live.finalize(info)
+
+
+class InterruptTracker(TrackerBase):
+    """Ends a run at its next stored frame once Ctrl-C (SIGINT) was pressed.
+
+    :func:`~pollenpde.simulation.handle_sigint` turns SIGINT into a request
+    (`requested`) instead of a KeyboardInterrupt in the middle of a step or a
+    write. List this tracker after the storage tracker, with the same
+    interrupts: the frame at the stop is stored first, and `stopped_at` holds
+    its time.
+    """
+
+    name = "interrupt"
+
+    def __init__(self, interrupts=1.0):
+        super().__init__(interrupts=interrupts)
+        self.requested = False
+        self.stopped_at: float | None = None
+
+    def handle(self, field, t: float) -> None:
+        """Stop the run (py-pde's StopIteration) if an interruption was requested."""
+        if self.requested:
+            self.stopped_at = float(t)
+            raise StopIteration("interrupted by SIGINT")

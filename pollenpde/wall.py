@@ -29,6 +29,7 @@ deposition rate :math:`R` in µm/s (volume of wall material per area and time).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -37,6 +38,7 @@ import numpy as np
 from scipy import integrate, optimize
 
 from ._validation import check_choice, check_count, check_non_negative, check_positive
+from .parameters import parameter, positive, validate
 
 #: Vesicles fusing with the apex per minute at 7 µm/min growth (SI, N_V).
 VESICLES_PER_MIN = 3939.0
@@ -54,6 +56,8 @@ SI_MEAN_FUSION_RATE = 0.0244
 DEFAULT_RADIUS = 5.65
 #: Default flow-coupling profile (name in :data:`NU_PROFILES`).
 DEFAULT_NU_PROFILE = "sine"
+#: Default number of points along the meridian (and along the fringe front).
+NUM_POINTS = 401
 
 
 def _nu_hemisphere(u):
@@ -125,43 +129,6 @@ def nu_profile(nu: str | Callable | None) -> Callable:
             f"{values[-1]:.6g}; only nu == 0 (the hemisphere) may differ"
         )
     return func
-
-
-@dataclass(frozen=True)
-class WallParameters:
-    """Parameters of the cell-wall model (part 1).
-
-    Attributes:
-        radius: Tube radius a in µm (choice: 5.65, with ``nu="sine"`` this
-            gives the SI's dome area S_A = 415 µm² to 0.01 %).
-        nu: Name of the flow-coupling profile ν(u) (choice: ``"sine"``,
-            ν = ½ sin²(πu/2), smooth at both ends).
-        growth_rate: Axial growth rate v_g in µm/min (SI: 7 µm/min).
-        pressure: Turgor pressure p in MPa (choice: 0.2 MPa, a typical pollen
-            tube turgor; only scales the stresses).
-        thickness: Wall thickness τ in µm (choice: 0.2 µm; only scales the
-            stresses and the uncalibrated deposition rate).
-        num_points: Points along the meridian (≥ 11).
-        method: ``"shooting"`` (ODE and root finding) or ``"iteration"``
-            (the SI's fixed-point iteration, eqs. 14–16).
-    """
-
-    radius: float = DEFAULT_RADIUS
-    nu: str = DEFAULT_NU_PROFILE
-    growth_rate: float = GROWTH_RATE_PER_MIN
-    pressure: float = 0.2
-    thickness: float = 0.2
-    num_points: int = 401
-    method: str = "shooting"
-
-    def __post_init__(self):
-        check_positive("radius", self.radius)
-        check_choice("nu", self.nu, NU_PROFILES)
-        check_positive("growth_rate", self.growth_rate)
-        check_positive("pressure", self.pressure)
-        check_positive("thickness", self.thickness)
-        check_count("num_points", self.num_points, 11)
-        check_choice("method", self.method, SHAPE_METHODS)
 
 
 @dataclass(frozen=True)
@@ -460,7 +427,7 @@ def solve_wall_shape(
     radius: float | None = None,
     *,
     method: str = "shooting",
-    num_points: int = 401,
+    num_points: int = NUM_POINTS,
 ) -> WallShape:
     """Solve the dome shape for a flow-coupling profile ν(u) and a tube radius.
 
@@ -519,3 +486,99 @@ def mean_fusion_rate(
     check_positive("vesicle_volume", vesicle_volume)
     check_positive("apex_area", apex_area)
     return vesicles_per_min * vesicle_volume / apex_area
+
+
+@dataclass(frozen=True)
+class WallParameters:
+    """Parameters of the cell-wall model (part 1); see :mod:`pollenpde.parameters`."""
+
+    radius: float = positive(
+        DEFAULT_RADIUS, "Tube radius a", unit="µm",
+        source="choice: with nu = 'sine' the dome area is the SI's S_A = 415 µm² (0.01 %)",
+    )
+    nu: str = parameter(
+        DEFAULT_NU_PROFILE, "Flow-coupling profile ν(u), u = s/S",
+        source="choice: ν = ½ sin²(πu/2), smooth at both ends", choices=tuple(NU_PROFILES),
+    )
+    growth_rate_per_min: float = positive(
+        GROWTH_RATE_PER_MIN, "Axial growth rate v_g", unit="µm/min", source="SI"
+    )
+    pressure: float = positive(
+        0.2, "Turgor pressure p", unit="MPa", source="choice: typical turgor; scales stresses only"
+    )
+    thickness: float = positive(
+        0.2, "Wall thickness τ", unit="µm",
+        source="choice; scales the stresses and the uncalibrated deposition rate only",
+    )
+    num_points: int = parameter(
+        NUM_POINTS, "Points along the meridian", unit="points", source="choice", low=11
+    )
+    method: str = parameter(
+        "shooting", "Shape solver: ODE shooting or the SI's fixed-point iteration (eqs. 14–16)",
+        source="choice; both agree to 1e-10", choices=tuple(SHAPE_METHODS),
+    )  # fmt: skip
+
+    def __post_init__(self):
+        validate(self)
+
+    def make_shape(self) -> WallShape:
+        """The solved dome shape of these parameters."""
+        return solve_wall_shape(
+            self.nu, self.radius, method=self.method, num_points=self.num_points
+        )
+
+    @property
+    def growth_rate(self) -> float:
+        """Axial growth rate v_g in µm/s."""
+        return self.growth_rate_per_min / 60
+
+
+def shape_summary(params: WallParameters, shape: WallShape) -> tuple[dict, dict]:
+    """The numbers of a solved dome (main Figs. 2A, 2B), with units.
+
+    Checks the shape against the other solver, the deposition balance
+    ∫R dA = 2π a τ v_g and Laplace's law at the equator.
+
+    Returns:
+        (values, units)
+    """
+    other_method = "iteration" if params.method == "shooting" else "shooting"
+    other = dataclasses.replace(params, method=other_method).make_shape()
+    s_common = np.linspace(0, shape.arc_length, 201)
+    method_difference = max(
+        np.max(np.abs(np.interp(s_common, shape.s, a) - np.interp(s_common, other.s, b)))
+        for a, b in ((shape.r, other.r), (shape.z, other.z))
+    ) / shape.radius
+    deposition = shape.deposition_rate(params.growth_rate, params.thickness)
+    expected = 2 * math.pi * shape.radius * params.thickness * params.growth_rate
+    mean_rate = mean_fusion_rate()  # µm/min
+    calibrated = shape.calibrated_deposition_rate(mean_rate / 60) * 60  # µm/min
+    sigma_s, sigma_theta = shape.stresses(params.pressure, params.thickness)
+    values = {
+        "radius": shape.radius,
+        "arc_length": shape.arc_length,
+        "dome_length": shape.length,
+        "dome_area": shape.dome_area,
+        "dome_area_si": APEX_AREA,
+        "tip_curvature": float(shape.kappa_s[0]),
+        "method": params.method,
+        "solver_steps": shape.iterations,
+        "method_difference": float(method_difference),
+        "deposition_balance_error": abs(shape.integrate(deposition) / expected - 1),
+        "mean_fusion_rate": mean_rate,
+        "mean_fusion_rate_si": SI_MEAN_FUSION_RATE,
+        "peak_deposition_rate": float(calibrated.max()),
+        "sigma_pole": float(sigma_s[0]),
+        "sigma_theta_equator": float(sigma_theta[-1]),
+        "laplace_stress": params.pressure * shape.radius / params.thickness,
+    }
+    units = {
+        "radius": "µm", "arc_length": "µm", "dome_length": "µm", "dome_area": "µm²",
+        "dome_area_si": "µm²", "tip_curvature": "1/µm",
+        "method_difference": "max |Δr|, |Δz| between methods / a",
+        "deposition_balance_error": "|∫R dA / (2π a τ v_g) − 1|",
+        "mean_fusion_rate": "µm/min (N_V V_ves / S_A)", "mean_fusion_rate_si": "µm/min (printed)",
+        "peak_deposition_rate": "µm/min", "sigma_pole": "MPa",
+        "sigma_theta_equator": "MPa", "laplace_stress": "MPa (p a / τ)",
+    }  # fmt: skip
+    return values, units

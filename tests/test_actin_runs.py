@@ -6,8 +6,11 @@ import numpy as np
 import pytest
 
 from pollenpde import cli, jobs
-from pollenpde.actin import ActinParameters, simulate_actin
-from pollenpde.storage import actin_storage, open_actin_run, write_actin_movie
+from pollenpde.actin import ActinParameters
+from pollenpde.plotting import write_actin_movie
+from pollenpde.runs import ActinRun
+from pollenpde.simulation import simulate_actin
+from pollenpde.storage import RunFileError, RunStorage, read_run
 from pollenpde.trackers import NetworkPlotTracker, NetworkTracker
 
 SMALL = dict(length=40.0, num_x=16, num_theta=18, t_end=240.0, interval=4.0, dt=0.02)
@@ -18,7 +21,7 @@ def small_run(tmp_path_factory):
     """A small actin run with a tracker, a storage file and a live plot to a file."""
     out = tmp_path_factory.mktemp("actin")
     params = ActinParameters(**SMALL)
-    storage = actin_storage(out / "run.h5", params)
+    storage = RunStorage(out / "run.h5", ActinRun(params), "truncate")
     history = NetworkTracker(params.interval)
     live = NetworkPlotTracker(history, 80.0, output_file=str(out / "live.png"), show=False)
     final, timing = simulate_actin(
@@ -59,8 +62,11 @@ def test_fringe_time_is_after_the_transient(small_run):
 
 def test_storage_round_trip_and_replay(small_run, tmp_path):
     params, history, final, _, out = small_run
-    stored_params, replayed, storage = open_actin_run(out / "run.h5")
-    assert stored_params == params
+    definition, storage = read_run(out / "run.h5")
+    assert definition == ActinRun(params)
+    replayed = NetworkTracker()
+    for t, field in storage.items():
+        replayed.handle(field, t)
     np.testing.assert_allclose(replayed.times, history.times)
     np.testing.assert_allclose(replayed.network_total, history.network_total, rtol=1e-14)
     np.testing.assert_allclose(storage[-1].data, final.data, rtol=1e-14)
@@ -78,8 +84,11 @@ def test_storage_round_trip_and_replay(small_run, tmp_path):
 
 
 def test_replay_rejects_other_files(tmp_path):
-    with pytest.raises(ValueError, match="no storage file"):
-        open_actin_run(tmp_path / "missing.h5")
+    with pytest.raises(RunFileError, match="no storage file"):
+        read_run(tmp_path / "missing.h5")
+    (tmp_path / "other.h5").write_text("not HDF5")
+    with pytest.raises(RunFileError, match="holds no pollenpde run"):
+        read_run(tmp_path / "other.h5")
 
 
 @pytest.mark.slow

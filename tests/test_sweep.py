@@ -46,12 +46,29 @@ def test_sweep_on_a_local_cluster(tmp_path):
     assert table[1]["delivered"] == pytest.approx(float(rows[1]["delivered"]))
     finished = [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)]
 
-    assert cli.main(command) == 1  # the rerun skips the finished points
+    assert cli.main(command) == 1  # the rerun skips the finished points, reruns the failed one
     with (out / "results.csv").open() as stream:
         again = list(csv.DictReader(stream))
     assert [row["status"] for row in again] == ["failed", "skipped", "skipped", "skipped"]
     assert [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)] == finished
     assert again[2]["delivered"] == rows[2]["delivered"]
+    assert [row["fingerprint"] for row in again] == [row["fingerprint"] for row in rows]
+    assert len({row["fingerprint"] for row in rows}) == 4
+
+    spec.write_text(SPEC.replace("spacing = 0.8", "spacing = 0.6"))  # another [base]
+    assert cli.main(command) == 1
+    with (out / "results.csv").open() as stream:
+        changed = list(csv.DictReader(stream))
+    assert [row["status"] for row in changed] == ["failed", "done", "done", "done"]
+    assert {row["fingerprint"] for row in changed}.isdisjoint(row["fingerprint"] for row in rows)
+    assert all(changed[k]["delivered"] != rows[k]["delivered"] for k in (1, 2, 3))
+    assert not (out / "point-000" / "summary.json").exists()  # a failure has no stale numbers
+
+    config = tmp_path / "base.toml"
+    config.write_text("[vesicles]\ninflow_density = 30.0\n")
+    assert cli.main([*command, "--config", str(config)]) == 0  # another --config recomputes
+    with (out / "results.csv").open() as stream:
+        assert [row["status"] for row in csv.DictReader(stream)] == ["done"] * 4  # supply met
 
 
 @pytest.mark.slow
@@ -88,6 +105,32 @@ def test_bad_sweep_specs(tmp_path, text, match):
     path.write_text(text)
     with pytest.raises(ConfigError, match=match):
         load_spec(path)
+
+
+def test_points_are_checked_and_converted_when_loaded(tmp_path):
+    path = tmp_path / "spec.toml"
+    path.write_text('job = "vesicles"\n[product.vesicles]\ndiffusivity = [1, 0.5]\n')
+    spec = load_spec(path)
+    assert [point["vesicles.diffusivity"] for point in spec.points] == [1.0, 0.5]
+    assert all(isinstance(point["vesicles.diffusivity"], float) for point in spec.points)
+    path.write_text('job = "vesicles"\n[product.vesicles]\ndiffusivity = [0.5, "fast"]\n')
+    with pytest.raises(ConfigError, match=r"point 1 \[vesicles\] diffusivity must be of type float"):
+        load_spec(path)
+    path.write_text('job = "vesicles"\n[product.vesicles]\nspacing = [0.4, 1e-5]\n')
+    with pytest.raises(ConfigError, match="point 1 .*GiB"):
+        load_spec(path)
+    path.write_text('job = "vesicles"\n[product.vesicles]\ngeometry = ["cartesian", "axisymmetric"]\n')
+    assert [d["vesicles"]["geometry"] for d in load_spec(path).definitions] == [
+        "cartesian", "axisymmetric"]
+
+
+def test_unreachable_scheduler_exits_2(tmp_path, capsys):
+    path = tmp_path / "spec.toml"
+    path.write_text('job = "wall"\n[product.wall]\nradius = [4.0]\n')
+    command = ["sweep", str(path), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "o")]
+    assert cli.main(command) == 2
+    err = capsys.readouterr().err
+    assert "--scheduler tcp://127.0.0.1:9 cannot be reached" in err and "Traceback" not in err
 
 
 def test_base_configuration_file(tmp_path):

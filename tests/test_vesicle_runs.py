@@ -6,21 +6,24 @@ import numpy as np
 import pytest
 
 from pollenpde import cli, jobs
-from pollenpde.storage import open_vesicle_run, run_kind, vesicle_storage
+from pollenpde.runs import VesicleRun
+from pollenpde.simulation import simulate_vesicles
+from pollenpde.storage import RunStorage, read_run
 from pollenpde.trackers import TubeTracker
-from pollenpde.vesicles import build_vesicle_model, simulate_vesicles
+from pollenpde.vesicles import VesicleParameters, balance
 
 
 @pytest.fixture(scope="module")
 def time_run(tmp_path_factory):
     """A coarse axisymmetric time run with a budget tracker, a live plot and storage."""
     out = tmp_path_factory.mktemp("vesicles")
-    model = build_vesicle_model(geometry="axisymmetric", spacing=0.5)
-    storage = vesicle_storage(out / "run.h5", model)
+    run = VesicleRun(vesicles=VesicleParameters(geometry="axisymmetric", spacing=0.5))
+    model = run.make_model()
+    storage = RunStorage(out / "run.h5", run, "truncate")
     live = {"output_file": str(out / "live.png"), "show": False}
     history = TubeTracker(model, 1000.0, live=live)
     final, info = simulate_vesicles(
-        model, 30000.0, [history, storage.tracker(1000.0)], progress=False
+        model, [history, storage.tracker(1000.0)], progress=False
     )
     storage.close()
     return model, history, final, info, out
@@ -34,7 +37,7 @@ def test_tracker_records_the_budget(time_run):
     content = np.array(data["content"])
     filled = model.params.inflow_density * model.raster.cell_volume.sum()
     assert content[0] == pytest.approx(filled)  # starts filled at ρ_s
-    steady_content = model.balance(model.steady_state())["content"]
+    steady_content = balance(model, model.steady_state())["content"]
     assert content[-1] == pytest.approx(steady_content, rel=1e-4)  # last record before the stop
     scale = np.array(data["inflow"]) + np.array(data["outflow"]) + np.array(data["secretion"])
     assert np.all(np.abs(data["residual"]) <= 1e-12 * scale)
@@ -53,9 +56,12 @@ def test_time_run_reaches_the_direct_steady_state(time_run):
 
 def test_storage_round_trip_and_replay(time_run, tmp_path):
     model, history, final, _, out = time_run
-    assert run_kind(out / "run.h5") == "vesicles"
-    replayed_model, replayed, storage = open_vesicle_run(out / "run.h5")
+    definition, storage = read_run(out / "run.h5")
+    replayed_model = definition.make_model()
     assert replayed_model.params == model.params
+    replayed = TubeTracker(replayed_model)
+    for t, field in storage.items():
+        replayed.handle(field, t)
     np.testing.assert_array_equal(replayed_model.domain_mask, model.domain_mask)
     np.testing.assert_allclose(replayed.times, history.times)
     np.testing.assert_allclose(replayed.data["content"], history.data["content"], rtol=1e-12)

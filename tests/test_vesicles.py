@@ -7,7 +7,8 @@ import pde
 import pytest
 
 from pollenpde.geometry import TubeGeometry
-from pollenpde.vesicles import VesicleParameters, build_vesicle_model, pattern_difference
+from pollenpde.vesicles import VesicleParameters, balance, build_vesicle_model, pattern_difference
+from pollenpde.vesicles import flux as vesicle_flux
 
 
 @pytest.fixture(scope="module")
@@ -73,10 +74,10 @@ def test_global_balance_closes(geometry, secretion, rng):
         model.steady_state(),
         pde.ScalarField(model.grid, rng.uniform(0, 50, model.grid.shape) * model.domain_mask),
     ):
-        budget = model.balance(state)
+        budget = balance(model, state)
         scale = budget["inflow"] + budget["outflow"] + budget["secretion"]
         assert abs(budget["residual"]) <= 1e-12 * scale
-    steady = model.balance(model.steady_state())
+    steady = balance(model, model.steady_state())
     assert abs(steady["rate_of_content"]) <= 1e-9 * steady["inflow"]
     assert steady["inflow"] == pytest.approx(steady["outflow"] + steady["secretion"], rel=1e-9)
 
@@ -84,26 +85,26 @@ def test_global_balance_closes(geometry, secretion, rng):
 def test_axisymmetric_secretion_is_the_dome_integral():
     """Total secretion = ∫R dA / V_ves (the SI's N_V), to the staircase's accuracy."""
     model = build_vesicle_model(geometry="axisymmetric", spacing=0.1)
-    budget = model.balance(model.steady_state())
+    budget = balance(model, model.steady_state())
     expected = model.wall.integrate(model.deposition_rate) / model.params.vesicle_volume
     assert budget["secretion"] == pytest.approx(expected, rel=5e-3)
     assert expected == pytest.approx(3939 / 60 * model.wall.dome_area / 415, rel=1e-6)
 
 
 def test_first_order_law_stays_non_negative():
-    heavy = dict(spacing=0.4, mean_fusion_rate=50.0)  # 2000× the SI's secretion
+    heavy = dict(spacing=0.4, mean_fusion_rate_per_min=50.0)  # 2000× the SI's secretion
     with pytest.raises(ValueError, match="first-order"):
         build_vesicle_model(**heavy).steady_state()
     model = build_vesicle_model(secretion="first-order", **heavy)
     steady = model.steady_state()
     assert steady.data[model.domain_mask].min() >= 0
-    assert model.balance(steady)["secretion"] > 0
+    assert balance(model, steady)["secretion"] > 0
 
 
 def test_mirror_symmetry(coarse):
     model, steady = coarse
     np.testing.assert_allclose(steady.data, steady.data[::-1], rtol=1e-9, atol=1e-9)
-    flux = model.flux(steady).data
+    flux = vesicle_flux(model, steady).data
     np.testing.assert_allclose(flux[0], -flux[0][::-1], atol=1e-8)
     np.testing.assert_allclose(flux[1], flux[1][::-1], atol=1e-8)
 
@@ -111,7 +112,7 @@ def test_mirror_symmetry(coarse):
 def test_flux_of_a_uniform_density_is_advective():
     model = build_vesicle_model(spacing=0.4, diffusivity=1.0)
     state = pde.ScalarField(model.grid, 3.0 * model.domain_mask)
-    flux = model.flux(state).data
+    flux = vesicle_flux(model, state).data
     interior = model.domain_mask & (model.regions["shank"])
     x, y = np.meshgrid(*model.grid.axes_coords, indexing="ij")
     away = interior & (y < -25) & (y > -35) & (np.abs(x) < model.wall.radius - 1)
@@ -124,7 +125,7 @@ def test_grid_refinement_converges():
     contents = []
     for spacing in (0.4, 0.2, 0.1):
         model = build_vesicle_model(spacing=spacing)
-        contents.append(model.balance(model.steady_state())["content"])
+        contents.append(balance(model, model.steady_state())["content"])
     steps = np.abs(np.diff(contents))
     assert steps[1] < steps[0]
     order = math.log2(steps[0] / steps[1])
@@ -136,7 +137,7 @@ def test_arrest_is_compared_with_normal_growth(coarse):
     model, steady = coarse
     arrest = build_vesicle_model(spacing=0.4, scenario="arrest")
     arrested = arrest.steady_state()
-    assert arrest.balance(arrested)["secretion"] == 0
+    assert balance(arrest, arrested)["secretion"] == 0
     difference = pattern_difference(model, steady, arrest, arrested)
     # measured: the flux pattern barely changes (the SI's claim), the density does
     assert difference["flux_angle"] < 0.05
@@ -147,7 +148,7 @@ def test_arrest_is_compared_with_normal_growth(coarse):
 
 def test_delivery_exceeds_secretion(coarse):
     model, steady = coarse
-    budget = model.balance(steady)
+    budget = balance(model, steady)
     assert budget["delivered"] > budget["secretion"] > 0
     assert budget["retrieved"] > 0
     # in the steady state the net flux into the clear zone leaves through its wall
@@ -179,7 +180,7 @@ def test_exponential_fitting_converges_faster():
         for spacing in (0.2, 0.1):
             model = build_vesicle_model(spacing=spacing, advection=advection)
             steady = model.steady_state()
-            budget = model.balance(steady)
+            budget = balance(model, steady)
             assert abs(budget["residual"]) <= 1e-12 * budget["inflow"]
             assert steady.data[model.domain_mask].min() > 0
             contents.append(budget["content"])
@@ -189,7 +190,7 @@ def test_exponential_fitting_converges_faster():
 
 
 def test_bernoulli_weight():
-    from pollenpde.vesicles import _bernoulli
+    from pollenpde.finite_volume import bernoulli as _bernoulli
 
     x = np.array([-800.0, -5.0, -1e-9, 0.0, 1e-9, 5.0, 800.0])
     expected = [800.0, -5 / np.expm1(-5.0), 1.0, 1.0, 1.0, 5 / np.expm1(5.0), 0.0]

@@ -1,0 +1,149 @@
+"""Time runs with py-pde: explicit Euler on the numba backend, checked and interruptible.
+
+Every run gets a :class:`~pollenpde.health.HealthTracker` (NaN, Inf or a
+negative density stop it with a message that names the likely cause) and an
+:class:`~pollenpde.trackers.InterruptTracker`: Ctrl-C (SIGINT) ends the run at
+its next frame, after that frame is stored, and raises :class:`RunInterrupted`,
+so that storage stays consistent and ``--resume`` continues exactly.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+
+from pde.trackers.interrupts import ConstantInterrupts
+
+from .health import HealthTracker
+from .trackers import InterruptTracker
+
+
+class RunInterrupted(Exception):
+    """A time run ended early by SIGINT; `time` is the last frame's time."""
+
+    def __init__(self, time: float):
+        super().__init__(f"interrupted at t = {time:g}")
+        self.time = time
+
+
+def frame_interrupts(interval: float, start=None):
+    """py-pde interrupts at the multiples of `interval`, after the frame `start` = (t, state).
+
+    Each tracker needs its own: the interrupts keep their state.
+
+    A resumed run keeps the schedule of the run it continues (frames fire
+    within half a time step of k × interval), so its frames are the same.
+    """
+    if start is None:
+        return interval
+    return ConstantInterrupts(interval, t_start=interval * (round(start[0] / interval) + 1))
+
+
+@contextlib.contextmanager
+def handle_sigint(tracker: InterruptTracker):
+    """Turn SIGINT into a request to `tracker` while the block runs (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def request(signum, frame):
+        tracker.requested = True
+
+    previous = signal.signal(signal.SIGINT, request)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _solve(eq, state, t_range, dt, trackers, interval, start, progress):
+    """eq.solve with the interrupt tracker last and SIGINT handled; (final, diagnostics)."""
+    stop = InterruptTracker(frame_interrupts(interval, start))
+    trackers = [*trackers, stop] + (["progress"] if progress else [])
+    with handle_sigint(stop):
+        final = eq.solve(
+            state, t_range=t_range, dt=dt, solver="euler", adaptive=False, backend="numba",
+            tracker=trackers,
+        )  # fmt: skip
+    if stop.stopped_at is not None:
+        raise RunInterrupted(stop.stopped_at)
+    controller = eq.diagnostics["controller"]
+    return final, {
+        "compilation": float(controller["profiler"].get("compilation", 0.0)),
+        "stepping": float(controller["profiler"]["solver"]),
+        "steps": int(eq.diagnostics["solver"]["steps"]),
+        "t_final": float(controller["t_final"]),
+    }
+
+
+def simulate_actin(params, trackers=(), *, progress: bool = True, start=None):
+    """Run the actin model (SI eq. 18) from its initial state or from `start`.
+
+    Args:
+        params: The :class:`~pollenpde.actin.ActinParameters` (dt, t_end, interval).
+        trackers: Extra py-pde trackers (e.g. a
+            :class:`~pollenpde.trackers.NetworkTracker` and a storage tracker).
+        progress: Whether to show a progress bar.
+        start: (t, state) to continue from (a resumed run), or None for the
+            SI's initial state at t = 0.
+
+    Returns:
+        (final state, info) with the seconds spent compiling (``"compilation"``)
+        and stepping (``"stepping"``), the number of steps and the final time.
+
+    Raises:
+        RunInterrupted: after SIGINT, at the next frame (every `interval`).
+        UnstableRunError: if the state turns NaN, infinite or negative.
+    """
+    t_start, state = (0.0, params.make_initial_state()) if start is None else start
+    health = HealthTracker(
+        frame_interrupts(params.interval, start), dt=params.dt, stable_dt=params.stable_time_step()
+    )
+    return _solve(
+        params.make_pde(), state, (t_start, params.t_end), params.dt, [health, *trackers],
+        params.interval, start, progress,
+    )  # fmt: skip
+
+
+#: The likely cause of a negative vesicle density within the stable time step.
+OVERDRAWN = (
+    "the prescribed secretion takes more vesicles than the supply brings; raise "
+    "inflow_density or the diffusivity, or use secretion = 'first-order'"
+)
+
+
+def simulate_vesicles(model, trackers=(), *, tolerance=1e-9, progress=True, start=None, dt=None):
+    """Step the vesicle density towards the steady state with py-pde.
+
+    Explicit Euler with ``time_step_fraction`` × the stability limit (or `dt`)
+    from a tube filled at ρ_s (or from `start` = (t, state) of a resumed run),
+    until the parameters' ``t_end`` or until py-pde's SteadyStateTracker finds
+    the state steady: |dρ/dt| ≤ tolerance (1 + ρ) everywhere (per second),
+    evaluated with the model's right-hand side at every frame, so that a
+    resumed run stops where the uninterrupted one does. The default tube
+    reaches that after about 3400 s (2-D) or 17 000 s (3-D).
+
+    Returns:
+        (final state, info) with the seconds spent compiling and stepping, the
+        number of steps and the final time.
+
+    Raises:
+        RunInterrupted: after SIGINT, at the next frame (every ``interval`` s).
+        UnstableRunError: if the density turns NaN, infinite or negative.
+    """
+    from pde.trackers import SteadyStateTracker
+
+    params = model.params
+    stable = model.stable_time_step()
+    dt = params.time_step_fraction * stable if dt is None else dt
+    t_start, state = (0.0, model.initial_state()) if start is None else start
+    rate = model.make_pde_rhs(state, backend="numpy")
+    steady = SteadyStateTracker(frame_interrupts(params.interval, start), atol=tolerance,
+                                rtol=tolerance, evolution_rate=rate)  # fmt: skip
+    health = HealthTracker(frame_interrupts(params.interval, start), dt=dt, stable_dt=stable,
+                           otherwise=OVERDRAWN)  # fmt: skip
+    return _solve(
+        model, state, (t_start, params.t_end), dt, [health, *trackers, steady],
+        params.interval, start, progress,
+    )  # fmt: skip

@@ -1,0 +1,164 @@
+"""Tests of time runs: the health check, Ctrl-C and resuming (pollenpde.simulation)."""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pde
+import pytest
+
+from pollenpde import cli, simulation
+from pollenpde.actin import ActinParameters
+from pollenpde.health import HealthTracker, UnstableRunError
+from pollenpde.simulation import simulate_actin, simulate_vesicles
+from pollenpde.trackers import InterruptTracker
+from pollenpde.vesicles import build_vesicle_model
+
+SMALL_ACTIN = "[actin]\nnum_x = 16\nnum_theta = 18\ndt = 0.02\nt_end = {t_end}\n"
+SMALL_VESICLES = "[vesicles]\nspacing = 0.5\ninterval = 100.0\n"
+
+
+@pytest.mark.parametrize(
+    "value, problem", [(np.nan, "NaN"), (np.inf, "infinite"), (-1.0, "negative density")]
+)
+def test_health_tracker_names_time_step_and_cause(value, problem):
+    grid = pde.UnitGrid([4])
+    field = pde.ScalarField(grid, [1.0, 2.0, value, 1.0])
+    above = HealthTracker(dt=0.04, stable_dt=0.02)
+    with pytest.raises(UnstableRunError, match=problem) as error:
+        above.handle(field, 3.5)
+    message = str(error.value)
+    assert "t = 3.5" in message and "step 88" in message
+    assert "dt = 0.04 is above the stability limit 0.02" in message
+    within = HealthTracker(dt=0.01, stable_dt=0.02)
+    with pytest.raises(UnstableRunError, match="within the stability limit .* stiff reaction"):
+        within.handle(field, 3.5)
+    within.handle(pde.ScalarField(grid, 1.0), 3.6)  # a healthy state passes
+
+
+def test_unstable_time_step_stops_the_run():
+    model = build_vesicle_model(spacing=0.5)
+    with pytest.raises(UnstableRunError, match="above the stability limit"):
+        simulate_vesicles(model, dt=3 * model.stable_time_step(), progress=False)
+
+
+def test_stiff_reactions_are_named():
+    """dt within the diffusion limit, but γ dt = 4: the reaction term overshoots."""
+    params = ActinParameters(num_x=16, num_theta=18, gamma=200.0, dt=0.02, t_end=2.0,
+                             interval=0.1)  # fmt: skip
+    assert params.dt < params.stable_time_step()
+    with pytest.raises(UnstableRunError, match="stiff reaction terms"):
+        simulate_actin(params, progress=False)
+
+
+def test_no_diffusion_has_no_stability_limit():
+    assert ActinParameters(mu1=0.0, mu2=0.0).stable_time_step() == math.inf
+
+
+class SignalAt(InterruptTracker):
+    """Sends SIGINT to this process at a given time, as Ctrl-C would."""
+
+    at = 0.0
+
+    def handle(self, field, t):
+        if t >= self.at and not self.requested:
+            os.kill(os.getpid(), signal.SIGINT)
+        super().handle(field, t)
+
+
+def _frames(path):
+    storage = pde.FileStorage(str(path), write_mode="read_only")
+    try:
+        return np.array(storage.times), np.array(storage.data)
+    finally:
+        storage.close()
+
+
+@pytest.mark.parametrize(
+    "job, text, at, interval, name",
+    [("actin", SMALL_ACTIN.format(t_end=40.0), 21.0, 2.0, "actin.h5"),
+     ("vesicles", SMALL_VESICLES, 700.0, 100.0, "vesicles.h5")],
+)  # fmt: skip
+def test_sigint_stops_at_a_frame_and_resume_matches(tmp_path, monkeypatch, capsys, job, text,
+                                                    at, interval, name):  # fmt: skip
+    config = tmp_path / "run.toml"
+    config.write_text(text)
+    cut, whole = tmp_path / "cut", tmp_path / "whole"
+    command = [job, "--config", str(config)]
+    monkeypatch.setattr(simulation, "InterruptTracker", type("At", (SignalAt,), {"at": at}))
+    assert cli.main([*command, "--out", str(cut)]) == 130
+    err = capsys.readouterr().err
+    assert "interrupted at t = " in err and f"--out {cut}" in err and "--resume" in err
+    assert not (cut / "summary.json").exists()  # no result is reported
+    times, _ = _frames(cut / name)
+    assert at <= times[-1] <= at + interval  # stopped at the next frame, which is stored
+    monkeypatch.undo()
+    assert cli.main([*command, "--out", str(cut), "--resume"]) == 0
+    assert cli.main([*command, "--out", str(whole)]) == 0
+    resumed, reference = _frames(cut / name), _frames(whole / name)
+    np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)  # the same frames ...
+    np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)  # ... equal
+
+
+@pytest.mark.slow
+def test_real_sigint_exits_130_and_resumes(tmp_path):
+    config = tmp_path / "long.toml"
+    config.write_text(SMALL_ACTIN.format(t_end=3000.0))
+    out, whole = tmp_path / "cut", tmp_path / "whole"
+    command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
+    process = subprocess.Popen([*command, "--out", str(out)], stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True)  # fmt: skip
+    storage, deadline, size = out / "actin.h5", time.monotonic() + 120, None
+    while time.monotonic() < deadline and process.poll() is None:
+        if storage.is_file():
+            size = size or storage.stat().st_size
+            if storage.stat().st_size > size + 20_000:  # some frames are stored
+                break
+        time.sleep(0.02)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert "continue with: pollenpde actin" in err and "--resume" in err
+    stopped, _ = _frames(storage)
+    assert 1 < len(stopped) < 1501
+    assert cli.main(["actin", "--config", str(config), "--out", str(out), "--resume"]) == 0
+    assert cli.main(["actin", "--config", str(config), "--out", str(whole)]) == 0
+    resumed, reference = _frames(storage), _frames(whole / "actin.h5")
+    assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 2, ..., 3000 once each
+    np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)
+
+
+@pytest.mark.slow
+def test_resume_after_a_killed_run(tmp_path):
+    config = tmp_path / "long.toml"
+    config.write_text(SMALL_ACTIN.format(t_end=6000.0))
+    killed, whole = tmp_path / "killed", tmp_path / "whole"
+    command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
+    process = subprocess.Popen(
+        [*command, "--out", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    storage, deadline, start_size = killed / "actin.h5", time.monotonic() + 120, None
+    # wait until the file has grown by some frames; os.stat does not open the file
+    while time.monotonic() < deadline and process.poll() is None:
+        if not storage.is_file():
+            start_size = None
+        elif start_size is None:
+            start_size = storage.stat().st_size
+        elif storage.stat().st_size > start_size + 20_000:
+            break
+        time.sleep(0.02)
+    process.kill()
+    process.wait()
+    before = len(_frames(storage)[0])
+    assert 1 <= before < 3001, "the run must be killed part-way"
+
+    assert cli.main([*command[3:], "--out", str(killed), "--resume"]) == 0
+    assert cli.main([*command[3:], "--out", str(whole)]) == 0
+    resumed, reference = _frames(storage), _frames(whole / "actin.h5")
+    assert len(resumed[0]) == len(reference[0]) == 3001  # t = 0, 2, ..., 6000 once each
+    np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)
+    np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)
