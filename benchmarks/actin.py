@@ -49,7 +49,7 @@ def numpy_fft_rhs(eq, state):
     grid = state.grid
     num_x, num_theta = grid.shape
     dx, dtheta = grid.discretization
-    x, theta = grid.axes_coords
+    _x, _theta = grid.axes_coords
     offsets_x = np.arange(-(num_x - 1), num_x) * dx  # x − x′ for the linear part
     kernel = actin.spatial_kernel(offsets_x, eq.kernel_width)[:, None] * actin.angular_kernel(
         (np.arange(num_theta) * dtheta)[None, :], eq.kernel_strength, eq.window

@@ -18,9 +18,11 @@ def best_of(func, repeat=5):
 def main():
     rows = []
     for points in (201, 801, 3201):
-        base = best_of(lambda: solve_wall_shape(num_points=points))
+        base = best_of(lambda points=points: solve_wall_shape(num_points=points))
         rows.append((f"wall shape, shooting, {points} pts", base, 1.0))
-        time = best_of(lambda: solve_wall_shape(num_points=points, method="iteration"))
+        time = best_of(
+            lambda points=points: solve_wall_shape(num_points=points, method="iteration")
+        )
         rows.append((f"wall shape, iteration, {points} pts", time, time / base))
     base = best_of(lambda: fringe_front("linear", 5.65))
     rows.append(("fringe front, linear, 401 pts", base, 1.0))

@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 from pollenpde.simulation import simulate_vesicles
-from pollenpde.vesicles import balance, build_vesicle_model
+from pollenpde.vesicles import build_vesicle_model
 
 MODEL_TIME_TO_STEADY = 3400.0  # s, measured at 0.2 and 0.1 µm
 

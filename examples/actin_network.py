@@ -1,4 +1,5 @@
-"""The actin network forming the fringe (SI Fig. 1), with a live plot.
+"""The actin network forming the fringe (SI Fig. 1), with a live plot
+==================================================================
 
 Runs the actin model with the default parameters, records ∫∫N and Θ̄(x) with
 a NetworkTracker, updates `actin_live.png` while it runs (set show=True for a
@@ -19,7 +20,6 @@ fringe = history.fringe
 x = final.grid.axes_coords[0]
 line = fit_orientation_line(x, history.orientation[fringe.index])
 print(f"t_i = {fringe.time:g} ({fringe.steps(params.dt)} steps)")
-print(
-    f"slope · L/π = {line.slope * params.length / np.pi:.2f} (eq. 22: -1), R² = {line.r_squared:.2f}"
-)
+slope = line.slope * params.length / np.pi
+print(f"slope · L/π = {slope:.2f} (eq. 22: -1), R² = {line.r_squared:.2f}")
 print(f"compiled in {timing['compilation']:.1f} s, stepped in {timing['stepping']:.1f} s")

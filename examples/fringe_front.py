@@ -1,4 +1,5 @@
-"""The inverted cone of the clear zone (main Fig. 2C with its inset).
+"""The inverted cone of the clear zone (main Fig. 2C with its inset)
+=================================================================
 
 Computes the fringe front for the linear orientation profile of SI eq. 22 and
 for a sigmoid one, with the capillary tail of the SI's L_c = 1.5 µm.

@@ -1,4 +1,5 @@
-"""Growth arrest (SI Fig. 2): no secretion, the fringe keeps its shape.
+"""Growth arrest (SI Fig. 2): no secretion, the fringe keeps its shape
+===================================================================
 
 Compares the steady vesicle pattern of normal growth with that of a tube
 whose growth and secretion stopped (R = 0), as Vidali et al. did with actin

@@ -1,4 +1,5 @@
-"""Vesicle flow in the tip (main Fig. 4), stepped in time with a live plot.
+"""Vesicle flow in the tip (main Fig. 4), stepped in time with a live plot
+=======================================================================
 
 Builds the 2-D section of the default tube, steps the density from a tube
 filled at the inflow density until it is steady while `vesicle_flow_live.png` is redrawn (set
@@ -7,8 +8,8 @@ show=True for a window), and compares with the direct steady state.
 
 import numpy as np
 
-from pollenpde.trackers import TubeTracker
 from pollenpde.simulation import simulate_vesicles
+from pollenpde.trackers import TubeTracker
 from pollenpde.vesicles import balance, build_vesicle_model
 
 model = build_vesicle_model(geometry="cartesian", spacing=0.3, diffusivity=0.25, motor_speed=0.8)

@@ -1,4 +1,5 @@
-"""Shape of the pollen-tube tip and where the wall grows (main Figs. 2A, 2B).
+"""Shape of the pollen-tube tip and where the wall grows (main Figs. 2A, 2B)
+=========================================================================
 
 Solves the dome for the default flow-coupling profile, checks the two solution
 methods against each other and draws the outline and the deposition rate R(s),

@@ -92,7 +92,7 @@ def wrap_angle(angle):
 
 
 def angular_kernel(delta, strength: float = KERNEL_STRENGTH, window=(0.0, np.pi / 2)):
-    """K2(Δ) = strength for w_lo ≤ |Δ| < w_hi (Δ wrapped to (−π, π]), else 0."""
+    """K2(Δ) = strength for w_lo ≤ ∣Δ∣ < w_hi (Δ wrapped to (−π, π]), else 0."""
     magnitude = np.abs(wrap_angle(delta))
     low, high = window
     # grid offsets that sit on an edge up to round-off follow the edge rule
@@ -311,7 +311,7 @@ class ActinNetworkPDE(PDEBase):
             raise ValueError('the actin state must be a FieldCollection of fields "N" and "F"')
         _check_grid(state.grid)
 
-    def evolution_rate(self, state: FieldCollection, t: float = 0) -> FieldCollection:
+    def evolution_rate(self, state: FieldCollection, t: float = 0) -> FieldCollection:  # type: ignore[override]
         """Right-hand side of SI eq. 18 with numpy (the readable reference)."""
         self._check_state(state)
         kernel = self.kernel(state.grid)
@@ -417,7 +417,7 @@ def mean_orientation(state, grid=None) -> np.ndarray:
 
 
 def nematic_order(state, grid=None) -> float:
-    r"""Nematic order |⟨e^{2iΘ}⟩| of the network, weighted by N (0 to 1)."""
+    r"""Nematic order ∣⟨e^{2iΘ}⟩∣ of the network, weighted by N (0 to 1)."""
     grid = state.grid if grid is None else grid
     network = _network_data(state)
     theta = grid.axes_coords[1]
@@ -515,7 +515,7 @@ class FringeTime:
 
     def steps(self, dt: float) -> int:
         """t_i in units of the time step Δt (the SI quotes t_i = 10000 Δt)."""
-        return int(round(self.time / check_positive("dt", dt)))
+        return round(self.time / check_positive("dt", dt))
 
 
 def detect_fringe_time(times, network_total) -> FringeTime:
@@ -559,24 +559,39 @@ class ActinParameters:
     """
 
     beta1: float = parameter(
-        SI_RATES[0], "Association rate β1 of free filaments with free ones",
-        unit="1/time", source="SI", low=0.0,
+        SI_RATES[0],
+        "Association rate β1 of free filaments with free ones",
+        unit="1/time",
+        source="SI",
+        low=0.0,
     )
     beta2: float = parameter(
-        SI_RATES[1], "Association rate β2 of free filaments with the network",
-        unit="1/time", source="SI", low=0.0,
+        SI_RATES[1],
+        "Association rate β2 of free filaments with the network",
+        unit="1/time",
+        source="SI",
+        low=0.0,
     )
     gamma: float = parameter(
-        SI_RATES[2], "Dissociation rate γ of network filaments", unit="1/time", source="SI",
+        SI_RATES[2],
+        "Dissociation rate γ of network filaments",
+        unit="1/time",
+        source="SI",
         low=0.0,
     )
     mu1: float = parameter(
-        SI_RATES[3], "Rotational diffusivity μ1 of free filaments", unit="rad²/time",
-        source="SI", low=0.0,
+        SI_RATES[3],
+        "Rotational diffusivity μ1 of free filaments",
+        unit="rad²/time",
+        source="SI",
+        low=0.0,
     )
     mu2: float = parameter(
-        SI_RATES[4], "Translational diffusivity μ2 of free filaments along x",
-        unit="length²/time", source="SI", low=0.0,
+        SI_RATES[4],
+        "Translational diffusivity μ2 of free filaments along x",
+        unit="length²/time",
+        source="SI",
+        low=0.0,
     )
     kernel_width: float = positive(
         KERNEL_WIDTH, "Width w of K1(x) = exp(−(x/w)²)", unit="length", source="SI"
@@ -585,15 +600,25 @@ class ActinParameters:
         KERNEL_STRENGTH, "Value k2 of K2 on its window", source="SI", low=0.0
     )
     window_low: float = parameter(
-        0.0, "Lower bound w_lo of |Θ − Θ′| where K2 = k2", unit="rad",
-        source="reading of the garbled SI eq. 20", low=0.0, high=math.pi,
+        0.0,
+        "Lower bound w_lo of |Θ − Θ′| where K2 = k2",
+        unit="rad",
+        source="reading of the garbled SI eq. 20",
+        low=0.0,
+        high=math.pi,
     )
     window_high: float = parameter(
-        math.pi / 2, "Upper bound w_hi of |Θ − Θ′| where K2 = k2", unit="rad",
-        source="reading of the garbled SI eq. 20", low=0.0, high=math.pi,
+        math.pi / 2,
+        "Upper bound w_hi of |Θ − Θ′| where K2 = k2",
+        unit="rad",
+        source="reading of the garbled SI eq. 20",
+        low=0.0,
+        high=math.pi,
     )
     length: float = positive(
-        40.0, "Distance L from the axis to the cortex", unit="length",
+        40.0,
+        "Distance L from the axis to the cortex",
+        unit="length",
         source="choice: see docs/model.md, part 2",
     )
     num_x: int = parameter(40, "Cells along x", unit="cells", source="choice", low=3)
@@ -604,7 +629,9 @@ class ActinParameters:
         0.05, "Mean ξ̄ of the uniform noise of the initial state", unit="–", source="choice"
     )
     dt: float = positive(
-        0.01, "Explicit Euler time step Δt", unit="time",
+        0.01,
+        "Explicit Euler time step Δt",
+        unit="time",
         source="choice: below the stability limit 0.022 of the default grid",
     )
     t_end: float = positive(600.0, "Duration of the run", unit="time", source="choice")

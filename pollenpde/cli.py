@@ -32,17 +32,19 @@ def _add_job(commands, job) -> None:
     """The subcommand of one registered job."""
     sub = commands.add_parser(job.name, help=job.help)
     default = OUTPUT if job.name == "reproduce" else OUTPUT / job.name
-    sub.add_argument("--out", type=Path, default=default,
-                     help=f"folder for figures and summary.json (default: ./{default}/)")  # fmt: skip
-    sub.add_argument("--config", type=Path, help="TOML file of parameters (pollenpde config --dump)")
+    help_out = f"folder for figures and summary.json (default: ./{default}/)"
+    sub.add_argument("--out", type=Path, default=default, help=help_out)
+    sub.add_argument(
+        "--config", type=Path, help="TOML file of parameters (pollenpde config --dump)"
+    )
     for option in job.options:
         if option.boolean:
             sub.add_argument(option.flag, action="store_const", const=True, help=option.help)
         else:
             sub.add_argument(option.flag, choices=option.choices, help=option.help)
     if job.resumable:
-        sub.add_argument("--resume", action="store_true",
-                         help="continue an interrupted time run from its storage file in --out")  # fmt: skip
+        help_resume = "continue an interrupted time run from its storage file in --out"
+        sub.add_argument("--resume", action="store_true", help=help_resume)
     sub.set_defaults(job=job)
 
 
@@ -73,9 +75,11 @@ def build_parser() -> argparse.ArgumentParser:
     where = sub.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2, help="workers of a local cluster")
     where.add_argument("--scheduler", help="address of an existing Dask scheduler")
-    sub.add_argument("--out", type=Path, default=OUTPUT / "sweep",
-                     help=f"folder for the points, results.csv and plots (default: ./{OUTPUT / 'sweep'}/)")  # fmt: skip
-    sub.add_argument("--config", type=Path, help="base configuration (TOML); the spec's [base] wins")
+    help_out = f"folder for the points, results.csv and plots (default: ./{OUTPUT / 'sweep'}/)"
+    sub.add_argument("--out", type=Path, default=OUTPUT / "sweep", help=help_out)
+    sub.add_argument(
+        "--config", type=Path, help="base configuration (TOML); the spec's [base] wins"
+    )
     sub.set_defaults(direct=_run_sweep)
 
     sub = commands.add_parser("config", help="print the configuration with units and sources")

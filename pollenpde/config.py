@@ -141,6 +141,8 @@ def dump_config(config: Config | None = None) -> str:
         for item in describe(cls):
             spec = item.spec
             lines.append(f"# {spec.doc} [{spec.unit}] ({item.allowed}); {spec.source}")
-            lines.append(f"{item.name} = {_toml_value(getattr(getattr(config, section), item.name))}")
+            lines.append(
+                f"{item.name} = {_toml_value(getattr(getattr(config, section), item.name))}"
+            )
         lines.append("")
     return "\n".join(lines)

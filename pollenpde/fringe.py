@@ -112,19 +112,27 @@ class FringeParameters:
     """Parameters of the fringe front (part 3); see :mod:`pollenpde.parameters`."""
 
     length: float = positive(
-        DEFAULT_RADIUS, "Half-width L of the fringe, axis to cortex", unit="µm",
+        DEFAULT_RADIUS,
+        "Half-width L of the fringe, axis to cortex",
+        unit="µm",
         source="choice: the default tube radius",
     )
     orientation: str = parameter(
-        "linear", "Filament orientation Θ(x) across the fringe", source="SI eq. 22",
+        "linear",
+        "Filament orientation Θ(x) across the fringe",
+        source="SI eq. 22",
         choices=ORIENTATIONS,
     )
     sigmoid_width: float = positive(
         0.565, "Width w of the sigmoid turn", unit="µm", source="choice: L/10"
     )
     speed_ratio: float = parameter(
-        1.0, "ρ = v_p / v_MF, tube speed over polymerisation speed",
-        source="SI (the tail advances with the tube)", low=0.0, low_open=True, high=1.0,
+        1.0,
+        "ρ = v_p / v_MF, tube speed over polymerisation speed",
+        source="SI (the tail advances with the tube)",
+        low=0.0,
+        low_open=True,
+        high=1.0,
     )
     capillary_length: float = positive(
         CAPILLARY_LENGTH, "Capillary length L_c of the tail, < L", unit="µm", source="SI"
@@ -234,9 +242,9 @@ class FringeFront:
         return float(-self.y[0])
 
     def __call__(self, x):
-        """Front position y in µm at distance |x| ≤ L from the axis (µm).
+        """Front position y in µm at distance ∣x∣ ≤ L from the axis (µm).
 
-        The capillary circle exactly for |x| ≤ x_join; beyond, a cubic Hermite
+        The capillary circle exactly for ∣x∣ ≤ x_join; beyond, a cubic Hermite
         interpolant of the points and their exact slopes (error of order h⁴
         for point spacing h).
         """
@@ -399,6 +407,6 @@ def front_summary(params: FringeParameters, main: FringeFront, others: dict) -> 
         "surface_tension": tension,
         "surface_tension_si": SI_SURFACE_TENSION,
     }
-    units = {key: "µm" for key in values}
+    units = dict.fromkeys(values, "µm")
     units.update(surface_tension="J/m²", surface_tension_si="J/m² (order of magnitude)")
     return values, units

@@ -3,7 +3,7 @@ r"""The tube interior on a grid: wall outline, fringe front and regions.
 Part 4 of the model (reconstructed, see README) needs the inside of the tube
 tip: the dome of part 1 (:mod:`pollenpde.wall`) on top of a straight shank of
 radius a, from the tip (y = 0) back to the shank cut (y = −ℓ). Inside it, the
-fringe front of part 3 (:mod:`pollenpde.fringe`), y_f(x) = y_F + f(|x|),
+fringe front of part 3 (:mod:`pollenpde.fringe`), y_f(x) = y_F + f(∣x∣),
 meets the wall at the distance d_F behind the tip, y_F = −d_F, where the wall
 radius is the fringe half-width L. It splits the interior into
 
@@ -30,10 +30,11 @@ from dataclasses import dataclass
 
 import numpy as np
 from pde import CartesianGrid, CylindricalSymGrid
+from pde.grids.base import GridBase
 
 from ._validation import check_choice, check_positive
-from .parameters import check_memory
 from .fringe import FringeFront
+from .parameters import check_memory
 from .wall import WallShape
 
 GEOMETRIES = ("cartesian", "axisymmetric")
@@ -81,7 +82,7 @@ class Raster:
         domain_mask: Boolean array of the grid's shape, True inside the wall.
         regions: Boolean arrays ``"clear_zone"``, ``"fringe"``, ``"shank"``
             (disjoint, together the domain).
-        height: Height above the front, y − y_f(|x|), at the cell centres (µm).
+        height: Height above the front, y − y_f(∣x∣), at the cell centres (µm).
         cell_volume: Volume of each domain cell in µm³ (µm² per µm of depth
             on a Cartesian grid), in domain order.
         interior: Faces between two domain cells.
@@ -94,7 +95,7 @@ class Raster:
         cut: Faces on the shank cut y = −ℓ.
     """
 
-    grid: object
+    grid: GridBase
     domain_mask: np.ndarray
     regions: dict
     height: np.ndarray
@@ -123,8 +124,9 @@ class Raster:
 
 #: Cells across the tube radius that a grid must have at least.
 MIN_CELLS_PER_RADIUS = 4
-#: Bytes per domain cell of a vesicle model: masks, faces, the sparse operator
-#: and the fill-in of the direct solve (measured: about 1.3 kB at 0.1 µm).
+#: Bytes per grid cell of a vesicle model: masks, faces, the sparse operator and
+#: the fill-in of the direct solve (measured as the peak RSS of building and
+#: solving the default tube: 1.8 kB at 0.2 and 0.1 µm, 2.0 kB at 0.05 µm).
 BYTES_PER_CELL = 2000
 
 
@@ -215,12 +217,12 @@ class TubeGeometry:
         return np.where(axial > 0, np.nan, dome)
 
     def front_position(self, lateral) -> np.ndarray:
-        """y_f(|x|) = −d_F + f(|x|), continued flat beyond the half-width L (µm)."""
+        """y_f(∣x∣) = −d_F + f(∣x∣), continued flat beyond the half-width L (µm)."""
         distance = np.minimum(np.abs(lateral), self.front.length)
         return -self.fringe_distance + self.front(distance)
 
     def height_above_front(self, lateral, axial) -> np.ndarray:
-        """y − y_f(|x|): positive in the clear zone, negative below the front (µm)."""
+        """y − y_f(∣x∣): positive in the clear zone, negative below the front (µm)."""
         return np.asarray(axial) - self.front_position(lateral)
 
     def make_grid(self, geometry: str, spacing: float):

@@ -15,7 +15,6 @@ from __future__ import annotations
 import numpy as np
 from pde.trackers import ConsistencyTracker
 
-
 #: The likely cause of a broken state when the time step is within its limit.
 STIFF = "stiff reaction terms, which outgrow the time step; reduce dt or the rates"
 

@@ -11,6 +11,7 @@ command-line options that set keys of its configuration, and its run function.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import sys
@@ -22,7 +23,7 @@ import numpy as np
 
 from . import actin, fringe, plotting, vesicles, wall
 from .runs import ActinRun, FringeRun, ReproduceRun, RunDefinition, VesicleRun, WallRun
-from .storage import check_resume, read_run, start_time_run
+from .storage import RunFileError, check_resume, read_run, start_time_run
 
 
 @dataclasses.dataclass
@@ -97,7 +98,9 @@ def run_fringe(run: FringeRun, out: Path, resume: bool = False) -> JobResult:
     other_name = "sigmoid" if run.fringe.orientation == "linear" else "linear"
     other = run.make_front(other_name)
     values, units = fringe.front_summary(run.fringe, main, {other_name: other})
-    values["orientation"] = run.fringe.orientation if run.orientation is None else run.orientation.source
+    values["orientation"] = (
+        run.fringe.orientation if run.orientation is None else run.orientation.source
+    )
     figures = [
         plotting.save_figure(
             out / "fringe_front.png", plotting.plot_fringe_front, main,
@@ -112,11 +115,11 @@ def actin_figures(params, history, storage, out: Path) -> list[str]:
     fringe_time = history.fringe
     x = storage[0].grid.axes_coords[0]
     theta = history.orientation[fringe_time.index]
-    fits = [("line", actin.fit_orientation_line(x, theta))]
-    try:
+    fits: list[tuple[str, actin.LineFit | actin.SigmoidFit]] = [
+        ("line", actin.fit_orientation_line(x, theta))
+    ]
+    with contextlib.suppress(RuntimeError):  # curve_fit found no optimum: no sigmoid
         fits.append(("sigmoid", actin.fit_orientation_sigmoid(x, theta)))
-    except RuntimeError:  # curve_fit found no optimum
-        pass
     labelled = [(f"{name}, R² = {fit.r_squared:.3f}", fit) for name, fit in fits]
     early = int(np.searchsorted(history.times, fringe_time.transient_end))
     save = plotting.save_figure
@@ -153,8 +156,10 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
     values, units = actin.run_summary(params, history, stored)
     figures = actin_figures(params, history, stored, out)
     values.update({f"time_{key}": value for key, value in timing.items()}, storage=path.name)
-    units.update(time_compilation="s", time_stepping="s", time_steps="Δt", time_t_final="model time")
-    x = stored[0].grid.axes_coords[0]
+    units.update(
+        time_compilation="s", time_stepping="s", time_steps="Δt", time_t_final="model time"
+    )
+    x = stored[0].grid.axes_coords[0]  # type: ignore[union-attr]
     profile = (x, params.length, history.orientation[history.fringe.index])
     return JobResult("actin network (part 2)", values, units, figures, {"orientation": profile})
 
@@ -219,7 +224,7 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
         result = JobResult("actin network (part 2, replayed)", values, units, figures)
         if movie is not None:
             plotting.write_actin_movie(storage, history, movie)
-    else:
+    elif isinstance(definition, VesicleRun):
         model = definition.make_model()
         history = _history(TubeTracker(model), storage)
         title = f"t = {storage.times[-1]:g} s"
@@ -228,10 +233,14 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
             plotting.save_figure(out / "vesicles_budget.png", plotting.plot_budget,
                                  history.times, history.data),
         ]  # fmt: skip
-        values = vesicles.balance(model, storage[-1])
+        values = vesicles.balance(model, storage[-1])  # type: ignore[arg-type]
         result = JobResult("vesicle run (replayed, last frame)", values, {}, figures)
         if movie is not None:
             plotting.write_vesicle_movie(model, storage, movie)
+    else:
+        raise RunFileError(
+            f"{path} holds a {definition.job} run; replay reads actin and vesicle runs"
+        )
     if movie is not None:
         print(f"movie written to {movie}")
     result.values["fingerprint"] = definition.fingerprint()
@@ -244,9 +253,10 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
 
     first = run.parts()
     if resume:  # refuse another definition before anything is computed
-        check_resume(out / "actin.h5", first["actin"])
-        if not run.reproduce.actin_orientation:
-            check_resume(out / "vesicles.h5", first["vesicles"])
+        checked = ["actin"] if run.reproduce.actin_orientation else ["actin", "vesicles"]
+        for name in checked:
+            if (out / f"{name}.h5").is_file():
+                check_resume(out / f"{name}.h5", first[name])
     results = {
         "wall": JOBS["wall"].run(first["wall"], out, resume),
         "actin": JOBS["actin"].run(first["actin"], out, resume),
@@ -254,7 +264,7 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
     later = run.parts(results["actin"].data["orientation"])
     for name in ("fringe", "vesicles"):
         results[name] = JOBS[name].run(later[name], out, resume)
-    values = {name: dict(part.values, units=part.units) for name, part in results.items()}
+    values: dict = {name: dict(part.values, units=part.units) for name, part in results.items()}
     values["orientation_source"] = "actin run" if run.reproduce.actin_orientation else "eq. 22"
     figures = [name for part in results.values() for name in part.figures]
     write_summary(out, values, {}, figures, run)
@@ -262,7 +272,7 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
     for part in results.values():
         print_table(part.title, part.values, part.units)
     print(f"summary.json and report.md written to {out}")
-    return JobResult("pollenpde reproduce", values, {}, figures + ["report.md"])
+    return JobResult("pollenpde reproduce", values, {}, [*figures, "report.md"])
 
 
 @dataclasses.dataclass(frozen=True)

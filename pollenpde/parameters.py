@@ -150,7 +150,9 @@ def describe(cls) -> list[Described]:
     """The parameters of a parameter class with their metadata, in field order."""
     hints = typing.get_type_hints(cls)
     return [
-        Described(field.name, field.default, _kind(hints[field.name])[0], field.metadata[METADATA_KEY])
+        Described(
+            field.name, field.default, _kind(hints[field.name])[0], field.metadata[METADATA_KEY]
+        )
         for field in dataclasses.fields(cls)
         if METADATA_KEY in field.metadata
     ]

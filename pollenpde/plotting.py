@@ -317,7 +317,7 @@ def save_actin_states(path, storage, times, indices) -> str:
     return path.name
 
 
-def write_movie(views, path, size, fps: float = 10):
+def write_movie(views, path, size, fps: int = 10):
     """Draw each view (an object with ``plot(fig=...)``) on one figure, as an animated GIF."""
     import matplotlib.pyplot as plt
     from matplotlib.animation import PillowWriter
@@ -336,7 +336,7 @@ def write_movie(views, path, size, fps: float = 10):
     return path
 
 
-def write_actin_movie(storage, history, path, fps: float = 10):
+def write_actin_movie(storage, history, path, fps: int = 10):
     """The stored frames of an actin run as a GIF (N(x, Θ), Θ̄(x), ∫∫N(t)).
 
     Args:
@@ -354,7 +354,7 @@ def write_actin_movie(storage, history, path, fps: float = 10):
     return write_movie(views, path, (14, 4), fps)
 
 
-def write_vesicle_movie(model, storage, path, fps: float = 10):
+def write_vesicle_movie(model, storage, path, fps: int = 10):
     """The stored frames of a vesicle run as a GIF."""
     from .trackers import TubeView
 

@@ -34,7 +34,8 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
         ("mean fusion rate R̄ (µm/min)", wall["mean_fusion_rate"], f"{SI_MEAN_FUSION_RATE:g}",
          relative(wall["mean_fusion_rate"], SI_MEAN_FUSION_RATE),
          "N_V V_ves / S_A with the SI's own numbers; the SI prints a value 1 % lower."),
-        ("dome area (µm²)", wall["dome_area"], f"{APEX_AREA:g}", relative(wall["dome_area"], APEX_AREA),
+        ("dome area (µm²)", wall["dome_area"], f"{APEX_AREA:g}",
+         relative(wall["dome_area"], APEX_AREA),
          "The default ν profile and tube radius are chosen to give the SI's apex area."),
         ("surface tension (J/m²)", fringe["surface_tension"], f"≈ {SI_SURFACE_TENSION:g}",
          relative(fringe["surface_tension"], SI_SURFACE_TENSION),
@@ -64,8 +65,9 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
          "growth arrest (without secretion the clear zone fills)."),
         ("delivered flux / secretion", ves["delivered_over_secretion"], "≫ 1 (qualitative)",
          "–",
-         f"Vesicles delivered across the front per vesicle secreted by the dome; "
-         f"{'above 1, so the streaming, not the secretion, sets the flux pattern, as the SI argues' if ves['delivered_over_secretion'] > 1 else 'not above 1, against the SI'}."),
+         "Vesicles delivered across the front per vesicle secreted by the dome; "
+         + ("above 1, so the streaming, not the secretion, sets the flux pattern, as the SI "
+            "argues." if ves["delivered_over_secretion"] > 1 else "not above 1, against the SI.")),
     ]  # fmt: skip
 
 

@@ -44,7 +44,8 @@ class ReproduceParameters:
     """Options of the whole-model job (``[reproduce]``)."""
 
     actin_orientation: bool = parameter(
-        False, "Feed the actin run's Θ̄(x) at t_i into the fringe front and the vesicle flow",
+        False,
+        "Feed the actin run's Θ̄(x) at t_i into the fringe front and the vesicle flow",
         source="choice (default: SI eq. 22)",
     )
 
@@ -88,7 +89,7 @@ class MeasuredOrientation:
         object.__setattr__(self, "angle", tuple(float(a) for a in angle))
 
     def __call__(self, distance):
-        """Θ in rad at distance |d| from the axis (µm)."""
+        """Θ in rad at distance ∣d∣ from the axis (µm)."""
         return np.interp(np.abs(distance), self.distance, self.angle)
 
 
@@ -120,13 +121,17 @@ class RunDefinition:
     def from_dict(cls, data: dict):
         """Rebuild a definition from :meth:`to_dict` (or a storage file's info)."""
         if data.get("job") != cls.job:
-            raise ValueError(f"a {cls.job} definition needs job = {cls.job!r}, got {data.get('job')!r}")
+            raise ValueError(
+                f"a {cls.job} definition needs job = {cls.job!r}, got {data.get('job')!r}"
+            )
         hints = typing.get_type_hints(cls)
         values = {}
         for field in dataclasses.fields(cls):  # type: ignore[arg-type]
             value = data.get(field.name)
             kind = [k for k in typing.get_args(hints[field.name]) if k is not type(None)]
-            values[field.name] = None if value is None else (kind or [hints[field.name]])[0](**value)
+            values[field.name] = (
+                None if value is None else (kind or [hints[field.name]])[0](**value)
+            )
         return cls(**values)
 
     def fingerprint(self) -> str:
@@ -249,11 +254,12 @@ class ReproduceRun(RunDefinition):
         """
         front = vesicle = None
         if self.reproduce.actin_orientation and actin_profile is not None:
-            front = measured_orientation(*actin_profile, self.fringe.length)
+            x, length, theta = actin_profile
+            front = measured_orientation(x, length, theta, self.fringe.length)
             half_width = TubeGeometry.fringe_half_width(
                 self.wall.make_shape(), self.vesicles.fringe_distance
             )
-            vesicle = measured_orientation(*actin_profile, half_width)
+            vesicle = measured_orientation(x, length, theta, half_width)
         return {
             "wall": WallRun(self.wall),
             "actin": ActinRun(self.actin),

@@ -119,7 +119,7 @@ def simulate_vesicles(model, trackers=(), *, tolerance=1e-9, progress=True, star
     Explicit Euler with ``time_step_fraction`` × the stability limit (or `dt`)
     from a tube filled at ρ_s (or from `start` = (t, state) of a resumed run),
     until the parameters' ``t_end`` or until py-pde's SteadyStateTracker finds
-    the state steady: |dρ/dt| ≤ tolerance (1 + ρ) everywhere (per second),
+    the state steady: ∣dρ/dt∣ ≤ tolerance (1 + ρ) everywhere (per second),
     evaluated with the model's right-hand side at every frame, so that a
     resumed run stops where the uninterrupted one does. The default tube
     reaches that after about 3400 s (2-D) or 17 000 s (3-D).

@@ -25,6 +25,7 @@ import os
 import shutil
 import tempfile
 from pathlib import Path
+from typing import Literal
 
 from pde import FileStorage, MemoryStorage
 
@@ -55,7 +56,9 @@ class RunStorage(FileStorage):
     first.
     """
 
-    def __init__(self, path: str | Path, definition: RunDefinition, write_mode: str):
+    def __init__(
+        self, path: str | Path, definition: RunDefinition, write_mode: Literal["truncate", "append"]
+    ):
         super().__init__(
             str(path), info=run_info(definition), write_mode=write_mode, keep_opened=False
         )
@@ -112,17 +115,16 @@ def read_run(path: str | Path) -> tuple[RunDefinition, MemoryStorage]:
         with frame_lock(path, exclusive=False):
             shutil.copyfile(path, copy)
         try:
-            stored = FileStorage(str(copy), write_mode="read_only")
+            stored = FileStorage(str(copy), write_mode="readonly")
         except OSError as err:
             raise RunFileError(f"{path} is not an HDF5 storage file: {err}") from err
         info = dict(stored.info)
         if "definition" not in info:
             stored.close()
             raise RunFileError(f"{path} holds no pollenpde run (no run definition)")
-        frames = MemoryStorage(
-            times=list(stored.times[:]), data=list(stored.data[:]),
-            field_obj=stored[0] if len(stored) else None, info=info,
-        )  # fmt: skip
+        first = stored[0] if len(stored) else None
+        times, data = list(stored.times[:]), list(stored.data[:])
+        frames = MemoryStorage(times=times, data=data, field_obj=first, info=info)  # type: ignore[arg-type]
         stored.close()
     return definition_from_dict(info["definition"]), frames
 
@@ -145,17 +147,13 @@ def start_time_run(path: Path, definition: RunDefinition, resume: bool):
     return RunStorage(path, definition, "append"), (float(frames.times[-1]), frames[-1])
 
 
-def check_resume(path: Path, definition: RunDefinition) -> MemoryStorage | None:
-    """The stored frames of `path` if a run of `definition` can resume from them.
-
-    Returns None if there is no file (the run starts afresh).
+def check_resume(path: Path, definition: RunDefinition) -> MemoryStorage:
+    """The stored frames of `path`, if a run of `definition` can resume from them.
 
     Raises:
         RunFileError: if the stored definition differs (naming the keys) or
             the file holds no frame.
     """
-    if not path.is_file():
-        return None
     stored, frames = read_run(path)
     if stored.fingerprint() != definition.fingerprint():
         changes = "; ".join(stored.differences(definition)) or "another pollenpde version"
@@ -181,7 +179,7 @@ def claim_output(folder: Path):
         raise RunFileError(f"--out {folder} is a file, not a folder")
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        handle = open(folder / ".pollenpde.lock", "a+")
+        handle = open(folder / ".pollenpde.lock", "a+")  # noqa: SIM115 (held for the block)
     except OSError as err:
         raise RunFileError(f"cannot write into --out {folder}: {err.strerror}") from err
     with handle:

@@ -109,7 +109,9 @@ def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
     data = read_toml(path, "sweep specification")
     unknown = set(data) - {"job", "base", "product", "points"}
     if unknown:
-        raise ConfigError(f"{where}unknown entries {sorted(unknown)}; allowed: job, base, product, points")
+        raise ConfigError(
+            f"{where}unknown entries {sorted(unknown)}; allowed: job, base, product, points"
+        )
     job = data.get("job")
     if job not in JOBS:
         raise ConfigError(f"{where}job must be one of {', '.join(JOBS)}, got {job!r}")
@@ -138,7 +140,7 @@ def _value(config: Config, key: str):
     return getattr(getattr(config, section), name)
 
 
-def run_point(definition: dict, folder: str) -> dict:
+def run_point(definition: dict, where: str) -> dict:
     """Run one point of a sweep in `folder` (on a Dask worker); never raises.
 
     The point is skipped when the folder's ``summary.json`` is finished and
@@ -157,7 +159,7 @@ def run_point(definition: dict, folder: str) -> dict:
 
     run = definition_from_dict(definition)
     fingerprint = run.fingerprint()
-    folder = Path(folder)
+    folder = Path(where)
     folder.mkdir(parents=True, exist_ok=True)
     summary, error = folder / "summary.json", folder / "error.txt"
     outcome = {"status": "skipped", "error": "", "fingerprint": fingerprint, "values": {}}
@@ -260,7 +262,7 @@ def write_table(out: Path, rows: list[dict]) -> list[Path]:
         return written
     table = pyarrow.Table.from_pylist([{c: row.get(c) for c in columns} for row in rows])
     pyarrow.parquet.write_table(table, out / "results.parquet")
-    return written + [out / "results.parquet"]
+    return [*written, out / "results.parquet"]
 
 
 def plot_sweep(out: Path, parameters: list[str], rows: list[dict]) -> list[Path]:

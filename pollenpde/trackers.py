@@ -15,9 +15,9 @@
 from __future__ import annotations
 
 import numpy as np
+from pde.tools.plotting import plot_on_figure
 from pde.trackers.base import TrackerBase
 from pde.trackers.trackers import PlotTracker
-from pde.tools.plotting import plot_on_figure
 
 from . import actin
 from .vesicles import balance
@@ -57,7 +57,10 @@ class NetworkTracker(TrackerBase):
 
     @property
     def fringe(self) -> actin.FringeTime:
-        """The fringe time t_i, the steepest rise of ∫∫N (see :func:`~pollenpde.actin.detect_fringe_time`)."""
+        """The fringe time t_i, the steepest rise of ∫∫N.
+
+        See :func:`~pollenpde.actin.detect_fringe_time`.
+        """
         return actin.detect_fringe_time(self.times, self.network_total)
 
     @property
@@ -109,7 +112,7 @@ class NetworkPlotTracker(PlotTracker):
         super().__init__(interrupts, **kwargs)
         self.history = history
 
-    def _transform(self, field, t: float) -> NetworkView:
+    def _transform(self, field, t: float) -> NetworkView:  # type: ignore[override]
         """The frame to draw: the state with the recorded ∫∫N(t)."""
         return NetworkView(field, t, self.history.times, self.history.network_total)
 
@@ -145,7 +148,7 @@ class TubePlotTracker(PlotTracker):
         super().__init__(interrupts, **kwargs)
         self.model = model
 
-    def _transform(self, field, t: float) -> TubeView:
+    def _transform(self, field, t: float) -> TubeView:  # type: ignore[override]
         """The frame to draw."""
         return TubeView(self.model, field, t)
 

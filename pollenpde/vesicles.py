@@ -10,10 +10,10 @@ along the actin filaments towards their barbed ends:
     \mathbf v = v_m\,\chi\,(\operatorname{sign}(x)\cos\Theta, \sin\Theta)
 
 with χ = 0 in the clear zone and 1 below the fringe front (smoothed over the
-length δ). In the fringe band Θ = Θ(|x|) is the orientation profile of part 3
+length δ). In the fringe band Θ = Θ(∣x∣) is the orientation profile of part 3
 (linear SI eq. 22 by default); in the shank the filaments form axial bundles,
 barbed ends backward near the axis and forward near the cortex:
-v = (0, v_m tanh((|x| − a/2)/δ_s)).
+v = (0, v_m tanh((∣x∣ − a/2)/δ_s)).
 
 Boundaries: no flux through the shank wall; secretion through the dome,
 either prescribed, J·n = R(s)/V_ves (vesicles µm⁻² s⁻¹, the SI's choice), or
@@ -43,10 +43,10 @@ from pde import CartesianGrid, PDEBase, ScalarField, VectorField
 from scipy import integrate
 from scipy.sparse import linalg as sparse_linalg
 
-from .parameters import parameter, positive, validate
-from .fringe import CAPILLARY_LENGTH, ORIENTATIONS, fringe_front, orientation_profile
 from .finite_volume import ADVECTION_SCHEMES, TransportOperator
+from .fringe import CAPILLARY_LENGTH, ORIENTATIONS, fringe_front, orientation_profile
 from .geometry import GEOMETRIES, Raster, TubeGeometry
+from .parameters import parameter, positive, validate
 from .wall import VESICLE_VOLUME, WallShape, mean_fusion_rate, solve_wall_shape
 
 #: Scenarios of the SI: normal growth, growth arrest, secretion blocked.
@@ -71,55 +71,83 @@ class VesicleParameters:
         0.8, "Myosin speed v_m", unit="µm/s", source="[R] choice (range 0.5–1)"
     )
     inflow_density: float = positive(
-        20.0, "Density ρ_s of vesicles arriving at the shank cut", unit="vesicles/µm³",
+        20.0,
+        "Density ρ_s of vesicles arriving at the shank cut",
+        unit="vesicles/µm³",
         source="[R] choice; the linear pattern scales with ρ_s and R",
     )
-    vesicle_volume: float = positive(VESICLE_VOLUME, "Volume V_ves of one vesicle", unit="µm³",
-                                     source="SI")
+    vesicle_volume: float = positive(
+        VESICLE_VOLUME, "Volume V_ves of one vesicle", unit="µm³", source="SI"
+    )
     mean_fusion_rate_per_min: float = parameter(
-        SI_FUSION_RATE, "Dome average R̄ of the deposition rate", unit="µm/min",
-        source="SI: N_V V_ves / S_A (computed)", low=0.0,
+        SI_FUSION_RATE,
+        "Dome average R̄ of the deposition rate",
+        unit="µm/min",
+        source="SI: N_V V_ves / S_A (computed)",
+        low=0.0,
     )
     shank_length: float = positive(40.0, "ℓ, tip to shank cut", unit="µm", source="[R] choice")
     fringe_distance: float = positive(
-        5.0, "d_F, where the front meets the wall behind the tip", unit="µm",
+        5.0,
+        "d_F, where the front meets the wall behind the tip",
+        unit="µm",
         source="[R] choice (Lovy-Wheeler et al. 2005: 1–5)",
     )
-    band_width: float = positive(5.0, "W, vertical width of the fringe band", unit="µm",
-                                 source="[R] choice")
-    orientation: str = parameter(
-        "linear", "Filament orientation in the band (a measured Θ̄(x) is given as data)",
-        source="SI eq. 22", choices=ORIENTATIONS,
+    band_width: float = positive(
+        5.0, "W, vertical width of the fringe band", unit="µm", source="[R] choice"
     )
-    capillary_length: float = positive(CAPILLARY_LENGTH, "L_c of the front's tail", unit="µm",
-                                       source="SI")
+    orientation: str = parameter(
+        "linear",
+        "Filament orientation in the band (a measured Θ̄(x) is given as data)",
+        source="SI eq. 22",
+        choices=ORIENTATIONS,
+    )
+    capillary_length: float = positive(
+        CAPILLARY_LENGTH, "L_c of the front's tail", unit="µm", source="SI"
+    )
     smoothing: float = positive(
-        0.5, "δ, width of the velocity switch at the front and between band and shank",
-        unit="µm", source="[R] choice: about two cells, fixed in µm so refinement converges",
+        0.5,
+        "δ, width of the velocity switch at the front and between band and shank",
+        unit="µm",
+        source="[R] choice: about two cells, fixed in µm so refinement converges",
     )
     shank_smoothing: float = positive(
-        0.5, "δ_s, width of the switch between the axial and the cortical bundle", unit="µm",
+        0.5,
+        "δ_s, width of the switch between the axial and the cortical bundle",
+        unit="µm",
         source="[R] choice",
     )
     spacing: float = positive(0.2, "Grid spacing", unit="µm", source="choice")
     secretion: str = parameter(
-        "prescribed", "Secretion law at the dome", source="SI (first-order: [R])",
+        "prescribed",
+        "Secretion law at the dome",
+        source="SI (first-order: [R])",
         choices=SECRETION_LAWS,
     )
     advection: str = parameter(
-        "upwind", "Advective face fluxes", source="choice (exponential: Scharfetter–Gummel)",
+        "upwind",
+        "Advective face fluxes",
+        source="choice (exponential: Scharfetter–Gummel)",
         choices=ADVECTION_SCHEMES,
     )
     geometry: str = parameter(
-        "cartesian", "Cartesian 2-D section (per µm of depth) or the axisymmetric tube",
-        source="the paper's 2-D section", choices=GEOMETRIES,
+        "cartesian",
+        "Cartesian 2-D section (per µm of depth) or the axisymmetric tube",
+        source="the paper's 2-D section",
+        choices=GEOMETRIES,
     )
     scenario: str = parameter(
-        "normal", "Normal growth, growth arrest (SI Fig. 2) or blocked secretion",
-        source="SI", choices=SCENARIOS,
+        "normal",
+        "Normal growth, growth arrest (SI Fig. 2) or blocked secretion",
+        source="SI",
+        choices=SCENARIOS,
     )
-    t_end: float = positive(30000.0, "End of the time run", unit="s",
-                            source="choice: the 3-D tube is steady after about 17 000 s")
+    t_end: float = positive(
+        30000.0,
+        "End of the time run",
+        unit="s",
+        source="choice: the 3-D tube is steady after about 17 000 s",
+    )
     interval: float = positive(200.0, "Time between stored frames", unit="s", source="choice")
     time_step_fraction: float = parameter(
         0.9, "Time step as a fraction of the explicit-Euler stability limit", source="choice",
@@ -181,7 +209,7 @@ class VesicleTransportPDE(PDEBase):
         geometry: The :class:`~pollenpde.geometry.TubeGeometry`.
         raster: The rasterised tube; ``grid``, ``domain_mask`` and ``regions`` are its.
         operator: The assembled :class:`~pollenpde.finite_volume.TransportOperator`.
-        velocity: The vesicle velocity at the cell centres, (2, *grid.shape), µm/s.
+        velocity: The vesicle velocity at the cell centres, shape (2, ``*grid.shape``), µm/s.
     """
 
     explicit_time_dependence = False
@@ -192,7 +220,7 @@ class VesicleTransportPDE(PDEBase):
             params: The :class:`VesicleParameters` (their scenario included).
             geometry: The :class:`~pollenpde.geometry.TubeGeometry`.
             raster: The tube rasterised on the model's grid.
-            orientation: Θ(|x|) in rad in the fringe band, |x| in µm.
+            orientation: Θ(∣x∣) in rad in the fringe band, ∣x∣ in µm.
             deposition_rate: R(s) in µm/s at the wall's arc lengths ``geometry.wall.s``.
         """
         super().__init__()
@@ -263,7 +291,7 @@ class VesicleTransportPDE(PDEBase):
             raise ValueError("the state must live on the model's grid")
         return self.raster.to_domain(state.data)
 
-    def evolution_rate(self, state: ScalarField, t: float = 0) -> ScalarField:
+    def evolution_rate(self, state: ScalarField, t: float = 0) -> ScalarField:  # type: ignore[override]
         """dρ/dt = A ρ + b in the domain cells, 0 outside (numpy)."""
         rate = self.operator.rate(self._domain_values(state))
         return ScalarField(self.grid, self.raster.to_grid(rate), label="evolution rate")
@@ -284,7 +312,7 @@ class VesicleTransportPDE(PDEBase):
         return evolution_rate
 
     def stable_time_step(self) -> float:
-        """The explicit-Euler stability limit in s: 1 / (2D Σ 1/h² + Σ |v|max / h)."""
+        """The explicit-Euler stability limit in s: 1 / (2D Σ 1/h² + Σ ∣v∣max / h)."""
         spacings = np.asarray(self.grid.discretization, dtype=float)
         speed = np.abs(self.velocity).reshape(2, -1).max(axis=1)
         return 1 / (2 * self.params.diffusivity * np.sum(spacings**-2) + np.sum(speed / spacings))
@@ -350,7 +378,7 @@ def build_vesicle_model(
 
     Args:
         wall: The dome's shape (default: :func:`~pollenpde.wall.solve_wall_shape`).
-        profile: A measured Θ(|x|) in the fringe band, a callable of the
+        profile: A measured Θ(∣x∣) in the fringe band, a callable of the
             distance from the axis in µm (e.g. Θ̄(x) of an actin run scaled to
             the half-width L), instead of the named ``parameters["orientation"]``.
         **parameters: Fields of :class:`VesicleParameters`, among them
@@ -455,7 +483,7 @@ def pattern_difference(model_a, state_a, model_b, state_b) -> dict:
 
     Returns:
         dict with ``density_l2``, the relative L2 difference of the densities
-        normalised by their domain means, and ``flux_angle``, the |J|-weighted
+        normalised by their domain means, and ``flux_angle``, the ∣J∣-weighted
         mean angle between the two flux fields (rad).
     """
     if model_a.grid != model_b.grid:
@@ -510,9 +538,9 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         secretion_continuous=model.total_secretion_capacity(),
     )  # fmt: skip
     per = "per µm depth" if isinstance(model.grid, CartesianGrid) else "3-D"
-    units = {key: f"vesicles/s ({per})" for key in
-             ("inflow", "outflow", "secretion", "secretion_clear_zone", "delivered",
-              "retrieved", "rate_of_content", "residual", "secretion_continuous")}  # fmt: skip
+    rates = ("inflow", "outflow", "secretion", "secretion_clear_zone", "delivered", "retrieved",
+             "rate_of_content", "residual", "secretion_continuous")  # fmt: skip
+    units = dict.fromkeys(rates, f"vesicles/s ({per})")
     units.update(
         content=f"vesicles ({per})", clear_zone_content=f"vesicles ({per})",
         clear_zone_over_shank="mean density ratio",

@@ -148,7 +148,7 @@ class WallShape:
         iterations: Fixed-point iterations (method "iteration") or root-finding
             steps (method "shooting") that the solve took.
         residual: Final residual of the solve (max relative change of κs for
-            "iteration", |φ(S) − π/2| for "shooting").
+            "iteration", ∣φ(S) − π/2∣ for "shooting").
     """
 
     s: np.ndarray
@@ -329,7 +329,7 @@ def _overturned(u, y, nu, kappa0):
     return y[0] - 0.75 * np.pi
 
 
-_overturned.terminal = True
+_overturned.terminal = True  # type: ignore[attr-defined]
 
 
 def _shoot(nu, kappa0, u_eval, rtol=1e-11):
@@ -394,7 +394,7 @@ def _solve_iteration(nu, u, tol=1e-13, damping=0.5, max_iter=10_000):
     nu_u = nu(u)
     kappa_s = 1 - 2 * nu_u
     kappa_s *= (np.pi / 2) / integrate.simpson(kappa_s, x=u)
-    for iteration in range(1, max_iter + 1):
+    for iteration in range(1, max_iter + 1):  # noqa: B007 (the count is returned)
         phi = integrate.cumulative_simpson(kappa_s, x=u, initial=0.0)
         r = integrate.cumulative_simpson(np.cos(phi), x=u, initial=0.0)
         kappa_theta = np.empty_like(u)
@@ -493,12 +493,16 @@ class WallParameters:
     """Parameters of the cell-wall model (part 1); see :mod:`pollenpde.parameters`."""
 
     radius: float = positive(
-        DEFAULT_RADIUS, "Tube radius a", unit="µm",
+        DEFAULT_RADIUS,
+        "Tube radius a",
+        unit="µm",
         source="choice: with nu = 'sine' the dome area is the SI's S_A = 415 µm² (0.01 %)",
     )
     nu: str = parameter(
-        DEFAULT_NU_PROFILE, "Flow-coupling profile ν(u), u = s/S",
-        source="choice: ν = ½ sin²(πu/2), smooth at both ends", choices=tuple(NU_PROFILES),
+        DEFAULT_NU_PROFILE,
+        "Flow-coupling profile ν(u), u = s/S",
+        source="choice: ν = ½ sin²(πu/2), smooth at both ends",
+        choices=tuple(NU_PROFILES),
     )
     growth_rate_per_min: float = positive(
         GROWTH_RATE_PER_MIN, "Axial growth rate v_g", unit="µm/min", source="SI"
@@ -507,7 +511,9 @@ class WallParameters:
         0.2, "Turgor pressure p", unit="MPa", source="choice: typical turgor; scales stresses only"
     )
     thickness: float = positive(
-        0.2, "Wall thickness τ", unit="µm",
+        0.2,
+        "Wall thickness τ",
+        unit="µm",
         source="choice; scales the stresses and the uncalibrated deposition rate only",
     )
     num_points: int = parameter(
@@ -545,10 +551,13 @@ def shape_summary(params: WallParameters, shape: WallShape) -> tuple[dict, dict]
     other_method = "iteration" if params.method == "shooting" else "shooting"
     other = dataclasses.replace(params, method=other_method).make_shape()
     s_common = np.linspace(0, shape.arc_length, 201)
-    method_difference = max(
-        np.max(np.abs(np.interp(s_common, shape.s, a) - np.interp(s_common, other.s, b)))
-        for a, b in ((shape.r, other.r), (shape.z, other.z))
-    ) / shape.radius
+    method_difference = (
+        max(
+            np.max(np.abs(np.interp(s_common, shape.s, a) - np.interp(s_common, other.s, b)))
+            for a, b in ((shape.r, other.r), (shape.z, other.z))
+        )
+        / shape.radius
+    )
     deposition = shape.deposition_rate(params.growth_rate, params.thickness)
     expected = 2 * math.pi * shape.radius * params.thickness * params.growth_rate
     mean_rate = mean_fusion_rate()  # µm/min

@@ -79,7 +79,7 @@ def test_storage_round_trip_and_replay(small_run, tmp_path):
     for name in summary["figures"]:
         assert (tmp_path / name).stat().st_size > 10_000
     assert (tmp_path / "run.gif").stat().st_size > 10_000
-    with pytest.raises(ValueError, match=".gif"):
+    with pytest.raises(ValueError, match=r"\.gif"):
         write_actin_movie(storage, replayed, tmp_path / "run.mp4")
 
 

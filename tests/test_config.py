@@ -46,7 +46,10 @@ def test_every_parameter_has_metadata():
         for item in described:
             assert item.spec.doc and item.spec.source and item.spec.unit
     assert "# Vesicle diffusivity D [µm²/s] (a finite number > 0)" in text
-    assert "ρ = v_p / v_MF, tube speed over polymerisation speed [–] (a finite number in (0, 1])" in text
+    assert (
+        "ρ = v_p / v_MF, tube speed over polymerisation speed [–] (a finite number in (0, 1])"
+        in text
+    )
 
 
 def test_readme_tables_come_from_the_metadata():
@@ -63,12 +66,18 @@ def test_readme_tables_come_from_the_metadata():
         ("[vesicles]\ndiffusivity = 'fast'\n", r"\[vesicles\] diffusivity must be of type float"),
         ("[actin]\nnum_x = 40.5\n", r"\[actin\] num_x must be of type int"),
         ("[actin]\nnum_x = true\n", r"\[actin\] num_x must be of type int"),
-        ("[vesicles]\ndiffusivity = -0.1\n", r"\[vesicles\] diffusivity must be a finite number > 0"),
+        (
+            "[vesicles]\ndiffusivity = -0.1\n",
+            r"\[vesicles\] diffusivity must be a finite number > 0",
+        ),
         ("[wall]\nnu = 'cubic'\n", r"\[wall\] nu must be one of"),
         ("[actin]\ndt = 1.0\n", r"\[actin\] dt = 1.0 exceeds the explicit-Euler stability"),
         ("[actin]\nnum_x = 1000000000\n", r"\[actin\] the actin grid needs about .* GiB"),
         ("[actin]\nmu1 = 0.0\nmu2 = 0.0\n", None),  # no diffusion: no stability limit
-        ("[fringe]\nspeed_ratio = 1.5\n", r"\[fringe\] speed_ratio must be a finite number in \(0, 1\]"),
+        (
+            "[fringe]\nspeed_ratio = 1.5\n",
+            r"\[fringe\] speed_ratio must be a finite number in \(0, 1\]",
+        ),
         ("wall = 3\n", r"'wall' must be a section"),
         ("[wall\n", "not valid TOML"),
     ],
@@ -102,8 +111,16 @@ def _run(args, capsys):
 @pytest.mark.parametrize(
     "job, text, match",
     [
-        ("fringe", "[fringe]\ncapillary_length = 9.0\n", r"\[fringe\] capillary_length must be smaller"),
-        ("vesicles", "[vesicles]\nspacing = 1e-5\n", r"\[vesicles\] a vesicle grid of .* needs about"),
+        (
+            "fringe",
+            "[fringe]\ncapillary_length = 9.0\n",
+            r"\[fringe\] capillary_length must be smaller",
+        ),
+        (
+            "vesicles",
+            "[vesicles]\nspacing = 1e-5\n",
+            r"\[vesicles\] a vesicle grid of .* needs about",
+        ),
         ("vesicles", "[vesicles]\nspacing = 3.0\n", r"\[vesicles\] spacing = 3.0 µm is too coarse"),
         ("reproduce", "[vesicles]\nspacing = 3.0\n", r"spacing = 3.0 µm is too coarse"),
         ("actin", "[actin]\nnum_x = 1000000000\n", r"GiB"),

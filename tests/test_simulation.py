@@ -35,7 +35,7 @@ def test_health_tracker_names_time_step_and_cause(value, problem):
     assert "t = 3.5" in message and "step 88" in message
     assert "dt = 0.04 is above the stability limit 0.02" in message
     within = HealthTracker(dt=0.01, stable_dt=0.02)
-    with pytest.raises(UnstableRunError, match="within the stability limit .* stiff reaction"):
+    with pytest.raises(UnstableRunError, match=r"within the stability limit .* stiff reaction"):
         within.handle(field, 3.5)
     within.handle(pde.ScalarField(grid, 1.0), 3.6)  # a healthy state passes
 
@@ -71,7 +71,7 @@ class SignalAt(InterruptTracker):
 
 
 def _frames(path):
-    storage = pde.FileStorage(str(path), write_mode="read_only")
+    storage = pde.FileStorage(str(path), write_mode="readonly")
     try:
         return np.array(storage.times), np.array(storage.data)
     finally:

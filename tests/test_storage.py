@@ -29,7 +29,7 @@ def quadratic_run(tmp_path_factory):
 
 
 def test_storage_records_the_complete_definition(quadratic_run):
-    config, out = quadratic_run
+    _config, out = quadratic_run
     definition, frames = read_run(out / "vesicles.h5")
     expected = VesicleRun(WallParameters(nu="quadratic"), VesicleParameters(spacing=0.8))
     assert definition == expected
@@ -56,14 +56,14 @@ def test_replay_takes_no_config(quadratic_run, tmp_path):
 
 
 def test_resume_with_another_definition_names_the_keys(quadratic_run, tmp_path, capsys):
-    config, out = quadratic_run
+    _config, out = quadratic_run
     changed = tmp_path / "changed.toml"
     changed.write_text(QUADRATIC.replace("quadratic", "sine"))
     before = (out / "vesicles.h5").stat().st_mtime_ns
     status = cli.main(["vesicles", "--config", str(changed), "--out", str(out), "--resume"])
     err = capsys.readouterr().err
     assert status == 2
-    assert "wall.nu: \"quadratic\" → \"sine\"" in err and "Traceback" not in err
+    assert 'wall.nu: "quadratic" → "sine"' in err and "Traceback" not in err
     assert (out / "vesicles.h5").stat().st_mtime_ns == before  # untouched
 
 
@@ -115,7 +115,7 @@ def test_one_writer_per_folder_and_replay_of_a_running_run(tmp_path, capsys):
         assert cli.main(["replay", str(storage), "--out", str(tmp_path / "replay")]) == 0
     _, err = first.communicate(timeout=300)
     assert first.returncode == 0, err
-    frames = pde.FileStorage(str(storage), write_mode="read_only")
+    frames = pde.FileStorage(str(storage), write_mode="readonly")
     assert len(frames) == 751 and np.allclose(np.diff(frames.times), 2.0)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["t_end"] == 1500.0

@@ -50,7 +50,9 @@ def test_sweep_on_a_local_cluster(tmp_path):
     with (out / "results.csv").open() as stream:
         again = list(csv.DictReader(stream))
     assert [row["status"] for row in again] == ["failed", "skipped", "skipped", "skipped"]
-    assert [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)] == finished
+    assert [
+        (out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)
+    ] == finished
     assert again[2]["delivered"] == rows[2]["delivered"]
     assert [row["fingerprint"] for row in again] == [row["fingerprint"] for row in rows]
     assert len({row["fingerprint"] for row in rows}) == 4
@@ -114,14 +116,20 @@ def test_points_are_checked_and_converted_when_loaded(tmp_path):
     assert [point["vesicles.diffusivity"] for point in spec.points] == [1.0, 0.5]
     assert all(isinstance(point["vesicles.diffusivity"], float) for point in spec.points)
     path.write_text('job = "vesicles"\n[product.vesicles]\ndiffusivity = [0.5, "fast"]\n')
-    with pytest.raises(ConfigError, match=r"point 1 \[vesicles\] diffusivity must be of type float"):
+    with pytest.raises(
+        ConfigError, match=r"point 1 \[vesicles\] diffusivity must be of type float"
+    ):
         load_spec(path)
     path.write_text('job = "vesicles"\n[product.vesicles]\nspacing = [0.4, 1e-5]\n')
-    with pytest.raises(ConfigError, match="point 1 .*GiB"):
+    with pytest.raises(ConfigError, match=r"point 1 .*GiB"):
         load_spec(path)
-    path.write_text('job = "vesicles"\n[product.vesicles]\ngeometry = ["cartesian", "axisymmetric"]\n')
+    path.write_text(
+        'job = "vesicles"\n[product.vesicles]\ngeometry = ["cartesian", "axisymmetric"]\n'
+    )
     assert [d["vesicles"]["geometry"] for d in load_spec(path).definitions] == [
-        "cartesian", "axisymmetric"]
+        "cartesian",
+        "axisymmetric",
+    ]
 
 
 def test_unreachable_scheduler_exits_2(tmp_path, capsys):

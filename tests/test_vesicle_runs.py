@@ -22,15 +22,13 @@ def time_run(tmp_path_factory):
     storage = RunStorage(out / "run.h5", run, "truncate")
     live = {"output_file": str(out / "live.png"), "show": False}
     history = TubeTracker(model, 1000.0, live=live)
-    final, info = simulate_vesicles(
-        model, [history, storage.tracker(1000.0)], progress=False
-    )
+    final, info = simulate_vesicles(model, [history, storage.tracker(1000.0)], progress=False)
     storage.close()
     return model, history, final, info, out
 
 
 def test_tracker_records_the_budget(time_run):
-    model, history, final, info, out = time_run
+    model, history, _final, _info, out = time_run
     data = history.data
     assert len(history.times) == len(data["inflow"]) >= 5
     assert np.allclose(data["inflow"], data["inflow"][0])  # fixed supply
@@ -55,7 +53,7 @@ def test_time_run_reaches_the_direct_steady_state(time_run):
 
 
 def test_storage_round_trip_and_replay(time_run, tmp_path):
-    model, history, final, _, out = time_run
+    model, history, _final, _, out = time_run
     definition, storage = read_run(out / "run.h5")
     replayed_model = definition.make_model()
     assert replayed_model.params == model.params

@@ -23,7 +23,7 @@ def test_regions_partition_the_domain(coarse):
     regions = model.regions
     total = sum(region.astype(int) for region in regions.values())
     np.testing.assert_array_equal(total, model.domain_mask.astype(int))
-    x, y = np.meshgrid(*model.grid.axes_coords, indexing="ij")
+    _x, y = np.meshgrid(*model.grid.axes_coords, indexing="ij")
     clear = regions["clear_zone"]
     assert np.all(y[clear] > -model.geometry.fringe_distance - model.geometry.front.depth - 0.5)
     # no motors in the clear zone, beyond the smoothing δ above the front

@@ -1,0 +1,39 @@
+"""The examples run (shortened where they are long) and print what they promise."""
+
+import runpy
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).parents[1] / "examples"
+
+#: Text replacements that shorten an example; each must match, so that an
+#: edited example cannot silently stop being shortened.
+SHORTER = {
+    "actin_network.py": [("num_x=40, num_theta=30, dt=0.01, t_end=600.0",
+                          "num_x=16, num_theta=18, dt=0.02, t_end=240.0")],
+    "vesicle_flow.py": [("spacing=0.3", "spacing=0.6")],
+    "growth_arrest.py": [("spacing=0.2", "spacing=0.6")],
+}  # fmt: skip
+
+
+def test_every_example_is_listed():
+    names = {path.name for path in EXAMPLES.glob("*.py")}
+    assert set(SHORTER) <= names
+    assert {"wall_shape.py", "fringe_front.py"} <= names
+
+
+@pytest.mark.parametrize("name", sorted(path.name for path in EXAMPLES.glob("*.py")))
+def test_example_runs(name, tmp_path, monkeypatch, capsys):
+    source = (EXAMPLES / name).read_text(encoding="utf-8")
+    for old, new in SHORTER.get(name, []):
+        assert old in source, f"{name} no longer contains {old!r}"
+        source = source.replace(old, new)
+    script = tmp_path / name
+    script.write_text(source, encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    runpy.run_path(str(script), run_name="__main__")
+    printed = capsys.readouterr().out
+    assert printed.strip(), f"{name} printed nothing"
+    pictures = list(tmp_path.glob("*.png"))
+    assert pictures and all(picture.stat().st_size > 10_000 for picture in pictures)
