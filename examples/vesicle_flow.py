@@ -12,7 +12,7 @@ from pollenpde.simulation import simulate_vesicles
 from pollenpde.trackers import TubeTracker
 from pollenpde.vesicles import balance, build_vesicle_model
 
-model = build_vesicle_model(geometry="cartesian", spacing=0.3, diffusivity=0.25, motor_speed=0.8)
+model = build_vesicle_model(geometry="cartesian", spacing=0.3, diffusivity=0.25, forward_speed=0.8)
 history = TubeTracker(model, 200.0, live={"output_file": "vesicle_flow_live.png", "show": False})
 final, info = simulate_vesicles(model, [history])
 

@@ -22,7 +22,7 @@ from pathlib import Path
 
 from .actin import ActinParameters
 from .fringe import FringeParameters
-from .parameters import describe
+from .parameters import NONE, describe
 from .runs import SECTIONS, ReproduceParameters
 from .vesicles import VesicleParameters
 from .wall import WallParameters
@@ -123,6 +123,8 @@ def config_from_tables(data: dict, where: str = "") -> Config:
 
 
 def _toml_value(value) -> str:
+    if value is None:
+        return json.dumps(NONE)
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):

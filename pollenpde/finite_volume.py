@@ -29,9 +29,14 @@ Cartesian grid).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import sparse
+from scipy.sparse import linalg as sparse_linalg
+
+if TYPE_CHECKING:
+    from .geometry import Raster
 
 #: Advection schemes of the face fluxes.
 ADVECTION_SCHEMES = ("upwind", "exponential")
@@ -76,7 +81,7 @@ class TransportOperator:
         wall_rate: First-order secretion through each wall face = wall_rate @ ρ.
     """
 
-    raster: object
+    raster: Raster
     velocity: np.ndarray
     cut_velocity: np.ndarray
     conductance: np.ndarray
@@ -173,6 +178,227 @@ class TransportOperator:
         """dρ/dt in the domain cells (vesicles µm⁻³ s⁻¹)."""
         return self.matrix @ values + self.source
 
+    def face_flux(self, values: np.ndarray) -> np.ndarray:
+        """Interior face fluxes low → high (vesicles/s)."""
+        return self.interior_flux @ values
+
+    def inflow(self, values: np.ndarray) -> np.ndarray:
+        """Vesicles/s entering through each cut face (independent of ρ here)."""
+        return self.cut_inflow
+
+    def gross_rate(self, values: np.ndarray) -> np.ndarray:
+        """Σ ∣face flux∣ / volume of each cell: the scale of its budget (vesicles µm⁻³ s⁻¹)."""
+        return abs(self.divergence) @ np.abs(self.face_flux(values))
+
     def wall_flux(self, values: np.ndarray) -> np.ndarray:
         """Vesicles/s secreted through each wall face."""
         return self.wall_fixed + self.wall_rate @ values
+
+
+@dataclass(frozen=True)
+class CrowdedTransport:
+    r"""Transport with mean-field exclusion: J = −D∇ρ + ρ(1 − ρ/ρ_max) v.
+
+    On the faces of a :class:`TransportOperator` (its upwind form), the
+    advective flux from the low cell i to the high cell j is that of an
+    exclusion process,
+
+    .. math::
+        F^{adv} = A\left[u^+\rho_i\left(1 - \frac{\rho_j}{\rho_{max}}\right)
+                  - u^-\rho_j\left(1 - \frac{\rho_i}{\rho_{max}}\right)\right],
+
+    a vesicle moves only into free room, so 0 ≤ ρ ≤ ρ_max is kept. Diffusion
+    stays linear. The cut inflow obeys the same exclusion,
+    A u⁺ ρ_s (1 − ρ/ρ_max); outflow and secretion are those of the operator.
+    As ρ_max → ∞ this is the operator itself.
+
+    Attributes:
+        operator: The linear (upwind) operator whose faces this uses.
+        capacity: ρ_max in vesicles/µm³.
+        boundary: The linear boundary part of the operator (cut outflow,
+            first-order secretion), 1/s.
+    """
+
+    operator: TransportOperator
+    capacity: float
+    boundary: sparse.csr_matrix
+
+    @classmethod
+    def build(cls, operator: TransportOperator, capacity: float) -> CrowdedTransport:
+        """The crowded transport on the faces of `operator` with ρ_max = `capacity`."""
+        interior = operator.divergence @ operator.interior_flux
+        return cls(operator, float(capacity), (operator.matrix - interior).tocsr())
+
+    def _faces(self):
+        op = self.operator
+        faces = op.raster.interior
+        return (
+            faces.cell,
+            faces.neighbor,
+            faces.area * np.maximum(op.velocity, 0),
+            (faces.area * np.maximum(-op.velocity, 0)),
+        )
+
+    def face_flux(self, values: np.ndarray) -> np.ndarray:
+        """Interior face fluxes low → high (vesicles/s)."""
+        low, high, forward, backward = self._faces()
+        free = 1 - values / self.capacity
+        diffusive = self.operator.conductance * (values[low] - values[high])
+        return diffusive + forward * values[low] * free[high] - backward * values[high] * free[low]
+
+    def inflow(self, values: np.ndarray) -> np.ndarray:
+        """Vesicles/s entering through each cut face, into free room."""
+        op = self.operator
+        return op.cut_inflow * (1 - values[op.raster.cut.cell] / self.capacity)
+
+    def rate(self, values: np.ndarray) -> np.ndarray:
+        """dρ/dt in the domain cells (vesicles µm⁻³ s⁻¹)."""
+        op = self.operator
+        cut = op.raster.cut
+        blocked = np.bincount(cut.cell, op.cut_inflow - self.inflow(values), len(values))
+        return (
+            op.divergence @ self.face_flux(values)
+            + self.boundary @ values
+            + op.source
+            - blocked / op.raster.cell_volume
+        )
+
+    def jacobian(self, values: np.ndarray) -> sparse.csr_matrix:
+        """∂(dρ/dt)/∂ρ as a sparse matrix (1/s)."""
+        op = self.operator
+        low, high, forward, backward = self._faces()
+        m, c = self.capacity, op.conductance
+        by_low = c + forward * (1 - values[high] / m) + backward * values[high] / m
+        by_high = -c - forward * values[low] / m - backward * (1 - values[low] / m)
+        rows = np.arange(len(low))
+        count = len(values)
+        face = face_matrix(
+            np.concatenate([rows, rows]), np.concatenate([low, high]),
+            np.concatenate([by_low, by_high]), (len(low), count),
+        )  # fmt: skip
+        cut = op.raster.cut
+        inflow = np.bincount(cut.cell, op.cut_inflow / m, count) / op.raster.cell_volume
+        return (op.divergence @ face + self.boundary - sparse.diags(inflow)).tocsr()
+
+    def gross_rate(self, values: np.ndarray) -> np.ndarray:
+        """Σ ∣face flux∣ / volume of each cell: the scale of its budget (vesicles µm⁻³ s⁻¹)."""
+        return abs(self.operator.divergence) @ np.abs(self.face_flux(values))
+
+    def wall_flux(self, values: np.ndarray) -> np.ndarray:
+        """Vesicles/s secreted through each wall face."""
+        return self.operator.wall_flux(values)
+
+
+class Infeasible(RuntimeError):
+    """No steady state with ρ ≥ 0: Newton's step wants `lowest` (vesicles/µm³) somewhere."""
+
+    def __init__(self, lowest: float):
+        super().__init__(f"the steady density would reach {lowest:.3g} vesicles/µm³")
+        self.lowest = lowest
+
+
+@dataclass(frozen=True)
+class SteadySolution:
+    """A steady state of the crowded transport and how it was found.
+
+    Attributes:
+        values: ρ in the domain cells (vesicles/µm³).
+        iterations: Newton iterations.
+        residual: ‖dρ/dt‖₂ / ‖gross rate‖₂ at the solution (relative imbalance).
+    """
+
+    values: np.ndarray
+    iterations: int
+    residual: float
+
+
+def relative_residual(transport, values: np.ndarray) -> float:
+    """‖dρ/dt‖₂ / ‖Σ∣F∣/V‖₂: how far a state is from steady, relative to its fluxes.
+
+    `transport` is a :class:`TransportOperator` or a :class:`CrowdedTransport`.
+    """
+    scale = float(np.linalg.norm(transport.gross_rate(values)))
+    return float(np.linalg.norm(transport.rate(values))) / max(scale, 1e-300)
+
+
+def solve_crowded(
+    transport: CrowdedTransport,
+    initial: np.ndarray,
+    *,
+    tolerance: float = 1e-11,
+    max_steps: int = 200,
+) -> SteadySolution:
+    """The steady state by pseudo-transient continuation with implicit Euler steps.
+
+    The continuation starts from `initial` (e.g. the filled tube).
+
+    Each pseudo-time step solves the backward-Euler equation
+    ρ − ρ_n − Δτ G(ρ) = 0 (G = dρ/dt) by Newton iterations, each kept inside
+    0 ≤ ρ ≤ ρ_max (fraction to the boundary 0.95). The scheme is monotone, so
+    an implicit step exists for every Δτ. Δτ starts at ten explicit steps and
+    grows after every step (×3 if it took at most four iterations, else
+    ×1.5), so the iteration follows the physical transient far from the
+    solution, where a damped Newton method stalls at the bounds, and becomes
+    Newton's method near it. A step that does not converge in eight
+    iterations is retried with Δτ / 4.
+
+    Raises:
+        Infeasible: if Δτ must shrink 10⁴-fold because the steps want ρ < 0
+            (a prescribed secretion that the supply cannot meet has no steady
+            state).
+        RuntimeError: if the residual does not reach `tolerance` (relative,
+            :func:`relative_residual`) in `max_steps`.
+    """
+    values = np.clip(np.asarray(initial, dtype=float), 0.0, 0.99 * transport.capacity)
+    pseudo_step = 10 / np.abs(transport.jacobian(values).diagonal()).max()
+    smallest, iterations = pseudo_step / 1e4, 0
+    for _ in range(max_steps):
+        residual = relative_residual(transport, values)
+        if residual < tolerance:
+            return SteadySolution(values, iterations, residual)
+        new, used, lowest = _implicit_step(transport, values, pseudo_step)
+        iterations += used
+        if new is None:
+            pseudo_step /= 4
+            if pseudo_step < smallest:
+                raise Infeasible(lowest)
+        else:
+            values = new
+            pseudo_step *= 3 if used <= 4 else 1.5
+    residual = relative_residual(transport, values)
+    raise RuntimeError(
+        f"the crowded steady state did not converge in {max_steps} steps "
+        f"(relative residual {residual:.3g})"
+    )
+
+
+def _implicit_step(transport, start, pseudo_step, max_iterations=8):
+    """Solve ρ − start − Δτ G(ρ) = 0 by Newton iterations kept inside the bounds.
+
+    Returns:
+        (ρ, or None if it did not converge; the iterations; the lowest ρ an
+        unbounded Newton step asked for, in vesicles/µm³).
+    """
+    identity = sparse.identity(len(start), format="csc")
+    values, lowest = start.copy(), np.inf
+    for iteration in range(1, max_iterations + 1):
+        mismatch = values - start - pseudo_step * transport.rate(values)
+        if np.linalg.norm(mismatch) <= 1e-10 * np.linalg.norm(values):
+            return values, iteration - 1, lowest
+        matrix = (identity - pseudo_step * transport.jacobian(values)).tocsc()
+        change = sparse_linalg.splu(matrix, permc_spec="MMD_AT_PLUS_A").solve(-mismatch)
+        lowest = min(lowest, float((values + change).min()))
+        length = _fraction_to_boundary(values, change, 0.0, transport.capacity, 0.95)
+        values = values + length * change
+    mismatch = values - start - pseudo_step * transport.rate(values)
+    if np.linalg.norm(mismatch) <= 1e-8 * np.linalg.norm(values):
+        return values, max_iterations, lowest
+    return None, max_iterations, lowest
+
+
+def _fraction_to_boundary(values, step, lower, upper, keep=0.9) -> float:
+    """The largest step length ≤ 1 that goes at most `keep` of the way to a bound."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        down = np.where(step < 0, (values - lower) / -step, np.inf)
+        up = np.where(step > 0, (upper - values) / step, np.inf)
+    return float(min(1.0, keep * min(down.min(initial=np.inf), up.min(initial=np.inf))))

@@ -21,8 +21,16 @@ from pathlib import Path
 
 import numpy as np
 
-from . import actin, fringe, plotting, vesicles, wall
-from .runs import ActinRun, FringeRun, ReproduceRun, RunDefinition, VesicleRun, WallRun
+from . import actin, fringe, observations, plotting, vesicles, wall
+from .runs import (
+    ActinRun,
+    FringeRun,
+    ReproduceRun,
+    RunDefinition,
+    VesicleRun,
+    WallRun,
+    scorecard_runs,
+)
 from .storage import RunFileError, check_resume, read_run, start_time_run
 
 
@@ -266,6 +274,10 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
         results[name] = JOBS[name].run(later[name], out, resume)
     values: dict = {name: dict(part.values, units=part.units) for name, part in results.items()}
     values["orientation_source"] = "actin run" if run.reproduce.actin_orientation else "eq. 22"
+    values["observations"] = {
+        name: {claim: row.to_dict() for claim, row in observations.scorecard(part).items()}
+        for name, part in scorecard_runs(later["vesicles"], run.reproduce).items()  # type: ignore[arg-type]
+    }
     figures = [name for part in results.values() for name in part.figures]
     write_summary(out, values, {}, figures, run)
     write_report(out / "report.md", values, figures)

@@ -20,6 +20,8 @@ from typing import Any
 
 #: The key of pollenpde's entry in a dataclass field's metadata.
 METADATA_KEY = "pollenpde"
+#: How a configuration file writes None (TOML has no null).
+NONE = "none"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -100,8 +102,11 @@ def _kind(annotation) -> tuple[type, bool]:
 
 
 def _coerce(name: str, kind: type, optional: bool, value):
-    """The value as the field's type (an int is a float), or TypeError."""
-    if value is None and optional:
+    """The value as the field's type (an int is a float), or ValueError.
+
+    An optional field takes None, or the string "none" (TOML has no null).
+    """
+    if optional and (value is None or value == NONE):
         return None
     if kind is float and isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
@@ -109,9 +114,8 @@ def _coerce(name: str, kind: type, optional: bool, value):
         return value
     if kind in (str, bool) and isinstance(value, kind):
         return value
-    raise ValueError(
-        f"{name} must be of type {kind.__name__}, got {value!r} ({type(value).__name__})"
-    )
+    allowed = f"{kind.__name__} or {NONE!r}" if optional else kind.__name__
+    raise ValueError(f"{name} must be of type {allowed}, got {value!r} ({type(value).__name__})")
 
 
 def validate(obj) -> None:
@@ -162,7 +166,7 @@ def format_value(value) -> str:
     """A default as the tables print it."""
     if isinstance(value, float):
         return f"{value:.6g}"
-    return "none" if value is None else str(value)
+    return NONE if value is None else str(value)
 
 
 def markdown_table(section: str, cls) -> str:

@@ -71,6 +71,37 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
     ]  # fmt: skip
 
 
+def scorecard_lines(observations: dict) -> list[str]:
+    """The observations scorecard as a table: each claim in each geometry, computed."""
+    geometries = list(observations)
+    claims = list(dict.fromkeys(claim for rows in observations.values() for claim in rows))
+    held = {name: sum(row["holds"] for row in rows.values()) for name, rows in observations.items()}
+    lines = [
+        "## Observations scorecard",
+        "",
+        "Each row is computed from steady states of the vesicle model (pollenpde.observations); "
+        + "; ".join(
+            f"{name}: {held[name]} of {len(observations[name])} hold" for name in geometries
+        )
+        + ".",
+        "",
+        "| claim | target | " + " | ".join(f"{name} | holds" for name in geometries) + " |",
+        "|---|---|" + "---|---|" * len(geometries),
+    ]
+    for claim in claims:
+        target = next(rows[claim]["target"] for rows in observations.values() if claim in rows)
+        cells = []
+        for name in geometries:
+            row = observations[name].get(claim)
+            cells += (
+                ["–", "–"]
+                if row is None
+                else [number(row["value"]), "yes" if row["holds"] else "**no**"]
+            )
+        lines.append(f"| {claim} | {target} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
     """Write ``report.md``: the comparison table and the figures."""
     rows = comparisons(summary)
@@ -83,7 +114,7 @@ def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
         "|---|---|---|---|---|",
     ]
     lines += [f"| {q} | {number(c)} | {si} | {d} | {m} |" for q, c, si, d, m in rows]
-    lines += ["", "## Figures", ""]
+    lines += ["", *scorecard_lines(summary["observations"]), "", "## Figures", ""]
     lines += [f"![{name}]({name})" for name in figures if name.endswith(".png")]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path

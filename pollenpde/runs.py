@@ -34,9 +34,15 @@ import numpy as np
 from .actin import ActinParameters
 from .fringe import FringeParameters, fringe_front
 from .geometry import TubeGeometry, grid_shape
-from .parameters import parameter, validate
+from .parameters import parameter, positive, validate
 from .vesicles import VesicleParameters, build_vesicle_model
 from .wall import WallParameters
+
+#: ρ_s (vesicles/µm³) at which the default 3-D tube with a 3 µm/s backward corridor
+#: delivers 10 × its secretion (pollenpde.observations.calibrate_vesicles at 0.2 µm).
+TUBE_SUPPLY = 36.15
+#: The 3-D tube's backward motor speed in µm/s (volumetric STICS: up to about 3 µm/s).
+TUBE_BACKWARD_SPEED = 3.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,6 +53,18 @@ class ReproduceParameters:
         False,
         "Feed the actin run's Θ̄(x) at t_i into the fringe front and the vesicle flow",
         source="choice (default: SI eq. 22)",
+    )
+    tube_inflow_density: float = positive(
+        TUBE_SUPPLY,
+        "ρ_s of the 3-D tube in the observations scorecard",
+        unit="vesicles/µm³",
+        source="calibrated with tube_backward_speed: delivered = 10 × secretion (docs/model.md)",
+    )
+    tube_backward_speed: float = positive(
+        TUBE_BACKWARD_SPEED,
+        "v_b of the 3-D tube in the observations scorecard",
+        unit="µm/s",
+        source="choice: the backward speed of volumetric STICS (about 3 µm/s)",
     )
 
     def __post_init__(self):
@@ -266,6 +284,23 @@ class ReproduceRun(RunDefinition):
             "fringe": FringeRun(self.fringe, front),
             "vesicles": VesicleRun(self.wall, self.vesicles, vesicle),
         }
+
+
+def scorecard_runs(run: VesicleRun, reproduce: ReproduceParameters) -> dict[str, VesicleRun]:
+    """The 2-D section and the 3-D tube that the observations scorecard holds up.
+
+    The section keeps the vesicle parameters; the tube takes the calibrated
+    supply and backward speed of `reproduce`.
+    """
+    section = dataclasses.replace(run.vesicles, geometry="cartesian")
+    tube = dataclasses.replace(
+        run.vesicles, geometry="axisymmetric", inflow_density=reproduce.tube_inflow_density,
+        backward_speed=reproduce.tube_backward_speed,
+    )  # fmt: skip
+    return {
+        "2-D section": dataclasses.replace(run, vesicles=section),
+        "3-D tube": dataclasses.replace(run, vesicles=tube),
+    }
 
 
 def measured_orientation(x, length: float, theta, half_width: float) -> MeasuredOrientation:

@@ -34,6 +34,7 @@ areas and contents are per µm of depth.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -43,7 +44,14 @@ from pde import CartesianGrid, PDEBase, ScalarField, VectorField
 from scipy import integrate
 from scipy.sparse import linalg as sparse_linalg
 
-from .finite_volume import ADVECTION_SCHEMES, TransportOperator
+from .finite_volume import (
+    ADVECTION_SCHEMES,
+    CrowdedTransport,
+    Infeasible,
+    TransportOperator,
+    relative_residual,
+    solve_crowded,
+)
 from .fringe import CAPILLARY_LENGTH, ORIENTATIONS, fringe_front, orientation_profile
 from .geometry import GEOMETRIES, Raster, TubeGeometry
 from .parameters import parameter, positive, validate
@@ -54,6 +62,13 @@ SCENARIOS = ("normal", "arrest", "no-secretion")
 #: The SI's mean net fusion rate N_V V_ves / S_A in µm/min.
 SI_FUSION_RATE = mean_fusion_rate()
 SECRETION_LAWS = ("prescribed", "first-order")
+#: Where the dome secretes: as the wall needs (R(s) of part 1), or mirrored to the shoulder.
+SECRETION_PROFILES = ("wall", "shoulder")
+#: Random close packing of hard spheres: no larger volume fraction exists.
+PACKING_LIMIT = 0.64
+#: ρ_s in vesicles/µm³ at which the default 2-D section delivers 10 × its secretion
+#: (pollenpde.observations.calibrate_vesicles at 0.2 µm; φ_s = 0.156).
+CALIBRATED_SUPPLY = 59.94
 
 
 @dataclass(frozen=True)
@@ -67,14 +82,23 @@ class VesicleParameters:
     diffusivity: float = positive(
         0.25, "Vesicle diffusivity D", unit="µm²/s", source="[R] choice (range 0.1–0.5)"
     )
-    motor_speed: float = positive(
-        0.8, "Myosin speed v_m", unit="µm/s", source="[R] choice (range 0.5–1)"
+    forward_speed: float = positive(
+        0.8,
+        "Myosin speed v_f along forward-pointing filaments (cortex)",
+        unit="µm/s",
+        source="[R] choice (range 0.5–1; STICS: 0.1–1 forward)",
+    )
+    backward_speed: float = positive(
+        0.8,
+        "Myosin speed v_b along backward-pointing filaments (axial core)",
+        unit="µm/s",
+        source="[R] choice (STICS: up to about 3 backward; myosin XI: at most 7)",
     )
     inflow_density: float = positive(
-        20.0,
+        CALIBRATED_SUPPLY,
         "Density ρ_s of vesicles arriving at the shank cut",
         unit="vesicles/µm³",
-        source="[R] choice; the linear pattern scales with ρ_s and R",
+        source="calibrated: delivered = 10 × secretion in the 2-D section (docs/model.md)",
     )
     vesicle_volume: float = positive(
         VESICLE_VOLUME, "Volume V_ves of one vesicle", unit="µm³", source="SI"
@@ -111,6 +135,14 @@ class VesicleParameters:
         unit="µm",
         source="[R] choice: about two cells, fixed in µm so refinement converges",
     )
+    core_radius: float | None = parameter(
+        None,
+        "Radius of the axial core whose bundles point backward (none: half the tube radius)",
+        unit="µm",
+        source="[R] choice",
+        low=0.0,
+        low_open=True,
+    )
     shank_smoothing: float = positive(
         0.5,
         "δ_s, width of the switch between the axial and the cortical bundle",
@@ -118,6 +150,21 @@ class VesicleParameters:
         source="[R] choice",
     )
     spacing: float = positive(0.2, "Grid spacing", unit="µm", source="choice")
+    max_volume_fraction: float | None = parameter(
+        PACKING_LIMIT,
+        "Packing limit φ_max of the exclusion flux ρ(1 − ρ V_ves/φ_max) v (none: the linear model)",
+        source="random close packing of hard spheres",
+        low=0.0,
+        low_open=True,
+        high=1.0,
+    )
+    secretion_profile: str = parameter(
+        "wall",
+        "Where the dome secretes: R(s) of the wall, or the same total mirrored to "
+        "peak at the shoulder",
+        source="SI (wall); shoulder: a test of the SI's claim",
+        choices=SECRETION_PROFILES,
+    )
     secretion: str = parameter(
         "prescribed",
         "Secretion law at the dome",
@@ -149,6 +196,11 @@ class VesicleParameters:
         source="choice: the 3-D tube is steady after about 17 000 s",
     )
     interval: float = positive(200.0, "Time between stored frames", unit="s", source="choice")
+    time_run: bool = parameter(
+        True,
+        "Step the density in time too (the job's check against the steady solve)",
+        source="choice; sweeps of steady states can turn it off",
+    )
     time_step_fraction: float = parameter(
         0.9, "Time step as a fraction of the explicit-Euler stability limit", source="choice",
         low=0.0, low_open=True, high=1.0,
@@ -160,6 +212,29 @@ class VesicleParameters:
             raise ValueError(
                 f"interval must not exceed t_end = {self.t_end} s, got {self.interval} s"
             )
+        if self.max_volume_fraction is not None and self.advection != "upwind":
+            raise ValueError(
+                "max_volume_fraction (crowding) needs advection = 'upwind', the exclusion "
+                f"process's face flux; got advection = {self.advection!r}"
+            )
+        if self.inflow_volume_fraction >= (self.max_volume_fraction or math.inf):
+            raise ValueError(
+                f"inflow_density = {self.inflow_density} vesicles/µm³ is a volume fraction "
+                f"{self.inflow_volume_fraction:.3g}, at or above max_volume_fraction = "
+                f"{self.max_volume_fraction}"
+            )
+
+    @property
+    def inflow_volume_fraction(self) -> float:
+        """φ_s = ρ_s V_ves of the supply."""
+        return self.inflow_density * self.vesicle_volume
+
+    @property
+    def capacity(self) -> float:
+        """ρ_max = φ_max / V_ves in vesicles/µm³ (inf for the linear model)."""
+        if self.max_volume_fraction is None:
+            return math.inf
+        return self.max_volume_fraction / self.vesicle_volume
 
     @property
     def mean_fusion_rate(self) -> float:
@@ -175,9 +250,13 @@ def _smooth_step(value, width):
 def motor_velocity(geometry: TubeGeometry, orientation: Callable, params, lateral, axial, width):
     r"""Vesicle velocity v = (v_lateral, v_axial) in µm/s at points (µm).
 
-    Zero in the clear zone; along the filaments, v_m (sign(x) cos Θ, sin Θ), in
-    the fringe band; axial bundles in the shank; smooth switches of width
-    `width` between them.
+    Zero in the clear zone; along the filaments, s(Θ) (sign(x) cos Θ, sin Θ),
+    in the fringe band; axial bundles in the shank, sin Θ = tanh((∣x∣ −
+    r_c)/δ_s) with the core radius r_c (a/2 by default): backward in the
+    core, forward at the cortex; smooth switches
+    of width `width` between them. The motor speed blends the forward and the
+    backward speed by the filaments' direction,
+    s(Θ) = v_f (1 + sin Θ)/2 + v_b (1 − sin Θ)/2.
     """
     lateral, axial = np.broadcast_arrays(np.asarray(lateral, float), np.asarray(axial, float))
     height = geometry.height_above_front(lateral, axial)
@@ -185,12 +264,19 @@ def motor_velocity(geometry: TubeGeometry, orientation: Callable, params, latera
     in_band = _smooth_step(height + geometry.band_width, width)
     theta = orientation(np.minimum(np.abs(lateral), geometry.front.length))
     side = np.where(lateral < 0, -1.0, 1.0)
-    band = (side * np.cos(theta), np.sin(theta))
-    shank_axial = np.tanh((np.abs(lateral) - geometry.radius / 2) / params.shank_smoothing)
-    speed = params.motor_speed * below_front
-    v_lateral = speed * in_band * band[0]
-    v_axial = speed * (in_band * band[1] + (1 - in_band) * shank_axial)
+    band = motor_speed(params, np.sin(theta)) * np.stack((side * np.cos(theta), np.sin(theta)))
+    core = geometry.radius / 2 if params.core_radius is None else params.core_radius
+    shank = np.tanh((np.abs(lateral) - core) / params.shank_smoothing)
+    v_lateral = below_front * in_band * band[0]
+    v_axial = below_front * (in_band * band[1] + (1 - in_band) * motor_speed(params, shank) * shank)
     return v_lateral, v_axial
+
+
+def motor_speed(params, forwardness):
+    """s = v_f (1 + f)/2 + v_b (1 − f)/2 for filaments whose sin Θ is `forwardness` (µm/s)."""
+    return 0.5 * (
+        params.forward_speed * (1 + forwardness) + params.backward_speed * (1 - forwardness)
+    )
 
 
 class VesicleTransportPDE(PDEBase):
@@ -238,6 +324,11 @@ class VesicleTransportPDE(PDEBase):
             wall_secretion=self._wall_secretion(),
             first_order=params.secretion == "first-order",
         )
+        self.crowding = (
+            None
+            if params.max_volume_fraction is None
+            else CrowdedTransport.build(self.operator, params.capacity)
+        )
 
     @property
     def grid(self):
@@ -275,38 +366,67 @@ class VesicleTransportPDE(PDEBase):
         return np.where(faces.axis == 0, v[0], v[1])
 
     def _wall_secretion(self) -> np.ndarray:
-        """R(s) ν·n A / V_ves through each wall face: vesicles/s (at ρ_s if first order)."""
+        """R(s) ν·n A / V_ves through each wall face: vesicles/s (at ρ_s if first order).
+
+        Scaled so that the faces secrete exactly the continuous dome's
+        ∫R dA / V_ves (:meth:`total_secretion_capacity`): the staircase wall's
+        area differs from the dome's by about 0.1 %.
+        """
         raster, on_dome = self.raster, self.raster.on_dome
         rate = np.zeros(len(raster.wall))
         rate[on_dome] = (
             np.interp(raster.wall_arc_length[on_dome], self.wall.s, self.deposition_rate)
             * raster.wall_projection[on_dome]
             * raster.wall.area[on_dome]
-            / self.params.vesicle_volume
         )
-        return rate
+        total = rate.sum()
+        return rate * (self.total_secretion_capacity() / total) if total > 0 else rate
 
     def _domain_values(self, state: ScalarField) -> np.ndarray:
         if state.grid != self.grid:
             raise ValueError("the state must live on the model's grid")
         return self.raster.to_domain(state.data)
 
+    @property
+    def transport(self):
+        """What gives dρ/dt: the crowded transport, or the linear operator."""
+        return self.operator if self.crowding is None else self.crowding
+
     def evolution_rate(self, state: ScalarField, t: float = 0) -> ScalarField:  # type: ignore[override]
-        """dρ/dt = A ρ + b in the domain cells, 0 outside (numpy)."""
-        rate = self.operator.rate(self._domain_values(state))
+        """dρ/dt in the domain cells, 0 outside (numpy)."""
+        rate = self.transport.rate(self._domain_values(state))
         return ScalarField(self.grid, self.raster.to_grid(rate), label="evolution rate")
 
     def make_evolution_rate(self, state: ScalarField, backend):
-        """Compiled dρ/dt = A ρ + b (a CSR product in numba) for py-pde's numba backend."""
-        matrix = self.operator.matrix
+        """Compiled dρ/dt for py-pde's numba backend.
+
+        The linear part (the whole operator without crowding, else its
+        boundary part) is a CSR product; the exclusion fluxes are a loop over
+        the interior faces.
+        """
+        op = self.operator
         cells = np.flatnonzero(self.domain_mask.ravel())  # grid index of each domain cell
-        indptr, values, source = matrix.indptr, matrix.data, self.operator.source
-        columns = cells[matrix.indices]  # grid index of each matrix column
         shape = self.grid.shape
+        linear = op.matrix if self.crowding is None else self.crowding.boundary
+        indptr, columns, values = linear.indptr, linear.indices, linear.data
+        faces, cut = self.raster.interior, self.raster.cut
+        source, inv_volume = op.source, 1 / self.raster.cell_volume
+        if self.crowding is None:  # no exclusion fluxes: everything is in the matrix
+            low = high = cut_cells = np.zeros(0, dtype=np.int64)
+            conductance = forward = backward = cut_inflow = np.zeros(0)
+            inv_capacity = 0.0
+        else:
+            low, high, conductance = faces.cell, faces.neighbor, op.conductance
+            forward = faces.area * np.maximum(op.velocity, 0)
+            backward = faces.area * np.maximum(-op.velocity, 0)
+            cut_cells, cut_inflow = cut.cell, op.cut_inflow
+            inv_capacity = 1 / self.crowding.capacity
 
         def evolution_rate(state_data, t=0):
             out = np.zeros(shape)
-            _csr_rate(indptr, columns, values, source, cells, state_data.ravel(), out.ravel())
+            _transport_rate(indptr, columns, values, source, low, high, conductance, forward,
+                            backward, cut_cells, cut_inflow, inv_capacity, inv_volume, cells,
+                            state_data.ravel(), out.ravel())  # fmt: skip
             return out
 
         return evolution_rate
@@ -327,23 +447,54 @@ class VesicleTransportPDE(PDEBase):
         return ScalarField(self.grid, density.astype(float), label="vesicle density")
 
     def steady_state(self) -> ScalarField:
-        """The steady density by a direct sparse solve of A ρ = −b.
+        """The steady density (vesicles/µm³).
+
+        Linear model: a direct sparse solve of A ρ = −b; a volume fraction
+        above the packing limit anywhere gives a :class:`PackingWarning`.
+        Crowded model: pseudo-transient continuation from the filled tube
+        (:func:`~pollenpde.finite_volume.solve_crowded`); its Newton
+        iterations and relative residual are kept in ``steady_info``.
 
         Raises:
             ValueError: if the prescribed secretion takes more vesicles than the
                 supply brings (the steady density would be negative somewhere).
         """
-        op = self.operator
-        values = sparse_linalg.spsolve(op.matrix.tocsc(), -op.source)
+        if self.crowding is None:
+            op = self.operator
+            values = sparse_linalg.spsolve(op.matrix.tocsc(), -op.source)
+            self.steady_info = {"iterations": 1, "residual": relative_residual(op, values)}
+        else:
+            start = self._domain_values(self.initial_state())
+            try:
+                solution = solve_crowded(self.crowding, start)
+            except Infeasible as err:
+                raise ValueError(self._overdrawn(err.lowest)) from err
+            values = solution.values
+            self.steady_info = {"iterations": solution.iterations, "residual": solution.residual}
         lowest = values.min()
         if lowest < -1e-9 * max(abs(values).max(), 1e-300):
-            raise ValueError(
-                f"the prescribed secretion takes more vesicles than the supply brings: "
-                f"the steady density would reach {lowest:.3g} vesicles/µm³. Raise "
-                f"inflow_density (now {self.params.inflow_density}) or the diffusivity, "
-                f"lower mean_fusion_rate_per_min, or use secretion='first-order'"
-            )
+            raise ValueError(self._overdrawn(lowest))
+        fraction = values.max() * self.params.vesicle_volume
+        if fraction > PACKING_LIMIT:
+            warnings.warn(
+                f"the linear model's steady state reaches a vesicle volume fraction of "
+                f"{fraction:.3g}, above random close packing ({PACKING_LIMIT}); it is not "
+                f"physical. Set max_volume_fraction for crowding.",
+                PackingWarning, stacklevel=2,
+            )  # fmt: skip
         return ScalarField(self.grid, self.raster.to_grid(np.maximum(values, 0)), label="ρ")
+
+    def _overdrawn(self, lowest: float) -> str:
+        return (
+            f"the prescribed secretion takes more vesicles than the supply brings: "
+            f"the steady density would reach {lowest:.3g} vesicles/µm³. Raise "
+            f"inflow_density (now {self.params.inflow_density}) or the diffusivity, "
+            f"lower mean_fusion_rate_per_min, or use secretion='first-order'"
+        )
+
+    def stationarity(self, state: ScalarField) -> float:
+        """‖dρ/dt‖₂ / ‖Σ∣F∣/V‖₂ of `state` (relative imbalance of the cells): 0 when steady."""
+        return relative_residual(self.transport, self._domain_values(state))
 
     def total_secretion_capacity(self) -> float:
         """∫ R dA / V_ves over the dome, the secretion of the continuous wall (vesicles/s).
@@ -351,24 +502,56 @@ class VesicleTransportPDE(PDEBase):
         On the Cartesian grid the line integral over both halves of the meridian
         (per µm of depth); on the axisymmetric one the surface integral.
         """
-        if isinstance(self.grid, CartesianGrid):
-            total = 2 * integrate.simpson(self.deposition_rate, x=self.wall.s)
-        else:
-            total = self.wall.integrate(self.deposition_rate)
-        return total / self.params.vesicle_volume
+        cartesian = isinstance(self.grid, CartesianGrid)
+        return dome_total(self.wall, self.deposition_rate, cartesian) / self.params.vesicle_volume
+
+
+def dome_total(wall: WallShape, values, cartesian: bool) -> float:
+    """∫ values dA over the dome: both halves of the meridian in 2-D, the surface in 3-D."""
+    if cartesian:
+        return float(2 * integrate.simpson(values, x=wall.s))
+    return wall.integrate(values)
+
+
+class PackingWarning(UserWarning):
+    """A density whose vesicle volume fraction exceeds random close packing."""
 
 
 @numba.njit(cache=True)
-def _csr_rate(indptr, columns, values, source, cells, state, out):
-    """out[cells[k]] = Σ A[k, ·] state + source[k], a CSR product on grid indices.
+def _transport_rate(
+    indptr, columns, values, source, low, high, conductance, forward, backward,
+    cut_cells, cut_inflow, inv_capacity, inv_volume, cells, state, out,
+):  # fmt: skip
+    """dρ/dt on grid indices: a linear CSR part, exclusion face fluxes, blocked inflow.
 
-    `columns` are the grid indices of the matrix's columns, `cells` those of its rows.
+    The CSR matrix works on domain indices; `cells` maps them to the grid.
+    Face k carries F = c (ρ_i − ρ_j) + A u⁺ ρ_i (1 − ρ_j/ρ_max) − A u⁻ ρ_j (1 − ρ_i/ρ_max)
+    from cell i = low[k] to j = high[k]; the cut inflow is reduced by ρ/ρ_max.
     """
-    for row in range(len(indptr) - 1):
+    count = len(indptr) - 1
+    rho = np.empty(count)
+    for row in range(count):
+        rho[row] = state[cells[row]]
+    rate = np.empty(count)
+    for row in range(count):
         total = source[row]
         for pos in range(indptr[row], indptr[row + 1]):
-            total += values[pos] * state[columns[pos]]
-        out[cells[row]] = total
+            total += values[pos] * rho[columns[pos]]
+        rate[row] = total
+    for k in range(len(low)):
+        i, j = low[k], high[k]
+        flux = (
+            conductance[k] * (rho[i] - rho[j])
+            + forward[k] * rho[i] * (1 - rho[j] * inv_capacity)
+            - backward[k] * rho[j] * (1 - rho[i] * inv_capacity)
+        )
+        rate[i] -= flux * inv_volume[i]
+        rate[j] += flux * inv_volume[j]
+    for k in range(len(cut_cells)):
+        cell = cut_cells[k]
+        rate[cell] -= cut_inflow[k] * rho[cell] * inv_capacity * inv_volume[cell]
+    for row in range(count):
+        out[cells[row]] = rate[row]
 
 
 def build_vesicle_model(
@@ -403,10 +586,15 @@ def build_vesicle_model(
         shank_length=params.shank_length,
     )
     raster = tube.rasterize(tube.make_grid(params.geometry, params.spacing))
+    deposition = np.zeros_like(wall.s)
     if params.scenario == "normal":
         deposition = wall.calibrated_deposition_rate(params.mean_fusion_rate)
-    else:
-        deposition = np.zeros_like(wall.s)
+    if params.secretion_profile == "shoulder":  # the same total, mirrored to the equator
+        cartesian = params.geometry == "cartesian"
+        mirrored = np.interp(wall.arc_length - wall.s, wall.s, deposition)
+        total = dome_total(wall, mirrored, cartesian)
+        if total > 0:
+            deposition = mirrored * dome_total(wall, deposition, cartesian) / total
     return VesicleTransportPDE(params, tube, raster, theta, deposition)
 
 
@@ -419,16 +607,16 @@ def flux(model: VesicleTransportPDE, state: ScalarField) -> VectorField:
     Each component is the mean of the flux densities through the cell's two
     faces along that axis (boundary faces with their boundary flux).
     """
-    op, raster = model.operator, model.raster
+    transport, raster = model.transport, model.raster
     values = model._domain_values(state)
     result = np.zeros((2, len(values)))
     faces = raster.interior
-    density = (op.interior_flux @ values) / faces.area
+    density = transport.face_flux(values) / faces.area
     for cells in (faces.cell, faces.neighbor):
         np.add.at(result, (faces.axis, cells), density)
     boundary = (
-        (raster.cut, op.cut_outflow @ values - op.cut_inflow),
-        (raster.wall, op.wall_flux(values)),
+        (raster.cut, model.operator.cut_outflow @ values - transport.inflow(values)),
+        (raster.wall, transport.wall_flux(values)),
     )
     for faces, outward in boundary:
         np.add.at(result, (faces.axis, faces.cell), faces.sign * outward / faces.area)
@@ -452,17 +640,17 @@ def balance(model: VesicleTransportPDE, state: ScalarField) -> dict:
         secretion − rate_of_content, zero to round-off), ``content`` and
         ``clear_zone_content`` (vesicles).
     """
-    op, raster = model.operator, model.raster
+    transport, raster = model.transport, model.raster
     values = model._domain_values(state)
-    inflow = float(op.cut_inflow.sum())
-    outflow = float((op.cut_outflow @ values).sum())
-    through_wall = op.wall_flux(values)
+    inflow = float(transport.inflow(values).sum())
+    outflow = float((model.operator.cut_outflow @ values).sum())
+    through_wall = transport.wall_flux(values)
     secretion = float(through_wall.sum())
-    rate_of_content = float(raster.cell_volume @ op.rate(values))
+    rate_of_content = float(raster.cell_volume @ transport.rate(values))
     clear = raster.to_domain(model.regions["clear_zone"])
     faces = raster.interior
     crossing = clear[faces.cell] != clear[faces.neighbor]
-    into_clear = (op.interior_flux @ values) * np.where(clear[faces.neighbor], 1.0, -1.0)
+    into_clear = transport.face_flux(values) * np.where(clear[faces.neighbor], 1.0, -1.0)
     into_clear = into_clear[crossing]
     return {
         "inflow": inflow,
@@ -513,6 +701,72 @@ def region_density(model: VesicleTransportPDE, state: ScalarField, region: str) 
     return float(np.average(state.data[mask], weights=volume[mask]))
 
 
+def _shank_section(model) -> int:
+    """Index along the axial axis of the cross-section halfway down the shank."""
+    geometry = model.geometry
+    top = -(geometry.fringe_distance + geometry.front.depth + geometry.band_width)
+    middle = 0.5 * (top - geometry.shank_length)
+    return int(np.argmin(np.abs(model.grid.axes_coords[1] - middle)))
+
+
+def streaming(model, state) -> dict:
+    """The reverse fountain at the shank's mid cross-section.
+
+    Returns:
+        dict with ``cortex_flux`` and ``axis_flux`` (axial flux density at the
+        outermost and the innermost cell, vesicles µm⁻² s⁻¹), ``backward_speed``
+        and ``forward_speed`` (flux-weighted mean vesicle speed |J_y|/ρ where
+        J_y < 0 and > 0, µm/s) and ``corridor_width`` (width of the region
+        with J_y < 0: in 2-D its total width, in 3-D the diameter, µm).
+    """
+    row = _shank_section(model)
+    inside = model.domain_mask[:, row]
+    lateral = model.grid.axes_coords[0][inside]
+    axial_flux = flux(model, state).data[1][inside, row]
+    density = state.data[inside, row]
+    spacing = model.grid.discretization[0]
+    cartesian = isinstance(model.grid, CartesianGrid)
+    weight = np.full(len(lateral), spacing) if cartesian else 2 * np.pi * lateral * spacing
+    backward, forward = axial_flux < 0, axial_flux > 0
+
+    def speed(selection):
+        moved = np.sum(np.abs(axial_flux[selection]) * weight[selection])
+        return float(moved / max(np.sum(density[selection] * weight[selection]), 1e-300))
+
+    if cartesian:
+        width = float(backward.sum() * spacing)
+    else:
+        width = float(2 * (lateral[backward].max() + spacing / 2)) if backward.any() else 0.0
+    order = np.argsort(np.abs(lateral))
+    return {
+        "cortex_flux": float(axial_flux[order[-1]]),
+        "axis_flux": float(axial_flux[order[0]]),
+        "backward_speed": speed(backward),
+        "forward_speed": speed(forward),
+        "corridor_width": width,
+    }
+
+
+def apex_profile(model, state) -> dict:
+    """Density at the extreme apex against the dome's peak, and where the peak lies.
+
+    Returns:
+        dict with ``apex_over_peak`` (ρ in the cell at the pole over the
+        largest ρ in the dome) and ``peak_distance`` (distance of that peak
+        from the axis, µm).
+    """
+    lateral, axial = np.meshgrid(*model.grid.axes_coords, indexing="ij")
+    dome = model.domain_mask & (axial > -model.wall.length)
+    values = np.where(dome, state.data, -np.inf)
+    peak = np.unravel_index(np.argmax(values), values.shape)
+    pole = np.where(dome, np.abs(lateral) + np.abs(axial), np.inf)
+    apex = np.unravel_index(np.argmin(pole), pole.shape)
+    return {
+        "apex_over_peak": float(state.data[apex] / state.data[peak]),
+        "peak_distance": float(abs(lateral[peak])),
+    }
+
+
 def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
     """The numbers of a steady vesicle pattern (main Fig. 4, SI Fig. 2), with units.
 
@@ -524,6 +778,7 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
     Returns:
         (values, units)
     """
+    params = model.params
     budget = balance(model, steady)
     difference = pattern_difference(*normal, *arrest)
     values = dict(budget)
@@ -536,7 +791,20 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         arrest_density_l2=difference["density_l2"],
         arrest_flux_angle=difference["flux_angle"],
         secretion_continuous=model.total_secretion_capacity(),
+        max_volume_fraction=float(steady.data.max() * params.vesicle_volume),
+        clear_zone_volume_fraction=region_density(model, steady, "clear_zone")
+        * params.vesicle_volume,
+        peclet=params.forward_speed * model.wall.radius / params.diffusivity,
+        supply_number=params.inflow_volume_fraction * params.forward_speed
+        / params.mean_fusion_rate,
+        **streaming(model, steady),
+        **apex_profile(model, steady),
+        steady_iterations=model.steady_info["iterations"],
+        steady_residual=model.steady_info["residual"],
     )  # fmt: skip
+    values["backward_over_forward_speed"] = values["backward_speed"] / max(
+        values["forward_speed"], 1e-300
+    )
     per = "per µm depth" if isinstance(model.grid, CartesianGrid) else "3-D"
     rates = ("inflow", "outflow", "secretion", "secretion_clear_zone", "delivered", "retrieved",
              "rate_of_content", "residual", "secretion_continuous")  # fmt: skip
@@ -546,5 +814,15 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         clear_zone_over_shank="mean density ratio",
         arrest_density_l2="relative L2 of ρ/⟨ρ⟩, normal vs arrest",
         arrest_flux_angle="rad, |J|-weighted, normal vs arrest",
+        max_volume_fraction="φ = ρ V_ves, largest", clear_zone_volume_fraction="φ, clear-zone mean",
+        peclet="v_f a / D", supply_number="ρ_s V_ves v_f / R̄",
+        cortex_flux="vesicles µm⁻² s⁻¹ (axial, shank mid-section)",
+        axis_flux="vesicles µm⁻² s⁻¹ (axial, shank mid-section)",
+        backward_speed="µm/s (mean |J|/ρ where J backward)",
+        forward_speed="µm/s (mean |J|/ρ where J forward)",
+        corridor_width="µm (where J points backward)",
+        apex_over_peak="ρ at the pole / largest ρ in the dome", peak_distance="µm from the axis",
+        steady_iterations="Newton iterations", steady_residual="‖dρ/dt‖ / ‖Σ|F|/V‖",
+        backward_over_forward_speed="ratio",
     )  # fmt: skip
     return values, units

@@ -118,4 +118,4 @@ def test_one_writer_per_folder_and_replay_of_a_running_run(tmp_path, capsys):
     frames = pde.FileStorage(str(storage), write_mode="readonly")
     assert len(frames) == 751 and np.allclose(np.diff(frames.times), 2.0)
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["t_end"] == 1500.0
+    assert summary["t_end"] == pytest.approx(1500.0)

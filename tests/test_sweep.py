@@ -143,13 +143,13 @@ def test_unreachable_scheduler_exits_2(tmp_path, capsys):
 
 def test_base_configuration_file(tmp_path):
     config, spec = tmp_path / "base.toml", tmp_path / "spec.toml"
-    config.write_text("[vesicles]\nspacing = 0.5\nmotor_speed = 0.6\n")
+    config.write_text("[vesicles]\nspacing = 0.5\nforward_speed = 0.6\n")
     spec.write_text(
         'job = "vesicles"\n[base.vesicles]\nspacing = 0.8\n'
         "[product.vesicles]\ndiffusivity = [0.2]\n"
     )
     loaded = load_spec(spec, base=config)
-    assert loaded.base == {"vesicles": {"spacing": 0.8, "motor_speed": 0.6}}  # the spec wins
+    assert loaded.base == {"vesicles": {"spacing": 0.8, "forward_speed": 0.6}}  # the spec wins
     config.write_text("[vesicles]\nspeed = 1.0\n")
     with pytest.raises(ConfigError, match="has no key 'speed'"):
         load_spec(spec, base=config)

@@ -21,8 +21,8 @@ def time_run(tmp_path_factory):
     model = run.make_model()
     storage = RunStorage(out / "run.h5", run, "truncate")
     live = {"output_file": str(out / "live.png"), "show": False}
-    history = TubeTracker(model, 1000.0, live=live)
-    final, info = simulate_vesicles(model, [history, storage.tracker(1000.0)], progress=False)
+    history = TubeTracker(model, 100.0, live=live)
+    final, info = simulate_vesicles(model, [history, storage.tracker(100.0)], progress=False)
     storage.close()
     return model, history, final, info, out
 
@@ -31,7 +31,9 @@ def test_tracker_records_the_budget(time_run):
     model, history, _final, _info, out = time_run
     data = history.data
     assert len(history.times) == len(data["inflow"]) >= 5
-    assert np.allclose(data["inflow"], data["inflow"][0])  # fixed supply
+    # the supply enters only into free room: at most ρ_s u A, less as the tube fills
+    assert np.all(np.array(data["inflow"]) <= model.operator.cut_inflow.sum() * (1 + 1e-12))
+    assert data["inflow"][-1] < data["inflow"][0]
     content = np.array(data["content"])
     filled = model.params.inflow_density * model.raster.cell_volume.sum()
     assert content[0] == pytest.approx(filled)  # starts filled at ρ_s

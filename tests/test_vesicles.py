@@ -28,9 +28,9 @@ def test_regions_partition_the_domain(coarse):
     assert np.all(y[clear] > -model.geometry.fringe_distance - model.geometry.front.depth - 0.5)
     # no motors in the clear zone, beyond the smoothing δ above the front
     deep = clear & (model.raster.height > 4 * model.params.smoothing)
-    assert np.abs(model.velocity[:, deep]).max() < 1e-3 * model.params.motor_speed
+    assert np.abs(model.velocity[:, deep]).max() < 1e-3 * model.params.forward_speed
     below = model.regions["shank"]
-    assert np.abs(model.velocity[1, below]).max() > 0.9 * model.params.motor_speed
+    assert np.abs(model.velocity[1, below]).max() > 0.9 * model.params.forward_speed
 
 
 def test_wall_faces_cover_the_dome():
@@ -139,9 +139,14 @@ def test_arrest_is_compared_with_normal_growth(coarse):
     arrested = arrest.steady_state()
     assert balance(arrest, arrested)["secretion"] == 0
     difference = pattern_difference(model, steady, arrest, arrested)
-    # measured: the flux pattern barely changes (the SI's claim), the density does
+    # measured with crowding at the calibrated supply: neither pattern changes much (the
+    # SI's claim); flux angle 0.012 rad, density L2 0.16 (the linear model at ρ_s = 20: 0.37)
     assert difference["flux_angle"] < 0.05
-    assert 0.2 < difference["density_l2"] < 0.5
+    assert difference["density_l2"] < 0.2
+    linear = dict(spacing=0.4, max_volume_fraction=None, inflow_density=20.0)
+    normal, arrest = build_vesicle_model(**linear), build_vesicle_model(**linear, scenario="arrest")
+    old = pattern_difference(normal, normal.steady_state(), arrest, arrest.steady_state())
+    assert 0.2 < old["density_l2"] < 0.5
     same = pattern_difference(model, steady, model, steady)
     assert same["density_l2"] == 0 and same["flux_angle"] == pytest.approx(0, abs=1e-6)
 
@@ -178,7 +183,9 @@ def test_exponential_fitting_converges_faster():
     for advection in ("upwind", "exponential"):
         contents = []
         for spacing in (0.2, 0.1):
-            model = build_vesicle_model(spacing=spacing, advection=advection)
+            model = build_vesicle_model(
+                spacing=spacing, advection=advection, max_volume_fraction=None, inflow_density=20.0
+            )
             steady = model.steady_state()
             budget = balance(model, steady)
             assert abs(budget["residual"]) <= 1e-12 * budget["inflow"]

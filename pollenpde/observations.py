@@ -1,0 +1,229 @@
+"""The vesicle model held against the SI's claims and published observations.
+
+:func:`scorecard` computes, for one run definition (a 2-D section or a 3-D
+tube), one row per claim: its value, its target and whether it holds. Every
+value is computed from steady states of the model; thresholds are written in
+:data:`TARGETS` with the observation they come from (docs/model.md, part 4).
+:func:`calibrate_vesicles` picks free parameters (by default the supply ρ_s)
+so that named outputs meet their targets, with scipy.optimize.
+
+Sources of the targets:
+
+- SI (Kroeger et al. 2009): V-shaped accumulation in the cone; growth arrest
+  and blocked secretion "not significantly different" from normal growth;
+  the flux pattern only marginally affected by where secretion happens.
+- Bove et al. 2008 (Plant Physiol 147:1646, lily, STICS and FRAP): a reverse
+  fountain, forward in the cortex and rearward in the centre; vesicles in an
+  annulus at the apex's shoulder, the extreme apex depleted.
+- Volumetric STICS in Camellia (arXiv 2603.27484): a backward axial corridor
+  faster than the forward cortical flow, about 2 µm wide.
+- Myosin XI: at most about 7 µm/s.
+- Fusion runs at about ten times the wall's need (order of magnitude).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from scipy import optimize
+
+from .vesicles import (
+    PACKING_LIMIT,
+    apex_profile,
+    balance,
+    pattern_difference,
+    region_density,
+    streaming,
+)
+
+#: Largest relative L2 difference and flux angle (rad) that count as "not significantly
+#: different" (the SI gives no number; 0.2 and 0.2 rad ≈ 11° are our choice).
+SAME_PATTERN = (0.2, 0.2)
+#: Myosin XI speed limit in µm/s (single molecule, pollen-tube myosin in vitro).
+MYOSIN_XI_SPEED = 7.0
+#: Width of the backward corridor in µm (volumetric STICS: about 2 µm) and the range we accept.
+CORRIDOR_WIDTH = (2.0, 1.0, 3.0)
+#: Delivered over secreted vesicles: about 10, accepted within the order of magnitude.
+SUPPLY_RATIO = (10.0, 3.0, 30.0)
+#: The extreme apex counts as depleted below this fraction of the dome's peak density.
+APEX_DEPLETION = 0.8
+
+
+@dataclasses.dataclass(frozen=True)
+class Row:
+    """One claim: the computed value, the target in words, whether it holds."""
+
+    value: float
+    target: str
+    holds: bool
+
+    def to_dict(self) -> dict:
+        """As summary.json writes it."""
+        return {"value": self.value, "target": self.target, "holds": bool(self.holds)}
+
+
+def scorecard(run) -> dict[str, Row]:
+    """Every claim for one vesicle run definition (its geometry), computed.
+
+    Args:
+        run: A :class:`~pollenpde.runs.VesicleRun`; its scenario is replaced
+            by normal growth, growth arrest and blocked secretion, and its
+            secretion profile by the shoulder profile, as each claim needs.
+    """
+    params = run.vesicles
+
+    def steady(**changes):
+        variant = dataclasses.replace(run, vesicles=dataclasses.replace(params, **changes))
+        model = variant.make_model()
+        return model, model.steady_state()
+
+    normal = steady(scenario="normal")
+    arrest = steady(scenario="arrest")
+    blocked = steady(scenario="no-secretion")
+    shoulder = steady(scenario="normal", secretion_profile="shoulder")
+    model, state = normal
+    budget = balance(model, state)
+    ratio = budget["delivered"] / budget["secretion"]
+    arrested, not_secreting = (
+        pattern_difference(*normal, *arrest),
+        pattern_difference(*normal, *blocked),
+    )
+    moved = pattern_difference(*normal, *shoulder)
+    flows, apex = streaming(model, state), apex_profile(model, state)
+    cone = region_density(model, state, "clear_zone") / region_density(model, state, "shank")
+    fraction = float(state.data.max() * params.vesicle_volume)
+    limit_l2, limit_angle = SAME_PATTERN
+    low, high = SUPPLY_RATIO[1:]
+    width_low, width_high = CORRIDOR_WIDTH[1:]
+    speed_ratio = flows["backward_speed"] / max(flows["forward_speed"], 1e-300)
+    top_speed = max(params.forward_speed, params.backward_speed)
+    packing = params.max_volume_fraction or PACKING_LIMIT
+    return {
+        "V-shaped accumulation: clear zone / shank density": Row(cone, "> 1 (SI)", cone > 1),
+        "growth arrest: density L2": Row(arrested["density_l2"], f"< {limit_l2} (SI)",
+                                         arrested["density_l2"] < limit_l2),
+        "growth arrest: flux angle (rad)": Row(arrested["flux_angle"], f"< {limit_angle} (SI)",
+                                               arrested["flux_angle"] < limit_angle),
+        "blocked secretion: flux angle (rad)": Row(
+            not_secreting["flux_angle"], f"< {limit_angle} (SI)",
+            not_secreting["flux_angle"] < limit_angle),
+        "secretion moved to the shoulder: flux angle (rad)": Row(
+            moved["flux_angle"], f"< {limit_angle} (SI: marginal)",
+            moved["flux_angle"] < limit_angle),
+        "reverse fountain: cortex flux forward, axis flux backward": Row(
+            flows["cortex_flux"] * flows["axis_flux"], "< 0 (Bove et al. 2008)",
+            flows["cortex_flux"] > 0 > flows["axis_flux"]),
+        "apex depleted: apex / peak density in the dome": Row(
+            apex["apex_over_peak"], f"< {APEX_DEPLETION}, peak off the axis (Bove et al. 2008)",
+            apex["apex_over_peak"] < APEX_DEPLETION and apex["peak_distance"] > 1.0),
+        "backward corridor faster: backward / forward speed": Row(
+            speed_ratio, "> 1 (STICS, Camellia)", speed_ratio > 1),
+        "backward corridor width (µm)": Row(
+            flows["corridor_width"],
+            f"≈ {CORRIDOR_WIDTH[0]:g} ({width_low:g}–{width_high:g}, STICS)",
+            width_low <= flows["corridor_width"] <= width_high),
+        "motor speeds (µm/s)": Row(top_speed, f"≤ {MYOSIN_XI_SPEED:g} (myosin XI)",
+                                   top_speed <= MYOSIN_XI_SPEED),
+        "largest volume fraction": Row(fraction, f"≤ {packing:g} (packing)", fraction <= packing),
+        "delivered / secretion": Row(ratio, f"≈ {SUPPLY_RATIO[0]:g} ({low:g}–{high:g}, reviews)",
+                                     low <= ratio <= high),
+    }  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True)
+class Calibration:
+    """The outcome of :func:`calibrate_vesicles`.
+
+    Attributes:
+        parameters: The free parameters' calibrated values, by name.
+        achieved: Each target output's value at them.
+        evaluations: Steady states computed.
+        run: The calibrated run definition.
+    """
+
+    parameters: dict
+    achieved: dict
+    evaluations: int
+    run: object
+
+
+def _outputs(run) -> dict:
+    """The outputs a calibration can target, of one steady state (or NaN if none exists)."""
+    model = run.make_model()
+    try:
+        state = model.steady_state()
+    except ValueError:  # the supply cannot meet the secretion
+        return {}
+    budget = balance(model, state)
+    return {
+        "delivered_over_secretion": budget["delivered"] / budget["secretion"],
+        "clear_zone_over_shank": region_density(model, state, "clear_zone")
+        / region_density(model, state, "shank"),
+        "max_volume_fraction": float(state.data.max() * model.params.vesicle_volume),
+    }
+
+
+def calibrate_vesicles(run, targets=None, free=("inflow_density",), bounds=None) -> Calibration:
+    """Pick free vesicle parameters so that named outputs meet their targets.
+
+    Minimises Σ ln(output/target)² over the logarithms of the free
+    parameters with scipy's bounded Nelder–Mead (deterministic, so a
+    recalibration gives the same numbers). A parameter set whose prescribed
+    secretion the supply cannot meet counts as far off.
+
+    Args:
+        run: The :class:`~pollenpde.runs.VesicleRun` to start from.
+        targets: ``{output: value}``; outputs ``delivered_over_secretion``
+            (default 10), ``clear_zone_over_shank``, ``max_volume_fraction``.
+        free: Names of :class:`~pollenpde.vesicles.VesicleParameters` fields.
+        bounds: ``{name: (low, high)}`` for the free parameters (default:
+            a factor 20 around the start, within the field's own range).
+
+    Returns:
+        The :class:`Calibration`.
+
+    Raises:
+        ValueError: for an unknown output or parameter, or targets that no
+            value within the bounds meets to 1 %.
+    """
+    targets = {"delivered_over_secretion": SUPPLY_RATIO[0]} if targets is None else targets
+    known = set(_OUTPUT_NAMES)
+    if not set(targets) <= known:
+        raise ValueError(
+            f"unknown targets {sorted(set(targets) - known)}; allowed: {sorted(known)}"
+        )
+    start = {name: float(getattr(run.vesicles, name)) for name in free}
+    bounds = {name: (value / 20, value * 20) for name, value in start.items()} | (bounds or {})
+    evaluations = 0
+
+    def variant(logs):
+        values = dict(zip(free, np.exp(logs)))
+        return dataclasses.replace(run, vesicles=dataclasses.replace(run.vesicles, **values))
+
+    def misfit(logs):
+        nonlocal evaluations
+        evaluations += 1
+        outputs = _outputs(variant(logs))
+        if not outputs:
+            return 1e3
+        return sum(math.log(outputs[key] / value) ** 2 for key, value in targets.items())
+
+    limits = [tuple(math.log(b) for b in bounds[name]) for name in free]
+    result = optimize.minimize(
+        misfit, [math.log(start[name]) for name in free], method="Nelder-Mead",
+        bounds=limits, options={"xatol": 1e-4, "fatol": 1e-10, "maxfev": 200},
+    )  # fmt: skip
+    calibrated = variant(result.x)
+    achieved = {key: _outputs(calibrated).get(key, math.nan) for key in targets}
+    for key, value in targets.items():
+        if not abs(achieved[key] / value - 1) < 0.01:
+            raise ValueError(
+                f"calibration missed {key} = {value}: reached {achieved[key]:.4g} within {bounds}"
+            )
+    parameters = {name: float(getattr(calibrated.vesicles, name)) for name in free}
+    return Calibration(parameters, achieved, evaluations, calibrated)
+
+
+_OUTPUT_NAMES = ("delivered_over_secretion", "clear_zone_over_shank", "max_volume_fraction")
