@@ -1,14 +1,20 @@
-"""Benchmark of the vesicle model: direct steady solve against py-pde time stepping.
+"""Benchmark of the vesicle model: steady solves against py-pde time stepping.
 
-Run as ``python benchmarks/vesicles.py [--quick]``. For the default 2-D tube at
-the spacings 0.2, 0.1 and 0.05 µm it prints the time of the direct sparse
-solve, the time py-pde's explicit stepping (with a SteadyStateTracker) takes to
-reach the same steady state, and their ratio. Stepping to steady state takes
-about 3400 s of model time at every spacing; where running it fully would take
-minutes (0.05 µm, and 0.1 µm with --quick), the stepping time is the measured
-cost of 2000 steps times the number of steps needed, marked "extrapolated".
-Then the cost of one time step per cell against a bare numpy five-point
-stencil on the same grid.
+Run as ``python benchmarks/vesicles.py [--quick]``. For the 2-D tube at the
+spacings 0.2, 0.1 and 0.05 µm it prints two tables:
+
+- the linear model (no crowding, ρ_s = 20): the direct sparse solve;
+- the crowded default model: the steady state by pseudo-transient Newton
+  continuation, with its Newton iterations;
+
+each against the time py-pde's explicit stepping (with a SteadyStateTracker)
+takes to reach the same steady state, and their ratio. Where stepping fully
+would take minutes, its time is the measured cost of 2000 steps times the
+number of steps to the model time at which the 0.2 µm run became steady,
+marked "extrapolated". Then a row under load (the 0.2 µm crowded solve while
+two busy processes run, as a ratio to the idle time measured in the same
+run), and the cost of one time step per cell against a bare numpy
+five-point stencil on the same grid. --quick skips 0.05 µm for the crowded model.
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ import numpy as np
 from pollenpde.simulation import simulate_vesicles
 from pollenpde.vesicles import build_vesicle_model
 
-MODEL_TIME_TO_STEADY = 3400.0  # s, measured at 0.2 and 0.1 µm
+LINEAR = dict(max_volume_fraction=None, inflow_density=20.0)
 
 
 def direct_solve_time(model, repeat=3):
@@ -33,22 +39,26 @@ def direct_solve_time(model, repeat=3):
     return best, steady
 
 
-def stepping_time(model, steady, full: bool):
-    """Seconds of py-pde stepping to the steady state (measured or extrapolated)."""
+def stepping_time(model, steady, full: bool, model_time: float):
+    """Seconds of py-pde stepping to the steady state (measured or extrapolated).
+
+    Returns:
+        (seconds, how, model time to steady)
+    """
     if full:
         final, info = simulate_vesicles(model, progress=False)
         mask = model.domain_mask
         error = np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(
             steady.data[mask]
         )
-        return info["stepping"], f"measured, L2 error {error:.0e}"
+        return info["stepping"], f"measured, L2 error {error:.0e}", info["t_final"]
     dt = model.params.time_step_fraction * model.stable_time_step()
     steps = 2000
     model.solve(model.initial_state(), t_range=steps * dt, dt=dt, solver="euler",
                 adaptive=False, backend="numba", tracker=None)  # fmt: skip
     per_step = model.diagnostics["controller"]["profiler"]["solver"] / steps
-    needed = MODEL_TIME_TO_STEADY / dt
-    return per_step * needed, f"extrapolated ({needed:.2g} steps)"
+    needed = model_time / dt
+    return per_step * needed, f"extrapolated ({needed:.2g} steps)", model_time
 
 
 def step_cost_per_cell(model):
@@ -79,21 +89,56 @@ def step_cost_per_cell(model):
     return compiled, bare
 
 
+def busy(seconds: float):
+    """A process that keeps one core busy for `seconds`."""
+    import multiprocessing
+
+    def spin(until):
+        while time.perf_counter() < until:
+            pass
+
+    process = multiprocessing.Process(target=spin, args=(time.perf_counter() + seconds,))
+    process.start()
+    return process
+
+
+def table(title, spacings, make, quick_full):
+    """One table: steady solve against stepping; returns the models by spacing."""
+    print(f"\n{title}")
+    print(f"{'spacing':>8} {'cells':>8} {'steady (s)':>11} {'iterations':>10} "
+          f"{'stepping (s)':>13} {'ratio':>8}  stepping")  # fmt: skip
+    models, model_time = {}, None
+    for spacing in spacings:
+        model = make(spacing)
+        models[spacing] = model
+        solve, steady = direct_solve_time(model, repeat=3 if spacing > 0.05 else 1)
+        full = spacing == 0.2 or (spacing == 0.1 and quick_full)
+        stepping, how, measured = stepping_time(model, steady, full, model_time)
+        model_time = model_time or measured
+        print(f"{spacing:>8} {model.domain_mask.sum():>8} {solve:>11.3f} "
+              f"{model.steady_info['iterations']:>10} {stepping:>13.1f} "
+              f"{stepping / solve:>8.0f}  {how}")  # fmt: skip
+    return models
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="fully step only at 0.2 µm")
+    parser.add_argument("--quick", action="store_true", help="skip 0.05 µm for the crowded model")
     args = parser.parse_args()
-    print(f"{'spacing':>8} {'cells':>8} {'direct (s)':>11} {'stepping (s)':>13} "
-          f"{'ratio':>8}  stepping")  # fmt: skip
-    models = {}
-    for spacing in (0.2, 0.1, 0.05):
-        model = build_vesicle_model(spacing=spacing)
-        models[spacing] = model
-        direct, steady = direct_solve_time(model)
-        full = spacing == 0.2 or (spacing == 0.1 and not args.quick)
-        stepping, how = stepping_time(model, steady, full)
-        print(f"{spacing:>8} {model.domain_mask.sum():>8} {direct:>11.3f} {stepping:>13.1f} "
-              f"{stepping / direct:>8.0f}  {how}")  # fmt: skip
+    models = table("linear model (no crowding, ρ_s = 20): direct sparse solve",
+                   (0.2, 0.1, 0.05), lambda h: build_vesicle_model(spacing=h, **LINEAR),
+                   quick_full=not args.quick)  # fmt: skip
+    crowded = (0.2, 0.1) if args.quick else (0.2, 0.1, 0.05)
+    table("crowded default model: pseudo-transient Newton continuation", crowded,
+          lambda h: build_vesicle_model(spacing=h), quick_full=False)  # fmt: skip
+    model = build_vesicle_model(spacing=0.2)
+    idle, _ = direct_solve_time(model)
+    load = [busy(4 * idle + 5), busy(4 * idle + 5)]
+    loaded, _ = direct_solve_time(model)
+    for process in load:
+        process.terminate()
+    print(f"\nunder load (two busy processes), crowded 0.2 µm: {loaded:.3f} s against "
+          f"{idle:.3f} s idle, ratio {loaded / idle:.2f}")  # fmt: skip
     print("\none time step, ns per cell (ratio: model / bare numpy stencil)")
     for spacing, model in models.items():
         compiled, bare = step_cost_per_cell(model)

@@ -335,23 +335,24 @@ def solve_crowded(
     Each pseudo-time step solves the backward-Euler equation
     ρ − ρ_n − Δτ G(ρ) = 0 (G = dρ/dt) by Newton iterations, each kept inside
     0 ≤ ρ ≤ ρ_max (fraction to the boundary 0.95). The scheme is monotone, so
-    an implicit step exists for every Δτ. Δτ starts at ten explicit steps and
-    grows after every step (×3 if it took at most four iterations, else
-    ×1.5), so the iteration follows the physical transient far from the
+    an implicit step exists for every Δτ. Δτ starts at a thousand explicit
+    steps (measured: 1.5× fewer iterations than ten) and grows after every
+    step (×3 if it took at most four iterations, else ×1.5), so the
+    iteration follows the physical transient far from the
     solution, where a damped Newton method stalls at the bounds, and becomes
     Newton's method near it. A step that does not converge in eight
     iterations is retried with Δτ / 4.
 
     Raises:
-        Infeasible: if Δτ must shrink 10⁴-fold because the steps want ρ < 0
+        Infeasible: if Δτ must shrink 10⁶-fold because the steps want ρ < 0
             (a prescribed secretion that the supply cannot meet has no steady
             state).
         RuntimeError: if the residual does not reach `tolerance` (relative,
             :func:`relative_residual`) in `max_steps`.
     """
     values = np.clip(np.asarray(initial, dtype=float), 0.0, 0.99 * transport.capacity)
-    pseudo_step = 10 / np.abs(transport.jacobian(values).diagonal()).max()
-    smallest, iterations = pseudo_step / 1e4, 0
+    pseudo_step = 1e3 / np.abs(transport.jacobian(values).diagonal()).max()
+    smallest, iterations = pseudo_step / 1e6, 0
     for _ in range(max_steps):
         residual = relative_residual(transport, values)
         if residual < tolerance:

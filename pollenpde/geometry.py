@@ -1,6 +1,6 @@
 r"""The tube interior on a grid: wall outline, fringe front and regions.
 
-Part 4 of the model (reconstructed, see README) needs the inside of the tube
+Part 4 of the model (reconstructed, see docs/model.md) needs the inside of the tube
 tip: the dome of part 1 (:mod:`pollenpde.wall`) on top of a straight shank of
 radius a, from the tip (y = 0) back to the shank cut (y = −ℓ). Inside it, the
 fringe front of part 3 (:mod:`pollenpde.fringe`), y_f(x) = y_F + f(∣x∣),
@@ -155,7 +155,7 @@ def grid_shape(geometry: str, radius: float, shank_length: float, spacing: float
 
 
 class TubeGeometry:
-    """The tube interior: wall, fringe front and regions (MODEL.md part 4).
+    """The tube interior: wall, fringe front and regions (docs/model.md, part 4).
 
     Args:
         wall: The dome's shape (part 1); its radius is the tube radius a.

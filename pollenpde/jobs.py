@@ -173,48 +173,55 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
 
 
 def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
-    """Steady state, a time run into ``vesicles.h5`` (continued, `resume`), the SI's
-    comparison scenario; report."""
-    from .simulation import frame_interrupts, simulate_vesicles
-    from .trackers import TubeTracker
-
+    """Steady state, the SI's comparison scenario and, unless ``time_run`` is off, a time
+    run into ``vesicles.h5`` (continued, `resume`) checked against the steady state."""
     model = run.make_model()
     clock = time.perf_counter()
     steady = model.steady_state()
     direct_time = time.perf_counter() - clock
     other = run.make_model(run.comparison_scenario())
-    other_steady = other.steady_state()
+    normal, arrest = (model, steady), (other, other.steady_state())
+    if model.scenario != "normal":
+        normal, arrest = arrest, normal
+    values, units = vesicles.transport_summary(model, steady, normal, arrest)
+    values["time_direct_solve"] = direct_time
+    units["time_direct_solve"] = "s"
+    panels = plotting.save_vesicle_panels
+    figures = [
+        panels(out / "vesicles_density.png", [(model, steady, f"{model.scenario}, steady")]),
+        panels(out / "vesicles_arrest.png",
+               [(*normal, "normal growth"), (*arrest, f"{arrest[0].scenario} (SI Fig. 2)")]),
+    ]  # fmt: skip
+    if run.vesicles.time_run:
+        figures.append(_vesicle_time_run(run, model, steady, out, resume, values, units))
+    title = f"vesicles (part 4), {run.vesicles.geometry}, {model.scenario}"
+    return JobResult(title, values, units, figures)
+
+
+def _vesicle_time_run(run, model, steady, out: Path, resume: bool, values, units) -> str:
+    """Step the density into ``vesicles.h5``, add its numbers, draw its budget."""
+    from .simulation import frame_interrupts, simulate_vesicles
+    from .trackers import TubeTracker
+
     path = out / "vesicles.h5"
     storage, start = start_time_run(path, run, resume)
     frames = frame_interrupts(run.vesicles.interval, start)
     final, timing = simulate_vesicles(model, [storage.tracker(frames)], start=start)
     _, stored = read_run(path)
     history = _history(TubeTracker(model), stored)
-    normal, arrest = (model, steady), (other, other_steady)
-    if model.scenario != "normal":
-        normal, arrest = arrest, normal
-    values, units = vesicles.transport_summary(model, steady, normal, arrest)
     mask = model.domain_mask
     values.update(
         time_run_difference=float(
             np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(steady.data[mask])
         ),
-        time_direct_solve=direct_time,
         **{f"time_{key}": value for key, value in timing.items()},
         storage=path.name,
     )
-    units.update(time_run_difference="relative L2, time run vs direct", time_direct_solve="s",
+    units.update(time_run_difference="relative L2, time run vs direct",
                  time_compilation="s", time_stepping="s", time_t_final="s (model)")  # fmt: skip
-    panels = plotting.save_vesicle_panels
-    figures = [
-        panels(out / "vesicles_density.png", [(model, steady, f"{model.scenario}, steady")]),
-        panels(out / "vesicles_arrest.png",
-               [(*normal, "normal growth"), (*arrest, f"{arrest[0].scenario} (SI Fig. 2)")]),
-        plotting.save_figure(out / "vesicles_budget.png", plotting.plot_budget, history.times,
-                             history.data),
-    ]  # fmt: skip
-    title = f"vesicles (part 4), {run.vesicles.geometry}, {model.scenario}"
-    return JobResult(title, values, units, figures)
+    return plotting.save_figure(
+        out / "vesicles_budget.png", plotting.plot_budget, history.times, history.data
+    )
 
 
 def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
@@ -289,13 +296,25 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
 
 @dataclasses.dataclass(frozen=True)
 class Option:
-    """A command-line option that sets one configuration key (``section.key``)."""
+    """A command-line option that sets one configuration key (``section.key``).
+
+    Its allowed values are the key's (:mod:`pollenpde.parameters`).
+    """
 
     flag: str
     key: str
     help: str
-    choices: tuple | None = None
     boolean: bool = False
+
+    @property
+    def choices(self) -> tuple | None:
+        """The allowed values of the key, if it is a choice."""
+        from .parameters import describe
+        from .runs import SECTIONS
+
+        section, _, name = self.key.partition(".")
+        spec = {item.name: item.spec for item in describe(SECTIONS[section])}[name]
+        return spec.choices
 
 
 @dataclasses.dataclass(frozen=True)
@@ -330,10 +349,9 @@ class Job:
 
 def _vesicle_options() -> tuple[Option, ...]:
     return (
-        Option("--scenario", "vesicles.scenario", "SI scenario (overrides [vesicles] scenario)",
-               vesicles.SCENARIOS),
-        Option("--geometry", "vesicles.geometry", "2-D section or 3-D tube "
-               "(overrides [vesicles] geometry)", ("cartesian", "axisymmetric")),
+        Option("--scenario", "vesicles.scenario", "SI scenario (overrides [vesicles] scenario)"),
+        Option("--geometry", "vesicles.geometry",
+               "2-D section or 3-D tube (overrides [vesicles] geometry)"),
     )  # fmt: skip
 
 

@@ -132,6 +132,22 @@ def scorecard(run) -> dict[str, Row]:
     }  # fmt: skip
 
 
+def si_claims(values: dict) -> dict[str, bool]:
+    """The SI's two claims from a vesicle job's numbers (``summary.json``).
+
+    Returns:
+        ``{"V-shaped accumulation": clear zone denser than the shank,
+        "growth arrest not different": density L2 and flux angle below
+        :data:`SAME_PATTERN`}``.
+    """
+    limit_l2, limit_angle = SAME_PATTERN
+    return {
+        "V-shaped accumulation": values["clear_zone_over_shank"] > 1,
+        "growth arrest not different": values["arrest_density_l2"] < limit_l2
+        and values["arrest_flux_angle"] < limit_angle,
+    }
+
+
 @dataclasses.dataclass(frozen=True)
 class Calibration:
     """The outcome of :func:`calibrate_vesicles`.

@@ -360,3 +360,58 @@ def write_vesicle_movie(model, storage, path, fps: int = 10):
 
     views = (TubeView(model, field, t) for t, field in storage.items())
     return write_movie(views, path, (5, 8), fps)
+
+
+def save_regime_map(path, rows) -> str:
+    """Where each SI claim holds over the Péclet and the supply number.
+
+    One row of panels per geometry and backward speed, one column per claim.
+    A point whose clear zone is jammed (largest φ within 5 % of the packing
+    limit) has a black edge; points with no steady state (the supply cannot
+    meet the secretion) are counted in the panel title.
+
+    Args:
+        path: PNG file to write.
+        rows: Rows of a vesicle sweep (``results.csv``) with ``peclet``,
+            ``supply_number`` and the job's numbers.
+    """
+    import matplotlib.pyplot as plt
+
+    from .observations import si_claims
+    from .vesicles import PACKING_LIMIT
+
+    def group(row):
+        speed = row.get("vesicles.backward_speed")
+        geometry = row.get("vesicles.geometry", "cartesian")
+        return geometry if speed is None else f"{geometry}, v_b = {speed:g} µm/s"
+
+    groups = list(dict.fromkeys(group(row) for row in rows))
+    claims = ["V-shaped accumulation", "growth arrest not different"]
+    fig, axes = plt.subplots(len(groups), len(claims), squeeze=False,
+                             figsize=(4.5 * len(claims), 3.6 * len(groups)),
+                             layout="constrained")  # fmt: skip
+    for axes_row, name in zip(axes, groups):
+        chosen = [row for row in rows if group(row) == name]
+        done = [row for row in chosen if row["status"] != "failed"]
+        failed = len(chosen) - len(done)
+        for ax, claim in zip(axes_row, claims):
+            for row in done:
+                holds = si_claims(row)[claim]
+                color, marker = ("tab:green", "o") if holds else ("tab:red", "s")
+                jammed = row["max_volume_fraction"] > 0.95 * PACKING_LIMIT
+                ax.scatter(row["peclet"], row["supply_number"], s=60, c=color, marker=marker,
+                           edgecolors="k" if jammed else "none", linewidths=1.5)  # fmt: skip
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("Péclet number v_f a / D")
+            ax.set_ylabel(f"{name}\nsupply number ρ_s V_ves v_f / R̄", fontsize="small")
+            if failed:
+                ax.text(0.02, 0.02, f"{failed} of {len(chosen)} without a steady state",
+                        transform=ax.transAxes, fontsize="x-small")  # fmt: skip
+    for ax, claim in zip(axes[0], claims):
+        ax.set_title(claim)
+    fig.suptitle("green circle: the SI's claim holds; red square: it does not; "
+                 "black edge: jammed at packing", fontsize="small")  # fmt: skip
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path.name

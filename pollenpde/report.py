@@ -12,6 +12,7 @@ from pathlib import Path
 
 from .actin import SI_FRINGE_STEPS
 from .fringe import SI_SURFACE_TENSION
+from .vesicles import PACKING_LIMIT
 from .wall import APEX_AREA, SI_MEAN_FUSION_RATE
 
 
@@ -68,6 +69,11 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
          "Vesicles delivered across the front per vesicle secreted by the dome; "
          + ("above 1, so the streaming, not the secretion, sets the flux pattern, as the SI "
             "argues." if ves["delivered_over_secretion"] > 1 else "not above 1, against the SI.")),
+        ("largest vesicle volume fraction φ", ves["max_volume_fraction"],
+         f"≤ {PACKING_LIMIT} (packing)", "–",
+         "ρ V_ves at its largest; the exclusion flux keeps it below random close packing."),
+        ("clear-zone mean volume fraction φ", ves["clear_zone_volume_fraction"], "–", "–",
+         "Volume-weighted mean of ρ V_ves in the clear zone."),
     ]  # fmt: skip
 
 
@@ -110,11 +116,15 @@ def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
         "",
         f"Fringe orientation used downstream: {summary['orientation_source']}.",
         "",
+        *scorecard_lines(summary["observations"]),
+        "",
+        "## Computed numbers against the SI",
+        "",
         "| quantity | computed | SI | difference | meaning |",
         "|---|---|---|---|---|",
     ]
     lines += [f"| {q} | {number(c)} | {si} | {d} | {m} |" for q, c, si, d, m in rows]
-    lines += ["", *scorecard_lines(summary["observations"]), "", "## Figures", ""]
+    lines += ["", "## Figures", ""]
     lines += [f"![{name}]({name})" for name in figures if name.endswith(".png")]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path

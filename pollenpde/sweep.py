@@ -232,6 +232,10 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
             enumerate(zip(spec.points, outcomes))]  # fmt: skip
     write_table(out, rows)
     plot_sweep(out, spec.parameters, rows)
+    if any("peclet" in row for row in rows):
+        from .plotting import save_regime_map
+
+        save_regime_map(out / "sweep_regime_map.png", rows)
     return rows
 
 

@@ -1,4 +1,4 @@
-r"""Vesicle density over the tube interior (MODEL.md part 4, reconstructed).
+r"""Vesicle density over the tube interior (docs/model.md, part 4, reconstructed).
 
 The SI refers to the main text for this part; the model here is our
 reconstruction, in the frame that moves with the tip. Myosin carries vesicles

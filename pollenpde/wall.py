@@ -1,7 +1,7 @@
 r"""Shape of the growing cell wall: a viscoplastic shell with orthogonal growth.
 
 This is part 1 of the model (SI eqs. 1–17 of Kroeger et al., Biophys. J. 2009,
-with the corrections listed in the README). The wall is an axisymmetric thin
+with the corrections listed in docs/model.md). The wall is an axisymmetric thin
 shell. Along its meridian, the arc length :math:`s` runs from the pole
 (:math:`s = 0`) to the equator (:math:`s = S`), where the dome meets the
 cylindrical shank of radius :math:`a`. The tangent angle :math:`\varphi(s)`,
@@ -52,7 +52,7 @@ GROWTH_RATE_PER_MIN = 7.0
 SI_MEAN_FUSION_RATE = 0.0244
 
 #: Default tube radius a in µm, chosen with the default ν profile so that the
-#: dome area is the SI's S_A = 415 µm² (it gives 415.0 µm², see README).
+#: dome area is the SI's S_A = 415 µm² (it gives 414.97 µm², see docs/model.md).
 DEFAULT_RADIUS = 5.65
 #: Default flow-coupling profile (name in :data:`NU_PROFILES`).
 DEFAULT_NU_PROFILE = "sine"

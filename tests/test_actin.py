@@ -1,4 +1,4 @@
-"""Tests of the actin network model (MODEL.md part 2)."""
+"""Tests of the actin network model (docs/model.md, part 2)."""
 
 import math
 

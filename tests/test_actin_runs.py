@@ -1,4 +1,4 @@
-"""Tests of actin runs: trackers, storage, replay and the command (MODEL.md part 2)."""
+"""Tests of actin runs: trackers, storage, replay and the command (docs/model.md, part 2)."""
 
 import json
 

@@ -1,4 +1,4 @@
-"""Tests of the fringe front and its capillary tail (MODEL.md part 3)."""
+"""Tests of the fringe front and its capillary tail (docs/model.md, part 3)."""
 
 import numpy as np
 import pytest

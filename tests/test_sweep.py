@@ -196,3 +196,13 @@ def test_reproduce_report_matches_summary(tmp_path):
     for name in re.findall(r"!\[[^]]*\]\(([^)]+)\)", report):
         assert (tmp_path / name).stat().st_size > 10_000
     assert len(re.findall(r"!\[", report)) >= 10  # main Figs. 2A-C, 4, SI Figs. 1, 2
+    # the observations scorecard, in both geometries, in the summary and the report
+    assert "## Observations scorecard" in report
+    assert set(summary["observations"]) == {"2-D section", "3-D tube"}
+    for rows in summary["observations"].values():
+        assert len(rows) == 12
+        for claim, row in rows.items():
+            assert set(row) == {"value", "target", "holds"}
+            assert f"| {claim} | {row['target']} |" in report
+    assert summary["vesicles"]["max_volume_fraction"] <= 0.64
+    assert 0 < summary["vesicles"]["clear_zone_volume_fraction"] < 0.64

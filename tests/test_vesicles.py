@@ -1,4 +1,4 @@
-"""Tests of the tube geometry and the vesicle transport (MODEL.md part 4)."""
+"""Tests of the tube geometry and the vesicle transport (docs/model.md, part 4)."""
 
 import math
 

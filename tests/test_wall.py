@@ -1,4 +1,4 @@
-"""Tests of the cell-wall shape (MODEL.md part 1)."""
+"""Tests of the cell-wall shape (docs/model.md, part 1)."""
 
 import math
 
