@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
+from scipy import special
 
 from ._validation import check_count, check_non_negative, check_positive
 from .parameters import check_memory, parameter, positive, validate
@@ -477,7 +478,7 @@ class SigmoidFit:
     r_squared: float
 
     def __call__(self, x):
-        return self.start + self.turn / (1 + np.exp(-(np.asarray(x) - self.center) / self.width))
+        return self.start + self.turn * special.expit((np.asarray(x) - self.center) / self.width)
 
 
 def fit_orientation_sigmoid(x, theta) -> SigmoidFit:
@@ -487,7 +488,7 @@ def fit_orientation_sigmoid(x, theta) -> SigmoidFit:
     x, theta = np.asarray(x, dtype=float), np.asarray(theta, dtype=float)
 
     def model(x, start, turn, center, width):
-        return start + turn / (1 + np.exp(-(x - center) / width))
+        return start + turn * special.expit((x - center) / width)
 
     span = x[-1] - x[0]
     guess = (theta[0], theta[-1] - theta[0], x[0] + span / 2, span / 10)

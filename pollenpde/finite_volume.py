@@ -325,7 +325,7 @@ def solve_crowded(
     transport: CrowdedTransport,
     initial: np.ndarray,
     *,
-    tolerance: float = 1e-11,
+    tolerance: float = 1e-12,
     max_steps: int = 200,
 ) -> SteadySolution:
     """The steady state by pseudo-transient continuation with implicit Euler steps.

@@ -715,7 +715,7 @@ def streaming(model, state) -> dict:
     Returns:
         dict with ``cortex_flux`` and ``axis_flux`` (axial flux density at the
         outermost and the innermost cell, vesicles µm⁻² s⁻¹), ``backward_speed``
-        and ``forward_speed`` (flux-weighted mean vesicle speed |J_y|/ρ where
+        and ``forward_speed`` (flux-weighted mean vesicle speed ∣J_y∣/ρ where
         J_y < 0 and > 0, µm/s) and ``corridor_width`` (width of the region
         with J_y < 0: in 2-D its total width, in 3-D the diameter, µm).
     """

@@ -12,8 +12,9 @@ COARSE = VesicleRun(vesicles=VesicleParameters(spacing=0.4))
 
 
 def test_calibration_meets_its_target_and_is_reproducible():
-    start = dataclasses.replace(COARSE, vesicles=dataclasses.replace(COARSE.vesicles,
-                                                                     inflow_density=40.0))  # fmt: skip
+    start = dataclasses.replace(
+        COARSE, vesicles=dataclasses.replace(COARSE.vesicles, inflow_density=40.0)
+    )
     first = calibrate_vesicles(start, {"delivered_over_secretion": 6.0})
     assert first.achieved["delivered_over_secretion"] == pytest.approx(6.0, rel=1e-3)
     model = first.run.make_model()
@@ -51,8 +52,9 @@ def test_scorecard_rows_are_computed():
     for claim, entry in card.items():
         assert isinstance(entry.holds, bool) and entry.target, claim
     # the same claims respond to the model: a larger supply delivers more
-    richer = dataclasses.replace(COARSE, vesicles=dataclasses.replace(COARSE.vesicles,
-                                                                      inflow_density=90.0))  # fmt: skip
+    richer = dataclasses.replace(
+        COARSE, vesicles=dataclasses.replace(COARSE.vesicles, inflow_density=90.0)
+    )
     assert scorecard(richer)["delivered / secretion"].value > 1.2 * row.value
     slow_core = dataclasses.replace(COARSE.vesicles, geometry="axisymmetric", backward_speed=3.0,
                                     inflow_density=TUBE_SUPPLY)  # fmt: skip

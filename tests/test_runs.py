@@ -61,8 +61,8 @@ def test_fingerprint_changes_with_every_key_and_only_then():
             changed = value * 0.9 if field.name != "time_step_fraction" else 0.5
         else:
             continue
-        variant = dataclasses.replace(base, vesicles=dataclasses.replace(base.vesicles,
-                                                                         **{field.name: changed}))  # fmt: skip
+        params = dataclasses.replace(base.vesicles, **{field.name: changed})
+        variant = dataclasses.replace(base, vesicles=params)
         assert variant.fingerprint() != base.fingerprint(), field.name
         assert variant.differences(base) == [f"vesicles.{field.name}: {json.dumps(changed)} → "
                                               f"{json.dumps(value)}"]  # fmt: skip

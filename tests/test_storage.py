@@ -104,7 +104,7 @@ def test_one_writer_per_folder_and_replay_of_a_running_run(tmp_path, capsys):
     )  # fmt: skip
     storage, deadline = out / "actin.h5", time.monotonic() + 120
     while time.monotonic() < deadline and first.poll() is None:
-        if storage.is_file() and storage.stat().st_size > 40_000:
+        if storage.is_file() and storage.stat().st_size > 100_000:
             break
         time.sleep(0.05)
     assert first.poll() is None, "the first run must still be running"

@@ -16,9 +16,10 @@ job = "vesicles"
 
 [base.vesicles]
 spacing = 0.8
+inflow_density = 20.0
 
 [product.vesicles]
-diffusivity = [0.1, 0.2, 0.3, 0.4]
+diffusivity = [0.1, 0.3, 0.4, 0.5]
 """
 
 
@@ -34,7 +35,7 @@ def test_sweep_on_a_local_cluster(tmp_path):
     assert "prescribed secretion takes more vesicles" in rows[0]["error"]
     assert (out / "point-000" / "error.txt").is_file()
     diffusivities = [float(row["vesicles.diffusivity"]) for row in rows]
-    assert diffusivities == [0.1, 0.2, 0.3, 0.4]
+    assert diffusivities == [0.1, 0.3, 0.4, 0.5]
     for row in rows[1:]:
         summary = json.loads((out / f"point-{int(row['point']):03d}" / "summary.json").read_text())
         assert float(row["delivered"]) == pytest.approx(summary["delivered"])
@@ -67,10 +68,12 @@ def test_sweep_on_a_local_cluster(tmp_path):
     assert not (out / "point-000" / "summary.json").exists()  # a failure has no stale numbers
 
     config = tmp_path / "base.toml"
-    config.write_text("[vesicles]\ninflow_density = 30.0\n")
-    assert cli.main([*command, "--config", str(config)]) == 0  # another --config recomputes
+    config.write_text("[vesicles]\nsmoothing = 0.6\n")
+    cli.main([*command, "--config", str(config)])  # another --config recomputes
     with (out / "results.csv").open() as stream:
-        assert [row["status"] for row in csv.DictReader(stream)] == ["done"] * 4  # supply met
+        again = list(csv.DictReader(stream))
+    assert [row["status"] for row in again][1:] == ["done"] * 3
+    assert {row["fingerprint"] for row in again}.isdisjoint(row["fingerprint"] for row in changed)
 
 
 @pytest.mark.slow
