@@ -397,7 +397,7 @@ def _implicit_step(transport, start, pseudo_step, max_iterations=8):
     return None, max_iterations, lowest
 
 
-def _fraction_to_boundary(values, step, lower, upper, keep=0.9) -> float:
+def _fraction_to_boundary(values, step, lower, upper, keep) -> float:
     """The largest step length ≤ 1 that goes at most `keep` of the way to a bound."""
     with np.errstate(divide="ignore", invalid="ignore"):
         down = np.where(step < 0, (values - lower) / -step, np.inf)

@@ -2,30 +2,33 @@ r"""Vesicle density over the tube interior (docs/model.md, part 4, reconstructed
 
 The SI refers to the main text for this part; the model here is our
 reconstruction, in the frame that moves with the tip. Myosin carries vesicles
-along the actin filaments towards their barbed ends:
+along the actin filaments towards their barbed ends, and vesicles exclude
+each other (a mean-field exclusion process):
 
 .. math::
     \partial_t \rho = -\nabla\cdot\mathbf J, \qquad
-    \mathbf J = -D\nabla\rho + \rho\,\mathbf v, \qquad
-    \mathbf v = v_m\,\chi\,(\operatorname{sign}(x)\cos\Theta, \sin\Theta)
+    \mathbf J = -D\nabla\rho + \rho\left(1 - \frac{\rho}{\rho_{max}}\right)\mathbf v,
+    \qquad \mathbf v = \chi\, s(\Theta)\,(\operatorname{sign}(x)\cos\Theta, \sin\Theta)
 
-with χ = 0 in the clear zone and 1 below the fringe front (smoothed over the
-length δ). In the fringe band Θ = Θ(∣x∣) is the orientation profile of part 3
-(linear SI eq. 22 by default); in the shank the filaments form axial bundles,
-barbed ends backward near the axis and forward near the cortex:
-v = (0, v_m tanh((∣x∣ − a/2)/δ_s)).
+with ρ_max = φ_max / V_ves (``max_volume_fraction = None``: the linear model
+J = −D∇ρ + ρv), χ = 0 in the clear zone and 1 below the fringe front
+(smoothed over the length δ), and the motor speed
+s(Θ) = v_f (1 + sin Θ)/2 + v_b (1 − sin Θ)/2. In the fringe band
+Θ = Θ(∣x∣) is the orientation profile of part 3 (linear SI eq. 22 by
+default); in the shank the filaments form axial bundles, barbed ends backward
+in the core and forward near the cortex: sin Θ = tanh((∣x∣ − r_c)/δ_s).
 
 Boundaries: no flux through the shank wall; secretion through the dome,
-either prescribed, J·n = R(s)/V_ves (vesicles µm⁻² s⁻¹, the SI's choice), or
-first-order, J·n = k(s) ρ with k = R(s)/(V_ves ρ_s); at the shank cut inflow
-of density ρ_s where v_y > 0 (cortex) and free advective outflow where
-v_y < 0 (axis), no diffusive flux.
+either prescribed, J·n = R(s)/V_ves (vesicles µm⁻² s⁻¹, the SI's choice,
+normalised to the continuous dome), or first-order, J·n = k(s) ρ with
+k = R(s)/(V_ves ρ_s); at the shank cut inflow of density ρ_s into free room
+where v_y > 0 (cortex) and free advective outflow where v_y < 0 (axis), no
+diffusive flux.
 
-The finite-volume operator (diffusion, upwind or exponentially fitted
-advection, masked faces, the boundary fluxes) is assembled once as a sparse
-matrix A and a vector b with dρ/dt = A ρ + b over the domain cells; the py-pde
-right-hand side, the direct steady-state solve and the balance all use it, so
-mass balance closes to round-off.
+The faces are assembled once (:class:`~pollenpde.finite_volume.TransportOperator`,
+and :class:`~pollenpde.finite_volume.CrowdedTransport` on top of it); the
+py-pde right-hand sides, the steady solves, :func:`flux` and :func:`balance`
+all use them, so mass balance closes to round-off.
 
 Units: µm, s; ρ in vesicles/µm³. On the Cartesian grid (the 2-D section)
 areas and contents are per µm of depth.
@@ -280,13 +283,15 @@ def motor_speed(params, forwardness):
 
 
 class VesicleTransportPDE(PDEBase):
-    r"""Advection–diffusion of vesicles in the tube interior (docs/model.md, part 4).
+    r"""Advection–diffusion of crowded vesicles in the tube interior (docs/model.md, part 4).
 
     .. math::
-        \partial_t \rho = \nabla\cdot(D\nabla\rho - \rho\,\mathbf v)
+        \partial_t \rho = \nabla\cdot\left(D\nabla\rho
+            - \rho\left(1 - \frac{\rho}{\rho_{max}}\right)\mathbf v\right)
 
     with the boundary fluxes of the module docstring, as a
-    :class:`~pollenpde.finite_volume.TransportOperator` on the domain cells of
+    :class:`~pollenpde.finite_volume.TransportOperator` (and, with crowding, a
+    :class:`~pollenpde.finite_volume.CrowdedTransport`) on the domain cells of
     a :class:`~pollenpde.geometry.Raster`. Use :func:`build_vesicle_model` to
     make one.
 
@@ -295,6 +300,9 @@ class VesicleTransportPDE(PDEBase):
         geometry: The :class:`~pollenpde.geometry.TubeGeometry`.
         raster: The rasterised tube; ``grid``, ``domain_mask`` and ``regions`` are its.
         operator: The assembled :class:`~pollenpde.finite_volume.TransportOperator`.
+        crowding: Its :class:`~pollenpde.finite_volume.CrowdedTransport`, or None
+            for the linear model.
+        steady_info: Iterations and relative residual of the last steady solve.
         velocity: The vesicle velocity at the cell centres, shape (2, ``*grid.shape``), µm/s.
     """
 
@@ -324,6 +332,7 @@ class VesicleTransportPDE(PDEBase):
             wall_secretion=self._wall_secretion(),
             first_order=params.secretion == "first-order",
         )
+        self.steady_info: dict = {}
         self.crowding = (
             None
             if params.max_volume_fraction is None
