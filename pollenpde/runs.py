@@ -123,9 +123,9 @@ class RunDefinition:
         return [field.name for field in dataclasses.fields(cls) if field.name in SECTIONS]  # type: ignore[arg-type]
 
     @classmethod
-    def from_config(cls, config, **data):
+    def from_config(cls, config):
         """The definition of this job from a :class:`~pollenpde.config.Config`."""
-        return cls(**{name: getattr(config, name) for name in cls.sections()}, **data)
+        return cls(**{name: getattr(config, name) for name in cls.sections()})
 
     def to_dict(self) -> dict:
         """The canonical dict: the job, every section's values and any data."""

@@ -5,7 +5,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pde
@@ -105,20 +104,13 @@ def test_sigint_stops_at_a_frame_and_resume_matches(tmp_path, monkeypatch, capsy
 
 
 @pytest.mark.slow
-def test_real_sigint_exits_130_and_resumes(tmp_path):
+def test_real_sigint_exits_130_and_resumes(tmp_path, start_and_wait):
     config = tmp_path / "long.toml"
     config.write_text(SMALL_ACTIN.format(t_end=3000.0))
     out, whole = tmp_path / "cut", tmp_path / "whole"
     command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
-    process = subprocess.Popen([*command, "--out", str(out)], stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE, text=True)  # fmt: skip
-    storage, deadline, size = out / "actin.h5", time.monotonic() + 120, None
-    while time.monotonic() < deadline and process.poll() is None:
-        if storage.is_file():
-            size = size or storage.stat().st_size
-            if storage.stat().st_size > size + 20_000:  # some frames are stored
-                break
-        time.sleep(0.02)
+    storage = out / "actin.h5"
+    process = start_and_wait([*command, "--out", str(out)], storage, stderr=subprocess.PIPE)
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130, err
@@ -133,24 +125,13 @@ def test_real_sigint_exits_130_and_resumes(tmp_path):
 
 
 @pytest.mark.slow
-def test_resume_after_a_killed_run(tmp_path):
+def test_resume_after_a_killed_run(tmp_path, start_and_wait):
     config = tmp_path / "long.toml"
     config.write_text(SMALL_ACTIN.format(t_end=6000.0))
     killed, whole = tmp_path / "killed", tmp_path / "whole"
     command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
-    process = subprocess.Popen(
-        [*command, "--out", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    storage, deadline, start_size = killed / "actin.h5", time.monotonic() + 120, None
-    # wait until the file has grown by some frames; os.stat does not open the file
-    while time.monotonic() < deadline and process.poll() is None:
-        if not storage.is_file():
-            start_size = None
-        elif start_size is None:
-            start_size = storage.stat().st_size
-        elif storage.stat().st_size > start_size + 20_000:
-            break
-        time.sleep(0.02)
+    storage = killed / "actin.h5"
+    process = start_and_wait([*command, "--out", str(killed)], storage)
     process.kill()
     process.wait()
     before = len(_frames(storage)[0])

@@ -3,7 +3,6 @@
 import json
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pde
@@ -94,19 +93,13 @@ def test_reproduce_resume_refuses_another_wall_before_computing(tmp_path, capsys
 
 
 @pytest.mark.slow
-def test_one_writer_per_folder_and_replay_of_a_running_run(tmp_path, capsys):
+def test_one_writer_per_folder_and_replay_of_a_running_run(tmp_path, capsys, start_and_wait):
     config = tmp_path / "long.toml"
     config.write_text("[actin]\nnum_x = 16\nnum_theta = 18\ndt = 0.02\nt_end = 1500.0\n")
     out = tmp_path / "busy"
-    first = subprocess.Popen(
-        [sys.executable, "-m", "pollenpde", "actin", "--config", str(config), "--out", str(out)],
-        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-    )  # fmt: skip
-    storage, deadline = out / "actin.h5", time.monotonic() + 120
-    while time.monotonic() < deadline and first.poll() is None:
-        if storage.is_file() and storage.stat().st_size > 100_000:
-            break
-        time.sleep(0.05)
+    storage = out / "actin.h5"
+    command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
+    first = start_and_wait([*command, "--out", str(out)], storage, subprocess.PIPE, 100_000)
     assert first.poll() is None, "the first run must still be running"
     status = cli.main(["actin", "--config", str(config), "--out", str(out)])
     assert status == 2
