@@ -217,27 +217,31 @@ class CrowdedTransport:
         capacity: ρ_max in vesicles/µm³.
         boundary: The linear boundary part of the operator (cut outflow,
             first-order secretion), 1/s.
+        forward, backward: A u⁺ and A u⁻ of each interior face (µm³/s).
     """
 
     operator: TransportOperator
     capacity: float
     boundary: sparse.csr_matrix
+    forward: np.ndarray
+    backward: np.ndarray
 
     @classmethod
     def build(cls, operator: TransportOperator, capacity: float) -> CrowdedTransport:
         """The crowded transport on the faces of `operator` with ρ_max = `capacity`."""
         interior = operator.divergence @ operator.interior_flux
-        return cls(operator, float(capacity), (operator.matrix - interior).tocsr())
+        area = operator.raster.interior.area
+        return cls(
+            operator,
+            float(capacity),
+            (operator.matrix - interior).tocsr(),
+            area * np.maximum(operator.velocity, 0),
+            area * np.maximum(-operator.velocity, 0),
+        )
 
     def _faces(self):
-        op = self.operator
-        faces = op.raster.interior
-        return (
-            faces.cell,
-            faces.neighbor,
-            faces.area * np.maximum(op.velocity, 0),
-            (faces.area * np.maximum(-op.velocity, 0)),
-        )
+        faces = self.operator.raster.interior
+        return faces.cell, faces.neighbor, self.forward, self.backward
 
     def face_flux(self, values: np.ndarray) -> np.ndarray:
         """Interior face fluxes low → high (vesicles/s)."""

@@ -132,6 +132,10 @@ def scorecard(run) -> dict[str, Row]:
     }  # fmt: skip
 
 
+#: The SI's two claims that the regime map shows (:func:`si_claims`).
+SI_CLAIMS = ("V-shaped accumulation", "growth arrest not different")
+
+
 def si_claims(values: dict) -> dict[str, bool]:
     """The SI's two claims from a vesicle job's numbers (``summary.json``).
 
@@ -141,11 +145,9 @@ def si_claims(values: dict) -> dict[str, bool]:
         :data:`SAME_PATTERN`}``.
     """
     limit_l2, limit_angle = SAME_PATTERN
-    return {
-        "V-shaped accumulation": values["clear_zone_over_shank"] > 1,
-        "growth arrest not different": values["arrest_density_l2"] < limit_l2
-        and values["arrest_flux_angle"] < limit_angle,
-    }
+    cone = values["clear_zone_over_shank"] > 1
+    arrest = values["arrest_density_l2"] < limit_l2 and values["arrest_flux_angle"] < limit_angle
+    return dict(zip(SI_CLAIMS, (cone, arrest)))
 
 
 @dataclasses.dataclass(frozen=True)

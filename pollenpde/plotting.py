@@ -377,7 +377,7 @@ def save_regime_map(path, rows) -> str:
     """
     import matplotlib.pyplot as plt
 
-    from .observations import si_claims
+    from .observations import SI_CLAIMS, si_claims
     from .vesicles import PACKING_LIMIT
 
     def group(row):
@@ -386,7 +386,7 @@ def save_regime_map(path, rows) -> str:
         return geometry if speed is None else f"{geometry}, v_b = {speed:g} µm/s"
 
     groups = list(dict.fromkeys(group(row) for row in rows))
-    claims = ["V-shaped accumulation", "growth arrest not different"]
+    claims = SI_CLAIMS
     fig, axes = plt.subplots(len(groups), len(claims), squeeze=False,
                              figsize=(4.5 * len(claims), 3.6 * len(groups)),
                              layout="constrained")  # fmt: skip

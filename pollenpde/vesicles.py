@@ -426,8 +426,7 @@ class VesicleTransportPDE(PDEBase):
             inv_capacity = 0.0
         else:
             low, high, conductance = faces.cell, faces.neighbor, op.conductance
-            forward = faces.area * np.maximum(op.velocity, 0)
-            backward = faces.area * np.maximum(-op.velocity, 0)
+            forward, backward = self.crowding.forward, self.crowding.backward
             cut_cells, cut_inflow = cut.cell, op.cut_inflow
             inv_capacity = 1 / self.crowding.capacity
 

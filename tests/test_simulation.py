@@ -104,42 +104,29 @@ def test_sigint_stops_at_a_frame_and_resume_matches(tmp_path, monkeypatch, capsy
 
 
 @pytest.mark.slow
-def test_real_sigint_exits_130_and_resumes(tmp_path, start_and_wait):
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["sigint", "kill"])
+def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop):
+    """A real Ctrl-C (exit 130, with the resume command) or kill -9, then --resume."""
     config = tmp_path / "long.toml"
     config.write_text(SMALL_ACTIN.format(t_end=3000.0))
     out, whole = tmp_path / "cut", tmp_path / "whole"
-    command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
+    command = ["actin", "--config", str(config)]
     storage = out / "actin.h5"
-    process = start_and_wait([*command, "--out", str(out)], storage, stderr=subprocess.PIPE)
-    process.send_signal(signal.SIGINT)
+    process = start_and_wait(
+        [sys.executable, "-m", "pollenpde", *command, "--out", str(out)], storage, subprocess.PIPE
+    )
+    process.send_signal(stop)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 130, err
-    assert "continue with: pollenpde actin" in err and "--resume" in err
+    if stop == signal.SIGINT:
+        assert process.returncode == 130, err
+        assert "continue with: pollenpde actin" in err and "--resume" in err
     stopped, _ = _frames(storage)
-    assert 1 < len(stopped) < 1501
-    assert cli.main(["actin", "--config", str(config), "--out", str(out), "--resume"]) == 0
-    assert cli.main(["actin", "--config", str(config), "--out", str(whole)]) == 0
+    assert 1 <= len(stopped) < 1501, "the run must stop part-way"
+    if stop == signal.SIGINT:
+        assert len(stopped) > 1  # the frame at the stop is stored too
+    assert cli.main([*command, "--out", str(out), "--resume"]) == 0
+    assert cli.main([*command, "--out", str(whole)]) == 0
     resumed, reference = _frames(storage), _frames(whole / "actin.h5")
     assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 2, ..., 3000 once each
-    np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)
-
-
-@pytest.mark.slow
-def test_resume_after_a_killed_run(tmp_path, start_and_wait):
-    config = tmp_path / "long.toml"
-    config.write_text(SMALL_ACTIN.format(t_end=6000.0))
-    killed, whole = tmp_path / "killed", tmp_path / "whole"
-    command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
-    storage = killed / "actin.h5"
-    process = start_and_wait([*command, "--out", str(killed)], storage)
-    process.kill()
-    process.wait()
-    before = len(_frames(storage)[0])
-    assert 1 <= before < 3001, "the run must be killed part-way"
-
-    assert cli.main([*command[3:], "--out", str(killed), "--resume"]) == 0
-    assert cli.main([*command[3:], "--out", str(whole)]) == 0
-    resumed, reference = _frames(storage), _frames(whole / "actin.h5")
-    assert len(resumed[0]) == len(reference[0]) == 3001  # t = 0, 2, ..., 6000 once each
     np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)
     np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)
