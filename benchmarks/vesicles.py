@@ -5,7 +5,9 @@ spacings 0.2, 0.1 and 0.05 µm it prints two tables:
 
 - the linear model (no crowding, ρ_s = 20): the direct sparse solve;
 - the crowded default model: the steady state by pseudo-transient Newton
-  continuation, with its Newton iterations;
+  continuation, started from the steady state at twice the spacing on grids
+  of more than NESTED_CELLS cells, with the finest grid's Newton iterations
+  and LU factorisations (the time includes the coarser grids);
 
 each against the time py-pde's explicit stepping (with a SteadyStateTracker)
 takes to reach the same steady state, and their ratio. Where stepping fully
@@ -14,7 +16,8 @@ number of steps to the model time at which the 0.2 µm run became steady,
 marked "extrapolated". Then a row under load (the 0.2 µm crowded solve while
 two busy processes run, as a ratio to the idle time measured in the same
 run), and the cost of one time step per cell against a bare numpy
-five-point stencil on the same grid. --quick skips 0.05 µm for the crowded model.
+five-point stencil on the same grid. --quick extrapolates the linear model's
+stepping at 0.1 µm instead of measuring it (minutes).
 """
 
 from __future__ import annotations
@@ -105,7 +108,7 @@ def busy(seconds: float):
 def table(title, spacings, make, quick_full):
     """One table: steady solve against stepping; returns the models by spacing."""
     print(f"\n{title}")
-    print(f"{'spacing':>8} {'cells':>8} {'steady (s)':>11} {'iterations':>10} "
+    print(f"{'spacing':>8} {'cells':>8} {'steady (s)':>11} {'iterations':>10} {'LU':>4} "
           f"{'stepping (s)':>13} {'ratio':>8}  stepping")  # fmt: skip
     models, model_time = {}, None
     for spacing in spacings:
@@ -116,20 +119,21 @@ def table(title, spacings, make, quick_full):
         stepping, how, measured = stepping_time(model, steady, full, model_time)
         model_time = model_time or measured
         print(f"{spacing:>8} {model.domain_mask.sum():>8} {solve:>11.3f} "
-              f"{model.steady_info['iterations']:>10} {stepping:>13.1f} "
+              f"{model.steady_info['iterations']:>10} "
+              f"{model.steady_info['factorizations']:>4} {stepping:>13.1f} "
               f"{stepping / solve:>8.0f}  {how}")  # fmt: skip
     return models
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="skip 0.05 µm for the crowded model")
+    parser.add_argument("--quick", action="store_true",
+                        help="extrapolate the linear model's stepping at 0.1 µm")  # fmt: skip
     args = parser.parse_args()
     models = table("linear model (no crowding, ρ_s = 20): direct sparse solve",
                    (0.2, 0.1, 0.05), lambda h: build_vesicle_model(spacing=h, **LINEAR),
                    quick_full=not args.quick)  # fmt: skip
-    crowded = (0.2, 0.1) if args.quick else (0.2, 0.1, 0.05)
-    table("crowded default model: pseudo-transient Newton continuation", crowded,
+    table("crowded default model: pseudo-transient Newton continuation", (0.2, 0.1, 0.05),
           lambda h: build_vesicle_model(spacing=h), quick_full=False)  # fmt: skip
     model = build_vesicle_model(spacing=0.2)
     idle, _ = direct_solve_time(model)

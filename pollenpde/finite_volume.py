@@ -307,12 +307,14 @@ class SteadySolution:
 
     Attributes:
         values: ρ in the domain cells (vesicles/µm³).
-        iterations: Newton iterations.
+        iterations: Newton iterations (linear solves).
+        factorizations: LU factorisations of the Newton matrix.
         residual: ‖dρ/dt‖₂ / ‖gross rate‖₂ at the solution (relative imbalance).
     """
 
     values: np.ndarray
     iterations: int
+    factorizations: int
     residual: float
 
 
@@ -325,27 +327,36 @@ def relative_residual(transport, values: np.ndarray) -> float:
     return float(np.linalg.norm(transport.rate(values))) / max(scale, 1e-300)
 
 
+#: Δτ₀ in explicit steps for a start far from the solution (the filled tube).
+FAR_START_STEP = 1e3
+#: Δτ₀ in explicit steps for a start near it (a coarser grid's steady state):
+#: close to Newton's method from the first step.
+NEAR_START_STEP = 1e6
+
+
 def solve_crowded(
     transport: CrowdedTransport,
     initial: np.ndarray,
     *,
     tolerance: float = 1e-12,
+    initial_step: float = FAR_START_STEP,
     max_steps: int = 200,
 ) -> SteadySolution:
     """The steady state by pseudo-transient continuation with implicit Euler steps.
 
-    The continuation starts from `initial` (e.g. the filled tube).
+    The continuation starts from `initial` (the filled tube, or the steady
+    state of a coarser grid) with a pseudo-time step Δτ of `initial_step`
+    explicit steps 1/max∣∂G/∂ρ∣.
 
     Each pseudo-time step solves the backward-Euler equation
     ρ − ρ_n − Δτ G(ρ) = 0 (G = dρ/dt) by Newton iterations, each kept inside
     0 ≤ ρ ≤ ρ_max (fraction to the boundary 0.95). The scheme is monotone, so
-    an implicit step exists for every Δτ. Δτ starts at a thousand explicit
-    steps (measured: 1.5× fewer iterations than ten) and grows after every
-    step (×3 if it took at most four iterations, else ×1.5), so the
-    iteration follows the physical transient far from the
-    solution, where a damped Newton method stalls at the bounds, and becomes
-    Newton's method near it. A step that does not converge in eight
-    iterations is retried with Δτ / 4.
+    an implicit step exists for every Δτ. Δτ grows by the residual's fall
+    (switched evolution relaxation, Δτ ← Δτ r_{n−1}/r_n, by 1.5 to 100
+    times a step), so the iteration follows the physical transient far from
+    the solution, where a damped Newton method stalls at the bounds, and
+    becomes Newton's method near it. A step that does not converge within
+    eight factorisations is retried with Δτ / 4.
 
     Raises:
         Infeasible: if Δτ must shrink 10⁶-fold because the steps want ρ < 0
@@ -354,22 +365,24 @@ def solve_crowded(
         RuntimeError: if the residual does not reach `tolerance` (relative,
             :func:`relative_residual`) in `max_steps`.
     """
-    values = np.clip(np.asarray(initial, dtype=float), 0.0, 0.99 * transport.capacity)
-    pseudo_step = 1e3 / np.abs(transport.jacobian(values).diagonal()).max()
-    smallest, iterations = pseudo_step / 1e6, 0
+    capacity = transport.capacity  # a start at ρ = 0 exactly could not move off the bound
+    values = np.clip(np.asarray(initial, dtype=float), 1e-9 * capacity, 0.99 * capacity)
+    pseudo_step = initial_step / np.abs(transport.jacobian(values).diagonal()).max()
+    smallest, solves, factorizations, previous = pseudo_step / 1e6, 0, 0, None
     for _ in range(max_steps):
         residual = relative_residual(transport, values)
         if residual < tolerance:
-            return SteadySolution(values, iterations, residual)
-        new, used, lowest = _implicit_step(transport, values, pseudo_step)
-        iterations += used
-        if new is None:
-            pseudo_step /= 4
+            return SteadySolution(values, solves, factorizations, residual)
+        if previous is not None:
+            pseudo_step *= min(100.0, max(1.5, previous / residual))
+        step = _implicit_step(transport, values, pseudo_step)
+        solves, factorizations = solves + step.solves, factorizations + step.factorizations
+        if step.values is None:
+            pseudo_step, previous = pseudo_step / 4, None
             if pseudo_step < smallest:
-                raise Infeasible(lowest)
+                raise Infeasible(step.lowest)
         else:
-            values = new
-            pseudo_step *= 3 if used <= 4 else 1.5
+            values, previous = step.values, residual
     residual = relative_residual(transport, values)
     raise RuntimeError(
         f"the crowded steady state did not converge in {max_steps} steps "
@@ -377,28 +390,45 @@ def solve_crowded(
     )
 
 
-def _implicit_step(transport, start, pseudo_step, max_iterations=8):
+@dataclass(frozen=True)
+class _Step:
+    """One implicit pseudo-time step: ρ (None if it failed), its work, and the
+    lowest ρ an unbounded Newton step asked for (vesicles/µm³)."""
+
+    values: np.ndarray | None
+    solves: int
+    factorizations: int
+    lowest: float
+
+
+def _implicit_step(transport, start, pseudo_step, max_factorizations=8, contraction=0.5):
     """Solve ρ − start − Δτ G(ρ) = 0 by Newton iterations kept inside the bounds.
 
-    Returns:
-        (ρ, or None if it did not converge; the iterations; the lowest ρ an
-        unbounded Newton step asked for, in vesicles/µm³).
+    The LU factors of the Newton matrix I − Δτ ∂G/∂ρ are reused (chord
+    iterations: one solve costs about 1/30 of a factorisation) while each
+    iteration shrinks the mismatch at least `contraction`-fold, and renewed
+    when it does not. The step has converged when a full Newton step
+    changes ρ by less than 10⁻⁹ relative.
     """
     identity = sparse.identity(len(start), format="csc")
-    values, lowest = start.copy(), np.inf
-    for iteration in range(1, max_iterations + 1):
+    values, lowest, factors, previous = start.copy(), np.inf, None, np.inf
+    solves = factorizations = 0
+    while True:
         mismatch = values - start - pseudo_step * transport.rate(values)
-        if np.linalg.norm(mismatch) <= 1e-10 * np.linalg.norm(values):
-            return values, iteration - 1, lowest
-        matrix = (identity - pseudo_step * transport.jacobian(values)).tocsc()
-        change = sparse_linalg.splu(matrix, permc_spec="MMD_AT_PLUS_A").solve(-mismatch)
+        size = float(np.linalg.norm(mismatch))
+        if factors is None or size > contraction * previous:
+            if factorizations == max_factorizations:
+                return _Step(None, solves, factorizations, lowest)
+            matrix = (identity - pseudo_step * transport.jacobian(values)).tocsc()
+            factors = sparse_linalg.splu(matrix, permc_spec="MMD_AT_PLUS_A")
+            factorizations += 1
+        change = factors.solve(-mismatch)
+        solves, previous = solves + 1, size
         lowest = min(lowest, float((values + change).min()))
         length = _fraction_to_boundary(values, change, 0.0, transport.capacity, 0.95)
         values = values + length * change
-    mismatch = values - start - pseudo_step * transport.rate(values)
-    if np.linalg.norm(mismatch) <= 1e-8 * np.linalg.norm(values):
-        return values, max_iterations, lowest
-    return None, max_iterations, lowest
+        if length == 1 and np.linalg.norm(change) <= 1e-9 * np.linalg.norm(values):
+            return _Step(values, solves, factorizations, lowest)
 
 
 def _fraction_to_boundary(values, step, lower, upper, keep) -> float:

@@ -31,6 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 from pde import CartesianGrid, CylindricalSymGrid
 from pde.grids.base import GridBase
+from scipy import ndimage
+from scipy.interpolate import RegularGridInterpolator
 
 from ._validation import check_choice, check_positive
 from .fringe import FringeFront
@@ -120,6 +122,23 @@ class Raster:
         data = np.full(self.grid.shape, fill, dtype=np.result_type(values, float))
         data[self.domain_mask] = values
         return data
+
+    def resample(self, values: np.ndarray, onto: Raster) -> np.ndarray:
+        """Domain `values` of this raster, interpolated to the domain cells of `onto`.
+
+        Bilinear in the cell centres, with the cells outside this domain
+        taking the value of their nearest domain cell, so a finer raster's
+        wall cells that lie outside this one's staircase get a value too.
+        Points beyond the outermost centres take the edge value: the result
+        stays within the range of `values`.
+        """
+        _, nearest = ndimage.distance_transform_edt(~self.domain_mask, return_indices=True)
+        data = self.to_grid(values)[tuple(nearest)]
+        axes = [np.asarray(c) for c in self.grid.axes_coords]
+        points = np.meshgrid(*onto.grid.axes_coords, indexing="ij")
+        inside = [np.clip(p, a[0], a[-1]) for p, a in zip(points, axes, strict=True)]
+        interpolate = RegularGridInterpolator(axes, data)
+        return interpolate(np.stack(inside, axis=-1))[onto.domain_mask]
 
 
 #: Cells across the tube radius that a grid must have at least.

@@ -39,16 +39,19 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numba
 import numpy as np
 from pde import CartesianGrid, PDEBase, ScalarField, VectorField
 from scipy import integrate
 from scipy.sparse import linalg as sparse_linalg
+from threadpoolctl import threadpool_limits
 
 from .finite_volume import (
     ADVECTION_SCHEMES,
+    FAR_START_STEP,
+    NEAR_START_STEP,
     CrowdedTransport,
     Infeasible,
     TransportOperator,
@@ -69,6 +72,9 @@ SECRETION_LAWS = ("prescribed", "first-order")
 SECRETION_PROFILES = ("wall", "shoulder")
 #: Random close packing of hard spheres: no larger volume fraction exists.
 PACKING_LIMIT = 0.64
+#: Domain cells above which the crowded steady solve starts from the steady
+#: state at twice the spacing (docs/model.md, "Solving for the steady state").
+NESTED_CELLS = 4_000
 #: ρ_s in vesicles/µm³ at which the default 2-D section delivers 10 × its secretion
 #: (pollenpde.observations.calibrate_vesicles at 0.2 µm; φ_s = 0.156).
 CALIBRATED_SUPPLY = 59.94
@@ -454,14 +460,23 @@ class VesicleTransportPDE(PDEBase):
         density = self.params.inflow_density * self.domain_mask
         return ScalarField(self.grid, density.astype(float), label="vesicle density")
 
+    @threadpool_limits.wrap(limits=1, user_api="blas")
     def steady_state(self) -> ScalarField:
         """The steady density (vesicles/µm³).
 
+        It runs with one BLAS thread: SuperLU's dense kernels gain nothing
+        from OpenBLAS's threads on these matrices, and with two other busy
+        processes those threads made the solve 4.8× slower (1.1× with one).
+
         Linear model: a direct sparse solve of A ρ = −b; a volume fraction
         above the packing limit anywhere gives a :class:`PackingWarning`.
-        Crowded model: pseudo-transient continuation from the filled tube
-        (:func:`~pollenpde.finite_volume.solve_crowded`); its Newton
-        iterations and relative residual are kept in ``steady_info``.
+        Crowded model: pseudo-transient continuation
+        (:func:`~pollenpde.finite_volume.solve_crowded`) from the filled
+        tube, or, on a grid of more than :data:`NESTED_CELLS` domain cells,
+        from the steady state at twice the spacing (nested iteration,
+        recursively). ``steady_info`` keeps the finest grid's Newton
+        iterations, LU factorisations and relative residual, and the spacing
+        of the grid the start came from (None: the filled tube).
 
         Raises:
             ValueError: if the prescribed secretion takes more vesicles than the
@@ -470,15 +485,32 @@ class VesicleTransportPDE(PDEBase):
         if self.crowding is None:
             op = self.operator
             values = sparse_linalg.spsolve(op.matrix.tocsc(), -op.source)
-            self.steady_info = {"iterations": 1, "residual": relative_residual(op, values)}
+            residual = relative_residual(op, values)
+            self.steady_info = {"iterations": 1, "factorizations": 1, "residual": residual,
+                                "start_spacing": None}  # fmt: skip
         else:
-            start = self._domain_values(self.initial_state())
+            coarse = self._coarsened()
+            if coarse is None:
+                start, step, source = (
+                    self._domain_values(self.initial_state()),
+                    FAR_START_STEP,
+                    None,
+                )
+            else:
+                guess = coarse._domain_values(coarse.steady_state())
+                start = coarse.raster.resample(guess, self.raster)
+                step, source = NEAR_START_STEP, coarse.params.spacing
             try:
-                solution = solve_crowded(self.crowding, start)
+                solution = solve_crowded(self.crowding, start, initial_step=step)
             except Infeasible as err:
                 raise ValueError(self._overdrawn(err.lowest)) from err
             values = solution.values
-            self.steady_info = {"iterations": solution.iterations, "residual": solution.residual}
+            self.steady_info = {
+                "iterations": solution.iterations,
+                "factorizations": solution.factorizations,
+                "residual": solution.residual,
+                "start_spacing": source,
+            }
         lowest = values.min()
         if lowest < -1e-9 * max(abs(values).max(), 1e-300):
             raise ValueError(self._overdrawn(lowest))
@@ -491,6 +523,20 @@ class VesicleTransportPDE(PDEBase):
                 PackingWarning, stacklevel=2,
             )  # fmt: skip
         return ScalarField(self.grid, self.raster.to_grid(np.maximum(values, 0)), label="ρ")
+
+    def _coarsened(self) -> VesicleTransportPDE | None:
+        """This model at twice the spacing, if this grid is large enough to need it."""
+        if self.domain_mask.sum() <= NESTED_CELLS:
+            return None
+        params = replace(self.params, spacing=2 * self.params.spacing)
+        try:
+            grid = self.geometry.make_grid(params.geometry, params.spacing)
+        except ValueError:  # fewer than four cells across the radius
+            return None
+        raster = self.geometry.rasterize(grid)
+        return VesicleTransportPDE(
+            params, self.geometry, raster, self.orientation, self.deposition_rate
+        )
 
     def _overdrawn(self, lowest: float) -> str:
         return (

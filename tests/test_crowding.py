@@ -7,6 +7,7 @@ import pde
 import pytest
 from scipy.sparse import linalg as sparse_linalg
 
+from pollenpde import vesicles
 from pollenpde.finite_volume import CrowdedTransport, solve_crowded
 from pollenpde.simulation import simulate_vesicles
 from pollenpde.vesicles import PackingWarning, balance, build_vesicle_model
@@ -129,3 +130,39 @@ def test_crowding_needs_upwind_faces():
     with pytest.raises(ValueError, match="needs advection = 'upwind'"):
         build_vesicle_model(spacing=0.4, advection="exponential")
     build_vesicle_model(spacing=0.4, advection="exponential", max_volume_fraction=None)
+
+
+@pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
+def test_nested_start_reaches_the_same_steady_state(geometry, monkeypatch):
+    """From the steady state at twice the spacing, Newton converges to the cold start's state."""
+    nested = build_vesicle_model(geometry=geometry, spacing=0.2)
+    assert nested.domain_mask.sum() > vesicles.NESTED_CELLS
+    steady = nested.steady_state()
+    info = nested.steady_info
+    monkeypatch.setattr(vesicles, "NESTED_CELLS", 10**9)
+    cold = build_vesicle_model(geometry=geometry, spacing=0.2)
+    reference = cold.steady_state()
+    assert info["start_spacing"] == pytest.approx(0.4, rel=0.05)
+    assert cold.steady_info["start_spacing"] is None
+    assert info["factorizations"] < cold.steady_info["factorizations"]
+    assert nested.stationarity(steady) <= 1e-8
+    mask = nested.domain_mask
+    error = np.linalg.norm(steady.data[mask] - reference.data[mask])
+    assert error <= 1e-8 * np.linalg.norm(reference.data[mask])
+
+
+def test_resampling_keeps_linear_fields_and_the_range():
+    coarse = build_vesicle_model(spacing=0.4).raster
+    fine = build_vesicle_model(spacing=0.2).raster
+
+    def linear(raster):
+        lateral, axial = np.meshgrid(*raster.grid.axes_coords, indexing="ij")
+        return raster.to_domain(2.0 + 0.3 * lateral - 0.1 * axial)
+
+    values = coarse.resample(linear(coarse), fine)
+    assert values.min() >= linear(coarse).min() and values.max() <= linear(coarse).max()
+    # bilinear interpolation is exact for a linear field between domain centres
+    lateral, axial = np.meshgrid(*fine.grid.axes_coords, indexing="ij")
+    deep = fine.to_domain((np.abs(lateral) < 2.0) & (axial < -3.0) & (axial > -15.0))
+    assert deep.sum() > 100
+    np.testing.assert_allclose(values[deep], linear(fine)[deep], rtol=1e-12)
