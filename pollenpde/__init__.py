@@ -43,7 +43,14 @@ from .vesicles import (
     build_vesicle_model,
     flux,
 )
-from .wall import WallParameters, WallShape, mean_fusion_rate, solve_wall_shape
+from .wall import (
+    MeasuredShape,
+    WallParameters,
+    WallShape,
+    mean_fusion_rate,
+    shape_from_contour,
+    solve_wall_shape,
+)
 
 __version__ = "0.1.0"
 
@@ -54,6 +61,7 @@ __all__ = [
     "FringeFront",
     "FringeParameters",
     "FringeRun",
+    "MeasuredShape",
     "ReproduceRun",
     "VesicleParameters",
     "VesicleRun",
@@ -71,6 +79,7 @@ __all__ = [
     "linear_orientation",
     "mean_fusion_rate",
     "mean_orientation",
+    "shape_from_contour",
     "sigmoid_orientation",
     "simulate_actin",
     "simulate_vesicles",

@@ -15,6 +15,7 @@ and its own options into the job's run definition, claims ``--out`` (default
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import shlex
 import sys
 from pathlib import Path
@@ -42,6 +43,8 @@ def _add_job(commands, job) -> None:
             sub.add_argument(option.flag, action="store_const", const=True, help=option.help)
         else:
             sub.add_argument(option.flag, choices=option.choices, help=option.help)
+    for data in job.inputs:
+        sub.add_argument(data.flag, type=Path, metavar="FILE", help=data.help)
     if job.resumable:
         help_resume = "continue an interrupted time run from its storage file in --out"
         sub.add_argument("--resume", action="store_true", help=help_resume)
@@ -102,10 +105,18 @@ def definition_of(args):
     }
     config = config.updated({key: value for key, value in changes.items() if value is not None})
     try:
-        return args.job.definition.from_config(config)
+        definition = args.job.definition.from_config(config)
     except ValueError as err:
         where = f"{args.config}: " if args.config else ""
         raise ConfigError(f"{where}{err}") from err
+    for data in args.job.inputs:
+        path = getattr(args, data.flag.lstrip("-").replace("-", "_"))
+        if path is not None:
+            try:
+                definition = dataclasses.replace(definition, **{data.field: data.read(path)})
+            except ValueError as err:
+                raise ConfigError(str(err)) from err
+    return definition
 
 
 def _run_job(args) -> int:

@@ -22,9 +22,11 @@ from pathlib import Path
 import numpy as np
 
 from . import actin, fringe, observations, plotting, vesicles, wall
+from .config import ConfigError
 from .runs import (
     ActinRun,
     FringeRun,
+    MeasuredContour,
     ReproduceRun,
     RunDefinition,
     VesicleRun,
@@ -83,9 +85,15 @@ def print_table(title: str, values: dict, units: dict, file=None) -> None:
 
 
 def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
-    """Solve the wall shape, check it, draw main Figs. 2A and 2B and summarise."""
+    """Solve the wall shape (or fit a measured one), check it, draw main Figs. 2A
+    and 2B and summarise."""
     params = run.wall
-    shape = params.make_shape()
+    try:
+        shape = run.make_shape()
+    except ValueError as err:  # a measured outline whose shank never becomes straight
+        if run.contour is None:
+            raise
+        raise ConfigError(f"{run.contour.source}: {err}") from err
     values, units = wall.shape_summary(params, shape)
     mean_rate = values["mean_fusion_rate"]
     calibrated = shape.calibrated_deposition_rate(mean_rate / 60) * 60  # µm/min
@@ -97,6 +105,12 @@ def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
              params.thickness),
         save(out / "wall_deposition.png", plotting.plot_deposition, shape, calibrated, mean_rate),
     ]  # fmt: skip
+    if run.contour is not None:
+        values["contour"] = run.contour.source
+        figures += [
+            save(out / "wall_outline.png", plotting.plot_measured_outline, shape, size=(6, 6)),
+            save(out / "wall_nu.png", plotting.plot_measured_nu, shape),
+        ]
     return JobResult("cell wall (part 1)", values, units, figures)
 
 
@@ -318,6 +332,23 @@ class Option:
 
 
 @dataclasses.dataclass(frozen=True)
+class DataInput:
+    """A command-line option that reads a file into a field of the run definition.
+
+    Attributes:
+        flag: The option, e.g. ``--contour``.
+        field: The definition's field it sets.
+        read: ``read(path)`` → the field's value; raises ValueError for a bad file.
+        help: One line for ``--help``.
+    """
+
+    flag: str
+    field: str
+    read: Callable
+    help: str
+
+
+@dataclasses.dataclass(frozen=True)
 class Job:
     """One job of the registry.
 
@@ -328,6 +359,7 @@ class Job:
         run: ``run(definition, out, resume) -> JobResult``.
         resumable: Whether it has time runs that ``--resume`` continues.
         options: Command-line options that set keys of its configuration.
+        inputs: Command-line options that read data files into its definition.
         writes_summary: Whether the caller writes ``summary.json`` (reproduce writes its own).
     """
 
@@ -337,6 +369,7 @@ class Job:
     run: Callable[..., JobResult]
     resumable: bool = False
     options: tuple[Option, ...] = ()
+    inputs: tuple[DataInput, ...] = ()
     writes_summary: bool = True
 
     def execute(self, definition: RunDefinition, out: Path, resume: bool = False) -> JobResult:
@@ -359,7 +392,10 @@ def _vesicle_options() -> tuple[Option, ...]:
 JOBS: dict[str, Job] = {
     job.name: job
     for job in (
-        Job("wall", "cell-wall shape, stresses and deposition rate (part 1)", WallRun, run_wall),
+        Job("wall", "cell-wall shape, stresses and deposition rate (part 1)", WallRun, run_wall,
+            inputs=(DataInput("--contour", "contour", MeasuredContour.read,
+                              "fit a measured outline instead: CSV with columns r,z in µm "
+                              "(a header line, # comments)"),)),
         Job("fringe", "fringe front with its capillary tail (part 3)", FringeRun, run_fringe),
         Job("actin", "actin network and free filaments over (x, Θ) (part 2, SI Fig. 1)",
             ActinRun, run_actin, resumable=True),

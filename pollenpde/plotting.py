@@ -67,6 +67,48 @@ def plot_wall_curvatures(shape, ax=None):
     return ax
 
 
+def plot_measured_outline(shape, ax=None):
+    """A measured outline's points over its fit and the shape re-solved from its ν.
+
+    Args:
+        shape: A :class:`~pollenpde.wall.MeasuredShape`.
+    """
+    ax = _axes(ax)
+    fit, points = shape.outline, shape.outline.points
+    again = shape.re_solved()
+    depth = max(0.0, -points[1].min() - again.length)
+    for sign in (-1, 1):
+        ax.plot(sign * fit.r, fit.z, color="C0", lw=2.5, alpha=0.5,
+                label="smoothing fit" if sign > 0 else None)  # fmt: skip
+        ax.plot(sign * np.append(again.r, again.radius), np.append(again.z, again.z[-1] - depth),
+                color="k", lw=1, label="re-solved from ν(s)" if sign > 0 else None)  # fmt: skip
+    ax.plot(points[0], points[1], ".", color="C3", ms=3, label="measured (symmetrised)")
+    ax.axhline(shape.z[-1], color="0.6", ls=":", lw=1, label="equator")
+    distance, fraction = shape.residual()
+    ax.set_title(f"largest distance {distance:.3g} µm = {fraction:.2%} of a", fontsize=9)
+    ax.set_aspect("equal")
+    ax.set_xlabel("r (µm)")
+    ax.set_ylabel("z (µm)")
+    ax.legend(fontsize=8, loc="lower center")
+    return ax
+
+
+def plot_measured_nu(shape, ax=None):
+    """ν(s) of a measured outline with its uncertainty band (±2 standard deviations)."""
+    ax = _axes(ax)
+    band = 2 * shape.nu_band
+    ax.fill_between(shape.s, shape.nu - band, shape.nu + band, color="C2", alpha=0.3,
+                    label="± 2 s.d. (resampled residuals)")  # fmt: skip
+    ax.plot(shape.s, shape.nu, color="C2", label=r"$\nu = (1 - \kappa_s/\kappa_\theta)/2$")
+    ax.plot(shape.s, shape.nu_profile(shape.s / shape.arc_length), "k--", lw=1,
+            label="ν(u) passed to the forward solve")  # fmt: skip
+    ax.set_ylim(-0.05, 0.6)
+    ax.set_xlabel("arc length s from the pole (µm)")
+    ax.set_ylabel(r"flow coupling $\nu$")
+    ax.legend(fontsize=8)
+    return ax
+
+
 def plot_wall_stresses(shape, pressure, thickness, ax=None):
     """Wall stresses σs, σθ and σe (MPa) along the arc length."""
     ax = _axes(ax)

@@ -27,6 +27,7 @@ import dataclasses
 import hashlib
 import json
 import typing
+from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
@@ -36,7 +37,7 @@ from .fringe import FringeParameters, fringe_front
 from .geometry import TubeGeometry, grid_shape
 from .parameters import parameter, positive, validate
 from .vesicles import VesicleParameters, build_vesicle_model
-from .wall import WallParameters
+from .wall import WallParameters, check_contour, read_contour, shape_from_contour
 
 #: ρ_s (vesicles/µm³) at which the default 3-D tube with a 3 µm/s backward corridor
 #: delivers 10 × its secretion (pollenpde.observations.calibrate_vesicles at 0.2 µm).
@@ -109,6 +110,35 @@ class MeasuredOrientation:
     def __call__(self, distance):
         """Θ in rad at distance ∣d∣ from the axis (µm)."""
         return np.interp(np.abs(distance), self.distance, self.angle)
+
+
+@dataclasses.dataclass(frozen=True)
+class MeasuredContour:
+    """A measured meridian outline (µm), the input of :func:`~pollenpde.wall.shape_from_contour`.
+
+    Attributes:
+        r: Distances from the growth axis, signed for a whole outline.
+        z: Positions along the growth axis, increasing towards the apex.
+        source: Where the outline comes from (e.g. the CSV file's name).
+    """
+
+    r: tuple[float, ...]
+    z: tuple[float, ...]
+    source: str = "measured"
+
+    def __post_init__(self):
+        r, z = np.asarray(self.r, float).ravel(), np.asarray(self.z, float).ravel()
+        if r.shape != z.shape:
+            raise ValueError(f"a measured contour needs one z per r, got {r.size} and {z.size}")
+        check_contour(r, z)
+        object.__setattr__(self, "r", tuple(float(v) for v in r))
+        object.__setattr__(self, "z", tuple(float(v) for v in z))
+
+    @classmethod
+    def read(cls, path) -> MeasuredContour:
+        """The outline of a CSV file (:func:`~pollenpde.wall.read_contour`)."""
+        r, z = read_contour(path)
+        return cls(tuple(r), tuple(z), source=Path(path).name)
 
 
 class RunDefinition:
@@ -186,6 +216,13 @@ class WallRun(RunDefinition):
 
     job: ClassVar[str] = "wall"
     wall: WallParameters = WallParameters()
+    contour: MeasuredContour | None = None
+
+    def make_shape(self):
+        """The dome: fitted to the measured contour if there is one, else solved."""
+        if self.contour is None:
+            return self.wall.make_shape()
+        return shape_from_contour(self.contour.r, self.contour.z)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -35,7 +35,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import integrate, optimize
+from scipy import integrate, interpolate, optimize, spatial
 
 from ._validation import check_choice, check_count, check_non_negative, check_positive
 from .parameters import parameter, positive, validate
@@ -146,9 +146,10 @@ class WallShape:
         kappa_theta: Circumferential curvature κθ = sin φ / r in µm⁻¹.
         nu: Flow coupling ν at each point.
         iterations: Fixed-point iterations (method "iteration") or root-finding
-            steps (method "shooting") that the solve took.
-        residual: Final residual of the solve (max relative change of κs for
-            "iteration", ∣φ(S) − π/2∣ for "shooting").
+            steps (method "shooting") that the solve took (0 for a measured shape).
+        solver_residual: Final residual of the solve (max relative change of
+            κs for "iteration", ∣φ(S) − π/2∣ for "shooting"; 0 for a measured
+            shape).
     """
 
     s: np.ndarray
@@ -159,7 +160,7 @@ class WallShape:
     kappa_theta: np.ndarray
     nu: np.ndarray
     iterations: int
-    residual: float
+    solver_residual: float
 
     @property
     def arc_length(self) -> float:
@@ -463,7 +464,7 @@ def solve_wall_shape(
         kappa_theta=kappa_theta / scale,
         nu=nu_u,
         iterations=iterations,
-        residual=residual,
+        solver_residual=residual,
     )
 
 
@@ -486,6 +487,385 @@ def mean_fusion_rate(
     check_positive("vesicle_volume", vesicle_volume)
     check_positive("apex_area", apex_area)
     return vesicles_per_min * vesicle_volume / apex_area
+
+
+# --- measured outlines (the inverse problem) -----------------------------------
+
+#: Fewest points a measured outline may have.
+MIN_CONTOUR_POINTS = 20
+#: Remaining turn π/2 − φ (rad) between which the approach to the shank is
+#: extrapolated to the equator (:func:`_equator`).
+EQUATOR_WINDOW = (1e-4, 3e-2)
+#: Remaining turn (rad) within which the outline counts as a straight shank.
+STRAIGHT = 0.05
+#: Resampled fits that give the uncertainty band of ν.
+NU_BAND_SAMPLES = 20
+
+
+@dataclass(frozen=True)
+class OutlineFit:
+    """The smoothed meridian of a measured outline, from the pole to its end.
+
+    All arrays are sampled densely in the spline's parameter and reach past
+    the equator down the shank.
+
+    Attributes:
+        s: Arc length from the pole (µm).
+        r, z: The smoothed meridian (µm; z = 0 at the pole).
+        phi: Tangent angle φ (rad).
+        kappa_s, kappa_theta: Curvatures (1/µm).
+        nu: ν = (1 − κs/κθ)/2, unclipped.
+        points: The measured points, symmetrised onto one half: (∣r∣, z) in µm
+            relative to the fitted axis and pole, shape (2, n).
+        smoothing: The spline penalty λ of the fit (µm³).
+        scatter: RMS distance of the points from the fit along each coordinate (µm).
+    """
+
+    s: np.ndarray
+    r: np.ndarray
+    z: np.ndarray
+    phi: np.ndarray
+    kappa_s: np.ndarray
+    kappa_theta: np.ndarray
+    nu: np.ndarray
+    points: np.ndarray
+    smoothing: float
+    scatter: float
+
+
+@dataclass(frozen=True)
+class MeasuredShape(WallShape):
+    """A :class:`WallShape` fitted to a measured outline (:func:`shape_from_contour`).
+
+    Attributes:
+        outline: The whole smoothed meridian and the points (:class:`OutlineFit`).
+        nu_band: Standard deviation of ν at each ``s`` over fits to the
+            fitted outline plus resampled residuals.
+    """
+
+    outline: OutlineFit
+    nu_band: np.ndarray
+
+    def nu_profile(self, u):
+        """ν(u) on u = s/S for :func:`solve_wall_shape`: in [0, ½], ν(0) = 0, ν(1) = ½.
+
+        The measured ν, with a linear correction that enforces the end
+        conditions, clipped to [0, ½].
+        """
+        u = np.asarray(u, dtype=float)
+        nu = np.interp(u, self.s / self.arc_length, self.nu)
+        nu = nu - (1 - u) * self.nu[0] + u * (0.5 - self.nu[-1])
+        return np.clip(nu, 0.0, 0.5)
+
+    def re_solved(self) -> WallShape:
+        """The forward shape of :meth:`nu_profile` and this radius (the SI's iteration,
+        which evaluates ν once on its grid)."""
+        return solve_wall_shape(self.nu_profile, self.radius, method="iteration", num_points=2001)
+
+    def residual(self) -> tuple[float, float]:
+        """Re-solve the shape from :meth:`nu_profile` and compare it with the points.
+
+        Returns:
+            (the largest distance of a measured point from the re-solved
+            meridian continued by its shank, in µm; that distance / a).
+        """
+        shape = self.re_solved()
+        s = np.arange(0.0, shape.arc_length, 1e-3)  # vertices 1 nm apart: the floor
+        depth = max(0.0, -float(self.outline.points[1].min()) - shape.length)
+        shank = np.arange(0.0, depth + 1e-3, 1e-3)
+        curve = np.stack([
+            np.concatenate([np.interp(s, shape.s, shape.r), np.full(len(shank), shape.radius)]),
+            np.concatenate([np.interp(s, shape.s, shape.z), shape.z[-1] - shank]),
+        ], axis=1)  # fmt: skip
+        distance = spatial.cKDTree(curve).query(self.outline.points.T)[0].max()
+        return float(distance), float(distance / self.radius)
+
+
+def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape:
+    r"""The wall shape that a measured meridian outline implies.
+
+    The outline is smoothed by a pair of cubic smoothing splines r(t), z(t)
+    in its chord length t (scipy's ``make_smoothing_spline``), fitted to the
+    points and their mirror images so that r is odd and z even in t: the
+    flanks are symmetrised about the fitted axis. From the fit,
+
+    .. math::
+        \varphi = \operatorname{atan2}(-z', r'), \quad
+        \kappa_s = \frac{d\varphi}{ds}, \quad
+        \kappa_\theta = \frac{\sin\varphi}{r}, \quad
+        \nu = \frac{1}{2}\left(1 - \frac{\kappa_s}{\kappa_\theta}\right).
+
+    The equator s = S is where the shank begins: the remaining turn
+    w = π/2 − φ falls to zero there as (S − s)^p, so w/κs = (S − s)/p near
+    it, and its fit on 10⁻⁴ < w < 3·10⁻² extrapolates to S.
+
+    Args:
+        r: Distances from the growth axis in µm, ordered along the outline:
+            signed (negative on one flank) for a whole outline, or ≥ 0 for
+            one half from the pole.
+        z: Positions along the growth axis in µm, increasing towards the apex.
+        smoothing: The spline penalty λ in µm³, or None to set it from the
+            points' scatter: the scatter σ² is the five-fold cross-validated
+            error of the fit, and λ the largest one whose residual stays
+            within it (the discrepancy principle; cross-validation alone
+            under-smooths the curvatures).
+
+    Returns:
+        The :class:`MeasuredShape` from the pole to the equator (:data:`NUM_POINTS`
+        points), with the whole fit in ``outline``.
+
+    Raises:
+        ValueError: for too few or non-finite points, an outline without a
+            pole (it does not cross or reach the axis near its top), or a
+            shank that never becomes straight.
+    """
+    t, r, z = _chord_parameter(*_checked_outline(r, z))
+    if smoothing is None:
+        smoothing = _smoothing_from_scatter(t, (r, z))
+    else:
+        smoothing = check_positive("smoothing", smoothing)
+    fit = _symmetric_fit(t, r, z, smoothing)
+    equator = _equator(fit["s"], fit["phi"], fit["kappa_s"])
+    s = np.linspace(0.0, equator, NUM_POINTS)
+    dome = {
+        name: np.interp(s, fit["s"], fit[name])
+        for name in ("phi", "r", "z", "kappa_s", "kappa_theta", "nu")
+    }
+    points = np.stack([np.abs(r), z - fit["z0"]])
+    outline = OutlineFit(
+        fit["s"], fit["r"], fit["z"], fit["phi"], fit["kappa_s"], fit["kappa_theta"],
+        fit["nu"], points, float(smoothing), _scatter(t, r, z, fit),
+    )  # fmt: skip
+    return MeasuredShape(
+        s=s, phi=dome["phi"], r=dome["r"], z=dome["z"], kappa_s=dome["kappa_s"],
+        kappa_theta=dome["kappa_theta"], nu=dome["nu"], iterations=0,
+        solver_residual=0.0, outline=outline,
+        nu_band=_nu_band(t, r, z, fit, smoothing, s),
+    )  # fmt: skip
+
+
+def check_contour(r, z) -> None:
+    """Raise ValueError for an outline that :func:`shape_from_contour` cannot take
+    (too few or non-finite points, no pole); the shank is checked by the fit."""
+    _chord_parameter(*_checked_outline(r, z))
+
+
+def _checked_outline(r, z):
+    """Finite 1-D arrays of equal length with enough points, the axis at r = 0."""
+    r, z = np.asarray(r, dtype=float), np.asarray(z, dtype=float)
+    if r.ndim != 1 or r.shape != z.shape:
+        raise ValueError(f"r and z must be 1-D of equal length, got shapes {r.shape}, {z.shape}")
+    if len(r) < MIN_CONTOUR_POINTS:
+        raise ValueError(f"an outline needs at least {MIN_CONTOUR_POINTS} points, got {len(r)}")
+    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(z))):
+        raise ValueError("the outline has non-finite values (NaN or inf)")
+    width = np.abs(r).max()
+    if r.min() < -0.25 * width:  # a whole outline: centre it between its shank flanks
+        low = z < z.min() + 0.2 * (z.max() - z.min())
+        if not (np.any(low & (r > 0)) and np.any(low & (r < 0))):
+            raise ValueError("the outline has no pole: its two flanks do not both reach the shank")
+        r = r - 0.5 * (r[low & (r > 0)].mean() + r[low & (r < 0)].mean())
+    elif r.min() < 0:
+        raise ValueError("a half outline needs r ≥ 0 (or give the whole outline, signed)")
+    return r, z
+
+
+def _chord_parameter(r, z):
+    """(t, r, z): t the chord length along the outline, 0 at the pole, increasing down
+    the positive flank, with the points sorted by t."""
+    chord = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
+    top = int(np.argmax(z))
+    crossings = np.nonzero(np.sign(r[:-1]) * np.sign(r[1:]) < 0)[0]
+    if len(crossings):  # a whole outline: the pole is where it crosses the axis
+        k = crossings[np.argmin(np.abs(crossings - top))]
+        pole = chord[k] + r[k] / (r[k] - r[k + 1]) * (chord[k + 1] - chord[k])
+        t = (chord - pole) * np.sign(r[k + 1])
+    else:  # one half: it must start (or end) near the axis, at the top
+        if r.min() > 0.1 * r.max() or abs(z[np.argmin(r)] - z.max()) > 0.1 * np.ptp(z):
+            raise ValueError("the outline has no pole: it neither crosses nor reaches the axis")
+        if r[0] > r[-1]:
+            r, z, chord = r[::-1], z[::-1], chord[-1] - chord[::-1]
+        t = chord + r[0]
+    order = np.argsort(t, kind="stable")
+    return t[order], r[order], z[order]
+
+
+def _smoothing_from_scatter(t, coordinates, folds=5) -> float:
+    """λ by the discrepancy principle, with the scatter from cross-validation."""
+    span = t.max() - t.min()
+    grid = span**3 * 10.0 ** np.linspace(-13, 1, 29)  # half-decade steps
+    index = np.arange(len(t))
+
+    def cross_validated(lam):
+        error = 0.0
+        for fold in range(folds):
+            test = index % folds == fold
+            for values in coordinates:
+                spline = interpolate.make_smoothing_spline(t[~test], values[~test], lam=lam)
+                error += float(np.sum((spline(t[test]) - values[test]) ** 2))
+        return error
+
+    errors = [cross_validated(lam) for lam in grid]
+    best = int(np.argmin(errors))
+    allowed = errors[best]  # ≈ the scatter summed over the points and coordinates
+    chosen = grid[best]
+    for lam in grid[best + 1 :]:
+        residual = sum(
+            float(np.sum((interpolate.make_smoothing_spline(t, v, lam=lam)(t) - v) ** 2))
+            for v in coordinates
+        )
+        if residual > allowed:
+            break
+        chosen = lam
+    return float(chosen)
+
+
+def _symmetric_fit(t, r, z, smoothing, count=4001) -> dict:
+    """Smoothing splines of the points and their mirror images, r odd and z even in t.
+
+    Returns:
+        Arrays s, r, z, phi, kappa_s, kappa_theta, nu from the pole (t = 0) to
+        the end of the outline, and z0, the pole's height in the data.
+    """
+    mirrored = np.concatenate([-t[::-1], t])
+    order = np.argsort(mirrored, kind="stable")
+    keep = np.concatenate([[True], np.diff(mirrored[order]) > 1e-9 * np.ptp(t)])
+    index = order[keep]
+    radial = np.concatenate([-r[::-1], r])[index]
+    axial = np.concatenate([z[::-1], z])[index]
+    # each point counts twice, so twice the penalty keeps λ's balance with the data
+    spline_r = interpolate.make_smoothing_spline(mirrored[index], radial, lam=2 * smoothing)
+    spline_z = interpolate.make_smoothing_spline(mirrored[index], axial, lam=2 * smoothing)
+    tt = np.linspace(0.0, np.abs(t).max(), count)
+
+    def parity(spline, der, sign):
+        return 0.5 * (spline(tt, der) + sign * (-1) ** der * spline(-tt, der))
+
+    x, x1, x2 = (parity(spline_r, der, -1) for der in (0, 1, 2))
+    y, y1, y2 = (parity(spline_z, der, 1) for der in (0, 1, 2))
+    speed = np.hypot(x1, y1)
+    s = integrate.cumulative_trapezoid(speed, tt, initial=0.0)
+    phi = np.arctan2(-y1, x1)
+    kappa_s = (y1 * x2 - x1 * y2) / speed**3
+    kappa_theta = np.empty_like(s)
+    kappa_theta[1:] = np.sin(phi[1:]) / x[1:]
+    kappa_theta[0] = kappa_s[0]
+    nu = 0.5 * (1 - kappa_s / kappa_theta)
+    return dict(s=s, r=x, z=y - y[0], phi=phi, kappa_s=kappa_s, kappa_theta=kappa_theta,
+                nu=nu, z0=float(y[0]))  # fmt: skip
+
+
+def _equator(s, phi, kappa_s) -> float:
+    """Arc length S where the dome meets the shank (see :func:`shape_from_contour`).
+
+    Raises:
+        ValueError: if φ never comes within :data:`STRAIGHT` rad of π/2
+            before the last 5 % of the outline (a shank that never becomes
+            straight).
+    """
+    low, high = EQUATOR_WINDOW
+    remaining = np.pi / 2 - phi
+    inside = s <= 0.95 * s[-1]
+    straight = np.nonzero(inside & (np.abs(remaining) < STRAIGHT))[0]
+    if len(straight) == 0:
+        raise ValueError(
+            f"the outline's shank never becomes straight: its tangent stays "
+            f"{np.abs(remaining[inside]).min():.2g} rad or more from the growth axis "
+            f"(a measured outline must reach the cylindrical shank)"
+        )
+    below = np.nonzero(inside & (remaining < low))[0]
+    end = below[0] if len(below) else int(np.argmin(np.where(inside, remaining, np.inf)))
+    window = (np.arange(len(s)) < end) & (remaining > low) & (remaining < high) & (kappa_s > 0)
+    if window.sum() >= 8:
+        ratio = remaining[window] / kappa_s[window]  # = (S − s)/p
+        for degree in (2, 1):
+            roots = np.roots(np.polyfit(s[window], ratio, degree))
+            roots = roots[np.isreal(roots)].real
+            roots = roots[(roots > s[window][0]) & (roots < s[-1])]
+            if len(roots):
+                return float(roots.min())
+    return float(s[end])
+
+
+def _scatter(t, r, z, fit) -> float:
+    """RMS distance of the points from the fit, per coordinate (µm)."""
+    nearest = spatial.cKDTree(np.stack([fit["r"], fit["z"] + fit["z0"]], 1))
+    distance = nearest.query(np.stack([np.abs(r), z], 1))[0]
+    return float(np.sqrt(np.mean(distance**2) / 2))
+
+
+def _nu_band(t, r, z, fit, smoothing, s, samples=NU_BAND_SAMPLES) -> np.ndarray:
+    """Standard deviation of ν(s) over fits to the fit plus resampled residuals."""
+    rng = np.random.default_rng(0)  # the band is part of the result: reproducible
+    along = np.interp(np.abs(t), np.abs(t).max() * np.linspace(0, 1, len(fit["s"])), fit["s"])
+    smooth_r = np.sign(t) * np.interp(along, fit["s"], fit["r"])
+    smooth_z = np.interp(along, fit["s"], fit["z"]) + fit["z0"]
+    residual_r, residual_z = r - smooth_r, z - smooth_z
+    values = []
+    for _ in range(samples):
+        pick = rng.integers(0, len(t), (2, len(t)))
+        sample = _symmetric_fit(
+            t, smooth_r + residual_r[pick[0]], smooth_z + residual_z[pick[1]], smoothing
+        )
+        values.append(np.interp(s, sample["s"], sample["nu"]))
+    return np.std(values, axis=0)
+
+
+def read_contour(path) -> tuple[np.ndarray, np.ndarray]:
+    """The points (r, z) in µm of an outline CSV: columns ``r,z``, a header, ``#`` comments.
+
+    Raises:
+        ValueError: if the file cannot be read, lacks the columns, or has bad rows.
+    """
+    try:
+        with open(path, encoding="utf-8") as file:
+            lines = [(number, line.split("#")[0].strip()) for number, line in enumerate(file, 1)]
+    except (OSError, UnicodeDecodeError) as err:
+        raise ValueError(f"{path}: cannot read the outline ({err})") from err
+    rows = [(number, line) for number, line in lines if line]
+    if not rows:
+        raise ValueError(f"{path}: the outline file is empty")
+    header = [name.strip() for name in rows[0][1].split(",")]
+    if "r" not in header or "z" not in header:
+        raise ValueError(
+            f"{path}: an outline needs a header with the columns r,z (µm), got {header}"
+        )
+    columns = [header.index("r"), header.index("z")]
+    points = []
+    for number, line in rows[1:]:
+        fields = line.split(",")
+        try:
+            points.append([float(fields[column]) for column in columns])
+        except (ValueError, IndexError):
+            raise ValueError(f"{path}, line {number}: expected numbers r,z, got {line!r}") from None
+    values = np.array(points, dtype=float).reshape(-1, 2)
+    return values[:, 0], values[:, 1]
+
+
+def synthetic_contour(nu="sine", radius: float | None = None, *, num_points: int = 100,
+                      noise: float = 0.0, shank: float = 1.0, rng=None):  # fmt: skip
+    """A whole outline of a solved shape, as a micrograph would give it.
+
+    The meridian of :func:`solve_wall_shape` continued by `shank` × a of
+    straight shank, on both flanks (r < 0 on one), sampled at `num_points`
+    points equidistant in arc length, with Gaussian noise of `noise` × a (µm)
+    on each coordinate.
+
+    Returns:
+        (r, z, the solved :class:`WallShape`)
+    """
+    shape = solve_wall_shape(nu, radius)
+    a = shape.radius
+    arc = np.linspace(-(shape.arc_length + shank * a), shape.arc_length + shank * a, num_points)
+    beyond = np.maximum(np.abs(arc) - shape.arc_length, 0.0)
+    along = np.minimum(np.abs(arc), shape.arc_length)
+    r = np.sign(arc) * np.interp(along, shape.s, shape.r)
+    z = np.interp(along, shape.s, shape.z) - beyond
+    if noise:
+        rng = np.random.default_rng() if rng is None else rng
+        r = r + rng.normal(0.0, noise * a, num_points)
+        z = z + rng.normal(0.0, noise * a, num_points)
+    return r, z, shape
 
 
 @dataclass(frozen=True)
@@ -548,16 +928,6 @@ def shape_summary(params: WallParameters, shape: WallShape) -> tuple[dict, dict]
     Returns:
         (values, units)
     """
-    other_method = "iteration" if params.method == "shooting" else "shooting"
-    other = dataclasses.replace(params, method=other_method).make_shape()
-    s_common = np.linspace(0, shape.arc_length, 201)
-    method_difference = (
-        max(
-            np.max(np.abs(np.interp(s_common, shape.s, a) - np.interp(s_common, other.s, b)))
-            for a, b in ((shape.r, other.r), (shape.z, other.z))
-        )
-        / shape.radius
-    )
     deposition = shape.deposition_rate(params.growth_rate, params.thickness)
     expected = 2 * math.pi * shape.radius * params.thickness * params.growth_rate
     mean_rate = mean_fusion_rate()  # µm/min
@@ -570,9 +940,11 @@ def shape_summary(params: WallParameters, shape: WallShape) -> tuple[dict, dict]
         "dome_area": shape.dome_area,
         "dome_area_si": APEX_AREA,
         "tip_curvature": float(shape.kappa_s[0]),
-        "method": params.method,
-        "solver_steps": shape.iterations,
-        "method_difference": float(method_difference),
+        **(
+            _fit_summary(shape)
+            if isinstance(shape, MeasuredShape)
+            else _solver_summary(params, shape)
+        ),
         "deposition_balance_error": abs(shape.integrate(deposition) / expected - 1),
         "mean_fusion_rate": mean_rate,
         "mean_fusion_rate_si": SI_MEAN_FUSION_RATE,
@@ -589,5 +961,37 @@ def shape_summary(params: WallParameters, shape: WallShape) -> tuple[dict, dict]
         "mean_fusion_rate": "µm/min (N_V V_ves / S_A)", "mean_fusion_rate_si": "µm/min (printed)",
         "peak_deposition_rate": "µm/min", "sigma_pole": "MPa",
         "sigma_theta_equator": "MPa", "laplace_stress": "MPa (p a / τ)",
+        "smoothing": "µm³ (spline penalty λ)", "scatter": "µm (RMS, per coordinate)",
+        "outline_distance": "µm (largest, measured vs re-solved from ν)",
+        "outline_distance_fraction": "of a", "nu_band_max": "largest s.d. of ν on the dome",
     }  # fmt: skip
     return values, units
+
+
+def _solver_summary(params: WallParameters, shape: WallShape) -> dict:
+    """The solve's steps and its difference from the other method (max ∣Δr∣, ∣Δz∣ / a)."""
+    other_method = "iteration" if params.method == "shooting" else "shooting"
+    other = dataclasses.replace(params, method=other_method).make_shape()
+    s_common = np.linspace(0, shape.arc_length, 201)
+    difference = max(
+        np.max(np.abs(np.interp(s_common, shape.s, a) - np.interp(s_common, other.s, b)))
+        for a, b in ((shape.r, other.r), (shape.z, other.z))
+    )
+    return {
+        "method": params.method,
+        "solver_steps": shape.iterations,
+        "method_difference": float(difference / shape.radius),
+    }
+
+
+def _fit_summary(shape: MeasuredShape) -> dict:
+    """How well a measured outline is fitted and re-solved from its ν."""
+    distance, fraction = shape.residual()
+    return {
+        "points": int(shape.outline.points.shape[1]),
+        "smoothing": shape.outline.smoothing,
+        "scatter": shape.outline.scatter,
+        "outline_distance": distance,
+        "outline_distance_fraction": fraction,
+        "nu_band_max": float(shape.nu_band.max()),
+    }

@@ -35,7 +35,7 @@ def test_methods_agree(nu):
     iteration = solve_wall_shape(nu, 4.0, method="iteration")
     assert np.allclose(shooting.s, iteration.s, rtol=1e-6)
     assert _agree(shooting, iteration) <= 1e-6
-    assert iteration.residual < 1e-12
+    assert iteration.solver_residual < 1e-12
     assert iteration.iterations > 1
 
 

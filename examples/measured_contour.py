@@ -1,0 +1,39 @@
+"""The wall from a measured tip outline: ν(s), stresses and deposition
+=====================================================================
+
+A micrograph gives the outline of a growing tip. This example makes one: the
+meridian of the default dome (ν = ½ sin²(πs/2S), a = 5.65 µm) on both
+flanks with a shank, sampled at 120 points, with Gaussian scatter of 0.5 % of
+the radius. It then recovers the shape from the points alone. The flow
+coupling ν(s) comes with its uncertainty band, the outline is compared with
+the shape re-solved from that ν, and the stresses and deposition rate follow,
+as for a solved shape. With your own CSV (columns ``r,z`` in µm), run
+``pollenpde wall --contour outline.csv``.
+"""
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from pollenpde.plotting import plot_measured_nu, plot_measured_outline, plot_wall_stresses
+from pollenpde.wall import shape_from_contour, synthetic_contour
+
+rng = np.random.default_rng(7)
+r, z, true = synthetic_contour("sine", num_points=120, noise=0.005, rng=rng)  # µm
+measured = shape_from_contour(r, z)
+
+distance, fraction = measured.residual()
+print(f"radius a: {measured.radius:.3f} µm (true {true.radius:.3f})")
+print(f"arc length S: {measured.arc_length:.2f} µm (true {true.arc_length:.2f}; the equator "
+      f"is ill-conditioned, the dome turns into the shank as (S - s)^3)")  # fmt: skip
+nu_true = np.interp(measured.s, true.s, true.nu, right=0.5)
+print(f"ν: RMS error {np.sqrt(np.mean((measured.nu - nu_true) ** 2)):.3f}, "
+      f"band ±{2 * measured.nu_band.mean():.3f} (2 s.d., mean)")  # fmt: skip
+print(f"re-solved outline: largest distance {distance:.3f} µm = {fraction:.2%} of a")
+sigma_s, _ = measured.stresses(pressure=0.2, thickness=0.2)  # MPa, µm
+print(f"meridional stress at the pole: {sigma_s[0]:.2f} MPa")
+
+fig, (left, middle, right) = plt.subplots(1, 3, figsize=(14, 4.5), layout="constrained")
+plot_measured_outline(measured, ax=left)
+plot_measured_nu(measured, ax=middle)
+plot_wall_stresses(measured, 0.2, 0.2, ax=right)
+fig.savefig("measured_contour.png", dpi=120)
