@@ -8,11 +8,15 @@ evaluations per second of
   first; the kernel's transform is made once, outside the timing),
 - the literal double sum of SI eq. 19 (two convolutions per evaluation),
 - the convolution floor: the two separable 1-D passes alone (box sums in Θ and
-  one BLAS product in x for both N and F), and the x pass done by a
-  zero-padded FFT instead of BLAS, to show why BLAS was picked,
+  the low-rank product in x for both N and F),
 
-and the ratios of the compiled model to each, measured in the same run. Then
-the default run's wall time split into numba compilation and stepping.
+and the ratios of the compiled model to each, measured in the same run, with
+one BLAS thread (threadpoolctl) for all of them. Then the x pass alone three
+ways: the truncated eigendecomposition of K1 in loops (what the model does,
+with its rank), the dense K1 by BLAS, and a zero-padded FFT. Then the row under
+load: the compiled model while two busy processes run, as a ratio to its idle
+rate measured just before. Then the default run's wall time split into numba
+compilation and stepping.
 """
 
 from __future__ import annotations
@@ -21,8 +25,11 @@ import argparse
 import time
 
 import numpy as np
+from load import busy
+from threadpoolctl import threadpool_limits
 
 from pollenpde import actin
+from pollenpde.simulation import simulate_actin
 
 
 def rate_per_second(func, min_time=0.1, batches=5, max_calls=100_000):
@@ -107,27 +114,45 @@ def benchmark_grid(num_x, num_theta, rng):
         lambda: (kernel.convolve_direct(network), kernel.convolve_direct(free)),
         min_time=0.0, batches=1, max_calls=1,
     )  # fmt: skip
-    buffer = np.empty((num_x, 2 * num_theta))
+    left, right = kernel.spatial_factors
     floor = rate_per_second(
         lambda: actin._convolve_pair(
-            network, free, kernel.spatial_matrix, kernel.offset_ranges,
-            kernel.angular_weight, buffer,
+            network, free, left, right, kernel.offset_ranges, kernel.angular_weight
         )
-    )  # fmt: skip
+    )
     x_fft = fft_x_pass(kernel, num_x)
     stacked = np.concatenate([network, free], axis=1)
-    assert np.allclose(x_fft(stacked), kernel.spatial_matrix @ stacked)
-    blas_pass = rate_per_second(lambda: kernel.spatial_matrix @ stacked)
-    fft_pass = rate_per_second(lambda: x_fft(stacked))
+    dense = kernel.spatial_matrix @ stacked
+    assert np.allclose(x_fft(stacked), dense)
+    error = np.abs(left @ (right.T @ stacked) - dense).max() / np.abs(dense).max()
     return {
         "grid": f"{num_x}x{num_theta}",
         "model": model,
         "numpy_fft": plain,
         "double_sum": direct,
         "floor": floor,
-        "x_blas": blas_pass,
-        "x_fft": fft_pass,
+        "rank": kernel.spatial_rank,
+        "x_low_rank": rate_per_second(lambda: left @ (right.T @ stacked)),
+        "x_error": error,
+        "x_blas": rate_per_second(lambda: kernel.spatial_matrix @ stacked),
+        "x_fft": rate_per_second(lambda: x_fft(stacked)),
     }
+
+
+def under_load(num_x=128, num_theta=128, rng=None):
+    """(idle, loaded) evaluations per second of the compiled model, two busy processes."""
+    grid = actin.actin_grid(40.0, num_x, num_theta)
+    eq = actin.ActinNetworkPDE()
+    state = actin.initial_actin_state(grid, rng=rng)
+    compiled = eq.make_pde_rhs(state, backend="numba")
+    data = state.data
+    idle = rate_per_second(lambda: compiled(data, 0.0))
+    load = [busy(8.0), busy(8.0)]
+    time.sleep(0.5)  # let them start
+    loaded = rate_per_second(lambda: compiled(data, 0.0))
+    for process in load:
+        process.terminate()
+    return idle, loaded
 
 
 def benchmark_default_run():
@@ -136,18 +161,21 @@ def benchmark_default_run():
     rows = []
     for label in ("first run in this process", "second run in this process"):
         start = time.perf_counter()
-        _, info = actin.simulate_actin(params, progress=False)
+        _, info = simulate_actin(params, progress=False)
         rows.append((label, time.perf_counter() - start, info["compilation"], info["stepping"]))
     return rows
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="only the 64x64 grid, no run")
+    parser.add_argument(
+        "--quick", action="store_true", help="only the 64x64 and 128x128 grids, no default run"
+    )
     args = parser.parse_args()
     rng = np.random.default_rng(1)
-    sizes = [(64, 64)] if args.quick else [(64, 64), (128, 128), (256, 128)]
-    results = [benchmark_grid(nx, nt, rng) for nx, nt in sizes]
+    sizes = [(64, 64), (128, 128)] if args.quick else [(64, 64), (128, 128), (256, 128)]
+    with threadpool_limits(limits=1, user_api="blas"):
+        results = [benchmark_grid(nx, nt, rng) for nx, nt in sizes]
     print("right-hand-side evaluations per second (ratio: compiled model / other)")
     header = f"{'grid':<9} {'model':>9} {'numpy 2-D FFT':>18} {'double sum':>18} {'floor':>16}"
     print(header)
@@ -158,10 +186,15 @@ def main():
             f"{r['double_sum']:>9.3g} ({r['model'] / r['double_sum']:>5.0f}x) "
             f"{r['floor']:>8.0f} ({r['model'] / r['floor']:>4.2f}x)"
         )
-    print("\nx pass for N and F together, calls per second")
+    print("\nx pass for N and F together, calls per second (one BLAS thread)")
     for r in results:
-        print(f"{r['grid']:<9} BLAS {r['x_blas']:>9.0f}   zero-padded FFT {r['x_fft']:>9.0f}"
-              f"   BLAS / FFT {r['x_blas'] / r['x_fft']:.2f}")  # fmt: skip
+        ratio = r["x_low_rank"] / r["x_blas"]
+        print(f"{r['grid']:<9} low rank (r = {r['rank']}, error {r['x_error']:.0e}) "
+              f"{r['x_low_rank']:>8.0f}   dense BLAS {r['x_blas']:>8.0f} ({ratio:.1f}x)   "
+              f"zero-padded FFT {r['x_fft']:>8.0f}")  # fmt: skip
+    idle, loaded = under_load(rng=rng)
+    print(f"\nunder load (two busy processes), 128x128: {loaded:.0f} evaluations/s against "
+          f"{idle:.0f} idle, ratio {loaded / idle:.2f}")  # fmt: skip
     if not args.quick:
         print("\ndefault run (L = 40, 40x30, 60000 Euler steps)")
         print(f"{'':<28} {'wall (s)':>9} {'compile (s)':>12} {'stepping (s)':>13}")

@@ -26,6 +26,7 @@ import argparse
 import time
 
 import numpy as np
+from load import busy
 
 from pollenpde.simulation import simulate_vesicles
 from pollenpde.vesicles import build_vesicle_model
@@ -90,19 +91,6 @@ def step_cost_per_cell(model):
         stencil(data)
     bare = (time.perf_counter() - start) / calls / data.size * 1e9
     return compiled, bare
-
-
-def busy(seconds: float):
-    """A process that keeps one core busy for `seconds`."""
-    import multiprocessing
-
-    def spin(until):
-        while time.perf_counter() < until:
-            pass
-
-    process = multiprocessing.Process(target=spin, args=(time.perf_counter() + seconds,))
-    process.start()
-    return process
 
 
 def table(title, spacings, make, quick_full):

@@ -20,7 +20,18 @@ with the binding kernel (SI eqs. 19–21)
 
 linear (no wrap) in x, periodic in Θ with Θ − Θ′ wrapped to (−π, π]. F has no
 flux through x = 0 (the axis) and x = L (the cortex). With β1 = β2 and a
-symmetric kernel, ∫∫(N + F) is conserved exactly.
+symmetric kernel, ∫∫(N + F) is conserved exactly. ``boundary_x="periodic"``
+instead makes x periodic too, with K1 periodised (a circular convolution): the
+domain of the linear stability analysis (:func:`growth_rate`).
+
+**The x pass.** K1 sampled on the grid is numerically of low rank (its
+eigenvalues fall like a Gaussian: rank 14 of 128 at L = 40 and w = 20, 25 at
+L = 100). The compiled right-hand side uses its truncated eigendecomposition
+K1 ≈ U Vᵀ (eigenvalues below 10⁻¹⁵ of the largest dropped): it projects onto
+the r factors, runs the box sums in Θ on those r rows, and expands back. Those
+are two small products, run with one BLAS thread (threadpoolctl, in
+:func:`~pollenpde.simulation.simulate_actin` and the sweep's workers), so
+OpenBLAS's own threads cannot collapse them on a busy machine.
 
 **Window edges.** On the grid the kernel is sampled at the differences of
 cell centres, Δ = mΔΘ. A difference exactly on an edge counts as inside at the
@@ -36,6 +47,7 @@ model's time units.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numba
@@ -43,7 +55,7 @@ import numpy as np
 from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
 from scipy import special
 
-from ._validation import check_count, check_non_negative, check_positive
+from ._validation import check_choice, check_count, check_non_negative, check_positive
 from .parameters import check_memory, parameter, positive, validate
 
 #: Rates (β1, β2, γ, μ1, μ2) of the SI (text after eq. 18).
@@ -54,6 +66,15 @@ KERNEL_WIDTH = 20.0
 KERNEL_STRENGTH = 0.4
 #: The SI's fringe time t_i in time steps, read off its Fig. 1C.
 SI_FRINGE_STEPS = 10000
+#: Default mean ξ̄ of the initial noise: with L = 40 it meets 5 of the SI's 8
+#: statements, the most any setting of examples/actin_claims.toml meets
+#: (docs/model.md, part 2).
+NOISE_MEAN = 0.02
+#: Boundary conditions along x: the SI's bounded domain, or periodic.
+BOUNDARIES_X = ("no-flux", "periodic")
+#: Eigenvalues of the K1 matrix below this fraction of the largest are
+#: dropped from its factorisation (a few ulp: round-off level).
+LOW_RANK_TOLERANCE = 1e-15
 
 
 def actin_grid(length: float, num_x: int, num_theta: int) -> CartesianGrid:
@@ -112,22 +133,27 @@ class BindingKernel:
     Everything that depends only on the grid is made here, once.
 
     Attributes:
-        spatial_matrix: (num_x, num_x) array K1(x_i − x_i′) Δx.
+        spatial_matrix: (num_x, num_x) array K1(x_i − x_i′) Δx (periodised,
+            Σ_n K1(x_i − x_i′ + nL) Δx, on a periodic x axis).
+        spatial_factors: (left, right), each (num_x, r): spatial_matrix ≈
+            left @ right.T, its eigendecomposition truncated at
+            :data:`LOW_RANK_TOLERANCE`; r is ``spatial_rank``.
         angular_matrix: (num_theta, num_theta) circulant array K2(Θ_j − Θ_j′) ΔΘ.
         offset_ranges: (2, 2) int array; K2(mΔΘ) = strength exactly for the
             offsets m in the two inclusive ranges (empty ranges have hi < lo).
         angular_weight: strength ΔΘ.
     """
 
-    def __init__(self, grid, width: float, strength: float, window):
+    def __init__(self, grid, width: float, strength: float, window, periodic: bool = False):
         _check_grid(grid)
         x, theta = grid.axes_coords
         dx, dtheta = grid.discretization
         self.grid = grid
         self.width, self.strength, self.window = width, strength, tuple(window)
-        self.spatial_matrix = np.ascontiguousarray(
-            spatial_kernel(x[:, None] - x[None, :], width) * dx
-        )
+        self.periodic = periodic
+        self.spatial_matrix = np.ascontiguousarray(self._k1(x[:, None] - x[None, :]) * dx)
+        self.spatial_factors = self._factorise(self.spatial_matrix)
+        self.spatial_rank = self.spatial_factors[0].shape[1]
         self.angular_matrix = (
             angular_kernel(theta[:, None] - theta[None, :], strength, window) * dtheta
         )
@@ -135,6 +161,24 @@ class BindingKernel:
         inside = angular_kernel(np.arange(num) * dtheta, strength, window) > 0
         self.offset_ranges = self._ranges(inside)
         self.angular_weight = strength * dtheta
+
+    def _k1(self, difference):
+        """K1 of the differences x − x′; periodised (its images within 8 widths) if periodic."""
+        if not self.periodic:
+            return spatial_kernel(difference, self.width)
+        length = self.grid.axes_bounds[0][1] - self.grid.axes_bounds[0][0]
+        count = math.ceil(8 * self.width / length)
+        return sum(
+            spatial_kernel(difference + n * length, self.width) for n in range(-count, count + 1)
+        )
+
+    @staticmethod
+    def _factorise(matrix) -> tuple[np.ndarray, np.ndarray]:
+        """(left, right) with matrix ≈ left @ right.T from its eigenvalues above tolerance."""
+        values, vectors = np.linalg.eigh(matrix)
+        keep = np.abs(values) > LOW_RANK_TOLERANCE * np.abs(values).max()
+        right = np.ascontiguousarray(vectors[:, keep])
+        return np.ascontiguousarray(right * values[keep]), right
 
     @staticmethod
     def _ranges(inside):
@@ -169,7 +213,7 @@ class BindingKernel:
         for i, xi in enumerate(x):
             for j, tj in enumerate(theta):
                 kernel = (
-                    spatial_kernel(xi - x, self.width)[:, None]
+                    self._k1(xi - x)[:, None]
                     * angular_kernel(tj - theta, self.strength, self.window)[None, :]
                 )
                 result[i, j] = np.sum(kernel * data) * dx * dtheta
@@ -204,39 +248,56 @@ def _box_sum(data, ranges, weight, out):
 
 
 @numba.njit(cache=True)
-def _convolve_pair(network, free, spatial, ranges, weight, buffer):
-    """K∗N and K∗F: box sums in Θ, then one BLAS product in x; returns (KN, KF)."""
+def _convolve_pair(network, free, left, right, ranges, weight):
+    """K∗N and K∗F as an (nx, 2nθ) array [KN | KF].
+
+    K∗F = K1 F K2ᵀ ≈ left (rightᵀ F) K2ᵀ: the x pass projects onto the r
+    factors first (one small product), the box sums in Θ run on r rows instead
+    of nx, and a second small product expands back. Run it with one BLAS
+    thread (:func:`~pollenpde.simulation.simulate_actin` does).
+    """
     num = network.shape[1]
-    _box_sum(network, ranges, weight, buffer[:, :num])
-    _box_sum(free, ranges, weight, buffer[:, num:])
-    both = np.dot(spatial, buffer)
-    return both[:, :num], both[:, num:]
+    reduced = np.dot(right.T, np.concatenate((network, free), axis=1))
+    boxed = np.empty_like(reduced)
+    _box_sum(reduced[:, :num], ranges, weight, boxed[:, :num])
+    _box_sum(reduced[:, num:], ranges, weight, boxed[:, num:])
+    return np.dot(left, boxed)
 
 
-@numba.njit(cache=True)
-def _actin_rate(state, spatial, ranges, weight, rates, inv_dx2, inv_dtheta2, buffer, out):
-    """Right-hand side of SI eq. 18 into `out`; `state` and `out` are (2, nx, nθ)."""
-    beta1, beta2, gamma, mu1, mu2 = rates[0], rates[1], rates[2], rates[3], rates[4]
+@numba.njit(cache=True, fastmath=True)
+def _actin_rate(state, factors, ranges, weight, rates, inv_dx2, inv_dtheta2, periodic_x, out):
+    """Right-hand side of SI eq. 18 into `out`; `state` and `out` are (2, nx, nθ).
+
+    `factors` is the kernel's (left, right); `periodic_x` wraps the x Laplacian
+    (else no flux: the ghost cell equals the boundary cell). Θ is periodic;
+    its two edge columns are done apart from the rest, so that the inner loop
+    has no branches.
+    """
     network, free = state[0], state[1]
-    kn, kf = _convolve_pair(network, free, spatial, ranges, weight, buffer)
     num_x, num = network.shape
+    both = _convolve_pair(network, free, factors[0], factors[1], ranges, weight)
     for i in range(num_x):
-        i_low = i - 1 if i > 0 else 0  # no flux: ghost cell equals the boundary cell
-        i_high = i + 1 if i < num_x - 1 else num_x - 1
-        for j in range(num):
-            j_low = j - 1 if j > 0 else num - 1  # periodic in Θ
-            j_high = j + 1 if j < num - 1 else 0
-            n, f = network[i, j], free[i, j]
-            laplace_theta = (free[i, j_low] - 2 * f + free[i, j_high]) * inv_dtheta2
-            laplace_x = (free[i_low, j] - 2 * f + free[i_high, j]) * inv_dx2
-            out[0, i, j] = beta1 * f * kf[i, j] + beta2 * n * kf[i, j] - gamma * n
-            out[1, i, j] = (
-                -beta1 * f * kn[i, j]
-                - beta2 * f * kf[i, j]
-                + gamma * n
-                + mu1 * laplace_theta
-                + mu2 * laplace_x
-            )
+        i_low = i - 1 if i > 0 else (num_x - 1 if periodic_x else 0)
+        i_high = i + 1 if i < num_x - 1 else (0 if periodic_x else num_x - 1)
+        rows = (network[i], free[i], free[i_low], free[i_high], both[i, :num], both[i, num:])
+        _cell(rows, 0, num - 1, 1, rates, inv_dx2, inv_dtheta2, out[0, i], out[1, i])
+        for j in range(1, num - 1):
+            _cell(rows, j, j - 1, j + 1, rates, inv_dx2, inv_dtheta2, out[0, i], out[1, i])
+        _cell(rows, num - 1, num - 2, 0, rates, inv_dx2, inv_dtheta2, out[0, i], out[1, i])
+
+
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _cell(rows, j, j_low, j_high, rates, inv_dx2, inv_dtheta2, out_network, out_free):
+    """Eq. 18 at one cell j of a row; `rows` = (N, F, F below, F above, K∗N, K∗F)."""
+    network, free, below, above, kn, kf = rows
+    beta1, beta2, gamma, mu1, mu2 = rates[0], rates[1], rates[2], rates[3], rates[4]
+    n, f = network[j], free[j]
+    laplace_theta = (free[j_low] - 2 * f + free[j_high]) * inv_dtheta2
+    laplace_x = (below[j] - 2 * f + above[j]) * inv_dx2
+    out_network[j] = beta1 * f * kf[j] + beta2 * n * kf[j] - gamma * n
+    out_free[j] = (
+        -beta1 * f * kn[j] - beta2 * f * kf[j] + gamma * n + mu1 * laplace_theta + mu2 * laplace_x
+    )
 
 
 class ActinNetworkPDE(PDEBase):
@@ -266,6 +327,7 @@ class ActinNetworkPDE(PDEBase):
         kernel_width: float = KERNEL_WIDTH,
         kernel_strength: float = KERNEL_STRENGTH,
         window: tuple[float, float] = (0.0, math.pi / 2),
+        boundary_x: str = BOUNDARIES_X[0],
         *,
         rng: np.random.Generator | None = None,
     ):
@@ -282,6 +344,8 @@ class ActinNetworkPDE(PDEBase):
             window: Bounds (w_lo, w_hi) of |Θ − Θ′| in rad where K2 = k2
                 (reading of the garbled SI eq. 20: (0, π/2), filaments within
                 90° bind), 0 ≤ w_lo < w_hi ≤ π.
+            boundary_x: ``"no-flux"`` (the SI's bounded domain, K1 not
+                wrapped) or ``"periodic"`` (x periodic, K1 periodised).
             rng: Random generator (unused: the model is deterministic).
         """
         super().__init__(rng=rng)
@@ -295,6 +359,7 @@ class ActinNetworkPDE(PDEBase):
         if not 0 <= low < high <= math.pi:
             raise ValueError(f"window must satisfy 0 <= w_lo < w_hi <= π, got {window!r}")
         self.window = (low, high)
+        self.boundary_x = check_choice("boundary_x", boundary_x, BOUNDARIES_X)
         self._kernels: dict = {}
 
     def kernel(self, grid) -> BindingKernel:
@@ -302,8 +367,9 @@ class ActinNetworkPDE(PDEBase):
         key = (tuple(grid.axes_bounds), tuple(grid.shape))
         if key not in self._kernels:
             self._kernels[key] = BindingKernel(
-                grid, self.kernel_width, self.kernel_strength, self.window
-            )
+                grid, self.kernel_width, self.kernel_strength, self.window,
+                periodic=self.boundary_x == "periodic",
+            )  # fmt: skip
         return self._kernels[key]
 
     @staticmethod
@@ -319,7 +385,10 @@ class ActinNetworkPDE(PDEBase):
         network, free = state[0].data, state[1].data
         kn, kf = kernel.convolve(network), kernel.convolve(free)
         dx, dtheta = state.grid.discretization
-        padded = np.pad(free, ((1, 1), (0, 0)), mode="edge")  # no flux in x
+        if self.boundary_x == "periodic":
+            padded = np.pad(free, ((1, 1), (0, 0)), mode="wrap")
+        else:  # no flux: the ghost cell equals the boundary cell
+            padded = np.pad(free, ((1, 1), (0, 0)), mode="edge")
         laplace_x = (padded[:-2] - 2 * free + padded[2:]) / dx**2
         laplace_theta = (
             np.roll(free, 1, axis=1) - 2 * free + np.roll(free, -1, axis=1)
@@ -340,21 +409,26 @@ class ActinNetworkPDE(PDEBase):
 
         The kernel's arrays are made once here. The heavy work is in
         module-level numba functions that are cached on disk, so a new
-        grid or process compiles only this thin wrapper.
+        grid or process compiles only this thin wrapper. Its two small
+        products call BLAS; run it with one BLAS thread, as
+        :func:`~pollenpde.simulation.simulate_actin` does.
         """
         self._check_state(state)
         kernel = self.kernel(state.grid)
-        spatial, ranges, weight = kernel.spatial_matrix, kernel.offset_ranges, kernel.angular_weight
+        factors, ranges, weight = (
+            kernel.spatial_factors,
+            kernel.offset_ranges,
+            kernel.angular_weight,
+        )
         rates = np.array(self.rates)
         dx, dtheta = state.grid.discretization
         inv_dx2, inv_dtheta2 = 1 / dx**2, 1 / dtheta**2
-        num_x, num_theta = state.grid.shape
+        periodic_x = self.boundary_x == "periodic"
 
         def evolution_rate(state_data, t=0):
-            buffer = np.empty((num_x, 2 * num_theta))
             out = np.empty_like(state_data)
             _actin_rate(
-                state_data, spatial, ranges, weight, rates, inv_dx2, inv_dtheta2, buffer, out
+                state_data, factors, ranges, weight, rates, inv_dx2, inv_dtheta2, periodic_x, out
             )
             return out
 
@@ -362,7 +436,7 @@ class ActinNetworkPDE(PDEBase):
 
 
 def initial_actin_state(
-    grid, noise_mean: float = 0.05, rng: np.random.Generator | None = None
+    grid, noise_mean: float = NOISE_MEAN, rng: np.random.Generator | None = None
 ) -> FieldCollection:
     r"""The SI's initial state: two Gaussian bundles of network filaments plus noise.
 
@@ -449,22 +523,32 @@ class LineFit:
         return self.slope * np.asarray(x) + self.intercept
 
 
-def fit_orientation_line(x, theta) -> LineFit:
+def fit_orientation_line(x, theta, weights=None) -> LineFit:
     """Fit Θ̄(x) = slope x + intercept by least squares (compare SI eq. 22).
 
+    Args:
+        x, theta: Positions and mean orientations (rad).
+        weights: Optional weight of each position, e.g. the network density
+            ∫N dΘ there (:func:`density_profile`), so that positions holding
+            almost no network count for little; None weighs them equally.
+
     Returns:
-        :class:`LineFit` with slope (rad per length), intercept (rad) and R².
+        :class:`LineFit` with slope (rad per length), intercept (rad) and the
+        (weighted) R².
     """
     x, theta = np.asarray(x, dtype=float), np.asarray(theta, dtype=float)
-    slope, intercept = np.polyfit(x, theta, 1)
-    r_squared = _r_squared(theta, slope * x + intercept)
+    weights = np.ones_like(x) if weights is None else np.asarray(weights, dtype=float)
+    slope, intercept = np.polyfit(x, theta, 1, w=np.sqrt(weights))
+    r_squared = _r_squared(theta, slope * x + intercept, weights)
     return LineFit(float(slope), float(intercept), r_squared)
 
 
-def _r_squared(data, model) -> float:
-    """Coefficient of determination 1 − Σ(data − model)² / Σ(data − mean)²."""
-    total = np.sum((data - data.mean()) ** 2)
-    return float(1 - np.sum((data - model) ** 2) / total) if total > 0 else 0.0
+def _r_squared(data, model, weights=None) -> float:
+    """Coefficient of determination 1 − Σw(data − model)² / Σw(data − mean_w)²."""
+    weights = np.ones_like(data) if weights is None else weights
+    mean = np.sum(weights * data) / np.sum(weights)
+    total = np.sum(weights * (data - mean) ** 2)
+    return float(1 - np.sum(weights * (data - model) ** 2) / total) if total > 0 else 0.0
 
 
 @dataclass(frozen=True)
@@ -483,7 +567,7 @@ class SigmoidFit:
 
 def fit_orientation_sigmoid(x, theta) -> SigmoidFit:
     """Fit a sigmoid to Θ̄(x) (the SI's alternative to eq. 22)."""
-    from scipy.optimize import curve_fit
+    from scipy.optimize import OptimizeWarning, curve_fit
 
     x, theta = np.asarray(x, dtype=float), np.asarray(theta, dtype=float)
 
@@ -492,7 +576,9 @@ def fit_orientation_sigmoid(x, theta) -> SigmoidFit:
 
     span = x[-1] - x[0]
     guess = (theta[0], theta[-1] - theta[0], x[0] + span / 2, span / 10)
-    params, _ = curve_fit(model, x, theta, p0=guess, maxfev=20_000)
+    with warnings.catch_warnings():  # a step gives no covariance; we use none
+        warnings.simplefilter("ignore", OptimizeWarning)
+        params, _ = curve_fit(model, x, theta, p0=guess, maxfev=20_000)
     start, turn, center, width = (float(p) for p in params)
     return SigmoidFit(start, turn, center, abs(width), _r_squared(theta, model(x, *params)))
 
@@ -616,6 +702,12 @@ class ActinParameters:
         low=0.0,
         high=math.pi,
     )
+    boundary_x: str = parameter(
+        BOUNDARIES_X[0],
+        "Boundary along x: the SI's bounded domain, or periodic (K1 periodised)",
+        source="SI (no-flux); periodic for the linear stability analysis",
+        choices=BOUNDARIES_X,
+    )
     length: float = positive(
         40.0,
         "Distance L from the axis to the cortex",
@@ -627,8 +719,9 @@ class ActinParameters:
         30, "Cells along Θ", unit="cells", source="choice: not a multiple of 4", low=4
     )
     noise_mean: float = positive(
-        0.05, "Mean ξ̄ of the uniform noise of the initial state", unit="–", source="choice"
-    )
+        NOISE_MEAN, "Mean ξ̄ of the uniform noise of the initial state", unit="–",
+        source="choice: the most SI statements (5 of 8; examples/actin_claims.toml)",
+    )  # fmt: skip
     dt: float = positive(
         0.01,
         "Explicit Euler time step Δt",
@@ -678,6 +771,7 @@ class ActinParameters:
             kernel_width=self.kernel_width,
             kernel_strength=self.kernel_strength,
             window=(self.window_low, self.window_high),
+            boundary_x=self.boundary_x,
         )  # fmt: skip
 
     def make_grid(self) -> CartesianGrid:
@@ -714,16 +808,23 @@ def run_summary(params: ActinParameters, history, storage) -> tuple[dict, dict]:
     except RuntimeError:  # curve_fit found no optimum
         sigmoid_values = (float("nan"), float("nan"))
     density = density_profile(storage[index])
+    weighted = fit_orientation_line(x, theta, weights=density)
+    times = np.asarray(history.times)
+    rate = np.gradient(np.asarray(history.network_total), times)
+    slow = np.median(np.abs(rate[times > fringe_time.transient_end]))
     late = wrap_angle(history.orientation[-1])
     values = {
         "length": params.length,
         "fringe_time": fringe_time.time,
         "fringe_step": fringe_time.steps(params.dt),
         "transient_end": fringe_time.transient_end,
+        "fringe_rise": float(fringe_time.rate / slow) if slow > 0 else float("inf"),
         "slope": line.slope,
         "intercept": line.intercept,
         "r_squared": line.r_squared,
         "slope_over_pi_per_length": line.slope * params.length / np.pi,
+        "weighted_slope_over_pi_per_length": weighted.slope * params.length / np.pi,
+        "weighted_r_squared": weighted.r_squared,
         "sigmoid_r_squared": sigmoid_values[0],
         "sigmoid_width": sigmoid_values[1],
         "network_fraction_initial": history.network_fraction[0],
@@ -739,11 +840,134 @@ def run_summary(params: ActinParameters, history, storage) -> tuple[dict, dict]:
     units = {
         "length": "SI length units", "fringe_time": "model time",
         "fringe_step": f"Δt (SI: {SI_FRINGE_STEPS})", "transient_end": "model time",
+        "fringe_rise": "d∫∫N/dt at t_i / its median after the transient",
         "slope": "rad per length", "intercept": "rad (eq. 22: −π/2)",
         "slope_over_pi_per_length": "eq. 22: −1, mirror: +1",
+        "weighted_slope_over_pi_per_length": "the same, positions weighted by ∫N dΘ",
+        "weighted_r_squared": "R² weighted by ∫N dΘ at t_i",
         "density_variation_at_fringe": "std/mean of ∫N dΘ along x",
         "late_orientation_axis": "rad (bundles: −π/2)",
         "late_orientation_cortex": "rad (bundles: +π/2)",
         "mass_drift": "|Δ∫∫(N+F)| / ∫∫(N+F)", "t_end": "model time",
     }  # fmt: skip
     return values, units
+
+
+# --- linear stability of the homogeneous state ---------------------------------
+
+
+def kernel_transform(q, m, params: ActinParameters | None = None):
+    r"""K̂(q, m) = K̂1(q) K̂2(m): the continuous Fourier transform of the kernel.
+
+    .. math::
+        \hat K_1(q) = w\sqrt{\pi}\, e^{-(wq)^2/4}, \qquad
+        \hat K_2(m) = 2 k_2 \frac{\sin(m w_{hi}) - \sin(m w_{lo})}{m}
+        \quad (2 k_2 (w_{hi} - w_{lo}) \text{ at } m = 0)
+
+    Args:
+        q: Wavenumbers along x (1/length).
+        m: Angular mode numbers (integers).
+        params: The :class:`ActinParameters` (default: the SI's).
+    """
+    params = ActinParameters() if params is None else params
+    q, m = np.asarray(q, dtype=float), np.asarray(m, dtype=float)
+    width, strength = params.kernel_width, params.kernel_strength
+    low, high = params.window_low, params.window_high
+    spatial = width * math.sqrt(math.pi) * np.exp(-((width * q) ** 2) / 4)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        angular = np.where(
+            m == 0, 2 * strength * (high - low),
+            2 * strength * (np.sin(m * high) - np.sin(m * low)) / np.where(m == 0, 1, m),
+        )  # fmt: skip
+    return spatial * angular
+
+
+def homogeneous_state(mass: float, params: ActinParameters | None = None) -> tuple[float, float]:
+    r"""The homogeneous steady state (N0, F0) of eq. 18 with N0 + F0 = `mass`.
+
+    With K∗F0 = K̄ F0 (K̄ = K̂(0, 0)), ∂t N = 0 reads
+    β1 K̄ F0² + β2 K̄ N0 F0 = γ N0, and ∂t F = 0 is the same equation when
+    β1 = β2 = β (the case in which mass is conserved). Then it is linear in F0:
+
+    .. math::
+        F_0 = \frac{\gamma M}{\beta \bar K M + \gamma}, \qquad N_0 = M - F_0 .
+
+    Args:
+        mass: M = N0 + F0 per unit length and angle.
+        params: The :class:`ActinParameters` (default: the SI's).
+
+    Raises:
+        ValueError: if β1 ≠ β2 (no homogeneous state of fixed mass is steady
+            for both fields) or the mass is not positive.
+    """
+    params = ActinParameters() if params is None else params
+    check_positive("mass", mass)
+    if params.beta1 != params.beta2:
+        raise ValueError(
+            f"a homogeneous steady state of given mass needs beta1 == beta2, got "
+            f"{params.beta1} and {params.beta2}"
+        )
+    k_bar = float(kernel_transform(0.0, 0, params))
+    rate = params.beta1 * k_bar * mass + params.gamma
+    free = params.gamma * mass / rate if rate > 0 else mass
+    return mass - free, free
+
+
+def stability_matrix(q, m, mass: float, params: ActinParameters | None = None) -> np.ndarray:
+    r"""The 2 × 2 matrix of eq. 18 linearised about :func:`homogeneous_state`.
+
+    For perturbations (n, f) e^{σt + i(qx + mΘ)}, with K̂ = K̂(q, m) and
+    K̄ = K̂(0, 0), σ is an eigenvalue of
+
+    .. math::
+        J = \begin{pmatrix}
+            \beta_2 \bar K F_0 - \gamma &
+            \beta_1 F_0 (\hat K + \bar K) + \beta_2 N_0 \hat K \\
+            \gamma - \beta_1 F_0 \hat K &
+            -\beta_1 \bar K N_0 - \beta_2 F_0 (\hat K + \bar K) - \mu_1 m^2 - \mu_2 q^2
+        \end{pmatrix}.
+
+    Its columns sum to zero at q = m = 0: the mass mode is neutral.
+
+    Returns:
+        Array of shape (..., 2, 2) over the broadcast shape of q and m.
+    """
+    params = ActinParameters() if params is None else params
+    network, free = homogeneous_state(mass, params)
+    b1, b2, gamma = params.beta1, params.beta2, params.gamma
+    k_hat = kernel_transform(q, m, params)
+    k_bar = float(kernel_transform(0.0, 0, params))
+    q, m = np.broadcast_arrays(np.asarray(q, dtype=float), np.asarray(m, dtype=float))
+    matrix = np.empty((*q.shape, 2, 2))
+    matrix[..., 0, 0] = b2 * k_bar * free - gamma
+    matrix[..., 0, 1] = b1 * free * (k_hat + k_bar) + b2 * network * k_hat
+    matrix[..., 1, 0] = gamma - b1 * free * k_hat
+    matrix[..., 1, 1] = (
+        -b1 * k_bar * network - b2 * free * (k_hat + k_bar) - params.mu1 * m**2 - params.mu2 * q**2
+    )
+    return matrix
+
+
+def growth_rate(q, m, mass: float, params: ActinParameters | None = None):
+    """σ(q, m): the largest real part of the eigenvalues of :func:`stability_matrix` (1/time).
+
+    Positive σ: the mode grows from the homogeneous state; it takes about
+    ln(1/ξ̄)/σ for noise of amplitude ξ̄ to reach order one.
+    """
+    return np.linalg.eigvals(stability_matrix(q, m, mass, params)).real.max(axis=-1)
+
+
+def fastest_mode(mass: float, params: ActinParameters | None = None, periodic_length=None):
+    """(q, m, σ) of the fastest-growing mode; q on the periodic domain's 2πk/L if given.
+
+    Scans q up to 1/μ2-limited wavenumbers and the angular modes 0 … 12.
+    """
+    params = ActinParameters() if params is None else params
+    if periodic_length is None:
+        q = np.linspace(0.0, 1.0, 401)
+    else:
+        q = 2 * np.pi * np.arange(0, int(periodic_length / (2 * np.pi)) + 1) / periodic_length
+    m = np.arange(0, 13)
+    sigma = growth_rate(q[:, None], m[None, :], mass, params)
+    i, j = np.unravel_index(np.argmax(sigma), sigma.shape)
+    return float(q[i]), int(m[j]), float(sigma[i, j])

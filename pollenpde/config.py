@@ -22,6 +22,7 @@ from pathlib import Path
 
 from .actin import ActinParameters
 from .fringe import FringeParameters
+from .observations import ActinClaimTargets
 from .parameters import NONE, describe
 from .runs import SECTIONS, ReproduceParameters
 from .vesicles import VesicleParameters
@@ -41,6 +42,7 @@ class Config:
     actin: ActinParameters = ActinParameters()
     vesicles: VesicleParameters = VesicleParameters()
     reproduce: ReproduceParameters = ReproduceParameters()
+    actin_claims: ActinClaimTargets = ActinClaimTargets()
 
     def updated(self, changes: dict, where: str = "") -> Config:
         """A copy with ``{"section.key": value}`` or ``{section: {key: value}}`` changes.

@@ -77,11 +77,19 @@ def print_table(title: str, values: dict, units: dict, file=None) -> None:
     rows = [
         (key, f"{value:.6g}" if isinstance(value, float) else str(value))
         for key, value in values.items()
+        if not isinstance(value, dict)
     ]
     width = max(len(key) for key, _ in rows)
     print(title, file=file)
     for key, text in rows:
         print(f"  {key:<{width}}  {text:>14}  {units.get(key, '')}", file=file)
+    for key, claims in values.items():  # name → {value, target, holds}
+        if isinstance(claims, dict):
+            print(f"  {key}:", file=file)
+            for name, row in claims.items():
+                verdict = "holds" if row["holds"] else "does not hold"
+                print(f"    {name:<44} {row['value']:>10.4g}  target {row['target']}: {verdict}",
+                      file=file)  # fmt: skip
 
 
 def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
@@ -176,6 +184,15 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
     _, stored = read_run(path)
     history = _history(NetworkTracker(), stored)
     values, units = actin.run_summary(params, history, stored)
+    scales, scale_units = observations.fringe_time_scales(
+        values, wall.WallParameters().growth_rate, wall.DEFAULT_RADIUS
+    )
+    values.update(scales)
+    units.update(scale_units)
+    values["claims"] = {
+        name: row.to_dict()
+        for name, row in observations.actin_claims(values, run.actin_claims).items()
+    }
     figures = actin_figures(params, history, stored, out)
     values.update({f"time_{key}": value for key, value in timing.items()}, storage=path.name)
     units.update(

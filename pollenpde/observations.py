@@ -29,6 +29,7 @@ import math
 import numpy as np
 from scipy import optimize
 
+from .parameters import parameter, positive, validate
 from .vesicles import (
     PACKING_LIMIT,
     apex_profile,
@@ -245,3 +246,138 @@ def calibrate_vesicles(run, targets=None, free=("inflow_density",), bounds=None)
 
 
 _OUTPUT_NAMES = ("delivered_over_secretion", "clear_zone_over_shank", "max_volume_fraction")
+
+
+# --- the actin model against the SI's statements (issue 10) ----------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class ActinClaimTargets:
+    """Thresholds with which the SI's statements about the actin run are read.
+
+    The SI states them in words (text and Fig. 1); the numbers are our
+    choices (docs/model.md, part 2). They are part of the actin run
+    definition, so a changed target changes the run's fingerprint.
+    """
+
+    sudden_rise: float = positive(
+        3.0,
+        "Steepest rise of ∫∫N over the slow phase's median rate, at least",
+        unit="ratio",
+        source="choice: a distinct event",
+    )
+    uniform_density: float = positive(
+        0.25,
+        "Largest std/mean of the density ∫N dΘ along x at t_i that is near-uniform",
+        unit="ratio",
+        source="choice",
+    )
+    slope_tolerance: float = positive(
+        0.2,
+        "Largest distance of ∣slope L/π∣ from 1 (eq. 22, either branch)",
+        unit="–",
+        source="choice",
+    )
+    r_squared: float = parameter(
+        0.9,
+        "Smallest R² of the line fit (unweighted and density-weighted)",
+        unit="–",
+        source="choice",
+        low=0.0,
+        high=1.0,
+    )
+    bundle_tolerance: float = positive(
+        0.35,
+        "Largest ∣ΔΘ∣ of the late bundles from −π/2 (axis) and +π/2 (cortex)",
+        unit="rad",
+        source="choice: 20°",
+    )
+    fringe_step_factor: float = parameter(
+        2.0, "t_i within this factor of the SI's 10⁴ Δt", unit="ratio", source="choice", low=1.0,
+    )  # fmt: skip
+
+    def __post_init__(self):
+        validate(self)
+
+
+#: Where the fringe sits behind the tip in µm (Lovy-Wheeler et al. 2005, lily).
+FRINGE_DISTANCE = (1.0, 5.0)
+
+
+def actin_claims(values: dict, targets: ActinClaimTargets | None = None) -> dict[str, Row]:
+    """The SI's statements about an actin run, computed from its run summary.
+
+    Args:
+        values: The run's :func:`~pollenpde.actin.run_summary`.
+        targets: The thresholds (default: :class:`ActinClaimTargets`).
+
+    Returns:
+        name → :class:`Row`: a sudden rise of ∫∫N; a near-uniform density at
+        t_i; a network fraction at t_i between its initial and final values;
+        Θ̄(x) linear per eq. 22 (slope L/π, R² unweighted and weighted by the
+        density); two late bundles; t_i near 10⁴ Δt.
+    """
+    from .actin import SI_FRINGE_STEPS, wrap_angle
+
+    t = ActinClaimTargets() if targets is None else targets
+    start, final = values["network_fraction_initial"], values["network_fraction_final"]
+    between = (values["network_fraction_at_fringe"] - start) / (final - start)
+    slope = abs(values["slope_over_pi_per_length"])
+    bundles = max(
+        abs(wrap_angle(values["late_orientation_axis"] + math.pi / 2)),
+        abs(wrap_angle(values["late_orientation_cortex"] - math.pi / 2)),
+    )
+    steps = values["fringe_step"] / SI_FRINGE_STEPS
+    density = values["density_variation_at_fringe"]
+    rows = {
+        "sudden rise of ∫∫N": (values["fringe_rise"], f"≥ {t.sudden_rise:g}× the slow rate",
+                               values["fringe_rise"] >= t.sudden_rise),
+        "near-uniform density at t_i": (density, f"std/mean ≤ {t.uniform_density:g}",
+                                        density <= t.uniform_density),
+        "network fraction between early and late": (between, "in (0, 1) of the way",
+                                                    0 < between < 1),
+        "Θ̄ linear: slope L/π (absolute)": (slope, f"1 ± {t.slope_tolerance:g}",
+                                           abs(slope - 1) <= t.slope_tolerance),
+        "Θ̄ linear: R²": (values["r_squared"], f"≥ {t.r_squared:g}",
+                          values["r_squared"] >= t.r_squared),
+        "Θ̄ linear: R² weighted by density": (values["weighted_r_squared"], f"≥ {t.r_squared:g}",
+                                             values["weighted_r_squared"] >= t.r_squared),
+        "two late bundles: largest ΔΘ (rad)": (bundles, f"≤ {t.bundle_tolerance:g}",
+                                               bundles <= t.bundle_tolerance),
+        "t_i / 10⁴ Δt": (steps, f"within ×{t.fringe_step_factor:g}",
+                          1 / t.fringe_step_factor <= steps <= t.fringe_step_factor),
+    }  # fmt: skip
+    return {name: Row(float(v), target, bool(holds)) for name, (v, target, holds) in rows.items()}
+
+
+def fringe_time_scales(values: dict, growth_rate: float, radius: float) -> tuple[dict, dict]:
+    """What the SI's reading of time as distance implies for the model's units.
+
+    A filament that is t_i old sits v_g t_i behind the tip. For the fringe to
+    sit 1–5 µm behind the tip (:data:`FRINGE_DISTANCE`), one model time unit
+    must last d / (v_g t_i), and the SI's Δt = t_i / 10⁴ steps then lasts
+    d / (v_g 10⁴). The length unit is a / L (the run's x spans axis to cortex).
+
+    Args:
+        values: The run's :func:`~pollenpde.actin.run_summary`.
+        growth_rate: v_g in µm/s.
+        radius: The tube radius a in µm.
+
+    Returns:
+        (values, units)
+    """
+    from .actin import SI_FRINGE_STEPS
+
+    values_out, units = {}, {}
+    for distance in FRINGE_DISTANCE:
+        age = distance / growth_rate  # s
+        where = f"at_{distance:g}um"
+        values_out[f"fringe_age_{where}"] = age
+        values_out[f"time_unit_{where}"] = age / values["fringe_time"]
+        values_out[f"si_dt_{where}"] = 1e3 * age / SI_FRINGE_STEPS
+        units[f"fringe_age_{where}"] = f"s: a filament {distance:g} µm behind the tip"
+        units[f"time_unit_{where}"] = "s per model time unit, if t_i is that age"
+        units[f"si_dt_{where}"] = "ms: the SI's Δt, if 10⁴ Δt is that age"
+    values_out["length_unit"] = radius / values["length"]
+    units["length_unit"] = "µm per model length unit (L = a)"
+    return values_out, units

@@ -109,6 +109,31 @@ def plot_measured_nu(shape, ax=None):
     return ax
 
 
+def plot_dispersion(mass, params=None, ax=None, modes=5, q_max=0.4):
+    """Growth rate σ(q, m) of the homogeneous actin state against q, one line per m.
+
+    Args:
+        mass: N0 + F0 of the homogeneous state.
+        params: The :class:`~pollenpde.actin.ActinParameters` (default: the SI's).
+        modes: Angular modes m = 0 … modes − 1 to draw.
+        q_max: Largest wavenumber (1/length).
+    """
+    from .actin import fastest_mode, growth_rate
+
+    ax = _axes(ax)
+    q = np.linspace(0.0, q_max, 201)
+    for m in range(modes):
+        ax.plot(q, growth_rate(q, m, mass, params), label=f"m = {m}")
+    best_q, best_m, sigma = fastest_mode(mass, params)
+    ax.plot(best_q, sigma, "k*", ms=10,
+            label=f"fastest: q = {best_q:.3f}, m = {best_m}, 1/σ = {1 / sigma:.0f}")  # fmt: skip
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set_xlabel("wavenumber q along x (1/length)")
+    ax.set_ylabel("growth rate σ (1/time)")
+    ax.legend(fontsize=8)
+    return ax
+
+
 def plot_wall_stresses(shape, pressure, thickness, ax=None):
     """Wall stresses σs, σθ and σe (MPa) along the arc length."""
     ax = _axes(ax)
@@ -455,5 +480,61 @@ def save_regime_map(path, rows) -> str:
     fig.suptitle("green circle: the SI's claim holds; red square: it does not; "
                  "black edge: jammed at packing", fontsize="small")  # fmt: skip
     fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path.name
+
+
+def save_claims_map(path, rows) -> str:
+    """How many of the SI's actin claims hold over L and ξ̄, one panel per grid.
+
+    Each cell is the mean over the seeds of the claims held (of the eight of
+    :func:`~pollenpde.observations.actin_claims`); its label lists, by number,
+    the claims that hold in every seed.
+
+    Args:
+        path: PNG file to write.
+        rows: Rows of an actin sweep (``results.csv``) with ``actin.length``,
+            ``actin.noise_mean``, the grid keys and ``claims_held``.
+    """
+    import matplotlib.pyplot as plt
+
+    done = [row for row in rows if row["status"] != "failed" and "claims_held" in row]
+    names = [
+        key for key in dict.fromkeys(k for row in done for k in row) if key.startswith("holds: ")
+    ]
+
+    def grid_of(row):
+        return f"{row.get('actin.num_x', 40)} × {row.get('actin.num_theta', 30)}"
+
+    grids = list(dict.fromkeys(grid_of(row) for row in done))
+    lengths = sorted({row.get("actin.length", 40.0) for row in done})
+    noises = sorted({row.get("actin.noise_mean", 0.05) for row in done})
+    fig, axes = plt.subplots(1, len(grids), squeeze=False, figsize=(4.2 * len(grids) + 1, 4),
+                             layout="constrained")  # fmt: skip
+    for ax, grid in zip(axes[0], grids):
+        held = np.full((len(noises), len(lengths)), np.nan)
+        for i, noise in enumerate(noises):
+            for j, length in enumerate(lengths):
+                cell = [row for row in done if grid_of(row) == grid
+                        and row.get("actin.length", 40.0) == length
+                        and row.get("actin.noise_mean", 0.05) == noise]  # fmt: skip
+                if not cell:
+                    continue
+                held[i, j] = np.mean([row["claims_held"] for row in cell])
+                always = [str(k + 1) for k, name in enumerate(names)
+                          if all(row.get(name) == 1 for row in cell)]  # fmt: skip
+                ax.text(j, i, f"{held[i, j]:.1f}\n{','.join(always) or '–'}", ha="center",
+                        va="center", fontsize=7)  # fmt: skip
+        image = ax.imshow(held, origin="lower", cmap="viridis", vmin=0, vmax=len(names),
+                          aspect="auto")  # fmt: skip
+        ax.set_xticks(range(len(lengths)), [f"{v:g}" for v in lengths])
+        ax.set_yticks(range(len(noises)), [f"{v:g}" for v in noises])
+        ax.set_xlabel("L (length units)")
+        ax.set_ylabel("noise mean ξ̄")
+        ax.set_title(f"grid {grid}", fontsize="small")
+    fig.colorbar(image, ax=axes[0, -1], label="claims held (mean over seeds)")
+    legend = "; ".join(f"{k + 1}: {name[7:]}" for k, name in enumerate(names))
+    fig.suptitle(f"numbers: claims held in every seed — {legend}", fontsize=6, wrap=True)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
     return path.name

@@ -53,6 +53,10 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
         ("eq. 22 fit R²", actin["r_squared"], "(fitted)", "–",
          f"A line explains {100 * actin['r_squared']:.0f} % of the variance of Θ̄(x); "
          f"a sigmoid explains {100 * actin['sigmoid_r_squared']:.1f} %."),
+        ("eq. 22 fit R², weighted by ∫N dΘ", actin["weighted_r_squared"], "(fitted)", "–",
+         f"The same line fit with each x weighted by its network density (slope "
+         f"{actin['weighted_slope_over_pi_per_length']:.2f} π/L): positions that hold "
+         f"almost no network count for little."),
         ("eq. 22 intercept (rad)", actin["intercept"], f"{-math.pi / 2:.4f}",
          f"{actin['intercept'] + math.pi / 2:+.3g}",
          "Θ̄ at the axis: barbed ends backward, as the SI's initial bundle."),
@@ -75,6 +79,56 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
         ("clear-zone mean volume fraction φ", ves["clear_zone_volume_fraction"], "–", "–",
          "Volume-weighted mean of ρ V_ves in the clear zone."),
     ]  # fmt: skip
+
+
+def claims_lines(claims: dict) -> list[str]:
+    """The SI's statements about the actin run as a table, computed (pollenpde.observations)."""
+    held = sum(row["holds"] for row in claims.values())
+    lines = [
+        "## The SI's statements about the actin run",
+        "",
+        f"{held} of {len(claims)} hold in this run (thresholds: docs/model.md, part 2).",
+        "",
+        "| statement | value | target | holds |",
+        "|---|---|---|---|",
+    ]
+    for name, row in claims.items():
+        verdict = "yes" if row["holds"] else "**no**"
+        lines.append(f"| {name} | {number(row['value'])} | {row['target']} | {verdict} |")
+    return lines
+
+
+def claims_table(
+    rows: list[dict], by=("actin.length", "actin.num_x", "actin.noise_mean")
+) -> list[str]:
+    """An actin claims sweep (results.csv rows) as a table: one line per setting.
+
+    Args:
+        rows: The sweep's rows (finished points with ``claims_held``).
+        by: The swept keys that make a setting; the points of one setting
+            (other keys, e.g. the seeds) are pooled.
+
+    Each line gives the setting, its points, the claims held (mean and
+    range), and the claims that hold at every one of its points.
+    """
+    done = [row for row in rows if row["status"] != "failed" and "claims_held" in row]
+    keys = dict.fromkeys(key for row in done for key in row)
+    names = [key for key in keys if key.startswith("holds: ")]
+    header = " | ".join(key.partition(".")[2] for key in by)
+    lines = [f"| {header} | points | claims held (mean, range) | holding at every point |",
+             "|" + "---|" * (len(by) + 3)]  # fmt: skip
+    settings = dict.fromkeys(tuple(row.get(key) for key in by) for row in done)
+    for setting in sorted(settings, key=lambda values: [str(v) for v in values]):
+        cell = [row for row in done if tuple(row.get(key) for key in by) == setting]
+        held = [row["claims_held"] for row in cell]
+        always = [name[7:] for name in names if all(row.get(name) == 1 for row in cell)]
+        values = " | ".join(f"{value:g}" if isinstance(value, float) else str(value)
+                            for value in setting)  # fmt: skip
+        lines.append(
+            f"| {values} | {len(cell)} | {sum(held) / len(held):.1f} ({min(held)}–{max(held)}) "
+            f"| {'; '.join(always) or '–'} |"
+        )
+    return lines
 
 
 def scorecard_lines(observations: dict) -> list[str]:
@@ -117,6 +171,8 @@ def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
         f"Fringe orientation used downstream: {summary['orientation_source']}.",
         "",
         *scorecard_lines(summary["observations"]),
+        "",
+        *claims_lines(summary["actin"]["claims"]),
         "",
         "## Computed numbers against the SI",
         "",

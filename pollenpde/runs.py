@@ -35,6 +35,7 @@ import numpy as np
 from .actin import ActinParameters
 from .fringe import FringeParameters, fringe_front
 from .geometry import TubeGeometry, grid_shape
+from .observations import ActinClaimTargets
 from .parameters import parameter, positive, validate
 from .vesicles import VesicleParameters, build_vesicle_model
 from .wall import WallParameters, check_contour, read_contour, shape_from_contour
@@ -79,6 +80,7 @@ SECTIONS: dict[str, type] = {
     "actin": ActinParameters,
     "vesicles": VesicleParameters,
     "reproduce": ReproduceParameters,
+    "actin_claims": ActinClaimTargets,
 }
 
 
@@ -251,6 +253,7 @@ class ActinRun(RunDefinition):
 
     job: ClassVar[str] = "actin"
     actin: ActinParameters = ActinParameters()
+    actin_claims: ActinClaimTargets = ActinClaimTargets()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -296,6 +299,7 @@ class ReproduceRun(RunDefinition):
     actin: ActinParameters = ActinParameters()
     vesicles: VesicleParameters = VesicleParameters()
     reproduce: ReproduceParameters = ReproduceParameters()
+    actin_claims: ActinClaimTargets = ActinClaimTargets()
 
     def __post_init__(self):
         VesicleRun(self.wall, self.vesicles)  # checks the vesicle grid before anything runs
@@ -317,7 +321,7 @@ class ReproduceRun(RunDefinition):
             vesicle = measured_orientation(x, length, theta, half_width)
         return {
             "wall": WallRun(self.wall),
-            "actin": ActinRun(self.actin),
+            "actin": ActinRun(self.actin, self.actin_claims),
             "fringe": FringeRun(self.fringe, front),
             "vesicles": VesicleRun(self.wall, self.vesicles, vesicle),
         }

@@ -14,6 +14,7 @@ import signal
 import threading
 
 from pde.trackers.interrupts import ConstantInterrupts
+from threadpoolctl import threadpool_limits
 
 from .health import HealthTracker
 from .trackers import InterruptTracker
@@ -77,8 +78,14 @@ def _solve(eq, state, t_range, dt, trackers, interval, start, progress):
     }
 
 
+@threadpool_limits.wrap(limits=1, user_api="blas")
 def simulate_actin(params, trackers=(), *, progress: bool = True, start=None):
     """Run the actin model (SI eq. 18) from its initial state or from `start`.
+
+    It runs with one BLAS thread: the right-hand side's two small products
+    (:func:`~pollenpde.actin._convolve_pair`) gain nothing from more, and
+    OpenBLAS's own threads collapsed the old dense product to 0.30 of its idle
+    rate under two busy processes.
 
     Args:
         params: The :class:`~pollenpde.actin.ActinParameters` (dt, t_end, interval).

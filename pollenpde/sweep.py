@@ -39,6 +39,8 @@ import math
 import traceback
 from pathlib import Path
 
+from threadpoolctl import threadpool_limits
+
 from .config import Config, ConfigError, read_toml
 
 
@@ -141,7 +143,7 @@ def _value(config: Config, key: str):
 
 
 def run_point(definition: dict, where: str) -> dict:
-    """Run one point of a sweep in `folder` (on a Dask worker); never raises.
+    """Run one point of a sweep in `folder` (on a Dask worker, one BLAS thread); never raises.
 
     The point is skipped when the folder's ``summary.json`` is finished and
     carries the same fingerprint; otherwise any old summary is removed first,
@@ -171,7 +173,9 @@ def run_point(definition: dict, where: str) -> dict:
     error.unlink(missing_ok=True)
     (folder / "point.json").write_text(json.dumps(definition, indent=2) + "\n")
     try:
-        JOBS[run.job].execute(run, folder)
+        # one BLAS thread per worker: the workers already fill the cores
+        with threadpool_limits(limits=1, user_api="blas"):
+            JOBS[run.job].execute(run, folder)
     except Exception as err:  # a failing point is recorded, not raised
         error.write_text(traceback.format_exc())
         return dict(outcome, status="failed", error=f"{type(err).__name__}: {err}")
@@ -236,6 +240,10 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
         from .plotting import save_regime_map
 
         save_regime_map(out / "sweep_regime_map.png", rows)
+    if any("claims_held" in row for row in rows):
+        from .plotting import save_claims_map
+
+        save_claims_map(out / "sweep_claims.png", rows)
     return rows
 
 
@@ -247,6 +255,10 @@ def _row(index: int, point: dict, outcome: dict) -> dict:
     for key, value in outcome["values"].items():
         if isinstance(value, (int, float)) and not isinstance(value, bool):
             row[key] = value
+    claims = outcome["values"].get("claims", {})  # name → {value, target, holds}
+    if claims:
+        row["claims_held"] = sum(claim["holds"] for claim in claims.values())
+        row.update({f"holds: {name}": int(claim["holds"]) for name, claim in claims.items()})
     return row
 
 

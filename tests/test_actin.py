@@ -51,12 +51,31 @@ def test_fast_convolution_matches_double_sum(window, rng):
     data = rng.uniform(0, 1, grid.shape)
     direct = kernel.convolve_direct(data)
     assert np.max(np.abs(kernel.convolve(data) - direct)) <= 1e-10 * np.max(np.abs(direct))
-    # the compiled path: box sums in Θ, then one BLAS product in x
-    buffer = np.empty((9, 36))
-    _, fast = actin._convolve_pair(
-        data, data, kernel.spatial_matrix, kernel.offset_ranges, kernel.angular_weight, buffer
-    )
+    # the compiled path: box sums in Θ, then the low-rank product in x
+    _, fast = compiled_convolution(kernel, data)
     assert np.max(np.abs(fast - direct)) <= 1e-10 * np.max(np.abs(direct))
+
+
+def compiled_convolution(kernel, data):
+    """(K∗data, K∗data) by the compiled right-hand side's convolution."""
+    left, right = kernel.spatial_factors
+    both = actin._convolve_pair(data, data, left, right, kernel.offset_ranges,
+                                kernel.angular_weight)  # fmt: skip
+    return both[:, : data.shape[1]], both[:, data.shape[1] :]
+
+
+@pytest.mark.parametrize("boundary_x", ["no-flux", "periodic"])
+@pytest.mark.parametrize("length", [40.0, 100.0])
+def test_low_rank_x_pass_agrees_with_the_double_sum(length, boundary_x, rng):
+    """The truncated K1 (rank 14 of 128 at L = 40) against the literal double sum, 1e-12."""
+    grid = actin_grid(length, 128, 12)
+    kernel = ActinNetworkPDE(boundary_x=boundary_x).kernel(grid)
+    assert kernel.spatial_rank < 128 / 3
+    data = rng.uniform(0, 1, grid.shape)
+    direct = kernel.convolve_direct(data)
+    _, fast = compiled_convolution(kernel, data)
+    assert np.max(np.abs(fast - direct)) <= 1e-12 * np.max(np.abs(direct))
+    assert np.max(np.abs(kernel.convolve(data) - direct)) <= 1e-12 * np.max(np.abs(direct))
 
 
 def test_kernel_window_edges():
@@ -174,3 +193,72 @@ def test_state_must_be_on_an_actin_grid():
     state = pde.FieldCollection([pde.ScalarField(grid, 1.0), pde.ScalarField(grid, 1.0)])
     with pytest.raises(ValueError, match="actin_grid"):
         ActinNetworkPDE().evolution_rate(state)
+
+
+def test_kernel_transform_and_homogeneous_state():
+    params = actin.ActinParameters()
+    k_bar = float(actin.kernel_transform(0.0, 0, params))
+    assert k_bar == pytest.approx(20 * math.sqrt(math.pi) * 0.4 * math.pi, rel=1e-12)
+    network, free = actin.homogeneous_state(0.1, params)
+    assert network + free == pytest.approx(0.1, rel=1e-14)
+    # steady: β K̄ F0² + β K̄ N0 F0 = γ N0
+    assert 0.5 * k_bar * free * (free + network) == pytest.approx(0.1 * network, rel=1e-12)
+    matrix = actin.stability_matrix(0.0, 0, 0.1, params)
+    np.testing.assert_allclose(matrix.sum(axis=0), 0.0, atol=1e-15)  # the mass mode is neutral
+    with pytest.raises(ValueError, match="beta1 == beta2"):
+        actin.homogeneous_state(0.1, actin.ActinParameters(beta1=0.4))
+
+
+def mode_growth(params, mass, k, m, eps=1e-6, start=20.0, end=60.0):
+    """Measured growth rate of one mode of the periodic model from the homogeneous state."""
+    eq, grid = params.make_pde(), params.make_grid()
+    network, free = actin.homogeneous_state(mass, params)
+    x, theta = np.meshgrid(*grid.axes_coords, indexing="ij")
+    q = 2 * np.pi * k / params.length
+    phase = np.exp(-1j * (q * x + m * theta))
+    state = pde.FieldCollection([
+        pde.ScalarField(grid, network + eps * np.cos(q * x + m * theta), label="N"),
+        pde.ScalarField(grid, np.full(grid.shape, free), label="F"),
+    ])  # fmt: skip
+    amplitudes, now = [], 0.0
+    for later in (start, end):
+        state = eq.solve(state, t_range=(now, later), dt=params.dt, solver="euler",
+                         adaptive=False, backend="numba", tracker=None)  # fmt: skip
+        now = later
+        amplitudes.append(abs(np.sum((state[0].data - state[0].data.mean()) * phase)))
+    return math.log(amplitudes[1] / amplitudes[0]) / (end - start), q
+
+
+@pytest.mark.parametrize("k, m", [(1, 0), (0, 1), (0, 2)])
+def test_growth_rate_matches_the_simulated_growth_of_one_mode(k, m):
+    """Unstable (1, 0) and (0, 1), stable (0, 2): within 3 % (measured: ≤ 0.2 %)."""
+    params = actin.ActinParameters(boundary_x="periodic", num_x=32, num_theta=62, dt=0.005)
+    measured, q = mode_growth(params, 0.1, k, m)
+    predicted = float(actin.growth_rate(q, m, 0.1, params))
+    assert (predicted > 0) == (m < 2)
+    assert measured == pytest.approx(predicted, rel=0.03)
+
+
+def test_periodic_model_conserves_mass_and_keeps_the_homogeneous_state():
+    params = actin.ActinParameters(boundary_x="periodic", num_x=32, num_theta=62, dt=0.005)
+    eq, grid = params.make_pde(), params.make_grid()
+    network, free = actin.homogeneous_state(0.1, params)
+    state = pde.FieldCollection([pde.ScalarField(grid, network, label="N"),
+                                 pde.ScalarField(grid, free, label="F")])  # fmt: skip
+    rate = eq.evolution_rate(state)
+    assert np.abs(rate[0].data).max() <= 1e-9 * network  # discrete and continuous K̄ agree
+    compiled = eq.make_pde_rhs(state, backend="numba")(state.data, 0.0)
+    np.testing.assert_allclose(compiled, rate.data, atol=1e-14)
+
+
+def test_density_weighted_line_fit_ignores_empty_positions():
+    x = np.linspace(0, 40, 41)
+    theta = -np.pi * x / 40 - np.pi / 2
+    theta[:5] += 1.0  # positions that hold almost no network
+    weights = np.ones_like(x)
+    weights[:5] = 1e-9
+    plain = fit_orientation_line(x, theta)
+    weighted = fit_orientation_line(x, theta, weights=weights)
+    assert plain.r_squared < 0.99
+    assert weighted.r_squared == pytest.approx(1.0, abs=1e-8)
+    assert weighted.slope == pytest.approx(-np.pi / 40, rel=1e-6)

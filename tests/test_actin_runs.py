@@ -105,11 +105,25 @@ def test_actin_command(tmp_path):
     assert summary["fringe_time"] > summary["transient_end"]
     assert (summary["network_fraction_initial"] < summary["network_fraction_at_fringe"]
             < summary["network_fraction_final"])  # fmt: skip
-    # the measured outcome of the default (seed 1), as documented in the README
-    assert abs(summary["slope_over_pi_per_length"]) == pytest.approx(1.2, abs=0.15)
-    assert summary["r_squared"] > 0.85
+    # the measured outcome of the default (seed 1), as documented in the README:
+    # a step-like Θ̄(x) at t_i, linear where the network is, and the two late bundles
+    assert summary["slope_over_pi_per_length"] == pytest.approx(1.52, abs=0.05)
+    assert summary["r_squared"] == pytest.approx(0.75, abs=0.03)
+    assert summary["weighted_r_squared"] > 0.9
+    assert summary["fringe_step"] == pytest.approx(13_800, rel=0.05)
     assert (tmp_path / "actin.h5").is_file()
     assert len(summary["figures"]) == 3
+    # the SI's statements, computed from the same numbers
+    claims = summary["claims"]
+    assert len(claims) == 8
+    assert claims["Θ̄ linear: R²"]["value"] == summary["r_squared"]
+    assert claims["Θ̄ linear: R² weighted by density"]["value"] == summary["weighted_r_squared"]
+    held = [name for name, row in claims.items() if row["holds"]]
+    assert held == ["sudden rise of ∫∫N", "network fraction between early and late",
+                    "Θ̄ linear: R² weighted by density", "two late bundles: largest ΔΘ (rad)",
+                    "t_i / 10⁴ Δt"]  # fmt: skip
+    assert summary["length_unit"] == pytest.approx(5.65 / 40)
+    assert summary["si_dt_at_1um"] == pytest.approx(1e3 * 60 / 7 / 1e4)  # ms
 
 
 @pytest.mark.slow

@@ -1,11 +1,13 @@
 """Tests of the calibration and the observations scorecard (pollenpde.observations)."""
 
 import dataclasses
+import math
 
 import pytest
 
+from pollenpde import observations
 from pollenpde.observations import calibrate_vesicles, scorecard
-from pollenpde.runs import TUBE_BACKWARD_SPEED, TUBE_SUPPLY, VesicleRun
+from pollenpde.runs import TUBE_BACKWARD_SPEED, TUBE_SUPPLY, ActinRun, VesicleRun
 from pollenpde.vesicles import CALIBRATED_SUPPLY, VesicleParameters, balance, region_density
 
 COARSE = VesicleRun(vesicles=VesicleParameters(spacing=0.4))
@@ -61,3 +63,55 @@ def test_scorecard_rows_are_computed():
     tube = scorecard(dataclasses.replace(COARSE, vesicles=slow_core))
     assert tube["backward corridor faster: backward / forward speed"].value > 2
     assert tube["motor speeds (µm/s)"].value == 3.0
+
+
+def si_like_values(**changes):
+    """Run-summary numbers of an actin run that shows everything the SI describes."""
+    values = dict(
+        network_fraction_initial=0.76, network_fraction_at_fringe=0.9,
+        network_fraction_final=0.98, slope_over_pi_per_length=-1.05, r_squared=0.97,
+        weighted_r_squared=0.95, late_orientation_axis=-math.pi / 2 + 0.1,
+        late_orientation_cortex=math.pi / 2 - 0.1, fringe_step=12_000, fringe_rise=6.0,
+        density_variation_at_fringe=0.1,
+    )  # fmt: skip
+    return {**values, **changes}
+
+
+def test_actin_claims_hold_for_the_si_picture_and_each_fails_alone():
+    rows = observations.actin_claims(si_like_values())
+    assert len(rows) == 8 and all(row.holds for row in rows.values())
+    broken = {
+        "sudden rise of ∫∫N": dict(fringe_rise=1.5),
+        "near-uniform density at t_i": dict(density_variation_at_fringe=1.3),
+        "network fraction between early and late": dict(network_fraction_at_fringe=0.99),
+        "Θ̄ linear: slope L/π (absolute)": dict(slope_over_pi_per_length=1.5),
+        "Θ̄ linear: R²": dict(r_squared=0.5),
+        "Θ̄ linear: R² weighted by density": dict(weighted_r_squared=0.5),
+        "two late bundles: largest ΔΘ (rad)": dict(late_orientation_axis=math.pi / 2),
+        "t_i / 10⁴ Δt": dict(fringe_step=30_200),
+    }
+    for name, change in broken.items():
+        rows = observations.actin_claims(si_like_values(**change))
+        assert [claim for claim, row in rows.items() if not row.holds] == [name]
+    # angles wrap: −π/2 + 2π is the same bundle
+    wrapped = si_like_values(late_orientation_axis=3 * math.pi / 2)
+    assert observations.actin_claims(wrapped)["two late bundles: largest ΔΘ (rad)"].holds
+
+
+def test_fringe_time_scales():
+    scales, units = observations.fringe_time_scales(
+        {"fringe_time": 100.0, "length": 40.0}, growth_rate=7 / 60, radius=5.65
+    )
+    assert scales["fringe_age_at_1um"] == pytest.approx(60 / 7)
+    assert scales["time_unit_at_5um"] == pytest.approx(5 * 60 / 7 / 100)
+    assert scales["si_dt_at_5um"] == pytest.approx(1e3 * 5 * 60 / 7 / 1e4)
+    assert set(units) == set(scales)
+
+
+def test_claim_targets_belong_to_the_run_definition():
+    strict = observations.ActinClaimTargets(r_squared=0.99)
+    rows = observations.actin_claims(si_like_values(), strict)
+    assert not rows["Θ̄ linear: R²"].holds and rows["Θ̄ linear: R²"].target == "≥ 0.99"
+    assert ActinRun(actin_claims=strict).fingerprint() != ActinRun().fingerprint()
+    with pytest.raises(ValueError, match="r_squared"):
+        observations.ActinClaimTargets(r_squared=1.5)
