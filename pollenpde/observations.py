@@ -1,4 +1,9 @@
-"""The vesicle model held against the SI's claims and published observations.
+"""The model held against the SI's claims and published observations.
+
+For the actin run, :func:`actin_claims` turns the SI's statements about it
+into computed checks with the thresholds of :class:`ActinClaimTargets`, and
+:func:`fringe_time_scales` converts its t_i into the times the SI's reading
+of time as distance implies.
 
 :func:`scorecard` computes, for one run definition (a 2-D section or a 3-D
 tube), one row per claim: its value, its target and whether it holds. Every
@@ -29,6 +34,7 @@ import math
 import numpy as np
 from scipy import optimize
 
+from .actin import SI_FRINGE_STEPS, wrap_angle
 from .parameters import parameter, positive, validate
 from .vesicles import (
     PACKING_LIMIT,
@@ -248,7 +254,7 @@ def calibrate_vesicles(run, targets=None, free=("inflow_density",), bounds=None)
 _OUTPUT_NAMES = ("delivered_over_secretion", "clear_zone_over_shank", "max_volume_fraction")
 
 
-# --- the actin model against the SI's statements (issue 10) ----------------------
+# --- the actin run against the SI's statements --------------------------------------
 
 
 @dataclasses.dataclass(frozen=True)
@@ -317,8 +323,6 @@ def actin_claims(values: dict, targets: ActinClaimTargets | None = None) -> dict
         Θ̄(x) linear per eq. 22 (slope L/π, R² unweighted and weighted by the
         density); two late bundles; t_i near 10⁴ Δt.
     """
-    from .actin import SI_FRINGE_STEPS, wrap_angle
-
     t = ActinClaimTargets() if targets is None else targets
     start, final = values["network_fraction_initial"], values["network_fraction_final"]
     between = (values["network_fraction_at_fringe"] - start) / (final - start)
@@ -366,8 +370,6 @@ def fringe_time_scales(values: dict, growth_rate: float, radius: float) -> tuple
     Returns:
         (values, units)
     """
-    from .actin import SI_FRINGE_STEPS
-
     values_out, units = {}, {}
     for distance in FRINGE_DISTANCE:
         age = distance / growth_rate  # s

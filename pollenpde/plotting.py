@@ -498,26 +498,36 @@ def save_claims_map(path, rows) -> str:
     """
     import matplotlib.pyplot as plt
 
+    from .actin import ActinParameters
+
+    default = ActinParameters()  # the value of a key the sweep did not vary
     done = [row for row in rows if row["status"] != "failed" and "claims_held" in row]
     names = [
         key for key in dict.fromkeys(k for row in done for k in row) if key.startswith("holds: ")
     ]
 
     def grid_of(row):
-        return f"{row.get('actin.num_x', 40)} × {row.get('actin.num_theta', 30)}"
+        cells = row.get("actin.num_x", default.num_x), row.get("actin.num_theta", default.num_theta)
+        return f"{cells[0]} × {cells[1]}"
 
     grids = list(dict.fromkeys(grid_of(row) for row in done))
-    lengths = sorted({row.get("actin.length", 40.0) for row in done})
-    noises = sorted({row.get("actin.noise_mean", 0.05) for row in done})
+
+    def length(row):
+        return row.get("actin.length", default.length)
+
+    def noise(row):
+        return row.get("actin.noise_mean", default.noise_mean)
+
+    lengths = sorted({length(row) for row in done})
+    noises = sorted({noise(row) for row in done})
     fig, axes = plt.subplots(1, len(grids), squeeze=False, figsize=(4.2 * len(grids) + 1, 4),
                              layout="constrained")  # fmt: skip
     for ax, grid in zip(axes[0], grids):
         held = np.full((len(noises), len(lengths)), np.nan)
-        for i, noise in enumerate(noises):
-            for j, length in enumerate(lengths):
+        for i, noise_mean in enumerate(noises):
+            for j, value in enumerate(lengths):
                 cell = [row for row in done if grid_of(row) == grid
-                        and row.get("actin.length", 40.0) == length
-                        and row.get("actin.noise_mean", 0.05) == noise]  # fmt: skip
+                        and length(row) == value and noise(row) == noise_mean]  # fmt: skip
                 if not cell:
                     continue
                 held[i, j] = np.mean([row["claims_held"] for row in cell])

@@ -118,7 +118,11 @@ def claims_table(
     lines = [f"| {header} | points | claims held (mean, range) | holding at every point |",
              "|" + "---|" * (len(by) + 3)]  # fmt: skip
     settings = dict.fromkeys(tuple(row.get(key) for key in by) for row in done)
-    for setting in sorted(settings, key=lambda values: [str(v) for v in values]):
+
+    def order(values):  # numbers by value, anything else after them by its text
+        return [(0, v, "") if isinstance(v, (int, float)) else (1, 0, str(v)) for v in values]
+
+    for setting in sorted(settings, key=order):
         cell = [row for row in done if tuple(row.get(key) for key in by) == setting]
         held = [row["claims_held"] for row in cell]
         always = [name[7:] for name in names if all(row.get(name) == 1 for row in cell)]
