@@ -46,6 +46,7 @@ model's time units.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import warnings
 from dataclasses import dataclass
@@ -784,13 +785,37 @@ class ActinParameters:
         return initial_actin_state(self.make_grid(), self.noise_mean, rng=rng)
 
 
-def run_summary(params: ActinParameters, history, storage) -> tuple[dict, dict]:
+def orientation_fits(history, storage) -> dict:
+    """The fits of Θ̄(x) at t_i (SI eq. 22 and its alternative), by name.
+
+    ``"line"``; ``"weighted line"``, each x weighted by the network density
+    ∫N dΘ there; and ``"sigmoid"`` unless curve_fit finds no optimum.
+
+    Args:
+        history: The run's :class:`~pollenpde.trackers.NetworkTracker`.
+        storage: Its frames (the same times as `history`).
+    """
+    index = history.fringe.index
+    x = storage[0].grid.axes_coords[0]
+    theta = history.orientation[index]
+    density = density_profile(storage[index])
+    fits: dict[str, LineFit | SigmoidFit] = {
+        "line": fit_orientation_line(x, theta),
+        "weighted line": fit_orientation_line(x, theta, weights=density),
+    }
+    with contextlib.suppress(RuntimeError):  # curve_fit found no optimum: no sigmoid
+        fits["sigmoid"] = fit_orientation_sigmoid(x, theta)
+    return fits
+
+
+def run_summary(params: ActinParameters, history, storage, fits: dict) -> tuple[dict, dict]:
     """The numbers of a recorded actin run (SI Fig. 1), with units.
 
     Args:
         params: The run's parameters.
         history: Its :class:`~pollenpde.trackers.NetworkTracker`.
         storage: Its frames (the same times as `history`).
+        fits: Its :func:`orientation_fits`.
 
     Returns:
         (values, units)
@@ -799,16 +824,10 @@ def run_summary(params: ActinParameters, history, storage) -> tuple[dict, dict]:
         raise ValueError("the history and the storage must hold the same frames")
     fringe_time = history.fringe
     index = fringe_time.index
-    x = storage[0].grid.axes_coords[0]
-    theta = history.orientation[index]
-    line = fit_orientation_line(x, theta)
-    try:
-        sigmoid = fit_orientation_sigmoid(x, theta)
-        sigmoid_values = (sigmoid.r_squared, sigmoid.width)
-    except RuntimeError:  # curve_fit found no optimum
-        sigmoid_values = (float("nan"), float("nan"))
+    line, weighted = fits["line"], fits["weighted line"]
+    sigmoid = fits.get("sigmoid")
+    sigmoid_values = (float("nan"),) * 2 if sigmoid is None else (sigmoid.r_squared, sigmoid.width)
     density = density_profile(storage[index])
-    weighted = fit_orientation_line(x, theta, weights=density)
     times = np.asarray(history.times)
     rate = np.gradient(np.asarray(history.network_total), times)
     slow = np.median(np.abs(rate[times > fringe_time.transient_end]))

@@ -11,7 +11,6 @@ command-line options that set keys of its configuration, and its run function.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import json
 import sys
@@ -140,17 +139,13 @@ def run_fringe(run: FringeRun, out: Path, resume: bool = False) -> JobResult:
     return JobResult("fringe front (part 3)", values, units, figures)
 
 
-def actin_figures(params, history, storage, out: Path) -> list[str]:
-    """SI Fig. 1 of a recorded actin run: ∫∫N(t), Θ̄(x) at t_i with fits, three states."""
+def actin_figures(history, storage, fits: dict, out: Path) -> list[str]:
+    """SI Fig. 1 of a recorded actin run: ∫∫N(t), Θ̄(x) at t_i with the line and
+    the sigmoid of its :func:`~pollenpde.actin.orientation_fits`, three states."""
     fringe_time = history.fringe
-    x = storage[0].grid.axes_coords[0]
     theta = history.orientation[fringe_time.index]
-    fits: list[tuple[str, actin.LineFit | actin.SigmoidFit]] = [
-        ("line", actin.fit_orientation_line(x, theta))
-    ]
-    with contextlib.suppress(RuntimeError):  # curve_fit found no optimum: no sigmoid
-        fits.append(("sigmoid", actin.fit_orientation_sigmoid(x, theta)))
-    labelled = [(f"{name}, R² = {fit.r_squared:.3f}", fit) for name, fit in fits]
+    labelled = [(f"{name}, R² = {fit.r_squared:.3f}", fit)
+                for name, fit in fits.items() if name in ("line", "sigmoid")]  # fmt: skip
     early = int(np.searchsorted(history.times, fringe_time.transient_end))
     save = plotting.save_figure
     return [
@@ -183,7 +178,8 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
         _, timing = simulate_actin(params, trackers, start=start)
     _, stored = read_run(path)
     history = _history(NetworkTracker(), stored)
-    values, units = actin.run_summary(params, history, stored)
+    fits = actin.orientation_fits(history, stored)
+    values, units = actin.run_summary(params, history, stored, fits)
     scales, scale_units = observations.fringe_time_scales(
         values, wall.WallParameters().growth_rate, wall.DEFAULT_RADIUS
     )
@@ -193,7 +189,7 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
         name: row.to_dict()
         for name, row in observations.actin_claims(values, run.actin_claims).items()
     }
-    figures = actin_figures(params, history, stored, out)
+    figures = actin_figures(history, stored, fits, out)
     values.update({f"time_{key}": value for key, value in timing.items()}, storage=path.name)
     units.update(
         time_compilation="s", time_stepping="s", time_steps="Δt", time_t_final="model time"
@@ -265,8 +261,9 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
     definition, storage = read_run(path)
     if isinstance(definition, ActinRun):
         history = _history(NetworkTracker(), storage)
-        values, units = actin.run_summary(definition.actin, history, storage)
-        figures = actin_figures(definition.actin, history, storage, out)
+        fits = actin.orientation_fits(history, storage)
+        values, units = actin.run_summary(definition.actin, history, storage, fits)
+        figures = actin_figures(history, storage, fits, out)
         result = JobResult("actin network (part 2, replayed)", values, units, figures)
         if movie is not None:
             plotting.write_actin_movie(storage, history, movie)

@@ -489,7 +489,7 @@ def save_claims_map(path, rows) -> str:
 
     Each cell is the mean over the seeds of the claims held (of the eight of
     :func:`~pollenpde.observations.actin_claims`); its label lists, by number,
-    the claims that hold in every seed.
+    the claims that hold in every seed (:func:`~pollenpde.sweep.claim_settings`).
 
     Args:
         path: PNG file to write.
@@ -498,52 +498,34 @@ def save_claims_map(path, rows) -> str:
     """
     import matplotlib.pyplot as plt
 
-    from .actin import ActinParameters
+    from .sweep import claim_settings, value_label, value_order
 
-    default = ActinParameters()  # the value of a key the sweep did not vary
-    done = [row for row in rows if row["status"] != "failed" and "claims_held" in row]
-    names = [
-        key for key in dict.fromkeys(k for row in done for k in row) if key.startswith("holds: ")
-    ]
-
-    def grid_of(row):
-        cells = row.get("actin.num_x", default.num_x), row.get("actin.num_theta", default.num_theta)
-        return f"{cells[0]} × {cells[1]}"
-
-    grids = list(dict.fromkeys(grid_of(row) for row in done))
-
-    def length(row):
-        return row.get("actin.length", default.length)
-
-    def noise(row):
-        return row.get("actin.noise_mean", default.noise_mean)
-
-    lengths = sorted({length(row) for row in done})
-    noises = sorted({noise(row) for row in done})
+    keys = ("actin.num_x", "actin.num_theta", "actin.noise_mean", "actin.length")
+    names, settings = claim_settings(rows, keys)
+    grids = list(dict.fromkeys(tuple(setting[:2]) for setting, _, _ in settings))
+    noises = sorted({setting[2] for setting, _, _ in settings}, key=value_order)
+    lengths = sorted({setting[3] for setting, _, _ in settings}, key=value_order)
     fig, axes = plt.subplots(1, len(grids), squeeze=False, figsize=(4.2 * len(grids) + 1, 4),
                              layout="constrained")  # fmt: skip
     for ax, grid in zip(axes[0], grids):
         held = np.full((len(noises), len(lengths)), np.nan)
-        for i, noise_mean in enumerate(noises):
-            for j, value in enumerate(lengths):
-                cell = [row for row in done if grid_of(row) == grid
-                        and length(row) == value and noise(row) == noise_mean]  # fmt: skip
-                if not cell:
-                    continue
-                held[i, j] = np.mean([row["claims_held"] for row in cell])
-                always = [str(k + 1) for k, name in enumerate(names)
-                          if all(row.get(name) == 1 for row in cell)]  # fmt: skip
-                ax.text(j, i, f"{held[i, j]:.1f}\n{','.join(always) or '–'}", ha="center",
-                        va="center", fontsize=7)  # fmt: skip
+        for (*cells, noise, length), counts, always in settings:
+            if tuple(cells) != grid:
+                continue
+            i, j = noises.index(noise), lengths.index(length)
+            held[i, j] = np.mean(counts)
+            numbers = ",".join(str(names.index(name) + 1) for name in always)
+            ax.text(j, i, f"{held[i, j]:.1f}\n{numbers or '–'}", ha="center", va="center",
+                    fontsize=7)  # fmt: skip
         image = ax.imshow(held, origin="lower", cmap="viridis", vmin=0, vmax=len(names),
                           aspect="auto")  # fmt: skip
-        ax.set_xticks(range(len(lengths)), [f"{v:g}" for v in lengths])
-        ax.set_yticks(range(len(noises)), [f"{v:g}" for v in noises])
+        ax.set_xticks(range(len(lengths)), [value_label(v) for v in lengths])
+        ax.set_yticks(range(len(noises)), [value_label(v) for v in noises])
         ax.set_xlabel("L (length units)")
         ax.set_ylabel("noise mean ξ̄")
-        ax.set_title(f"grid {grid}", fontsize="small")
+        ax.set_title(f"grid {value_label(grid[0])} × {value_label(grid[1])}", fontsize="small")
     fig.colorbar(image, ax=axes[0, -1], label="claims held (mean over seeds)")
-    legend = "; ".join(f"{k + 1}: {name[7:]}" for k, name in enumerate(names))
+    legend = "; ".join(f"{k + 1}: {name}" for k, name in enumerate(names))
     fig.suptitle(f"numbers: claims held in every seed — {legend}", fontsize=6, wrap=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -103,33 +103,19 @@ def claims_table(
 ) -> list[str]:
     """An actin claims sweep (results.csv rows) as a table: one line per setting.
 
-    Args:
-        rows: The sweep's rows (finished points with ``claims_held``).
-        by: The swept keys that make a setting; the points of one setting
-            (other keys, e.g. the seeds) are pooled.
-
-    Each line gives the setting, its points, the claims held (mean and
-    range), and the claims that hold at every one of its points.
+    Each line gives the setting (:func:`~pollenpde.sweep.claim_settings` of
+    `by`), its points, the claims held (mean and range), and the claims that
+    hold at every one of its points.
     """
-    done = [row for row in rows if row["status"] != "failed" and "claims_held" in row]
-    keys = dict.fromkeys(key for row in done for key in row)
-    names = [key for key in keys if key.startswith("holds: ")]
+    from .sweep import claim_settings, value_label
+
     header = " | ".join(key.partition(".")[2] for key in by)
     lines = [f"| {header} | points | claims held (mean, range) | holding at every point |",
              "|" + "---|" * (len(by) + 3)]  # fmt: skip
-    settings = dict.fromkeys(tuple(row.get(key) for key in by) for row in done)
-
-    def order(values):  # numbers by value, anything else after them by its text
-        return [(0, v, "") if isinstance(v, (int, float)) else (1, 0, str(v)) for v in values]
-
-    for setting in sorted(settings, key=order):
-        cell = [row for row in done if tuple(row.get(key) for key in by) == setting]
-        held = [row["claims_held"] for row in cell]
-        always = [name[7:] for name in names if all(row.get(name) == 1 for row in cell)]
-        values = " | ".join(f"{value:g}" if isinstance(value, float) else str(value)
-                            for value in setting)  # fmt: skip
+    for setting, held, always in claim_settings(rows, by)[1]:
+        values = " | ".join(value_label(value) for value in setting)
         lines.append(
-            f"| {values} | {len(cell)} | {sum(held) / len(held):.1f} ({min(held)}–{max(held)}) "
+            f"| {values} | {len(held)} | {sum(held) / len(held):.1f} ({min(held)}–{max(held)}) "
             f"| {'; '.join(always) or '–'} |"
         )
     return lines

@@ -30,6 +30,7 @@ deposition rate :math:`R` in µm/s (volume of wall material per area and time).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -559,16 +560,25 @@ class MeasuredShape(WallShape):
 
     def re_solved(self) -> WallShape:
         """The forward shape of :meth:`nu_profile` and this radius (the SI's iteration,
-        which evaluates ν once on its grid)."""
-        return solve_wall_shape(self.nu_profile, self.radius, method="iteration", num_points=2001)
+        which evaluates ν once on its grid); solved once per shape."""
+        return self._re_solved
 
     def residual(self) -> tuple[float, float]:
         """Re-solve the shape from :meth:`nu_profile` and compare it with the points.
 
         Returns:
             (the largest distance of a measured point from the re-solved
-            meridian continued by its shank, in µm; that distance / a).
+            meridian continued by its shank, in µm; that distance / a),
+            computed once per shape.
         """
+        return self._residual
+
+    @functools.cached_property
+    def _re_solved(self) -> WallShape:
+        return solve_wall_shape(self.nu_profile, self.radius, method="iteration", num_points=2001)
+
+    @functools.cached_property
+    def _residual(self) -> tuple[float, float]:
         shape = self.re_solved()
         s = np.arange(0.0, shape.arc_length, 1e-3)  # vertices 1 nm apart: the floor
         depth = max(0.0, -float(self.outline.points[1].min()) - shape.length)
@@ -724,8 +734,9 @@ def _symmetric_fit(t, r, z, smoothing, count=4001) -> dict:
     """Smoothing splines of the points and their mirror images, r odd and z even in t.
 
     Returns:
-        Arrays s, r, z, phi, kappa_s, kappa_theta, nu from the pole (t = 0) to
-        the end of the outline, and z0, the pole's height in the data.
+        Arrays t (the chord parameter), s, r, z, phi, kappa_s, kappa_theta, nu
+        from the pole (t = 0) to the end of the outline, and z0, the pole's
+        height in the data.
     """
     mirrored = np.concatenate([-t[::-1], t])
     order = np.argsort(mirrored, kind="stable")
@@ -751,8 +762,8 @@ def _symmetric_fit(t, r, z, smoothing, count=4001) -> dict:
     kappa_theta[1:] = np.sin(phi[1:]) / x[1:]
     kappa_theta[0] = kappa_s[0]
     nu = 0.5 * (1 - kappa_s / kappa_theta)
-    return dict(s=s, r=x, z=y - y[0], phi=phi, kappa_s=kappa_s, kappa_theta=kappa_theta,
-                nu=nu, z0=float(y[0]))  # fmt: skip
+    return dict(t=tt, s=s, r=x, z=y - y[0], phi=phi, kappa_s=kappa_s,
+                kappa_theta=kappa_theta, nu=nu, z0=float(y[0]))  # fmt: skip
 
 
 def _equator(s, phi, kappa_s) -> float:
@@ -797,7 +808,7 @@ def _scatter(t, r, z, fit) -> float:
 def _nu_band(t, r, z, fit, smoothing, s, samples=NU_BAND_SAMPLES) -> np.ndarray:
     """Standard deviation of ν(s) over fits to the fit plus resampled residuals."""
     rng = np.random.default_rng(0)  # the band is part of the result: reproducible
-    along = np.interp(np.abs(t), np.abs(t).max() * np.linspace(0, 1, len(fit["s"])), fit["s"])
+    along = np.interp(np.abs(t), fit["t"], fit["s"])
     smooth_r = np.sign(t) * np.interp(along, fit["s"], fit["r"])
     smooth_z = np.interp(along, fit["s"], fit["z"]) + fit["z0"]
     residual_r, residual_z = r - smooth_r, z - smooth_z
