@@ -7,8 +7,10 @@ flanks with a shank, sampled at 120 points, with Gaussian scatter of 0.5 % of
 the radius. It then recovers the shape from the points alone. The flow
 coupling ν(s) comes with its uncertainty band, the outline is compared with
 the shape re-solved from that ν, and the stresses and deposition rate follow,
-as for a solved shape. With your own CSV (columns ``r,z`` in µm), run
-``pollenpde wall --contour outline.csv``.
+as for a solved shape. Where the dome meets the shank is the one number the
+outline pins down poorly, and the shape says by how much (it warns here).
+With your own CSV (columns ``r,z`` in µm), run ``pollenpde wall --contour
+outline.csv``.
 """
 
 import matplotlib.pyplot as plt
@@ -23,8 +25,10 @@ measured = shape_from_contour(r, z)
 
 distance, fraction = measured.residual()
 print(f"radius a: {measured.radius:.3f} µm (true {true.radius:.3f})")
-print(f"arc length S: {measured.arc_length:.2f} µm (true {true.arc_length:.2f}; the equator "
-      f"is ill-conditioned, the dome turns into the shank as (S - s)^3)")  # fmt: skip
+print(f"arc length S: {measured.arc_length:.2f} µm (true {true.arc_length:.2f}); the last "
+      f"{measured.outline.unresolved:.2f} µm of the dome lie within twice the points' "
+      f"scatter ({measured.outline.scatter:.3f} µm) of the shank: S is extrapolated "
+      f"across them")  # fmt: skip
 nu_true = np.interp(measured.s, true.s, true.nu, right=0.5)
 print(f"ν: RMS error {np.sqrt(np.mean((measured.nu - nu_true) ** 2)):.3f}, "
       f"band ±{2 * measured.nu_band.mean():.3f} (2 s.d., mean)")  # fmt: skip

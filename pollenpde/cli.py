@@ -18,6 +18,7 @@ import argparse
 import dataclasses
 import shlex
 import sys
+import warnings
 from pathlib import Path
 
 from .config import ConfigError, dump_config, load_config
@@ -161,6 +162,11 @@ def _resume_hint(argv) -> str:
     return "pollenpde " + shlex.join(words)
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Print a warning as the command's own line, without the source location."""
+    print(f"pollenpde: warning: {message}", file=sys.stderr if file is None else file)
+
+
 def main(argv=None) -> int:
     """Run the ``pollenpde`` command; returns the exit status."""
     import matplotlib
@@ -169,7 +175,9 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     run = getattr(args, "direct", _run_job)
     try:
-        return run(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return run(args)
     except (ConfigError, RunFileError) as err:
         print(f"pollenpde: {err}", file=sys.stderr)
         return 2

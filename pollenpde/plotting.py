@@ -94,8 +94,11 @@ def plot_measured_outline(shape, ax=None):
 
 
 def plot_measured_nu(shape, ax=None):
-    """ν(s) of a measured outline with its uncertainty band (±2 standard deviations)."""
+    """ν(s) of a measured outline with its uncertainty band (±2 standard deviations),
+    and the end of the dome that the points do not resolve from the shank."""
     ax = _axes(ax)
+    ax.axvspan(shape.arc_length - shape.outline.unresolved, shape.arc_length, color="0.85",
+               label="unresolved from the shank")  # fmt: skip
     band = 2 * shape.nu_band
     ax.fill_between(shape.s, shape.nu - band, shape.nu + band, color="C2", alpha=0.3,
                     label="± 2 s.d. (resampled residuals)")  # fmt: skip

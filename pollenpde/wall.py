@@ -32,6 +32,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -497,6 +498,11 @@ MIN_CONTOUR_POINTS = 20
 #: Remaining turn π/2 − φ (rad) between which the approach to the shank is
 #: extrapolated to the equator (:func:`_equator`).
 EQUATOR_WINDOW = (1e-4, 3e-2)
+#: Multiples of the points' scatter within which the dome's end counts as
+#: unresolved from the shank (:func:`_unresolved`).
+UNRESOLVED_SCATTER = 2.0
+#: Unresolved fraction of S above which :func:`shape_from_contour` warns.
+UNRESOLVED_WARNING = 0.1
 #: Remaining turn (rad) within which the outline counts as a straight shank.
 STRAIGHT = 0.05
 #: Resampled fits that give the uncertainty band of ν.
@@ -519,7 +525,11 @@ class OutlineFit:
         points: The measured points, symmetrised onto one half: (∣r∣, z) in µm
             relative to the fitted axis and pole, shape (2, n).
         smoothing: The spline penalty λ of the fit (µm³).
-        scatter: RMS distance of the points from the fit along each coordinate (µm).
+        scatter: RMS distance of the points from the fitted meridian (µm): the
+            noise of each coordinate.
+        unresolved: Length of the dome's end within twice the scatter of the
+            shank cylinder (µm): S is extrapolated across it, and may be off by
+            about as much (a resolution, not a confidence interval).
     """
 
     s: np.ndarray
@@ -532,6 +542,11 @@ class OutlineFit:
     points: np.ndarray
     smoothing: float
     scatter: float
+    unresolved: float
+
+
+class UnresolvedEquatorWarning(UserWarning):
+    """The points leave a large part of the dome's end unresolved from the shank."""
 
 
 @dataclass(frozen=True)
@@ -580,14 +595,11 @@ class MeasuredShape(WallShape):
     @functools.cached_property
     def _residual(self) -> tuple[float, float]:
         shape = self.re_solved()
-        s = np.arange(0.0, shape.arc_length, 1e-3)  # vertices 1 nm apart: the floor
         depth = max(0.0, -float(self.outline.points[1].min()) - shape.length)
-        shank = np.arange(0.0, depth + 1e-3, 1e-3)
-        curve = np.stack([
-            np.concatenate([np.interp(s, shape.s, shape.r), np.full(len(shank), shape.radius)]),
-            np.concatenate([np.interp(s, shape.s, shape.z), shape.z[-1] - shank]),
-        ], axis=1)  # fmt: skip
-        distance = spatial.cKDTree(curve).query(self.outline.points.T)[0].max()
+        curve = np.column_stack([  # the meridian, then its shank as one straight segment
+            np.append(shape.r, shape.radius), np.append(shape.z, shape.z[-1] - depth),
+        ])  # fmt: skip
+        distance = _distances(self.outline.points.T, curve).max()
         return float(distance), float(distance / self.radius)
 
 
@@ -609,6 +621,11 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
     w = π/2 − φ falls to zero there as (S − s)^p, so w/κs = (S − s)/p near
     it, and its fit on 10⁻⁴ < w < 3·10⁻² extrapolates to S.
 
+    S is ill-conditioned: the meridian meets the shank with a deficit
+    a − r ∝ (S − s)^(p+1), p = 2 or 3, so a stretch of dome lies within the
+    points' scatter of the cylinder (``outline.unresolved``); S is
+    extrapolated across it. Above a tenth of S this warns.
+
     Args:
         r: Distances from the growth axis in µm, ordered along the outline:
             signed (negative on one flank) for a whole outline, or ≥ 0 for
@@ -628,6 +645,10 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
         ValueError: for too few or non-finite points, an outline without a
             pole (it does not cross or reach the axis near its top), or a
             shank that never becomes straight.
+
+    Warns:
+        UnresolvedEquatorWarning: if more than :data:`UNRESOLVED_WARNING` of
+            S is unresolved from the shank.
     """
     t, r, z = _chord_parameter(*_checked_outline(r, z))
     if smoothing is None:
@@ -636,6 +657,16 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
         smoothing = check_positive("smoothing", smoothing)
     fit = _symmetric_fit(t, r, z, smoothing)
     equator = _equator(fit["s"], fit["phi"], fit["kappa_s"])
+    scatter = _scatter(r, z, fit)
+    unresolved = _unresolved(fit, equator, scatter)
+    if unresolved > UNRESOLVED_WARNING * equator:
+        warnings.warn(
+            f"the outline leaves the last {unresolved:.3g} µm of the dome "
+            f"({unresolved / equator:.0%} of S = {equator:.3g} µm) within twice its "
+            f"scatter ({scatter:.2g} µm) of the shank: S is extrapolated across it, and S, "
+            f"the dome area and ν(u) on u = s/S may be off by about as much",
+            UnresolvedEquatorWarning, stacklevel=2,
+        )  # fmt: skip
     s = np.linspace(0.0, equator, NUM_POINTS)
     dome = {
         name: np.interp(s, fit["s"], fit[name])
@@ -644,7 +675,7 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
     points = np.stack([np.abs(r), z - fit["z0"]])
     outline = OutlineFit(
         fit["s"], fit["r"], fit["z"], fit["phi"], fit["kappa_s"], fit["kappa_theta"],
-        fit["nu"], points, float(smoothing), _scatter(t, r, z, fit),
+        fit["nu"], points, float(smoothing), scatter, unresolved,
     )  # fmt: skip
     return MeasuredShape(
         s=s, phi=dome["phi"], r=dome["r"], z=dome["z"], kappa_s=dome["kappa_s"],
@@ -685,7 +716,9 @@ def _chord_parameter(r, z):
     the positive flank, with the points sorted by t."""
     chord = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
     top = int(np.argmax(z))
-    crossings = np.nonzero(np.sign(r[:-1]) * np.sign(r[1:]) < 0)[0]
+    sign = np.sign(r)
+    on_axis = np.nonzero((r[1:-1] == 0) & (sign[:-2] * sign[2:] < 0))[0] + 1
+    crossings = np.union1d(np.nonzero(sign[:-1] * sign[1:] < 0)[0], on_axis)
     if len(crossings):  # a whole outline: the pole is where it crosses the axis
         k = crossings[np.argmin(np.abs(crossings - top))]
         pole = chord[k] + r[k] / (r[k] - r[k + 1]) * (chord[k + 1] - chord[k])
@@ -798,19 +831,47 @@ def _equator(s, phi, kappa_s) -> float:
     return float(s[end])
 
 
-def _scatter(t, r, z, fit) -> float:
-    """RMS distance of the points from the fit, per coordinate (µm)."""
-    nearest = spatial.cKDTree(np.stack([fit["r"], fit["z"] + fit["z0"]], 1))
-    distance = nearest.query(np.stack([np.abs(r), z], 1))[0]
-    return float(np.sqrt(np.mean(distance**2) / 2))
+def _unresolved(fit, equator, scatter) -> float:
+    """Length (µm) of the dome's end that the fit keeps within twice the points' scatter
+    of the shank cylinder r = a: the points cannot tell it from shank."""
+    s, r = fit["s"], fit["r"]
+    deficit = np.interp(equator, s, r) - r
+    resolved = np.nonzero((s < equator) & (deficit > UNRESOLVED_SCATTER * scatter))[0]
+    return float(equator - (s[resolved[-1]] if len(resolved) else 0.0))
+
+
+def _fitted_points(t, fit) -> tuple[np.ndarray, np.ndarray]:
+    """The fit (r, z) at the points' chord parameters t, in the data's frame (µm)."""
+    along = np.abs(t)
+    return (
+        np.sign(t) * np.interp(along, fit["t"], fit["r"]),
+        np.interp(along, fit["t"], fit["z"]) + fit["z0"],
+    )
+
+
+def _scatter(r, z, fit) -> float:
+    """RMS distance of the points from the fitted meridian (µm): the noise σ of
+    each coordinate, since isotropic noise has σ along the normal too."""
+    points = np.stack([np.abs(r), z - fit["z0"]], 1)
+    distance = _distances(points, np.stack([fit["r"], fit["z"]], 1))
+    return float(np.sqrt(np.mean(distance**2)))
+
+
+def _distances(points, curve) -> np.ndarray:
+    """Distance of each point from the polyline through `curve` (both shape (n, 2), µm)."""
+    nearest = spatial.cKDTree(curve).query(points)[1]
+    best = np.full(len(points), np.inf)
+    for start in (np.maximum(nearest - 1, 0), np.minimum(nearest, len(curve) - 2)):
+        a, b = curve[start], curve[start + 1]
+        along = np.clip(np.sum((points - a) * (b - a), 1) / np.sum((b - a) ** 2, 1), 0, 1)
+        best = np.minimum(best, np.linalg.norm(points - a - along[:, None] * (b - a), axis=1))
+    return best
 
 
 def _nu_band(t, r, z, fit, smoothing, s, samples=NU_BAND_SAMPLES) -> np.ndarray:
     """Standard deviation of ν(s) over fits to the fit plus resampled residuals."""
     rng = np.random.default_rng(0)  # the band is part of the result: reproducible
-    along = np.interp(np.abs(t), fit["t"], fit["s"])
-    smooth_r = np.sign(t) * np.interp(along, fit["s"], fit["r"])
-    smooth_z = np.interp(along, fit["s"], fit["z"]) + fit["z0"]
+    smooth_r, smooth_z = _fitted_points(t, fit)
     residual_r, residual_z = r - smooth_r, z - smooth_z
     values = []
     for _ in range(samples):
@@ -972,7 +1033,9 @@ def shape_summary(params: WallParameters, shape: WallShape) -> tuple[dict, dict]
         "mean_fusion_rate": "µm/min (N_V V_ves / S_A)", "mean_fusion_rate_si": "µm/min (printed)",
         "peak_deposition_rate": "µm/min", "sigma_pole": "MPa",
         "sigma_theta_equator": "MPa", "laplace_stress": "MPa (p a / τ)",
-        "smoothing": "µm³ (spline penalty λ)", "scatter": "µm (RMS, per coordinate)",
+        "smoothing": "µm³ (spline penalty λ)", "scatter": "µm (RMS distance from the fit)",
+        "unresolved": "µm (end of the dome within 2 × scatter of the shank)",
+        "unresolved_fraction": "of S",
         "outline_distance": "µm (largest, measured vs re-solved from ν)",
         "outline_distance_fraction": "of a", "nu_band_max": "largest s.d. of ν on the dome",
     }  # fmt: skip
@@ -1002,6 +1065,8 @@ def _fit_summary(shape: MeasuredShape) -> dict:
         "points": int(shape.outline.points.shape[1]),
         "smoothing": shape.outline.smoothing,
         "scatter": shape.outline.scatter,
+        "unresolved": shape.outline.unresolved,
+        "unresolved_fraction": shape.outline.unresolved / shape.arc_length,
         "outline_distance": distance,
         "outline_distance_fraction": fraction,
         "nu_band_max": float(shape.nu_band.max()),

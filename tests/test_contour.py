@@ -2,13 +2,14 @@
 
 import dataclasses
 import json
+import warnings
 
 import numpy as np
 import pytest
 
 from pollenpde import cli
 from pollenpde.runs import MeasuredContour, WallRun
-from pollenpde.wall import shape_from_contour, synthetic_contour
+from pollenpde.wall import UnresolvedEquatorWarning, shape_from_contour, synthetic_contour
 
 SMOOTH_PROFILES = ["linear", "quadratic", "sine"]
 
@@ -37,10 +38,50 @@ def test_round_trip_gives_back_nu_radius_and_arc_length(nu, num_points):
 @pytest.mark.parametrize("nu", SMOOTH_PROFILES)
 def test_noise_of_one_percent_keeps_nu_within_five_hundredths(nu, seed):
     r, z, true = synthetic_contour(nu, num_points=100, noise=0.01, rng=np.random.default_rng(seed))
-    measured = shape_from_contour(r, z)
+    with pytest.warns(UnresolvedEquatorWarning, match="within twice its scatter"):
+        measured = shape_from_contour(r, z)
     assert nu_rms(measured, true) <= 0.05
     assert measured.radius == pytest.approx(true.radius, rel=0.01)
     assert 0 < measured.nu_band.max() < 0.05  # the band is there, and of the error's size
+
+
+@pytest.mark.parametrize("nu", SMOOTH_PROFILES)
+def test_scatter_is_the_noise(nu):
+    for seed in range(3):
+        rng = np.random.default_rng(seed)
+        r, z, true = synthetic_contour(nu, num_points=200, noise=0.01, rng=rng)
+        with pytest.warns(UnresolvedEquatorWarning):
+            measured = shape_from_contour(r, z)
+        assert measured.outline.scatter == pytest.approx(0.01 * true.radius, rel=0.1)
+    clean = shape_from_contour(*synthetic_contour(nu, num_points=200)[:2])
+    assert clean.outline.scatter < 1e-5 * true.radius
+
+
+@pytest.mark.parametrize("nu", SMOOTH_PROFILES)
+def test_unresolved_end_of_the_dome_bounds_the_error_of_s(nu):
+    r, z, true = synthetic_contour(nu, num_points=100)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UnresolvedEquatorWarning)
+        clean = shape_from_contour(r, z)
+    assert 0 < clean.outline.unresolved < 0.1 * clean.arc_length
+    covered = 0
+    for seed in range(4):
+        r, z, _ = synthetic_contour(nu, num_points=100, noise=0.01, rng=np.random.default_rng(seed))
+        with pytest.warns(UnresolvedEquatorWarning):
+            noisy = shape_from_contour(r, z)
+        assert noisy.outline.unresolved > clean.outline.unresolved
+        covered += abs(noisy.arc_length - true.arc_length) <= noisy.outline.unresolved
+    assert covered >= 3  # measured: 11 of these 12 (docs/model.md)
+
+
+def test_pole_on_a_point_of_the_outline():
+    r, z, true = synthetic_contour("sine", num_points=101)
+    assert r[50] == 0  # an odd count puts the middle point on the axis: that is the pole
+    for points in ((r, z), (r[::-1], z[::-1])):
+        measured = shape_from_contour(*points)
+        assert nu_rms(measured, true) <= 0.01
+        assert measured.radius == pytest.approx(true.radius, rel=1e-3)
+        assert measured.arc_length == pytest.approx(true.arc_length, rel=0.025)
 
 
 def test_hemisphere_on_a_cylinder():
@@ -54,6 +95,7 @@ def test_hemisphere_on_a_cylinder():
     assert measured.radius == pytest.approx(a, rel=1e-3)
 
 
+@pytest.mark.filterwarnings("ignore::pollenpde.wall.UnresolvedEquatorWarning")
 def test_result_does_not_depend_on_flank_order_or_height():
     r, z, _ = synthetic_contour("sine", num_points=120, noise=0.005, rng=np.random.default_rng(2))
     reference = shape_from_contour(r, z)
@@ -95,7 +137,7 @@ def write_csv(path, r, z, header="r,z"):
     return path
 
 
-def test_wall_command_with_a_contour(tmp_path):
+def test_wall_command_with_a_contour(tmp_path, capsys):
     rng = np.random.default_rng(4)
     r, z, true = synthetic_contour("sine", num_points=120, noise=0.003, rng=rng)
     source = write_csv(tmp_path / "tip.csv", r, z)
@@ -103,6 +145,8 @@ def test_wall_command_with_a_contour(tmp_path):
     assert cli.main(["wall", "--contour", str(source), "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["contour"] == "tip.csv" and summary["points"] == 120
+    assert summary["unresolved_fraction"] > 0.1  # 0.3 % noise: S is uncertain, and it says so
+    assert "pollenpde: warning: the outline leaves the last" in capsys.readouterr().err
     assert summary["radius"] == pytest.approx(true.radius, rel=0.01)
     assert summary["outline_distance_fraction"] < 0.03
     assert {"wall_outline.png", "wall_nu.png"} <= set(summary["figures"])
