@@ -657,14 +657,16 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
         smoothing = check_positive("smoothing", smoothing)
     fit = _symmetric_fit(t, r, z, smoothing)
     equator = _equator(fit["s"], fit["phi"], fit["kappa_s"])
-    scatter = _scatter(r, z, fit)
+    points = np.stack([np.abs(r), z - fit["z0"]])
+    scatter = _scatter(points, fit)
     unresolved = _unresolved(fit, equator, scatter)
     if unresolved > UNRESOLVED_WARNING * equator:
         warnings.warn(
             f"the outline leaves the last {unresolved:.3g} µm of the dome "
-            f"({unresolved / equator:.0%} of S = {equator:.3g} µm) within twice its "
-            f"scatter ({scatter:.2g} µm) of the shank: S is extrapolated across it, and S, "
-            f"the dome area and ν(u) on u = s/S may be off by about as much",
+            f"({unresolved / equator:.0%} of S = {equator:.3g} µm) within "
+            f"{UNRESOLVED_SCATTER:g}× its scatter ({scatter:.2g} µm) of the shank: S is "
+            f"extrapolated across it, and S, the dome area and ν(u) on u = s/S may be off "
+            f"by about as much",
             UnresolvedEquatorWarning, stacklevel=2,
         )  # fmt: skip
     s = np.linspace(0.0, equator, NUM_POINTS)
@@ -672,7 +674,6 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
         name: np.interp(s, fit["s"], fit[name])
         for name in ("phi", "r", "z", "kappa_s", "kappa_theta", "nu")
     }
-    points = np.stack([np.abs(r), z - fit["z0"]])
     outline = OutlineFit(
         fit["s"], fit["r"], fit["z"], fit["phi"], fit["kappa_s"], fit["kappa_theta"],
         fit["nu"], points, float(smoothing), scatter, unresolved,
@@ -849,11 +850,10 @@ def _fitted_points(t, fit) -> tuple[np.ndarray, np.ndarray]:
     )
 
 
-def _scatter(r, z, fit) -> float:
-    """RMS distance of the points from the fitted meridian (µm): the noise σ of
-    each coordinate, since isotropic noise has σ along the normal too."""
-    points = np.stack([np.abs(r), z - fit["z0"]], 1)
-    distance = _distances(points, np.stack([fit["r"], fit["z"]], 1))
+def _scatter(points, fit) -> float:
+    """RMS distance of the points (∣r∣, z − z0), shape (2, n), from the fitted meridian
+    (µm): the noise σ of each coordinate, since isotropic noise has σ along the normal too."""
+    distance = _distances(points.T, np.stack([fit["r"], fit["z"]], 1))
     return float(np.sqrt(np.mean(distance**2)))
 
 

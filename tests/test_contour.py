@@ -38,7 +38,7 @@ def test_round_trip_gives_back_nu_radius_and_arc_length(nu, num_points):
 @pytest.mark.parametrize("nu", SMOOTH_PROFILES)
 def test_noise_of_one_percent_keeps_nu_within_five_hundredths(nu, seed):
     r, z, true = synthetic_contour(nu, num_points=100, noise=0.01, rng=np.random.default_rng(seed))
-    with pytest.warns(UnresolvedEquatorWarning, match="within twice its scatter"):
+    with pytest.warns(UnresolvedEquatorWarning, match="within 2× its scatter"):
         measured = shape_from_contour(r, z)
     assert nu_rms(measured, true) <= 0.05
     assert measured.radius == pytest.approx(true.radius, rel=0.01)
