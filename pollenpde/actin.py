@@ -979,7 +979,7 @@ def growth_rate(q, m, mass: float, params: ActinParameters | None = None):
 def fastest_mode(mass: float, params: ActinParameters | None = None, periodic_length=None):
     """(q, m, σ) of the fastest-growing mode; q on the periodic domain's 2πk/L if given.
 
-    Scans q up to 1/μ2-limited wavenumbers and the angular modes 0 … 12.
+    Scans q in [0, 1] (1/length) and the angular modes 0 … 12.
     """
     params = ActinParameters() if params is None else params
     if periodic_length is None:

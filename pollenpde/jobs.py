@@ -165,6 +165,23 @@ def _history(tracker, storage):
     return tracker
 
 
+def actin_report(run: ActinRun, history, storage, out: Path) -> tuple[dict, dict, list[str]]:
+    """The summary of a recorded actin run, with the SI's statements as computed claims
+    and the time scales of its t_i, and its SI Fig. 1: (values, units, figures)."""
+    fits = actin.orientation_fits(history, storage)
+    values, units = actin.run_summary(run.actin, history, storage, fits)
+    scales, scale_units = observations.fringe_time_scales(
+        values, wall.WallParameters().growth_rate, wall.DEFAULT_RADIUS
+    )
+    values.update(scales)
+    units.update(scale_units)
+    values["claims"] = {
+        name: row.to_dict()
+        for name, row in observations.actin_claims(values, run.actin_claims).items()
+    }
+    return values, units, actin_figures(history, storage, fits, out)
+
+
 def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
     """Run the actin model into ``actin.h5`` (or continue it, `resume`) and report it."""
     from .simulation import frame_interrupts, simulate_actin
@@ -178,18 +195,7 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
         _, timing = simulate_actin(params, trackers, start=start)
     _, stored = read_run(path)
     history = _history(NetworkTracker(), stored)
-    fits = actin.orientation_fits(history, stored)
-    values, units = actin.run_summary(params, history, stored, fits)
-    scales, scale_units = observations.fringe_time_scales(
-        values, wall.WallParameters().growth_rate, wall.DEFAULT_RADIUS
-    )
-    values.update(scales)
-    units.update(scale_units)
-    values["claims"] = {
-        name: row.to_dict()
-        for name, row in observations.actin_claims(values, run.actin_claims).items()
-    }
-    figures = actin_figures(history, stored, fits, out)
+    values, units, figures = actin_report(run, history, stored, out)
     values.update({f"time_{key}": value for key, value in timing.items()}, storage=path.name)
     units.update(
         time_compilation="s", time_stepping="s", time_steps="Δt", time_t_final="model time"
@@ -261,9 +267,7 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
     definition, storage = read_run(path)
     if isinstance(definition, ActinRun):
         history = _history(NetworkTracker(), storage)
-        fits = actin.orientation_fits(history, storage)
-        values, units = actin.run_summary(definition.actin, history, storage, fits)
-        figures = actin_figures(history, storage, fits, out)
+        values, units, figures = actin_report(definition, history, storage, out)
         result = JobResult("actin network (part 2, replayed)", values, units, figures)
         if movie is not None:
             plotting.write_actin_movie(storage, history, movie)

@@ -75,13 +75,12 @@ def plot_measured_outline(shape, ax=None):
     """
     ax = _axes(ax)
     fit, points = shape.outline, shape.outline.points
-    again = shape.re_solved()
-    depth = max(0.0, -points[1].min() - again.length)
+    again = shape.re_solved_outline()
     for sign in (-1, 1):
         ax.plot(sign * fit.r, fit.z, color="C0", lw=2.5, alpha=0.5,
                 label="smoothing fit" if sign > 0 else None)  # fmt: skip
-        ax.plot(sign * np.append(again.r, again.radius), np.append(again.z, again.z[-1] - depth),
-                color="k", lw=1, label="re-solved from ν(s)" if sign > 0 else None)  # fmt: skip
+        ax.plot(sign * again[:, 0], again[:, 1], color="k", lw=1,
+                label="re-solved from ν(s)" if sign > 0 else None)  # fmt: skip
     ax.plot(points[0], points[1], ".", color="C3", ms=3, label="measured (symmetrised)")
     ax.axhline(shape.z[-1], color="0.6", ls=":", lw=1, label="equator")
     distance, fraction = shape.residual()

@@ -578,6 +578,15 @@ class MeasuredShape(WallShape):
         which evaluates ν once on its grid); solved once per shape."""
         return self._re_solved
 
+    def re_solved_outline(self) -> np.ndarray:
+        """The meridian of :meth:`re_solved`, then its shank as one straight segment down
+        to the lowest measured point: (r, z) in µm, shape (n, 2)."""
+        shape = self.re_solved()
+        depth = max(0.0, -float(self.outline.points[1].min()) - shape.length)
+        return np.column_stack(
+            [np.append(shape.r, shape.radius), np.append(shape.z, shape.z[-1] - depth)]
+        )
+
     def residual(self) -> tuple[float, float]:
         """Re-solve the shape from :meth:`nu_profile` and compare it with the points.
 
@@ -594,12 +603,7 @@ class MeasuredShape(WallShape):
 
     @functools.cached_property
     def _residual(self) -> tuple[float, float]:
-        shape = self.re_solved()
-        depth = max(0.0, -float(self.outline.points[1].min()) - shape.length)
-        curve = np.column_stack([  # the meridian, then its shank as one straight segment
-            np.append(shape.r, shape.radius), np.append(shape.z, shape.z[-1] - depth),
-        ])  # fmt: skip
-        distance = _distances(self.outline.points.T, curve).max()
+        distance = _distances(self.outline.points.T, self.re_solved_outline()).max()
         return float(distance), float(distance / self.radius)
 
 
@@ -1034,7 +1038,7 @@ def shape_summary(params: WallParameters, shape: WallShape) -> tuple[dict, dict]
         "peak_deposition_rate": "µm/min", "sigma_pole": "MPa",
         "sigma_theta_equator": "MPa", "laplace_stress": "MPa (p a / τ)",
         "smoothing": "µm³ (spline penalty λ)", "scatter": "µm (RMS distance from the fit)",
-        "unresolved": "µm (end of the dome within 2 × scatter of the shank)",
+        "unresolved": f"µm (end of the dome within {UNRESOLVED_SCATTER:g} × scatter of the shank)",
         "unresolved_fraction": "of S",
         "outline_distance": "µm (largest, measured vs re-solved from ν)",
         "outline_distance_fraction": "of a", "nu_band_max": "largest s.d. of ν on the dome",

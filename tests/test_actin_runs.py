@@ -124,6 +124,12 @@ def test_actin_command(tmp_path):
                     "t_i / 10⁴ Δt"]  # fmt: skip
     assert summary["length_unit"] == pytest.approx(5.65 / 40)
     assert summary["si_dt_at_1um"] == pytest.approx(1e3 * 60 / 7 / 1e4)  # ms
+    # a replay reports the same claims and time scales as the run
+    again = tmp_path / "replayed"
+    assert cli.main(["replay", str(tmp_path / "actin.h5"), "--out", str(again)]) == 0
+    replayed = json.loads((again / "summary.json").read_text())
+    assert replayed["claims"] == claims
+    assert replayed["si_dt_at_1um"] == summary["si_dt_at_1um"]
 
 
 @pytest.mark.slow
