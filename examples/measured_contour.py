@@ -29,6 +29,8 @@ print(f"arc length S: {measured.arc_length:.2f} µm (true {true.arc_length:.2f})
       f"{measured.outline.unresolved:.2f} µm of the dome lie within twice the points' "
       f"scatter ({measured.outline.scatter:.3f} µm) of the shank: S is extrapolated "
       f"across them")  # fmt: skip
+print(f"the dome meets the shank as a − r ∝ (z − z_e)^{measured.outline.exponent} "
+      f"(q = 3 if ν′(S) ≠ 0, 4 if ν′(S) = 0 as for the true profile: noise blurs q)")  # fmt: skip
 nu_true = np.interp(measured.s, true.s, true.nu, right=0.5)
 print(f"ν: RMS error {np.sqrt(np.mean((measured.nu - nu_true) ** 2)):.3f}, "
       f"band ±{2 * measured.nu_band.mean():.3f} (2 s.d., mean)")  # fmt: skip

@@ -495,9 +495,26 @@ def mean_fusion_rate(
 
 #: Fewest points a measured outline may have.
 MIN_CONTOUR_POINTS = 20
-#: Remaining turn π/2 − φ (rad) between which the approach to the shank is
-#: extrapolated to the equator (:func:`_equator`).
-EQUATOR_WINDOW = (1e-4, 3e-2)
+#: Remaining turn π/2 − φ (rad) between which the spline's w/κs is extrapolated
+#: to the first guess of the equator (:func:`_equator_guess`).
+EQUATOR_GUESS_WINDOW = (1e-4, 3e-2)
+#: Exponents q of the dome's approach to the shank, a − r = c (z − z_e)^q
+#: (:func:`_equator`): 3 where κs falls to zero linearly (ν′(1) ≠ 0), 4 where it
+#: falls quadratically (ν′(1) = 0). A continuous ν reaching ½ gives no other
+#: generic case; q = 2, a jump of κs (the hemisphere), lets noise pick it
+#: wrongly (docs/model.md).
+EQUATOR_EXPONENTS = (3, 4)
+#: Remaining turns w_max (rad) of the nested windows of the equator's fit: from
+#: the shank up to where the spline's w = π/2 − φ falls below w_max; 0.0125
+#: to 0.8 in steps of √2 (the narrow ones need dense points, see
+#: :data:`EQUATOR_DOME_POINTS`).
+EQUATOR_WINDOWS = tuple(0.0125 * 2 ** (k / 2) for k in range(13))
+#: Half-width Γ, in standard errors, of the confidence intervals of z_e that
+#: the intersection rule compares across windows (:func:`_equator`).
+EQUATOR_CONFIDENCE = 2.0
+#: Fewest distinct heights of dome points (above z_e) in a window of the
+#: equator's fit: two for the power law's c and z_e, and two to test it.
+EQUATOR_DOME_POINTS = 4
 #: Multiples of the points' scatter within which the dome's end counts as
 #: unresolved from the shank (:func:`_unresolved`).
 UNRESOLVED_SCATTER = 2.0
@@ -530,6 +547,9 @@ class OutlineFit:
         unresolved: Length of the dome's end within twice the scatter of the
             shank cylinder (µm): S is extrapolated across it, and may be off by
             about as much (a resolution, not a confidence interval).
+        exponent: The exponent q of the dome's approach to the shank,
+            a − r ∝ (z − z_e)^q, in the window that sets S (:func:`_equator`).
+        equator_window: That window's w_max (rad).
     """
 
     s: np.ndarray
@@ -543,6 +563,8 @@ class OutlineFit:
     smoothing: float
     scatter: float
     unresolved: float
+    exponent: int
+    equator_window: float
 
 
 class UnresolvedEquatorWarning(UserWarning):
@@ -621,14 +643,15 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
         \kappa_\theta = \frac{\sin\varphi}{r}, \quad
         \nu = \frac{1}{2}\left(1 - \frac{\kappa_s}{\kappa_\theta}\right).
 
-    The equator s = S is where the shank begins: the remaining turn
-    w = π/2 − φ falls to zero there as (S − s)^p, so w/κs = (S − s)/p near
-    it, and its fit on 10⁻⁴ < w < 3·10⁻² extrapolates to S.
+    The equator s = S is where the shank begins. Near it the dome falls
+    short of the shank cylinder as a − r = c (z − z_e)^q, q = 3 or 4; that
+    law is fitted to the points themselves in nested windows, the window
+    chosen by the intersection of confidence intervals (:func:`_equator`),
+    and S is the fit's arc length at the height z_e.
 
-    S is ill-conditioned: the meridian meets the shank with a deficit
-    a − r ∝ (S − s)^(p+1), p = 2 or 3, so a stretch of dome lies within the
-    points' scatter of the cylinder (``outline.unresolved``); S is
-    extrapolated across it. Above a tenth of S this warns.
+    S is ill-conditioned: a stretch of dome lies within the points' scatter
+    of the cylinder (``outline.unresolved``), and S is extrapolated across
+    it. Above a tenth of S this warns.
 
     Args:
         r: Distances from the growth axis in µm, ordered along the outline:
@@ -647,8 +670,9 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
 
     Raises:
         ValueError: for too few or non-finite points, an outline without a
-            pole (it does not cross or reach the axis near its top), or a
-            shank that never becomes straight.
+            pole (it does not cross or reach the axis near its top), a
+            shank that never becomes straight, or too few points where the
+            dome turns into it.
 
     Warns:
         UnresolvedEquatorWarning: if more than :data:`UNRESOLVED_WARNING` of
@@ -660,8 +684,8 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
     else:
         smoothing = check_positive("smoothing", smoothing)
     fit = _symmetric_fit(t, r, z, smoothing)
-    equator = _equator(fit["s"], fit["phi"], fit["kappa_s"])
     points = np.stack([np.abs(r), z - fit["z0"]])
+    equator, exponent, window = _equator(fit, points)
     scatter = _scatter(points, fit)
     unresolved = _unresolved(fit, equator, scatter)
     if unresolved > UNRESOLVED_WARNING * equator:
@@ -680,7 +704,7 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
     }
     outline = OutlineFit(
         fit["s"], fit["r"], fit["z"], fit["phi"], fit["kappa_s"], fit["kappa_theta"],
-        fit["nu"], points, float(smoothing), scatter, unresolved,
+        fit["nu"], points, float(smoothing), scatter, unresolved, exponent, window,
     )  # fmt: skip
     return MeasuredShape(
         s=s, phi=dome["phi"], r=dome["r"], z=dome["z"], kappa_s=dome["kappa_s"],
@@ -804,15 +828,130 @@ def _symmetric_fit(t, r, z, smoothing, count=4001) -> dict:
                 kappa_theta=kappa_theta, nu=nu, z0=float(y[0]))  # fmt: skip
 
 
-def _equator(s, phi, kappa_s) -> float:
-    """Arc length S where the dome meets the shank (see :func:`shape_from_contour`).
+def _equator(fit, points) -> tuple[float, int, float]:
+    r"""Arc length S where the dome meets the shank, with the exponent q and the
+    window w_max (rad) that set it.
+
+    Near the equator the meridian falls short of the shank cylinder r = a as
+
+    .. math::
+        a - r = c\,(z - z_e)_+^q, \qquad q \in \{3, 4\},
+
+    since κs = (1 − 2ν) κθ falls to zero as (S − s)^(q−2) when ν reaches ½
+    continuously. This is fitted by least
+    squares (a, c, z_e) to the points (∣r∣, z) themselves, not to the spline,
+    whose curvature is smeared over its resolution where κs meets zero. The
+    fits run over nested windows, from the shank up to where the spline's
+    remaining turn falls below each w_max of :data:`EQUATOR_WINDOWS`; in each
+    the best-fitting q counts. A narrow window has little bias from the
+    law's higher orders and a large variance, a wide one the reverse. The
+    intersection of confidence intervals rule (Goldenshluger & Nemirovski,
+    Math. Methods Stat. 1997; Katkovnik, IEEE Trans. Signal Process. 1999)
+    takes the widest window whose z_e ± Γ σ(z_e), Γ = :data:`EQUATOR_CONFIDENCE`,
+    overlaps those of all narrower ones. S is the fit's arc length at z_e.
+
+    Raises:
+        ValueError: if no window holds :data:`EQUATOR_DOME_POINTS` dome points.
+    """
+    guess = _equator_guess(fit["s"], fit["phi"], fit["kappa_s"])
+    start = (
+        float(np.interp(guess, fit["s"], fit["r"])),
+        float(np.interp(guess, fit["s"], fit["z"])),
+    )
+    remaining = np.pi / 2 - fit["phi"]
+    low, high, chosen = -np.inf, np.inf, None
+    for turn in EQUATOR_WINDOWS:
+        straighter = remaining < turn
+        if not straighter.any():  # the spline never gets this straight
+            continue
+        top = fit["z"][np.argmax(straighter)]
+        estimate = _approach_fit(points[:, points[1] < top], start, fit["z"][-1])
+        if estimate is None:
+            continue
+        height, error, exponent = estimate
+        low = max(low, height - EQUATOR_CONFIDENCE * error)
+        high = min(high, height + EQUATOR_CONFIDENCE * error)
+        if low > high:  # this window's z_e leaves the narrower ones' intervals
+            break
+        chosen = (height, exponent, turn)
+    if chosen is None:
+        raise ValueError(
+            f"the outline has fewer than {EQUATOR_DOME_POINTS} points on the dome's last "
+            f"{EQUATOR_WINDOWS[-1]:g} rad of turn into the shank: the equator cannot be fitted"
+        )
+    height, exponent, turn = chosen
+    return _arc_length_at_height(fit, height), exponent, turn
+
+
+def _approach_fit(points, start, bottom) -> tuple[float, float, int] | None:
+    """(z_e, its standard error, q) of the best of a − r = c (z − z_e)₊^q, q in
+    :data:`EQUATOR_EXPONENTS`, fitted to the points (∣r∣, z) in µm, shape (2, n).
+
+    Args:
+        start: The guessed (a, z_e) in µm.
+        bottom: The lowest height of the fit (µm); z_e must lie above it.
+
+    Returns:
+        None if fewer than :data:`EQUATOR_DOME_POINTS` distinct heights lie
+        above the guessed or the fitted z_e, or z_e falls below the fit's end.
+    """
+    r, z = points
+    radius, height = start
+    if _distinct_heights(z[z > height]) < EQUATOR_DOME_POINTS:
+        return None
+    top = z.max()
+    best = None
+    for exponent in EQUATOR_EXPONENTS:  # parameters a, log c (c > 0: inside the cylinder), z_e
+        scale = max(radius - r[np.argmax(z)], 1e-12) / (top - height) ** exponent
+
+        def residual(p, exponent=exponent):
+            return r - p[0] + np.exp(p[1]) * np.maximum(z - p[2], 0.0) ** exponent
+
+        with np.errstate(over="ignore", invalid="ignore"):  # trial steps may overflow
+            solution = optimize.least_squares(
+                residual, [radius, np.log(scale), height], method="lm"
+            )
+        if np.isfinite(solution.cost) and (best is None or solution.cost < best[0].cost):
+            best = (solution, exponent)
+    if best is None:
+        return None
+    solution, exponent = best
+    variance = 2 * solution.cost / (len(z) - 3)
+    try:
+        covariance = np.linalg.inv(solution.jac.T @ solution.jac) * variance
+    except np.linalg.LinAlgError:
+        return None
+    fitted, spread = float(solution.x[2]), float(covariance[2, 2])
+    dome = _distinct_heights(z[z > fitted])
+    if not (bottom < fitted and dome >= EQUATOR_DOME_POINTS and 0 < spread < np.inf):
+        return None  # a negative variance: the normal equations are singular in round-off
+    return fitted, math.sqrt(spread), exponent
+
+
+def _distinct_heights(z) -> int:
+    """How many of the heights z (µm) differ by more than round-off (10⁻⁹ µm): the two
+    flanks of a mirror-symmetric outline give one height each."""
+    return int(len(z) and 1 + np.sum(np.diff(np.sort(z)) > 1e-9))
+
+
+def _arc_length_at_height(fit, height) -> float:
+    """The fit's arc length s (µm) where its meridian first descends below `height`."""
+    k = max(int(np.argmax(fit["z"] < height)), 1)
+    (s0, s1), (z0, z1) = fit["s"][k - 1 : k + 1], fit["z"][k - 1 : k + 1]
+    return float(s0 + (z0 - height) / (z0 - z1) * (s1 - s0))
+
+
+def _equator_guess(s, phi, kappa_s) -> float:
+    """A first S (µm), the start of :func:`_equator`'s fit: the spline's remaining
+    turn w = π/2 − φ falls to zero as (S − s)^p, so w/κs = (S − s)/p, fitted on
+    :data:`EQUATOR_GUESS_WINDOW` and extrapolated to zero.
 
     Raises:
         ValueError: if φ never comes within :data:`STRAIGHT` rad of π/2
             before the last 5 % of the outline (a shank that never becomes
             straight).
     """
-    low, high = EQUATOR_WINDOW
+    low, high = EQUATOR_GUESS_WINDOW
     remaining = np.pi / 2 - phi
     inside = s <= 0.95 * s[-1]
     straight = np.nonzero(inside & (np.abs(remaining) < STRAIGHT))[0]
@@ -1040,6 +1179,7 @@ def shape_summary(params: WallParameters, shape: WallShape) -> tuple[dict, dict]
         "smoothing": "µm³ (spline penalty λ)", "scatter": "µm (RMS distance from the fit)",
         "unresolved": f"µm (end of the dome within {UNRESOLVED_SCATTER:g} × scatter of the shank)",
         "unresolved_fraction": "of S",
+        "equator_exponent": "q of a − r ∝ (z − z_e)^q at the equator",
         "outline_distance": "µm (largest, measured vs re-solved from ν)",
         "outline_distance_fraction": "of a", "nu_band_max": "largest s.d. of ν on the dome",
     }  # fmt: skip
@@ -1071,6 +1211,7 @@ def _fit_summary(shape: MeasuredShape) -> dict:
         "scatter": shape.outline.scatter,
         "unresolved": shape.outline.unresolved,
         "unresolved_fraction": shape.outline.unresolved / shape.arc_length,
+        "equator_exponent": shape.outline.exponent,
         "outline_distance": distance,
         "outline_distance_fraction": fraction,
         "nu_band_max": float(shape.nu_band.max()),

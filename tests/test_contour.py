@@ -12,6 +12,8 @@ from pollenpde.runs import MeasuredContour, WallRun
 from pollenpde.wall import UnresolvedEquatorWarning, shape_from_contour, synthetic_contour
 
 SMOOTH_PROFILES = ["linear", "quadratic", "sine"]
+#: q of a − r ∝ (z − z_e)^q: ν′(1) ≠ 0 for the linear and quadratic profiles, 0 for the sine
+EXPONENTS = {"linear": 3, "quadratic": 3, "sine": 4}
 
 
 def nu_rms(measured, true):
@@ -28,10 +30,23 @@ def test_round_trip_gives_back_nu_radius_and_arc_length(nu, num_points):
     measured = shape_from_contour(r, z)
     assert nu_rms(measured, true) <= 0.01
     assert measured.radius == pytest.approx(true.radius, rel=1e-3)
-    # S is ill-conditioned: the meridian turns into the shank as (S − s)^2..3
-    # (measured: within 0.5 % at 200 points, 2.2 % at 50; docs/model.md)
-    tolerance = 0.005 if num_points >= 200 else 0.025
-    assert measured.arc_length == pytest.approx(true.arc_length, rel=tolerance)
+    assert measured.arc_length == pytest.approx(true.arc_length, rel=0.005)  # measured ≤ 0.17 %
+    assert measured.outline.exponent == EXPONENTS[nu]
+
+
+@pytest.mark.parametrize("nu", SMOOTH_PROFILES)
+def test_equator_window_widens_with_noise_and_coarser_points(nu):
+    def window(num_points, noise=0.0, seed=0):
+        rng = np.random.default_rng(seed)
+        r, z, _ = synthetic_contour(nu, num_points=num_points, noise=noise, rng=rng)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UnresolvedEquatorWarning)
+            return shape_from_contour(r, z).outline.equator_window
+
+    dense = window(200)
+    assert dense <= 0.025  # clean and dense: the narrowest windows, with the least bias
+    assert window(30) > dense
+    assert np.median([window(100, 0.01, seed) for seed in range(4)]) > 2 * window(100)
 
 
 @pytest.mark.parametrize("seed", [0, 1])
@@ -71,7 +86,7 @@ def test_unresolved_end_of_the_dome_bounds_the_error_of_s(nu):
             noisy = shape_from_contour(r, z)
         assert noisy.outline.unresolved > clean.outline.unresolved
         covered += abs(noisy.arc_length - true.arc_length) <= noisy.outline.unresolved
-    assert covered >= 3  # measured: 11 of these 12 (docs/model.md)
+    assert covered >= 3  # measured: 12 of these 12 (docs/model.md)
 
 
 def test_pole_on_a_point_of_the_outline():
@@ -81,7 +96,7 @@ def test_pole_on_a_point_of_the_outline():
         measured = shape_from_contour(*points)
         assert nu_rms(measured, true) <= 0.01
         assert measured.radius == pytest.approx(true.radius, rel=1e-3)
-        assert measured.arc_length == pytest.approx(true.arc_length, rel=0.025)
+        assert measured.arc_length == pytest.approx(true.arc_length, rel=0.005)
 
 
 def test_hemisphere_on_a_cylinder():
@@ -112,6 +127,7 @@ def test_half_outline_and_offset_axis():
     measured = shape_from_contour(r[half], z[half])
     assert nu_rms(measured, true) <= 0.01
     assert measured.radius == pytest.approx(true.radius, rel=1e-3)
+    assert measured.arc_length == pytest.approx(true.arc_length, rel=0.005)
     shifted = shape_from_contour(r + 0.8, z)  # the axis is found between the flanks
     assert shifted.radius == pytest.approx(true.radius, rel=1e-3)
 
@@ -146,6 +162,7 @@ def test_wall_command_with_a_contour(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["contour"] == "tip.csv" and summary["points"] == 120
     assert summary["unresolved_fraction"] > 0.1  # 0.3 % noise: S is uncertain, and it says so
+    assert summary["equator_exponent"] in (3, 4)
     assert "pollenpde: warning: the outline leaves the last" in capsys.readouterr().err
     assert summary["radius"] == pytest.approx(true.radius, rel=0.01)
     assert summary["outline_distance_fraction"] < 0.03
@@ -160,15 +177,19 @@ def test_wall_command_with_a_contour(tmp_path, capsys):
 def bad_outlines():
     r, z, _ = synthetic_contour("sine", num_points=80)
     cut = np.abs(r) < 4.5  # the top of the dome only: it never turns straight
+    gap = (np.abs(r) > 4.0) & (z > -12.4)  # the dome's end (above z(S) = −12.41) cut out
     return {
         "too few": (r[:10], z[:10], "at least 20 points"),
         "not finite": (np.where(np.arange(80) == 5, np.nan, r), z, "non-finite"),
         "no pole": (np.abs(r[:30]) + 2.0, z[:30], "no pole"),
         "never straight": (r[cut], z[cut], "never becomes straight"),
+        "no equator": (r[~gap], z[~gap], "the equator cannot be fitted"),
     }
 
 
-@pytest.mark.parametrize("case", ["too few", "not finite", "no pole", "never straight"])
+@pytest.mark.parametrize(
+    "case", ["too few", "not finite", "no pole", "never straight", "no equator"]
+)
 def test_bad_contour_files_exit_2(tmp_path, capsys, case):
     r, z, message = bad_outlines()[case]
     source = write_csv(tmp_path / "bad.csv", r, z)
