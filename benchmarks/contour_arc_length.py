@@ -8,7 +8,8 @@ and one without noise) it prints, at each noise level, the error of S
 and, as the baseline of the same outlines, of the spline's w/κs extrapolation
 that starts its fit; the unresolved end of the dome as a fraction of S; how
 often the error is within it; and how often it warned. The table in
-docs/model.md ("The equator") is its output with 20 seeds (about 6 min).
+docs/model.md ("Scatter and the unresolved end of the dome") is its output
+with 20 seeds (about 6.5 min).
 """
 
 from __future__ import annotations
