@@ -28,8 +28,8 @@ import numpy as np
 from load import busy
 from threadpoolctl import threadpool_limits
 
-from pollenpde import actin
-from pollenpde.simulation import simulate_actin
+from pollenpde import simulate_actin
+from pollenpde.physics import actin
 
 
 def rate_per_second(func, min_time=0.1, batches=5, max_calls=100_000):

@@ -1,10 +1,10 @@
 """Accuracy of the arc length S fitted to a measured outline, against noise.
 
 Run as ``python benchmarks/contour_arc_length.py [seeds]``. For round trips of
-:func:`pollenpde.wall.synthetic_contour` (the linear, quadratic and sine
+:func:`pollenpde.physics.wall.synthetic_contour` (the linear, quadratic and sine
 profiles; 50, 100 and 200 points; ``seeds`` noisy outlines each, default 5,
 and one without noise) it prints, at each noise level, the error of S
-(median, 90th percentile and largest) of :func:`~pollenpde.wall.shape_from_contour`
+(median, 90th percentile and largest) of :func:`~pollenpde.physics.wall.shape_from_contour`
 and, as the baseline of the same outlines, of the spline's w/κs extrapolation
 that starts its fit; the unresolved end of the dome as a fraction of S; how
 often the error is within it; and how often it warned. The table in
@@ -19,12 +19,9 @@ import warnings
 
 import numpy as np
 
-from pollenpde.wall import (
-    UnresolvedEquatorWarning,
-    _equator_guess,
-    shape_from_contour,
-    synthetic_contour,
-)
+from pollenpde import shape_from_contour, synthetic_contour
+from pollenpde.physics.wall.equator import equator_guess
+from pollenpde.physics.wall.outline import UnresolvedEquatorWarning
 
 NOISES = (0.0, 0.001, 0.003, 0.01, 0.03)  # of the radius a
 PROFILES = ("linear", "quadratic", "sine")
@@ -43,7 +40,7 @@ def round_trips(noise: float, seeds: int) -> dict:
                     warnings.simplefilter("always", UnresolvedEquatorWarning)
                     shape = shape_from_contour(r, z)
                 outline = shape.outline
-                guess = _equator_guess(outline.s, outline.phi, outline.kappa_s)
+                guess = equator_guess(outline.s, outline.phi, outline.kappa_s)
                 rows["warned"] += any(w.category is UnresolvedEquatorWarning for w in caught)
                 rows["fit"].append(abs(shape.arc_length / true.arc_length - 1))
                 rows["extrapolation"].append(abs(guess / true.arc_length - 1))

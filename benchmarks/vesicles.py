@@ -28,8 +28,7 @@ import time
 import numpy as np
 from load import busy
 
-from pollenpde.simulation import simulate_vesicles
-from pollenpde.vesicles import build_vesicle_model
+from pollenpde import VesicleParameters, build_vesicle_model, simulate_vesicles
 
 LINEAR = dict(max_volume_fraction=None, inflow_density=20.0)
 
@@ -118,12 +117,13 @@ def main():
     parser.add_argument("--quick", action="store_true",
                         help="extrapolate the linear model's stepping at 0.1 µm")  # fmt: skip
     args = parser.parse_args()
-    models = table("linear model (no crowding, ρ_s = 20): direct sparse solve",
-                   (0.2, 0.1, 0.05), lambda h: build_vesicle_model(spacing=h, **LINEAR),
+    models = table("linear model (no crowding, ρ_s = 20): direct sparse solve", (0.2, 0.1, 0.05),
+                   lambda h: build_vesicle_model(VesicleParameters(spacing=h, **LINEAR)),
                    quick_full=not args.quick)  # fmt: skip
     table("crowded default model: pseudo-transient Newton continuation", (0.2, 0.1, 0.05),
-          lambda h: build_vesicle_model(spacing=h), quick_full=False)  # fmt: skip
-    model = build_vesicle_model(spacing=0.2)
+          lambda h: build_vesicle_model(VesicleParameters(spacing=h)),
+          quick_full=False)  # fmt: skip
+    model = build_vesicle_model(VesicleParameters(spacing=0.2))
     idle, _ = direct_solve_time(model)
     load = [busy(4 * idle + 5), busy(4 * idle + 5)]
     loaded, _ = direct_solve_time(model)

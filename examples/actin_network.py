@@ -8,8 +8,13 @@ window), and fits SI eq. 22 to Θ̄(x) at the fringe time t_i.
 
 import numpy as np
 
-from pollenpde import ActinParameters, fit_orientation_line, simulate_actin
-from pollenpde.trackers import NetworkPlotTracker, NetworkTracker
+from pollenpde import (
+    ActinParameters,
+    NetworkPlotTracker,
+    NetworkTracker,
+    fit_orientation_line,
+    simulate_actin,
+)
 
 params = ActinParameters(length=40.0, num_x=40, num_theta=30, dt=0.01, t_end=600.0)
 history = NetworkTracker(params.interval)

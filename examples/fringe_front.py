@@ -7,8 +7,7 @@ for a sigmoid one, with the capillary tail of the SI's L_c = 1.5 µm.
 
 import matplotlib.pyplot as plt
 
-from pollenpde import fringe_front, surface_tension
-from pollenpde.plotting import plot_fringe_front
+from pollenpde import fringe_front, plot_fringe_front, surface_tension
 
 half_width = 5.65  # µm, axis to cortex
 linear = fringe_front("linear", half_width, capillary_length=1.5)

@@ -8,11 +8,10 @@ inhibitors, and draws both side by side.
 
 import matplotlib.pyplot as plt
 
-from pollenpde.plotting import plot_vesicles
-from pollenpde.vesicles import build_vesicle_model, pattern_difference
+from pollenpde import VesicleParameters, build_vesicle_model, pattern_difference, plot_vesicles
 
-normal = build_vesicle_model(spacing=0.2)
-arrest = build_vesicle_model(spacing=0.2, scenario="arrest")
+normal = build_vesicle_model(VesicleParameters(spacing=0.2))
+arrest = build_vesicle_model(VesicleParameters(spacing=0.2, scenario="arrest"))
 growing, arrested = normal.steady_state(), arrest.steady_state()
 
 difference = pattern_difference(normal, growing, arrest, arrested)

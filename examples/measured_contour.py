@@ -16,8 +16,13 @@ outline.csv``.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from pollenpde.plotting import plot_measured_nu, plot_measured_outline, plot_wall_stresses
-from pollenpde.wall import shape_from_contour, synthetic_contour
+from pollenpde import (
+    plot_measured_nu,
+    plot_measured_outline,
+    plot_wall_stresses,
+    shape_from_contour,
+    synthetic_contour,
+)
 
 rng = np.random.default_rng(7)
 r, z, true = synthetic_contour("sine", num_points=120, noise=0.005, rng=rng)  # µm

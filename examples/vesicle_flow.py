@@ -8,13 +8,21 @@ show=True for a window), and compares with the direct steady state.
 
 import numpy as np
 
-from pollenpde.simulation import simulate_vesicles
-from pollenpde.trackers import TubeTracker
-from pollenpde.vesicles import balance, build_vesicle_model
+from pollenpde import (
+    TubePlotTracker,
+    TubeTracker,
+    VesicleParameters,
+    balance,
+    build_vesicle_model,
+    simulate_vesicles,
+)
 
-model = build_vesicle_model(geometry="cartesian", spacing=0.3, diffusivity=0.25, forward_speed=0.8)
-history = TubeTracker(model, 200.0, live={"output_file": "vesicle_flow_live.png", "show": False})
-final, info = simulate_vesicles(model, [history])
+model = build_vesicle_model(
+    VesicleParameters(geometry="cartesian", spacing=0.3, diffusivity=0.25, forward_speed=0.8)
+)
+history = TubeTracker(model, 200.0)
+live = TubePlotTracker(model, 200.0, output_file="vesicle_flow_live.png", show=False)
+final, info = simulate_vesicles(model, [history, live])
 
 steady = model.steady_state()
 mask = model.domain_mask

@@ -9,8 +9,7 @@ calibrated to the SI's mean fusion rate.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from pollenpde import mean_fusion_rate, solve_wall_shape
-from pollenpde.plotting import plot_deposition, plot_wall_shape
+from pollenpde import mean_fusion_rate, plot_deposition, plot_wall_shape, solve_wall_shape
 
 shape = solve_wall_shape("sine", radius=5.65)  # µm
 check = solve_wall_shape("sine", radius=5.65, method="iteration")

@@ -1,24 +1,25 @@
 """pollenpde: the physics of pollen-tube tip growth on py-pde.
 
 The model of Kroeger, Bou Daher, Grant & Geitmann (Biophys. J. 97:1822, 2009),
-one module per part:
+in six layers, each importing only the ones below it:
 
-- :mod:`pollenpde.wall`: shape of the cell wall, stresses and deposition rate
-- :mod:`pollenpde.actin`: network and free actin filaments over (x, Θ)
-- :mod:`pollenpde.fringe`: the fringe front (inverted cone) and its tail
-- :mod:`pollenpde.geometry`, :mod:`pollenpde.vesicles`: the tube interior and
-  the vesicle transport in it
-- :mod:`pollenpde.finite_volume`: the transport operator on a rasterised domain
-- :mod:`pollenpde.parameters`: parameter metadata (unit, source, range)
-- :mod:`pollenpde.runs`: run definitions, one per job
-- :mod:`pollenpde.simulation`, :mod:`pollenpde.health`, :mod:`pollenpde.trackers`,
-  :mod:`pollenpde.storage`: time runs, their health check, recording, storing and
-  replaying
+- :mod:`pollenpde.core`: parameter metadata, value checks, the memory guard
+- :mod:`pollenpde.numerics`: finite volumes on a raster, time runs, health checks
+- :mod:`pollenpde.physics`: the wall, actin, the fringe, the tube geometry, the
+  vesicles and the trackers that record them
+- :mod:`pollenpde.runs`: run definitions, configuration, storage, observations
+- :mod:`pollenpde.presentation`: figures, live views, movies, sweep maps, the report
+- :mod:`pollenpde.app`: the jobs, the sweep runner and the command line
 
-Lengths are in µm and times in s unless a name or docstring says otherwise.
+This module is the public API, as ``pde`` is py-pde's: the names below are
+the ones users import. Lengths are in µm and times in s unless a name or
+docstring says otherwise.
 """
 
-from .actin import (
+from .core.version import VERSION
+from .numerics.health import UnstableRunError
+from .numerics.time_run import RunInterrupted
+from .physics.actin import (
     ActinNetworkPDE,
     ActinParameters,
     actin_grid,
@@ -26,7 +27,7 @@ from .actin import (
     initial_actin_state,
     mean_orientation,
 )
-from .fringe import (
+from .physics.fringe import (
     FringeFront,
     FringeParameters,
     fringe_front,
@@ -34,35 +35,62 @@ from .fringe import (
     sigmoid_orientation,
     surface_tension,
 )
-from .runs import ActinRun, FringeRun, ReproduceRun, VesicleRun, WallRun
-from .simulation import simulate_actin, simulate_vesicles
-from .vesicles import (
+from .physics.simulation import simulate_actin, simulate_vesicles
+from .physics.trackers import NetworkTracker, TubeTracker
+from .physics.vesicles import (
     VesicleParameters,
     VesicleTransportPDE,
     balance,
     build_vesicle_model,
     flux,
+    pattern_difference,
 )
-from .wall import (
+from .physics.wall import (
     MeasuredShape,
     WallParameters,
     WallShape,
     mean_fusion_rate,
     shape_from_contour,
     solve_wall_shape,
+    synthetic_contour,
 )
+from .presentation.figures import (
+    plot_deposition,
+    plot_fringe_front,
+    plot_measured_nu,
+    plot_measured_outline,
+    plot_vesicles,
+    plot_wall_shape,
+    plot_wall_stresses,
+)
+from .presentation.views import NetworkPlotTracker, TubePlotTracker
+from .runs.config import Config, ConfigError, load_config
+from .runs.definitions import ActinRun, FringeRun, ReproduceRun, VesicleRun, WallRun
+from .runs.measured import MeasuredContour, MeasuredOrientation
+from .runs.storage import read_run
 
-__version__ = "0.1.0"
+#: The installed version (from the package metadata, written once in pyproject.toml).
+__version__ = VERSION
 
 __all__ = [
     "ActinNetworkPDE",
     "ActinParameters",
     "ActinRun",
+    "Config",
+    "ConfigError",
     "FringeFront",
     "FringeParameters",
     "FringeRun",
+    "MeasuredContour",
+    "MeasuredOrientation",
     "MeasuredShape",
+    "NetworkPlotTracker",
+    "NetworkTracker",
     "ReproduceRun",
+    "RunInterrupted",
+    "TubePlotTracker",
+    "TubeTracker",
+    "UnstableRunError",
     "VesicleParameters",
     "VesicleRun",
     "VesicleTransportPDE",
@@ -77,12 +105,23 @@ __all__ = [
     "fringe_front",
     "initial_actin_state",
     "linear_orientation",
+    "load_config",
     "mean_fusion_rate",
     "mean_orientation",
+    "pattern_difference",
+    "plot_deposition",
+    "plot_fringe_front",
+    "plot_measured_nu",
+    "plot_measured_outline",
+    "plot_vesicles",
+    "plot_wall_shape",
+    "plot_wall_stresses",
+    "read_run",
     "shape_from_contour",
     "sigmoid_orientation",
     "simulate_actin",
     "simulate_vesicles",
     "solve_wall_shape",
     "surface_tension",
+    "synthetic_contour",
 ]

@@ -1,0 +1,200 @@
+"""The ``pollenpde`` command: one subcommand per job of :data:`pollenpde.app.jobs.JOBS`.
+
+Each job subcommand reads ``--config FILE`` (TOML, see :mod:`pollenpde.runs.config`)
+and its own options into the job's run definition, claims ``--out`` (default
+``./pollenpde-output/<job>/``) and runs. Exit status:
+
+- 0: done;
+- 1: the model failed (an unstable run, a supply that cannot meet the secretion);
+- 2: bad input, found before anything is computed (configuration, ``--out``
+  in use or not writable, a ``--resume`` of another run definition, a
+  scheduler out of reach);
+- 130: interrupted (Ctrl-C); the message says how to continue.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import shlex
+import sys
+import warnings
+from pathlib import Path
+
+from ..numerics.health import UnstableRunError
+from ..numerics.time_run import RunInterrupted
+from ..runs.config import ConfigError, dump_config, load_config
+from ..runs.storage import RunFileError, claim_output
+from ..runs.sweep_spec import load_spec
+from .jobs import JOBS, run_replay
+from .sweep import run_sweep
+
+OUTPUT = Path("pollenpde-output")
+
+
+def _add_job(commands, job) -> None:
+    """The subcommand of one registered job."""
+    sub = commands.add_parser(job.name, help=job.help)
+    default = OUTPUT if job.name == "reproduce" else OUTPUT / job.name
+    help_out = f"folder for figures and summary.json (default: ./{default}/)"
+    sub.add_argument("--out", type=Path, default=default, help=help_out)
+    sub.add_argument(
+        "--config", type=Path, help="TOML file of parameters (pollenpde config --dump)"
+    )
+    for option in job.options:
+        if option.boolean:
+            sub.add_argument(option.flag, action="store_const", const=True, help=option.help)
+        else:
+            sub.add_argument(option.flag, choices=option.choices, help=option.help)
+    for data in job.inputs:
+        sub.add_argument(data.flag, type=Path, metavar="FILE", help=data.help)
+    if job.resumable:
+        help_resume = "continue an interrupted time run from its storage file in --out"
+        sub.add_argument("--resume", action="store_true", help=help_resume)
+    sub.set_defaults(job=job)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``pollenpde`` command."""
+    parser = argparse.ArgumentParser(
+        prog="pollenpde",
+        description="Actin fringe, clear zone and vesicle flow in growing pollen tubes "
+        "(Kroeger et al., Biophys. J. 2009).",
+    )
+    commands = parser.add_subparsers(dest="command", required=True)
+    for job in JOBS.values():
+        _add_job(commands, job)
+
+    sub = commands.add_parser(
+        "replay", help="redraw the figures of a stored run, or write a movie, without recomputing"
+    )
+    sub.add_argument("file", type=Path, help="storage file of a run (actin.h5 or vesicles.h5)")
+    sub.add_argument("--out", type=Path, default=OUTPUT / "replay",
+                     help=f"folder for the figures (default: ./{OUTPUT / 'replay'}/)")  # fmt: skip
+    sub.add_argument("--movie", type=Path, help="also write a movie (.gif)")
+    sub.set_defaults(direct=_run_replay)
+
+    sub = commands.add_parser(
+        "sweep", help="a parameter sweep on Dask, gathered into one table (see pollenpde.app.sweep)"
+    )
+    sub.add_argument("spec", type=Path, help="sweep specification (TOML)")
+    where = sub.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=2, help="workers of a local cluster")
+    where.add_argument("--scheduler", help="address of an existing Dask scheduler")
+    help_out = f"folder for the points, results.csv and plots (default: ./{OUTPUT / 'sweep'}/)"
+    sub.add_argument("--out", type=Path, default=OUTPUT / "sweep", help=help_out)
+    sub.add_argument(
+        "--config", type=Path, help="base configuration (TOML); the spec's [base] wins"
+    )
+    sub.set_defaults(direct=_run_sweep)
+
+    sub = commands.add_parser("config", help="print the configuration with units and sources")
+    sub.add_argument("--dump", action="store_true", help="print all parameters as TOML")
+    sub.add_argument("file", nargs="?", type=Path, help="a configuration to merge first")
+    sub.set_defaults(direct=_run_config)
+    return parser
+
+
+def definition_of(args):
+    """The run definition of a job's arguments: its configuration and options.
+
+    Raises:
+        ConfigError: for a bad configuration or a definition that is refused.
+    """
+    config = load_config(args.config)
+    changes = {
+        option.key: getattr(args, option.flag.lstrip("-").replace("-", "_"))
+        for option in args.job.options
+    }
+    config = config.updated({key: value for key, value in changes.items() if value is not None})
+    try:
+        definition = args.job.definition.from_config(config)
+    except ValueError as err:
+        where = f"{args.config}: " if args.config else ""
+        raise ConfigError(f"{where}{err}") from err
+    for data in args.job.inputs:
+        path = getattr(args, data.flag.lstrip("-").replace("-", "_"))
+        if path is not None:
+            try:
+                definition = dataclasses.replace(definition, **{data.field: data.read(path)})
+            except ValueError as err:
+                raise ConfigError(str(err)) from err
+    return definition
+
+
+def _run_job(args) -> int:
+    definition = definition_of(args)
+    with claim_output(args.out):
+        args.job.execute(definition, args.out, getattr(args, "resume", False))
+    return 0
+
+
+def _run_replay(args) -> int:
+    with claim_output(args.out):
+        run_replay(args.file, args.out, args.movie).write(args.out)
+    return 0
+
+
+def _run_sweep(args) -> int:
+
+    spec = load_spec(args.spec, base=args.config)  # a bad one stops here (exit status 2)
+    if args.workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+    with claim_output(args.out):
+        rows = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler)
+    failed = [row["point"] for row in rows if row["status"] == "failed"]
+    print(f"{len(rows)} points, {len(failed)} failed; results in {args.out / 'results.csv'}")
+    return 1 if failed else 0
+
+
+def _run_config(args) -> int:
+    if not args.dump:
+        print("nothing to do: use `pollenpde config --dump`", file=sys.stderr)
+        return 2
+    print(dump_config(load_config(args.file)))
+    return 0
+
+
+def _resume_hint(argv) -> str:
+    """The command that continues an interrupted run."""
+    words = list(sys.argv[1:] if argv is None else argv)
+    if "--resume" not in words:
+        words.append("--resume")
+    return "pollenpde " + shlex.join(words)
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Print a warning as the command's own line, without the source location."""
+    print(f"pollenpde: warning: {message}", file=sys.stderr if file is None else file)
+
+
+def main(argv=None) -> int:
+    """Run the ``pollenpde`` command; returns the exit status."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    args = build_parser().parse_args(argv)
+    run = getattr(args, "direct", _run_job)
+    try:
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return run(args)
+    except (ConfigError, RunFileError) as err:
+        print(f"pollenpde: {err}", file=sys.stderr)
+        return 2
+    except RunInterrupted as err:
+        resumable = getattr(args, "job", None) is not None and args.job.resumable
+        hint = f"; continue with: {_resume_hint(argv)}" if resumable else ""
+        print(f"pollenpde: {err}, every frame up to it is stored in {args.out}{hint}",
+              file=sys.stderr)  # fmt: skip
+        return 130
+    except KeyboardInterrupt:
+        print("pollenpde: interrupted", file=sys.stderr)
+        return 130
+    except (UnstableRunError, ValueError) as err:
+        print(f"pollenpde: {err}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,372 @@
+"""The jobs of the ``pollenpde`` command and their one registry, :data:`JOBS`.
+
+A job takes its run definition (:mod:`pollenpde.runs.definitions`), computes with the
+physics modules, writes its figures (PNG) and a ``summary.json`` of its
+numbers into an output folder, and prints a table of the key numbers with
+their units. The command line (:mod:`pollenpde.app.cli`), sweeps
+(:mod:`pollenpde.app.sweep`), the configuration and ``reproduce`` all read
+:data:`JOBS`, so a job is declared once: its name, help, definition, the
+command-line options that set keys of its configuration, and its run function.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from ..core.parameters import describe
+from ..numerics.time_run import frame_interrupts
+from ..physics.actin import orientation_fits, run_summary
+from ..physics.constants import DEFAULT_RADIUS
+from ..physics.fringe import front_summary
+from ..physics.simulation import simulate_actin, simulate_vesicles
+from ..physics.trackers import NetworkTracker, TubeTracker
+from ..physics.vesicles import balance, transport_summary
+from ..physics.wall import WallParameters, shape_summary
+from ..presentation import figures as plotting
+from ..presentation.report import write_report
+from ..presentation.views import write_actin_movie, write_vesicle_movie
+from ..runs.config import SECTIONS, ConfigError
+from ..runs.definitions import (
+    ActinRun,
+    FringeRun,
+    ReproduceRun,
+    RunDefinition,
+    VesicleRun,
+    WallRun,
+    scorecard_runs,
+)
+from ..runs.measured import MeasuredContour
+from ..runs.observations import actin_claims, fringe_time_scales, scorecard
+from ..runs.storage import RunFileError, check_resume, read_run, start_time_run
+from .output import JobResult, print_table, write_summary
+
+
+def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
+    """Solve the wall shape (or fit a measured one), check it, draw main Figs. 2A
+    and 2B and summarise."""
+    params = run.wall
+    try:
+        shape = run.make_shape()
+    except ValueError as err:  # a measured outline whose shank never becomes straight
+        if run.contour is None:
+            raise
+        raise ConfigError(f"{run.contour.source}: {err}") from err
+    values, units = shape_summary(params, shape)
+    mean_rate = values["mean_fusion_rate"]
+    calibrated = shape.calibrated_deposition_rate(mean_rate / 60) * 60  # µm/min
+    save = plotting.save_figure
+    figures = [
+        save(out / "wall_shape.png", plotting.plot_wall_shape, shape, calibrated),
+        save(out / "wall_curvatures.png", plotting.plot_wall_curvatures, shape),
+        save(out / "wall_stresses.png", plotting.plot_wall_stresses, shape, params.pressure,
+             params.thickness),
+        save(out / "wall_deposition.png", plotting.plot_deposition, shape, calibrated, mean_rate),
+    ]  # fmt: skip
+    if run.contour is not None:
+        values["contour"] = run.contour.source
+        figures += [
+            save(out / "wall_outline.png", plotting.plot_measured_outline, shape, size=(6, 6)),
+            save(out / "wall_nu.png", plotting.plot_measured_nu, shape),
+        ]
+    return JobResult("cell wall (part 1)", values, units, figures)
+
+
+def run_fringe(run: FringeRun, out: Path, resume: bool = False) -> JobResult:
+    """Compute the fringe front and its tail, draw main Fig. 2C and summarise."""
+    main = run.make_front()
+    other_name = "sigmoid" if run.fringe.orientation == "linear" else "linear"
+    other = run.make_front(other_name)
+    values, units = front_summary(run.fringe, main, {other_name: other})
+    values["orientation"] = (
+        run.fringe.orientation if run.orientation is None else run.orientation.source
+    )
+    figures = [
+        plotting.save_figure(
+            out / "fringe_front.png", plotting.plot_fringe_front, main,
+            others=[(f"{other_name} Θ(x)", other)], size=(6, 5),
+        )
+    ]  # fmt: skip
+    return JobResult("fringe front (part 3)", values, units, figures)
+
+
+def actin_figures(history, storage, fits: dict, out: Path) -> list[str]:
+    """SI Fig. 1 of a recorded actin run: ∫∫N(t), Θ̄(x) at t_i with the line and
+    the sigmoid of its :func:`~pollenpde.orientation_fits`, three states."""
+    fringe_time = history.fringe
+    theta = history.orientation[fringe_time.index]
+    labelled = [(f"{name}, R² = {fit.r_squared:.3f}", fit)
+                for name, fit in fits.items() if name in ("line", "sigmoid")]  # fmt: skip
+    early = int(np.searchsorted(history.times, fringe_time.transient_end))
+    save = plotting.save_figure
+    return [
+        save(out / "actin_network_total.png", plotting.plot_network_total, history.times,
+             history.network_total, fringe_time),
+        save(out / "actin_orientation.png", plotting.plot_orientation, storage[0].grid, theta,
+             labelled, title=f"Θ̄(x) at t_i = {fringe_time.time:g}"),
+        plotting.save_actin_states(out / "actin_states.png", storage, history.times,
+                                   [("early", early), ("t_i", fringe_time.index), ("late", -1)]),
+    ]  # fmt: skip
+
+
+def _history(tracker, storage):
+    """Fill a tracker from stored frames."""
+    for t, field in storage.items():
+        tracker.handle(field, t)
+    return tracker
+
+
+def actin_report(run: ActinRun, history, storage, out: Path) -> tuple[dict, dict, list[str]]:
+    """The summary of a recorded actin run, with the SI's statements as computed claims
+    and the time scales of its t_i, and its SI Fig. 1: (values, units, figures)."""
+    fits = orientation_fits(history, storage)
+    values, units = run_summary(run.actin, history, storage, fits)
+    scales, scale_units = fringe_time_scales(values, WallParameters().growth_rate, DEFAULT_RADIUS)
+    values.update(scales)
+    units.update(scale_units)
+    values["claims"] = {
+        name: row.to_dict() for name, row in actin_claims(values, run.actin_claims).items()
+    }
+    return values, units, actin_figures(history, storage, fits, out)
+
+
+def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
+    """Run the actin model into ``actin.h5`` (or continue it, `resume`) and report it."""
+
+    params, path = run.actin, out / "actin.h5"
+    storage, start = start_time_run(path, run, resume)
+    timing = {"compilation": 0.0, "stepping": 0.0, "steps": 0}
+    if start is None or start[0] < params.t_end - params.dt / 2:
+        trackers = [storage.tracker(frame_interrupts(params.interval, start))]
+        _, timing = simulate_actin(params, trackers, start=start)
+    _, stored = read_run(path)
+    history = _history(NetworkTracker(), stored)
+    values, units, figures = actin_report(run, history, stored, out)
+    values.update({f"time_{key}": value for key, value in timing.items()}, storage=path.name)
+    units.update(
+        time_compilation="s", time_stepping="s", time_steps="Δt", time_t_final="model time"
+    )
+    x = stored[0].grid.axes_coords[0]  # type: ignore[union-attr]
+    profile = (x, params.length, history.orientation[history.fringe.index])
+    return JobResult("actin network (part 2)", values, units, figures, {"orientation": profile})
+
+
+def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
+    """Steady state, the SI's comparison scenario and, unless ``time_run`` is off, a time
+    run into ``vesicles.h5`` (continued, `resume`) checked against the steady state."""
+    model = run.make_model()
+    clock = time.perf_counter()
+    steady = model.steady_state()
+    direct_time = time.perf_counter() - clock
+    other = run.make_model(run.comparison_scenario())
+    normal, arrest = (model, steady), (other, other.steady_state())
+    if model.scenario != "normal":
+        normal, arrest = arrest, normal
+    values, units = transport_summary(model, steady, normal, arrest)
+    values["time_direct_solve"] = direct_time
+    units["time_direct_solve"] = "s"
+    panels = plotting.save_vesicle_panels
+    figures = [
+        panels(out / "vesicles_density.png", [(model, steady, f"{model.scenario}, steady")]),
+        panels(out / "vesicles_arrest.png",
+               [(*normal, "normal growth"), (*arrest, f"{arrest[0].scenario} (SI Fig. 2)")]),
+    ]  # fmt: skip
+    if run.vesicles.time_run:
+        figures.append(_vesicle_time_run(run, model, steady, out, resume, values, units))
+    title = f"vesicles (part 4), {run.vesicles.geometry}, {model.scenario}"
+    return JobResult(title, values, units, figures)
+
+
+def _vesicle_time_run(run, model, steady, out: Path, resume: bool, values, units) -> str:
+    """Step the density into ``vesicles.h5``, add its numbers, draw its budget."""
+
+    path = out / "vesicles.h5"
+    storage, start = start_time_run(path, run, resume)
+    frames = frame_interrupts(run.vesicles.interval, start)
+    final, timing = simulate_vesicles(model, [storage.tracker(frames)], start=start)
+    _, stored = read_run(path)
+    history = _history(TubeTracker(model), stored)
+    mask = model.domain_mask
+    values.update(
+        time_run_difference=float(
+            np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(steady.data[mask])
+        ),
+        **{f"time_{key}": value for key, value in timing.items()},
+        storage=path.name,
+    )
+    units.update(time_run_difference="relative L2, time run vs direct",
+                 time_compilation="s", time_stepping="s", time_t_final="s (model)")  # fmt: skip
+    return plotting.save_figure(
+        out / "vesicles_budget.png", plotting.plot_budget, history.times, history.data
+    )
+
+
+def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
+    """Redraw the figures of a stored run (and optionally a movie) without recomputing.
+
+    The model is rebuilt from the complete run definition in the file.
+    """
+
+    definition, storage = read_run(path)
+    if isinstance(definition, ActinRun):
+        history = _history(NetworkTracker(), storage)
+        values, units, figures = actin_report(definition, history, storage, out)
+        result = JobResult("actin network (part 2, replayed)", values, units, figures)
+        if movie is not None:
+            write_actin_movie(storage, history, movie)
+    elif isinstance(definition, VesicleRun):
+        model = definition.make_model()
+        history = _history(TubeTracker(model), storage)
+        title = f"t = {storage.times[-1]:g} s"
+        figures = [
+            plotting.save_vesicle_panels(out / "vesicles_final.png", [(model, storage[-1], title)]),
+            plotting.save_figure(out / "vesicles_budget.png", plotting.plot_budget,
+                                 history.times, history.data),
+        ]  # fmt: skip
+        values = balance(model, storage[-1])  # type: ignore[arg-type]
+        result = JobResult("vesicle run (replayed, last frame)", values, {}, figures)
+        if movie is not None:
+            write_vesicle_movie(model, storage, movie)
+    else:
+        raise RunFileError(
+            f"{path} holds a {definition.job} run; replay reads actin and vesicle runs"
+        )
+    if movie is not None:
+        print(f"movie written to {movie}")
+    result.values["fingerprint"] = definition.fingerprint()
+    return result
+
+
+def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResult:
+    """The whole model: wall → actin → fringe → vesicles; writes summary.json and report.md."""
+
+    first = run.parts()
+    if resume:  # refuse another definition before anything is computed
+        checked = ["actin"] if run.reproduce.actin_orientation else ["actin", "vesicles"]
+        for name in checked:
+            if (out / f"{name}.h5").is_file():
+                check_resume(out / f"{name}.h5", first[name])
+    results = {
+        "wall": JOBS["wall"].run(first["wall"], out, resume),
+        "actin": JOBS["actin"].run(first["actin"], out, resume),
+    }
+    later = run.parts(results["actin"].data["orientation"])
+    for name in ("fringe", "vesicles"):
+        results[name] = JOBS[name].run(later[name], out, resume)
+    values: dict = {name: dict(part.values, units=part.units) for name, part in results.items()}
+    values["orientation_source"] = "actin run" if run.reproduce.actin_orientation else "eq. 22"
+    values["observations"] = {
+        name: {claim: row.to_dict() for claim, row in scorecard(part).items()}
+        for name, part in scorecard_runs(later["vesicles"], run.reproduce).items()  # type: ignore[arg-type]
+    }
+    figures = [name for part in results.values() for name in part.figures]
+    write_summary(out, values, {}, figures, run)
+    write_report(out / "report.md", values, figures)
+    for part in results.values():
+        print_table(part.title, part.values, part.units)
+    print(f"summary.json and report.md written to {out}")
+    return JobResult("pollenpde reproduce", values, {}, [*figures, "report.md"])
+
+
+@dataclasses.dataclass(frozen=True)
+class Option:
+    """A command-line option that sets one configuration key (``section.key``).
+
+    Its allowed values are the key's (:mod:`pollenpde.core.parameters`).
+    """
+
+    flag: str
+    key: str
+    help: str
+    boolean: bool = False
+
+    @property
+    def choices(self) -> tuple | None:
+        """The allowed values of the key, if it is a choice."""
+
+        section, _, name = self.key.partition(".")
+        spec = {item.name: item.spec for item in describe(SECTIONS[section])}[name]
+        return spec.choices
+
+
+@dataclasses.dataclass(frozen=True)
+class DataInput:
+    """A command-line option that reads a file into a field of the run definition.
+
+    Attributes:
+        flag: The option, e.g. ``--contour``.
+        field: The definition's field it sets.
+        read: ``read(path)`` → the field's value; raises ValueError for a bad file.
+        help: One line for ``--help``.
+    """
+
+    flag: str
+    field: str
+    read: Callable
+    help: str
+
+
+@dataclasses.dataclass(frozen=True)
+class Job:
+    """One job of the registry.
+
+    Attributes:
+        name: Subcommand and sweep job name.
+        help: One line for ``--help``.
+        definition: Its run definition class.
+        run: ``run(definition, out, resume) -> JobResult``.
+        resumable: Whether it has time runs that ``--resume`` continues.
+        options: Command-line options that set keys of its configuration.
+        inputs: Command-line options that read data files into its definition.
+        writes_summary: Whether the caller writes ``summary.json`` (reproduce writes its own).
+    """
+
+    name: str
+    help: str
+    definition: type[RunDefinition]
+    run: Callable[..., JobResult]
+    resumable: bool = False
+    options: tuple[Option, ...] = ()
+    inputs: tuple[DataInput, ...] = ()
+    writes_summary: bool = True
+
+    def execute(self, definition: RunDefinition, out: Path, resume: bool = False) -> JobResult:
+        """Run the job into `out` and write its summary."""
+        result = self.run(definition, out, resume)
+        if self.writes_summary:
+            result.write(out, definition)
+        return result
+
+
+def _vesicle_options() -> tuple[Option, ...]:
+    return (
+        Option("--scenario", "vesicles.scenario", "SI scenario (overrides [vesicles] scenario)"),
+        Option("--geometry", "vesicles.geometry",
+               "2-D section or 3-D tube (overrides [vesicles] geometry)"),
+    )  # fmt: skip
+
+
+#: Every job, by name: read by the CLI, sweeps, the configuration and reproduce.
+JOBS: dict[str, Job] = {
+    job.name: job
+    for job in (
+        Job("wall", "cell-wall shape, stresses and deposition rate (part 1)", WallRun, run_wall,
+            inputs=(DataInput("--contour", "contour", MeasuredContour.read,
+                              "fit a measured outline instead: CSV with columns r,z in µm "
+                              "(a header line, # comments)"),)),
+        Job("fringe", "fringe front with its capillary tail (part 3)", FringeRun, run_fringe),
+        Job("actin", "actin network and free filaments over (x, Θ) (part 2, SI Fig. 1)",
+            ActinRun, run_actin, resumable=True),
+        Job("vesicles", "vesicle density and flux in the tube (part 4, main Fig. 4, SI Fig. 2)",
+            VesicleRun, run_vesicles, resumable=True, options=_vesicle_options()),
+        Job("reproduce", "the whole model: every figure, summary.json and report.md",
+            ReproduceRun, run_reproduce, resumable=True, writes_summary=False,
+            options=(Option("--actin-orientation", "reproduce.actin_orientation",
+                            "feed the actin run's Θ̄(x) into the fringe front and the vesicle "
+                            "flow (overrides [reproduce] actin_orientation)", boolean=True),)),
+    )
+}  # fmt: skip

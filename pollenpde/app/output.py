@@ -1,0 +1,66 @@
+"""What a job prints and writes: its table of numbers with units and ``summary.json``."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+from ..runs.definitions import RunDefinition
+
+
+@dataclasses.dataclass
+class JobResult:
+    """What a job computed: its numbers with units and the figures it drew.
+
+    Attributes:
+        title: Heading of the printed table.
+        values: The computed numbers (and a few labels), by name.
+        units: Unit or meaning of each value, by name.
+        figures: File names of the figures, in the job's output folder.
+        data: Results for other jobs (not written).
+    """
+
+    title: str
+    values: dict
+    units: dict
+    figures: list
+    data: dict = dataclasses.field(default_factory=dict)
+
+    def write(self, out: Path, definition: RunDefinition | None = None) -> JobResult:
+        """Write ``summary.json`` (with the definition's fingerprint) and print the table."""
+        write_summary(out, self.values, self.units, self.figures, definition)
+        print_table(self.title, self.values, self.units)
+        return self
+
+
+def write_summary(out: Path, values, units, figures, definition=None) -> Path:
+    """Write ``summary.json`` with the values, their units, the figures and the definition."""
+    summary = dict(values, units=units, figures=figures)
+    if definition is not None:
+        summary.update(fingerprint=definition.fingerprint(), definition=definition.to_dict())
+    path = out / "summary.json"
+    path.write_text(json.dumps(summary, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+    return path
+
+
+def print_table(title: str, values: dict, units: dict, file=None) -> None:
+    """Print `values` as a two-column table with units."""
+    file = sys.stdout if file is None else file
+    rows = [
+        (key, f"{value:.6g}" if isinstance(value, float) else str(value))
+        for key, value in values.items()
+        if not isinstance(value, dict)
+    ]
+    width = max(len(key) for key, _ in rows)
+    print(title, file=file)
+    for key, text in rows:
+        print(f"  {key:<{width}}  {text:>14}  {units.get(key, '')}", file=file)
+    for key, claims in values.items():  # name → {value, target, holds}
+        if isinstance(claims, dict):
+            print(f"  {key}:", file=file)
+            for name, row in claims.items():
+                verdict = "holds" if row["holds"] else "does not hold"
+                print(f"    {name:<44} {row['value']:>10.4g}  target {row['target']}: {verdict}",
+                      file=file)  # fmt: skip

@@ -1,0 +1,13 @@
+"""Numerics that know no model: finite volumes on a raster, time runs, their health check.
+
+.. autosummary::
+   :nosignatures:
+
+   ~raster.Raster
+   ~finite_volume.TransportOperator
+   ~finite_volume.CrowdedTransport
+   ~finite_volume.solve_crowded
+   ~time_run.solve_euler
+   ~time_run.InterruptTracker
+   ~health.HealthTracker
+"""

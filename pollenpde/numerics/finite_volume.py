@@ -1,0 +1,437 @@
+r"""Finite-volume advection–diffusion on the faces of a rasterised domain.
+
+:class:`TransportOperator` is assembled once from a
+:class:`~pollenpde.numerics.raster.Raster` (cell volumes, face areas and distances),
+the normal velocity at every face and the diffusivity D, in the spirit of
+py-pde's ``grid.make_operator``: whatever depends only on the grid and the
+parameters is computed here, and a time step or a solve is a sparse product.
+
+Face flux from the low cell to the high cell (vesicles/s):
+
+.. math::
+    F = \frac{D A}{h}\left[B(-\mathrm{Pe})\,\rho_{low} - B(\mathrm{Pe})\,\rho_{high}\right]
+    \quad\text{(exponential fitting)}, \qquad
+    F = \frac{D A}{h}(\rho_{low} - \rho_{high}) + A(u^+\rho_{low} - u^-\rho_{high})
+    \quad\text{(upwind)}
+
+with Pe = u h / D, B(x) = x/(eˣ − 1), u the velocity along the face normal,
+A the face area and h the distance between the cell centres. Boundaries: an
+inflow of density ρ_s through the cut faces where u > 0 (into the domain), free
+advective outflow where u < 0, and secretion through the wall faces, either
+prescribed (vesicles/s per face) or first order (a rate per face times ρ).
+Conservation is exact: every interior flux leaves one cell and enters its
+neighbour.
+
+Units: µm, s, vesicles; ρ in vesicles/µm³ (per µm² and µm of depth on a
+Cartesian grid).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse import linalg as sparse_linalg
+
+from .raster import Raster
+
+#: Advection schemes of the face fluxes.
+ADVECTION_SCHEMES = ("upwind", "exponential")
+
+
+def bernoulli(x):
+    """B(x) = x / (eˣ − 1), with B(0) = 1 (the Scharfetter–Gummel weight)."""
+    x = np.asarray(x, dtype=float)
+    small = np.abs(x) < 1e-6
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        value = x / np.expm1(x)
+    return np.where(small, 1 - x / 2, np.where(x > 700, 0.0, value))
+
+
+def face_matrix(rows, columns, values, shape) -> sparse.csr_matrix:
+    """A sparse matrix from (row, column, value) triplets."""
+    return sparse.csr_matrix((values, (rows, columns)), shape=shape)
+
+
+def gather(cells, count: int) -> sparse.csr_matrix:
+    """The (count × faces) matrix that sums face quantities into their cells."""
+    faces = np.arange(len(cells))
+    return face_matrix(cells, faces, np.ones(len(cells)), (count, len(cells)))
+
+
+@dataclass(frozen=True)
+class TransportOperator:
+    """The linear transport dρ/dt = matrix ρ + source over the domain cells.
+
+    Attributes:
+        raster: The :class:`~pollenpde.numerics.raster.Raster` it was built on.
+        velocity: Velocity along +axis at the interior faces (µm/s).
+        cut_velocity: Velocity along +axis (into the domain) at the cut faces (µm/s).
+        conductance: D A / h of each interior face (µm³/s).
+        divergence: (cells × interior faces) matrix, −(gain − loss)/volume of a
+            face flux vector: ``divergence @ F`` is dρ/dt from the interior faces.
+        matrix, source: The assembled linear system (1/s and vesicles µm⁻³ s⁻¹).
+        interior_flux: Face fluxes low → high (vesicles/s) = interior_flux @ ρ.
+        cut_inflow: Vesicles/s entering through each cut face.
+        cut_outflow: Vesicles/s leaving through each cut face = cut_outflow @ ρ.
+        wall_fixed: Prescribed secretion through each wall face (vesicles/s).
+        wall_rate: First-order secretion through each wall face = wall_rate @ ρ.
+    """
+
+    raster: Raster
+    velocity: np.ndarray
+    cut_velocity: np.ndarray
+    conductance: np.ndarray
+    divergence: sparse.csr_matrix
+    matrix: sparse.csr_matrix
+    source: np.ndarray
+    interior_flux: sparse.csr_matrix
+    cut_inflow: np.ndarray
+    cut_outflow: sparse.csr_matrix
+    wall_fixed: np.ndarray
+    wall_rate: sparse.csr_matrix
+
+    @classmethod
+    def assemble(
+        cls,
+        raster,
+        velocity: np.ndarray,
+        cut_velocity: np.ndarray,
+        *,
+        diffusivity: float,
+        advection: str,
+        inflow_density: float,
+        wall_secretion: np.ndarray,
+        first_order: bool,
+    ) -> TransportOperator:
+        """Build the operator (once per model).
+
+        Args:
+            raster: The rasterised domain.
+            velocity: Velocity along +axis at ``raster.interior`` (µm/s).
+            cut_velocity: Velocity along +axis at ``raster.cut`` (µm/s).
+            diffusivity: D in µm²/s.
+            advection: ``"upwind"`` or ``"exponential"``.
+            inflow_density: ρ_s at the cut where the flow enters (vesicles/µm³).
+            wall_secretion: Vesicles/s through each wall face: prescribed, or
+                at ρ = ρ_s for the first-order law.
+            first_order: Secretion k ρ with k = wall_secretion / ρ_s instead
+                of the prescribed flux.
+        """
+        count = len(raster.cell_volume)
+        faces = raster.interior
+        conductance = diffusivity * faces.area / faces.distance
+        if advection == "upwind":
+            out_low = conductance + faces.area * np.maximum(velocity, 0)
+            out_high = conductance + faces.area * np.maximum(-velocity, 0)
+        else:  # exponential fitting, Pe = u h / D
+            peclet = velocity * faces.distance / diffusivity
+            out_low, out_high = conductance * bernoulli(-peclet), conductance * bernoulli(peclet)
+        rows = np.arange(len(faces))
+        interior_flux = face_matrix(
+            np.concatenate([rows, rows]), np.concatenate([faces.cell, faces.neighbor]),
+            np.concatenate([out_low, -out_high]), (len(faces), count),
+        )  # fmt: skip
+        net = gather(faces.neighbor, count) - gather(faces.cell, count)  # gain − loss
+        scale = sparse.diags(1 / raster.cell_volume)
+        matrix = net @ interior_flux
+
+        cut = raster.cut
+        inflow = inflow_density * np.maximum(cut_velocity, 0) * cut.area
+        outflow = face_matrix(
+            np.arange(len(cut)), cut.cell, np.maximum(-cut_velocity, 0) * cut.area,
+            (len(cut), count),
+        )  # fmt: skip
+        source = np.bincount(cut.cell, inflow, minlength=count)
+        matrix = matrix - gather(cut.cell, count) @ outflow
+
+        wall = raster.wall
+        if first_order:
+            wall_fixed = np.zeros(len(wall))
+            wall_rate = face_matrix(
+                np.arange(len(wall)), wall.cell, wall_secretion / inflow_density,
+                (len(wall), count),
+            )  # fmt: skip
+            matrix = matrix - gather(wall.cell, count) @ wall_rate
+        else:
+            wall_fixed, wall_rate = wall_secretion, sparse.csr_matrix((len(wall), count))
+            source = source - np.bincount(wall.cell, wall_secretion, minlength=count)
+        return cls(
+            raster=raster,
+            velocity=velocity,
+            cut_velocity=cut_velocity,
+            conductance=conductance,
+            divergence=(scale @ net).tocsr(),
+            matrix=(scale @ matrix).tocsr(),
+            source=source / raster.cell_volume,
+            interior_flux=interior_flux,
+            cut_inflow=inflow,
+            cut_outflow=outflow,
+            wall_fixed=wall_fixed,
+            wall_rate=wall_rate,
+        )
+
+    def rate(self, values: np.ndarray) -> np.ndarray:
+        """dρ/dt in the domain cells (vesicles µm⁻³ s⁻¹)."""
+        return self.matrix @ values + self.source
+
+    def face_flux(self, values: np.ndarray) -> np.ndarray:
+        """Interior face fluxes low → high (vesicles/s)."""
+        return self.interior_flux @ values
+
+    def inflow(self, values: np.ndarray) -> np.ndarray:
+        """Vesicles/s entering through each cut face (independent of ρ here)."""
+        return self.cut_inflow
+
+    def gross_rate(self, values: np.ndarray) -> np.ndarray:
+        """Σ ∣face flux∣ / volume of each cell: the scale of its budget (vesicles µm⁻³ s⁻¹)."""
+        return abs(self.divergence) @ np.abs(self.face_flux(values))
+
+    def wall_flux(self, values: np.ndarray) -> np.ndarray:
+        """Vesicles/s secreted through each wall face."""
+        return self.wall_fixed + self.wall_rate @ values
+
+
+@dataclass(frozen=True)
+class CrowdedTransport:
+    r"""Transport with mean-field exclusion: J = −D∇ρ + ρ(1 − ρ/ρ_max) v.
+
+    On the faces of a :class:`TransportOperator` (its upwind form), the
+    advective flux from the low cell i to the high cell j is that of an
+    exclusion process,
+
+    .. math::
+        F^{adv} = A\left[u^+\rho_i\left(1 - \frac{\rho_j}{\rho_{max}}\right)
+                  - u^-\rho_j\left(1 - \frac{\rho_i}{\rho_{max}}\right)\right],
+
+    a vesicle moves only into free room, so 0 ≤ ρ ≤ ρ_max is kept. Diffusion
+    stays linear. The cut inflow obeys the same exclusion,
+    A u⁺ ρ_s (1 − ρ/ρ_max); outflow and secretion are those of the operator.
+    As ρ_max → ∞ this is the operator itself.
+
+    Attributes:
+        operator: The linear (upwind) operator whose faces this uses.
+        capacity: ρ_max in vesicles/µm³.
+        boundary: The linear boundary part of the operator (cut outflow,
+            first-order secretion), 1/s.
+        forward, backward: A u⁺ and A u⁻ of each interior face (µm³/s).
+    """
+
+    operator: TransportOperator
+    capacity: float
+    boundary: sparse.csr_matrix
+    forward: np.ndarray
+    backward: np.ndarray
+
+    @classmethod
+    def build(cls, operator: TransportOperator, capacity: float) -> CrowdedTransport:
+        """The crowded transport on the faces of `operator` with ρ_max = `capacity`."""
+        interior = operator.divergence @ operator.interior_flux
+        area = operator.raster.interior.area
+        return cls(
+            operator,
+            float(capacity),
+            (operator.matrix - interior).tocsr(),
+            area * np.maximum(operator.velocity, 0),
+            area * np.maximum(-operator.velocity, 0),
+        )
+
+    def _faces(self):
+        faces = self.operator.raster.interior
+        return faces.cell, faces.neighbor, self.forward, self.backward
+
+    def face_flux(self, values: np.ndarray) -> np.ndarray:
+        """Interior face fluxes low → high (vesicles/s)."""
+        low, high, forward, backward = self._faces()
+        free = 1 - values / self.capacity
+        diffusive = self.operator.conductance * (values[low] - values[high])
+        return diffusive + forward * values[low] * free[high] - backward * values[high] * free[low]
+
+    def inflow(self, values: np.ndarray) -> np.ndarray:
+        """Vesicles/s entering through each cut face, into free room."""
+        op = self.operator
+        return op.cut_inflow * (1 - values[op.raster.cut.cell] / self.capacity)
+
+    def rate(self, values: np.ndarray) -> np.ndarray:
+        """dρ/dt in the domain cells (vesicles µm⁻³ s⁻¹)."""
+        op = self.operator
+        cut = op.raster.cut
+        blocked = np.bincount(cut.cell, op.cut_inflow - self.inflow(values), len(values))
+        return (
+            op.divergence @ self.face_flux(values)
+            + self.boundary @ values
+            + op.source
+            - blocked / op.raster.cell_volume
+        )
+
+    def jacobian(self, values: np.ndarray) -> sparse.csr_matrix:
+        """∂(dρ/dt)/∂ρ as a sparse matrix (1/s)."""
+        op = self.operator
+        low, high, forward, backward = self._faces()
+        m, c = self.capacity, op.conductance
+        by_low = c + forward * (1 - values[high] / m) + backward * values[high] / m
+        by_high = -c - forward * values[low] / m - backward * (1 - values[low] / m)
+        rows = np.arange(len(low))
+        count = len(values)
+        face = face_matrix(
+            np.concatenate([rows, rows]), np.concatenate([low, high]),
+            np.concatenate([by_low, by_high]), (len(low), count),
+        )  # fmt: skip
+        cut = op.raster.cut
+        inflow = np.bincount(cut.cell, op.cut_inflow / m, count) / op.raster.cell_volume
+        return (op.divergence @ face + self.boundary - sparse.diags(inflow)).tocsr()
+
+    def gross_rate(self, values: np.ndarray) -> np.ndarray:
+        """Σ ∣face flux∣ / volume of each cell: the scale of its budget (vesicles µm⁻³ s⁻¹)."""
+        return abs(self.operator.divergence) @ np.abs(self.face_flux(values))
+
+    def wall_flux(self, values: np.ndarray) -> np.ndarray:
+        """Vesicles/s secreted through each wall face."""
+        return self.operator.wall_flux(values)
+
+
+class Infeasible(RuntimeError):
+    """No steady state with ρ ≥ 0: Newton's step wants `lowest` (vesicles/µm³) somewhere."""
+
+    def __init__(self, lowest: float):
+        super().__init__(f"the steady density would reach {lowest:.3g} vesicles/µm³")
+        self.lowest = lowest
+
+
+@dataclass(frozen=True)
+class SteadySolution:
+    """A steady state of the crowded transport and how it was found.
+
+    Attributes:
+        values: ρ in the domain cells (vesicles/µm³).
+        iterations: Newton iterations (linear solves).
+        factorizations: LU factorisations of the Newton matrix.
+        residual: ‖dρ/dt‖₂ / ‖gross rate‖₂ at the solution (relative imbalance).
+    """
+
+    values: np.ndarray
+    iterations: int
+    factorizations: int
+    residual: float
+
+
+def relative_residual(transport, values: np.ndarray) -> float:
+    """‖dρ/dt‖₂ / ‖Σ∣F∣/V‖₂: how far a state is from steady, relative to its fluxes.
+
+    `transport` is a :class:`TransportOperator` or a :class:`CrowdedTransport`.
+    """
+    scale = float(np.linalg.norm(transport.gross_rate(values)))
+    return float(np.linalg.norm(transport.rate(values))) / max(scale, 1e-300)
+
+
+#: Δτ₀ in explicit steps for a start far from the solution (the filled tube).
+FAR_START_STEP = 1e3
+#: Δτ₀ in explicit steps for a start near it (a coarser grid's steady state):
+#: close to Newton's method from the first step.
+NEAR_START_STEP = 1e6
+
+
+def solve_crowded(
+    transport: CrowdedTransport,
+    initial: np.ndarray,
+    *,
+    tolerance: float = 1e-12,
+    initial_step: float = FAR_START_STEP,
+    max_steps: int = 200,
+) -> SteadySolution:
+    """The steady state by pseudo-transient continuation with implicit Euler steps.
+
+    The continuation starts from `initial` (the filled tube, or the steady
+    state of a coarser grid) with a pseudo-time step Δτ of `initial_step`
+    explicit steps 1/max∣∂G/∂ρ∣.
+
+    Each pseudo-time step solves the backward-Euler equation
+    ρ − ρ_n − Δτ G(ρ) = 0 (G = dρ/dt) by Newton iterations, each kept inside
+    0 ≤ ρ ≤ ρ_max (fraction to the boundary 0.95). The scheme is monotone, so
+    an implicit step exists for every Δτ. Δτ grows by the residual's fall
+    (switched evolution relaxation, Δτ ← Δτ r_{n−1}/r_n, by 1.5 to 100
+    times a step), so the iteration follows the physical transient far from
+    the solution, where a damped Newton method stalls at the bounds, and
+    becomes Newton's method near it. A step that does not converge within
+    eight factorisations is retried with Δτ / 4.
+
+    Raises:
+        Infeasible: if Δτ must shrink 10⁶-fold because the steps want ρ < 0
+            (a prescribed secretion that the supply cannot meet has no steady
+            state).
+        RuntimeError: if the residual does not reach `tolerance` (relative,
+            :func:`relative_residual`) in `max_steps`.
+    """
+    capacity = transport.capacity  # a start at ρ = 0 exactly could not move off the bound
+    values = np.clip(np.asarray(initial, dtype=float), 1e-9 * capacity, 0.99 * capacity)
+    pseudo_step = initial_step / np.abs(transport.jacobian(values).diagonal()).max()
+    smallest, solves, factorizations, previous = pseudo_step / 1e6, 0, 0, None
+    for _ in range(max_steps):
+        residual = relative_residual(transport, values)
+        if residual < tolerance:
+            return SteadySolution(values, solves, factorizations, residual)
+        if previous is not None:
+            pseudo_step *= min(100.0, max(1.5, previous / residual))
+        step = _implicit_step(transport, values, pseudo_step)
+        solves, factorizations = solves + step.solves, factorizations + step.factorizations
+        if step.values is None:
+            pseudo_step, previous = pseudo_step / 4, None
+            if pseudo_step < smallest:
+                raise Infeasible(step.lowest)
+        else:
+            values, previous = step.values, residual
+    residual = relative_residual(transport, values)
+    raise RuntimeError(
+        f"the crowded steady state did not converge in {max_steps} steps "
+        f"(relative residual {residual:.3g})"
+    )
+
+
+@dataclass(frozen=True)
+class _Step:
+    """One implicit pseudo-time step: ρ (None if it failed), its work, and the
+    lowest ρ an unbounded Newton step asked for (vesicles/µm³)."""
+
+    values: np.ndarray | None
+    solves: int
+    factorizations: int
+    lowest: float
+
+
+def _implicit_step(transport, start, pseudo_step, max_factorizations=8, contraction=0.5):
+    """Solve ρ − start − Δτ G(ρ) = 0 by Newton iterations kept inside the bounds.
+
+    The LU factors of the Newton matrix I − Δτ ∂G/∂ρ are reused (chord
+    iterations: one solve costs about 1/30 of a factorisation) while each
+    iteration shrinks the mismatch at least `contraction`-fold, and renewed
+    when it does not. The step has converged when a full Newton step
+    changes ρ by less than 10⁻⁹ relative.
+    """
+    identity = sparse.identity(len(start), format="csc")
+    values, lowest, factors, previous = start.copy(), np.inf, None, np.inf
+    solves = factorizations = 0
+    while True:
+        mismatch = values - start - pseudo_step * transport.rate(values)
+        size = float(np.linalg.norm(mismatch))
+        if factors is None or size > contraction * previous:
+            if factorizations == max_factorizations:
+                return _Step(None, solves, factorizations, lowest)
+            matrix = (identity - pseudo_step * transport.jacobian(values)).tocsc()
+            factors = sparse_linalg.splu(matrix, permc_spec="MMD_AT_PLUS_A")
+            factorizations += 1
+        change = factors.solve(-mismatch)
+        solves, previous = solves + 1, size
+        lowest = min(lowest, float((values + change).min()))
+        length = _fraction_to_boundary(values, change, 0.0, transport.capacity, 0.95)
+        values = values + length * change
+        if length == 1 and np.linalg.norm(change) <= 1e-9 * np.linalg.norm(values):
+            return _Step(values, solves, factorizations, lowest)
+
+
+def _fraction_to_boundary(values, step, lower, upper, keep) -> float:
+    """The largest step length ≤ 1 that goes at most `keep` of the way to a bound."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        down = np.where(step < 0, (values - lower) / -step, np.inf)
+        up = np.where(step > 0, (upper - values) / step, np.inf)
+    return float(min(1.0, keep * min(down.min(initial=np.inf), up.min(initial=np.inf))))

@@ -1,0 +1,99 @@
+"""Time runs with py-pde: explicit Euler on the numba backend, checked and interruptible.
+
+:func:`solve_euler` runs any py-pde PDE with its trackers and an
+:class:`InterruptTracker` last: Ctrl-C (SIGINT) ends the run at its next frame,
+after that frame is stored, and raises :class:`RunInterrupted`, so that storage
+stays consistent and ``--resume`` continues exactly. The models' runs
+(:mod:`pollenpde.physics.simulation`) add their health check.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+
+from pde.trackers.base import TrackerBase
+from pde.trackers.interrupts import ConstantInterrupts
+
+
+class RunInterrupted(Exception):
+    """A time run ended early by SIGINT; `time` is the last frame's time."""
+
+    def __init__(self, time: float):
+        super().__init__(f"interrupted at t = {time:g}")
+        self.time = time
+
+
+def frame_interrupts(interval: float, start=None):
+    """py-pde interrupts at the multiples of `interval`, after the frame `start` = (t, state).
+
+    Each tracker needs its own: the interrupts keep their state.
+
+    A resumed run keeps the schedule of the run it continues (frames fire
+    within half a time step of k × interval), so its frames are the same.
+    """
+    if start is None:
+        return interval
+    return ConstantInterrupts(interval, t_start=interval * (round(start[0] / interval) + 1))
+
+
+@contextlib.contextmanager
+def handle_sigint(tracker: InterruptTracker):
+    """Turn SIGINT into a request to `tracker` while the block runs (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def request(signum, frame):
+        tracker.requested = True
+
+    previous = signal.signal(signal.SIGINT, request)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+class InterruptTracker(TrackerBase):
+    """Ends a run at its next stored frame once Ctrl-C (SIGINT) was pressed.
+
+    :func:`~pollenpde.numerics.time_run.handle_sigint` turns SIGINT into a request
+    (`requested`) instead of a KeyboardInterrupt in the middle of a step or a
+    write. List this tracker after the storage tracker, with the same
+    interrupts: the frame at the stop is stored first, and `stopped_at` holds
+    its time.
+    """
+
+    name = "interrupt"
+
+    def __init__(self, interrupts=1.0):
+        super().__init__(interrupts=interrupts)
+        self.requested = False
+        self.stopped_at: float | None = None
+
+    def handle(self, field, t: float) -> None:
+        """Stop the run (py-pde's StopIteration) if an interruption was requested."""
+        if self.requested:
+            self.stopped_at = float(t)
+            raise StopIteration("interrupted by SIGINT")
+
+
+def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress):
+    """eq.solve with the interrupt tracker last and SIGINT handled; (final, diagnostics)."""
+    stop = InterruptTracker(frame_interrupts(interval, start))
+    trackers = [*trackers, stop] + (["progress"] if progress else [])
+    with handle_sigint(stop):
+        final = eq.solve(
+            state, t_range=t_range, dt=dt, solver="euler", adaptive=False, backend="numba",
+            tracker=trackers,
+        )  # fmt: skip
+    if stop.stopped_at is not None:
+        raise RunInterrupted(stop.stopped_at)
+    controller = eq.diagnostics["controller"]
+    return final, {
+        "compilation": float(controller["profiler"].get("compilation", 0.0)),
+        "stepping": float(controller["profiler"]["solver"]),
+        "steps": int(eq.diagnostics["solver"]["steps"]),
+        "t_final": float(controller["t_final"]),
+    }

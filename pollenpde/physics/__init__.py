@@ -1,0 +1,17 @@
+"""The model's physics: the wall, actin, the fringe, the tube and the vesicles.
+
+Physics draws nothing and knows no run: each part takes its parameter object
+and returns arrays, shapes, py-pde fields and summaries as dicts.
+
+.. autosummary::
+   :nosignatures:
+
+   constants
+   wall
+   actin
+   fringe
+   geometry
+   vesicles
+   trackers
+   simulation
+"""

@@ -1,0 +1,66 @@
+"""Part 2: actin network and free filaments over position and orientation (SI eqs. 18–22).
+
+.. autosummary::
+   :nosignatures:
+
+   ~model.ActinNetworkPDE
+   ~model.actin_grid
+   ~model.initial_actin_state
+   ~parameters.ActinParameters
+   ~analysis.mean_orientation
+   ~analysis.fit_orientation_line
+   ~analysis.detect_fringe_time
+   ~analysis.run_summary
+   ~stability.growth_rate
+   ~stability.fastest_mode
+"""
+
+from .analysis import (
+    FringeTime,
+    LineFit,
+    SigmoidFit,
+    density_profile,
+    detect_fringe_time,
+    fit_orientation_line,
+    fit_orientation_sigmoid,
+    mean_orientation,
+    nematic_order,
+    network_fraction,
+    orientation_fits,
+    run_summary,
+)
+from .model import ActinNetworkPDE, BindingKernel, actin_grid, initial_actin_state, wrap_angle
+from .parameters import ActinParameters
+from .stability import (
+    fastest_mode,
+    growth_rate,
+    homogeneous_state,
+    kernel_transform,
+    stability_matrix,
+)
+
+__all__ = [
+    "ActinNetworkPDE",
+    "ActinParameters",
+    "BindingKernel",
+    "FringeTime",
+    "LineFit",
+    "SigmoidFit",
+    "actin_grid",
+    "density_profile",
+    "detect_fringe_time",
+    "fastest_mode",
+    "fit_orientation_line",
+    "fit_orientation_sigmoid",
+    "growth_rate",
+    "homogeneous_state",
+    "initial_actin_state",
+    "kernel_transform",
+    "mean_orientation",
+    "nematic_order",
+    "network_fraction",
+    "orientation_fits",
+    "run_summary",
+    "stability_matrix",
+    "wrap_angle",
+]

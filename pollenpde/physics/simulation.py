@@ -1,0 +1,93 @@
+"""The models' time runs: explicit Euler with py-pde, health-checked and interruptible.
+
+Every run gets a :class:`~pollenpde.numerics.health.HealthTracker` (NaN, Inf or a
+negative density stop it with a message that names the likely cause) and the
+interrupt handling of :func:`~pollenpde.numerics.time_run.solve_euler`: Ctrl-C
+(SIGINT) ends the run at its next frame, after that frame is stored, and raises
+:class:`~pollenpde.numerics.time_run.RunInterrupted`.
+"""
+
+from __future__ import annotations
+
+from threadpoolctl import threadpool_limits
+
+from ..numerics.health import HealthTracker
+from ..numerics.time_run import frame_interrupts, solve_euler
+
+
+@threadpool_limits.wrap(limits=1, user_api="blas")
+def simulate_actin(params, trackers=(), *, progress: bool = True, start=None):
+    """Run the actin model (SI eq. 18) from its initial state or from `start`.
+
+    It runs with one BLAS thread: the right-hand side's two small products
+    (:func:`~pollenpde.physics.actin.model._convolve_pair`) gain nothing from more, and
+    OpenBLAS's own threads collapsed the old dense product to 0.30 of its idle
+    rate under two busy processes.
+
+    Args:
+        params: The :class:`~pollenpde.physics.actin.ActinParameters` (dt, t_end, interval).
+        trackers: Extra py-pde trackers (e.g. a
+            :class:`~pollenpde.physics.trackers.NetworkTracker` and a storage tracker).
+        progress: Whether to show a progress bar.
+        start: (t, state) to continue from (a resumed run), or None for the
+            SI's initial state at t = 0.
+
+    Returns:
+        (final state, info) with the seconds spent compiling (``"compilation"``)
+        and stepping (``"stepping"``), the number of steps and the final time.
+
+    Raises:
+        RunInterrupted: after SIGINT, at the next frame (every `interval`).
+        UnstableRunError: if the state turns NaN, infinite or negative.
+    """
+    t_start, state = (0.0, params.make_initial_state()) if start is None else start
+    health = HealthTracker(
+        frame_interrupts(params.interval, start), dt=params.dt, stable_dt=params.stable_time_step()
+    )
+    return solve_euler(
+        params.make_pde(), state, (t_start, params.t_end), params.dt, [health, *trackers],
+        params.interval, start, progress,
+    )  # fmt: skip
+
+
+#: The likely cause of a negative vesicle density within the stable time step.
+OVERDRAWN = (
+    "the prescribed secretion takes more vesicles than the supply brings; raise "
+    "inflow_density or the diffusivity, or use secretion = 'first-order'"
+)
+
+
+def simulate_vesicles(model, trackers=(), *, tolerance=1e-9, progress=True, start=None, dt=None):
+    """Step the vesicle density towards the steady state with py-pde.
+
+    Explicit Euler with ``time_step_fraction`` × the stability limit (or `dt`)
+    from a tube filled at ρ_s (or from `start` = (t, state) of a resumed run),
+    until the parameters' ``t_end`` or until py-pde's SteadyStateTracker finds
+    the state steady: ∣dρ/dt∣ ≤ tolerance (1 + ρ) everywhere (per second),
+    evaluated with the model's right-hand side at every frame, so that a
+    resumed run stops where the uninterrupted one does. The default tube
+    reaches that after about 3400 s (2-D) or 17 000 s (3-D).
+
+    Returns:
+        (final state, info) with the seconds spent compiling and stepping, the
+        number of steps and the final time.
+
+    Raises:
+        RunInterrupted: after SIGINT, at the next frame (every ``interval`` s).
+        UnstableRunError: if the density turns NaN, infinite or negative.
+    """
+    from pde.trackers import SteadyStateTracker
+
+    params = model.params
+    stable = model.stable_time_step()
+    dt = params.time_step_fraction * stable if dt is None else dt
+    t_start, state = (0.0, model.initial_state()) if start is None else start
+    rate = model.make_pde_rhs(state, backend="numpy")
+    steady = SteadyStateTracker(frame_interrupts(params.interval, start), atol=tolerance,
+                                rtol=tolerance, evolution_rate=rate)  # fmt: skip
+    health = HealthTracker(frame_interrupts(params.interval, start), dt=dt, stable_dt=stable,
+                           otherwise=OVERDRAWN)  # fmt: skip
+    return solve_euler(
+        model, state, (t_start, params.t_end), dt, [health, *trackers, steady],
+        params.interval, start, progress,
+    )  # fmt: skip

@@ -1,0 +1,244 @@
+r"""What a vesicle state shows: the flux, the budget, streaming and the apex.
+
+:func:`flux` is J = −D∇ρ + ρv at the cell centres and :func:`balance` the
+budget of a state (inflow, outflow, secretion, delivered, retrieved, content);
+both use the model's faces, so the budget closes to round-off.
+:func:`transport_summary` gives the numbers of the vesicle job. Units: µm, s;
+ρ in vesicles/µm³ (per µm of depth on the Cartesian grid).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pde import CartesianGrid, ScalarField, VectorField
+
+from .model import VesicleTransportPDE
+
+
+def flux(model: VesicleTransportPDE, state: ScalarField) -> VectorField:
+    """Vesicle flux J = −D∇ρ + ρv at the cell centres (vesicles µm⁻² s⁻¹).
+
+    Each component is the mean of the flux densities through the cell's two
+    faces along that axis (boundary faces with their boundary flux).
+    """
+    transport, raster = model.transport, model.raster
+    values = model._domain_values(state)
+    result = np.zeros((2, len(values)))
+    faces = raster.interior
+    density = transport.face_flux(values) / faces.area
+    for cells in (faces.cell, faces.neighbor):
+        np.add.at(result, (faces.axis, cells), density)
+    boundary = (
+        (raster.cut, model.operator.cut_outflow @ values - transport.inflow(values)),
+        (raster.wall, transport.wall_flux(values)),
+    )
+    for faces, outward in boundary:
+        np.add.at(result, (faces.axis, faces.cell), faces.sign * outward / faces.area)
+    # every cell has two faces along each axis (on the axis r = 0 one of zero
+    # area and zero flux), so the mean of the two is half the sum
+    components = [raster.to_grid(component / 2) for component in result]
+    if not isinstance(model.grid, CartesianGrid):  # (r, z, φ) on CylindricalSymGrid
+        components.append(np.zeros(model.grid.shape))
+    return VectorField(model.grid, np.stack(components), label="vesicle flux")
+
+
+def balance(model: VesicleTransportPDE, state: ScalarField) -> dict:
+    """The vesicle budget of `state` (vesicles/s and vesicles; per µm of depth in 2-D).
+
+    Returns:
+        dict with ``inflow`` and ``outflow`` at the shank cut, ``secretion``
+        through the dome (``secretion_clear_zone`` the part that leaves
+        from clear-zone cells), ``delivered`` and ``retrieved`` (flux across the
+        front into and out of the clear zone), ``rate_of_content`` (d/dt
+        of the content, from the operator), ``residual`` (inflow − outflow −
+        secretion − rate_of_content, zero to round-off), ``content`` and
+        ``clear_zone_content`` (vesicles).
+    """
+    transport, raster = model.transport, model.raster
+    values = model._domain_values(state)
+    inflow = float(transport.inflow(values).sum())
+    outflow = float((model.operator.cut_outflow @ values).sum())
+    through_wall = transport.wall_flux(values)
+    secretion = float(through_wall.sum())
+    rate_of_content = float(raster.cell_volume @ transport.rate(values))
+    clear = raster.to_domain(model.regions["clear_zone"])
+    faces = raster.interior
+    crossing = clear[faces.cell] != clear[faces.neighbor]
+    into_clear = transport.face_flux(values) * np.where(clear[faces.neighbor], 1.0, -1.0)
+    into_clear = into_clear[crossing]
+    return {
+        "inflow": inflow,
+        "outflow": outflow,
+        "secretion": secretion,
+        "secretion_clear_zone": float(through_wall[clear[raster.wall.cell]].sum()),
+        "delivered": float(into_clear[into_clear > 0].sum()),
+        "retrieved": float(-into_clear[into_clear < 0].sum()),
+        "rate_of_content": rate_of_content,
+        "residual": inflow - outflow - secretion - rate_of_content,
+        "content": float(raster.cell_volume @ values),
+        "clear_zone_content": float(raster.cell_volume[clear] @ values[clear]),
+    }
+
+
+def pattern_difference(model_a, state_a, model_b, state_b) -> dict:
+    """How much two vesicle patterns on the same grid differ.
+
+    Returns:
+        dict with ``density_l2``, the relative L2 difference of the densities
+        normalised by their domain means, and ``flux_angle``, the ∣J∣-weighted
+        mean angle between the two flux fields (rad).
+    """
+    if model_a.grid != model_b.grid:
+        raise ValueError("the two patterns must live on the same grid")
+    mask = model_a.domain_mask & model_b.domain_mask
+    volume = np.broadcast_to(model_a.grid.cell_volumes, mask.shape)[mask]
+    a, b = state_a.data[mask], state_b.data[mask]
+    a = a / np.average(a, weights=volume)
+    b = b / np.average(b, weights=volume)
+    density_l2 = math.sqrt(np.sum(volume * (a - b) ** 2) / np.sum(volume * a**2))
+    ja = flux(model_a, state_a).data[:, mask]
+    jb = flux(model_b, state_b).data[:, mask]
+    norm_a, norm_b = np.hypot(*ja), np.hypot(*jb)
+    cosine = np.sum(ja * jb, axis=0) / np.maximum(norm_a * norm_b, 1e-300)
+    angle = np.arccos(np.clip(cosine, -1, 1))
+    weight = volume * norm_a
+    return {
+        "density_l2": float(density_l2),
+        "flux_angle": float(np.sum(weight * angle) / np.sum(weight)),
+    }
+
+
+def region_density(model: VesicleTransportPDE, state: ScalarField, region: str) -> float:
+    """Volume-weighted mean density of a region (vesicles/µm³)."""
+    volume = np.broadcast_to(model.grid.cell_volumes, model.grid.shape)
+    mask = model.regions[region]
+    return float(np.average(state.data[mask], weights=volume[mask]))
+
+
+def _shank_section(model) -> int:
+    """Index along the axial axis of the cross-section halfway down the shank."""
+    geometry = model.geometry
+    top = -(geometry.fringe_distance + geometry.front.depth + geometry.band_width)
+    middle = 0.5 * (top - geometry.shank_length)
+    return int(np.argmin(np.abs(model.grid.axes_coords[1] - middle)))
+
+
+def streaming(model, state) -> dict:
+    """The reverse fountain at the shank's mid cross-section.
+
+    Returns:
+        dict with ``cortex_flux`` and ``axis_flux`` (axial flux density at the
+        outermost and the innermost cell, vesicles µm⁻² s⁻¹), ``backward_speed``
+        and ``forward_speed`` (flux-weighted mean vesicle speed ∣J_y∣/ρ where
+        J_y < 0 and > 0, µm/s) and ``corridor_width`` (width of the region
+        with J_y < 0: in 2-D its total width, in 3-D the diameter, µm).
+    """
+    row = _shank_section(model)
+    inside = model.domain_mask[:, row]
+    lateral = model.grid.axes_coords[0][inside]
+    axial_flux = flux(model, state).data[1][inside, row]
+    density = state.data[inside, row]
+    spacing = model.grid.discretization[0]
+    cartesian = isinstance(model.grid, CartesianGrid)
+    weight = np.full(len(lateral), spacing) if cartesian else 2 * np.pi * lateral * spacing
+    backward, forward = axial_flux < 0, axial_flux > 0
+
+    def speed(selection):
+        moved = np.sum(np.abs(axial_flux[selection]) * weight[selection])
+        return float(moved / max(np.sum(density[selection] * weight[selection]), 1e-300))
+
+    if cartesian:
+        width = float(backward.sum() * spacing)
+    else:
+        width = float(2 * (lateral[backward].max() + spacing / 2)) if backward.any() else 0.0
+    order = np.argsort(np.abs(lateral))
+    return {
+        "cortex_flux": float(axial_flux[order[-1]]),
+        "axis_flux": float(axial_flux[order[0]]),
+        "backward_speed": speed(backward),
+        "forward_speed": speed(forward),
+        "corridor_width": width,
+    }
+
+
+def apex_profile(model, state) -> dict:
+    """Density at the extreme apex against the dome's peak, and where the peak lies.
+
+    Returns:
+        dict with ``apex_over_peak`` (ρ in the cell at the pole over the
+        largest ρ in the dome) and ``peak_distance`` (distance of that peak
+        from the axis, µm).
+    """
+    lateral, axial = np.meshgrid(*model.grid.axes_coords, indexing="ij")
+    dome = model.domain_mask & (axial > -model.wall.length)
+    values = np.where(dome, state.data, -np.inf)
+    peak = np.unravel_index(np.argmax(values), values.shape)
+    pole = np.where(dome, np.abs(lateral) + np.abs(axial), np.inf)
+    apex = np.unravel_index(np.argmin(pole), pole.shape)
+    return {
+        "apex_over_peak": float(state.data[apex] / state.data[peak]),
+        "peak_distance": float(abs(lateral[peak])),
+    }
+
+
+def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
+    """The numbers of a steady vesicle pattern (main Fig. 4, SI Fig. 2), with units.
+
+    Args:
+        model, steady: The model and its steady state.
+        normal, arrest: (model, steady state) of normal growth and of the
+            perturbation, for the SI's comparison.
+
+    Returns:
+        (values, units)
+    """
+    params = model.params
+    budget = balance(model, steady)
+    difference = pattern_difference(*normal, *arrest)
+    values = dict(budget)
+    values.update(
+        scenario=model.scenario,
+        delivered_over_secretion=budget["delivered"] / budget["secretion"]
+        if budget["secretion"] > 0 else float("nan"),
+        clear_zone_over_shank=region_density(model, steady, "clear_zone")
+        / region_density(model, steady, "shank"),
+        arrest_density_l2=difference["density_l2"],
+        arrest_flux_angle=difference["flux_angle"],
+        secretion_continuous=model.total_secretion_capacity(),
+        max_volume_fraction=float(steady.data.max() * params.vesicle_volume),
+        clear_zone_volume_fraction=region_density(model, steady, "clear_zone")
+        * params.vesicle_volume,
+        peclet=params.forward_speed * model.wall.radius / params.diffusivity,
+        supply_number=params.inflow_volume_fraction * params.forward_speed
+        / params.mean_fusion_rate,
+        **streaming(model, steady),
+        **apex_profile(model, steady),
+        steady_iterations=model.steady_info["iterations"],
+        steady_residual=model.steady_info["residual"],
+    )  # fmt: skip
+    values["backward_over_forward_speed"] = values["backward_speed"] / max(
+        values["forward_speed"], 1e-300
+    )
+    per = "per µm depth" if isinstance(model.grid, CartesianGrid) else "3-D"
+    rates = ("inflow", "outflow", "secretion", "secretion_clear_zone", "delivered", "retrieved",
+             "rate_of_content", "residual", "secretion_continuous")  # fmt: skip
+    units = dict.fromkeys(rates, f"vesicles/s ({per})")
+    units.update(
+        content=f"vesicles ({per})", clear_zone_content=f"vesicles ({per})",
+        clear_zone_over_shank="mean density ratio",
+        arrest_density_l2="relative L2 of ρ/⟨ρ⟩, normal vs arrest",
+        arrest_flux_angle="rad, |J|-weighted, normal vs arrest",
+        max_volume_fraction="φ = ρ V_ves, largest", clear_zone_volume_fraction="φ, clear-zone mean",
+        peclet="v_f a / D", supply_number="ρ_s V_ves v_f / R̄",
+        cortex_flux="vesicles µm⁻² s⁻¹ (axial, shank mid-section)",
+        axis_flux="vesicles µm⁻² s⁻¹ (axial, shank mid-section)",
+        backward_speed="µm/s (mean |J|/ρ where J backward)",
+        forward_speed="µm/s (mean |J|/ρ where J forward)",
+        corridor_width="µm (where J points backward)",
+        apex_over_peak="ρ at the pole / largest ρ in the dome", peak_distance="µm from the axis",
+        steady_iterations="Newton iterations", steady_residual="‖dρ/dt‖ / ‖Σ|F|/V‖",
+        backward_over_forward_speed="ratio",
+    )  # fmt: skip
+    return values, units

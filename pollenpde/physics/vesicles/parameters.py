@@ -1,0 +1,198 @@
+"""The parameters of the vesicle transport (part 4), as one section ``[vesicles]``."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ...core.parameters import parameter, positive, validate
+from ...numerics.finite_volume import ADVECTION_SCHEMES
+from ..constants import CAPILLARY_LENGTH, MEAN_FUSION_RATE, PACKING_LIMIT, VESICLE_VOLUME
+from ..fringe import ORIENTATIONS
+from ..geometry import GEOMETRIES
+
+#: Scenarios of the SI: normal growth, growth arrest, secretion blocked.
+SCENARIOS = ("normal", "arrest", "no-secretion")
+
+
+SECRETION_LAWS = ("prescribed", "first-order")
+
+
+#: Where the dome secretes: as the wall needs (R(s) of part 1), or mirrored to the shoulder.
+SECRETION_PROFILES = ("wall", "shoulder")
+
+
+#: ρ_s in vesicles/µm³ at which the default 2-D section delivers 10 × its secretion
+#: (pollenpde.runs.observations.calibrate_vesicles at 0.2 µm; φ_s = 0.156).
+CALIBRATED_SUPPLY = 59.94
+
+
+@dataclass(frozen=True)
+class VesicleParameters:
+    """Parameters of the vesicle transport (part 4); see :mod:`pollenpde.core.parameters`.
+
+    All are reconstructed [R] choices unless their source says otherwise
+    (docs/model.md, part 4).
+    """
+
+    diffusivity: float = positive(
+        0.25, "Vesicle diffusivity D", unit="µm²/s", source="[R] choice (range 0.1–0.5)"
+    )
+    forward_speed: float = positive(
+        0.8,
+        "Myosin speed v_f along forward-pointing filaments (cortex)",
+        unit="µm/s",
+        source="[R] choice (range 0.5–1; STICS: 0.1–1 forward)",
+    )
+    backward_speed: float = positive(
+        0.8,
+        "Myosin speed v_b along backward-pointing filaments (axial core)",
+        unit="µm/s",
+        source="[R] choice (STICS: up to about 3 backward; myosin XI: at most 7)",
+    )
+    inflow_density: float = positive(
+        CALIBRATED_SUPPLY,
+        "Density ρ_s of vesicles arriving at the shank cut",
+        unit="vesicles/µm³",
+        source="calibrated: delivered = 10 × secretion in the 2-D section (docs/model.md)",
+    )
+    vesicle_volume: float = positive(
+        VESICLE_VOLUME, "Volume V_ves of one vesicle", unit="µm³", source="SI"
+    )
+    mean_fusion_rate_per_min: float = parameter(
+        MEAN_FUSION_RATE,
+        "Dome average R̄ of the deposition rate",
+        unit="µm/min",
+        source="SI: N_V V_ves / S_A (computed)",
+        low=0.0,
+    )
+    shank_length: float = positive(40.0, "ℓ, tip to shank cut", unit="µm", source="[R] choice")
+    fringe_distance: float = positive(
+        5.0,
+        "d_F, where the front meets the wall behind the tip",
+        unit="µm",
+        source="[R] choice (Lovy-Wheeler et al. 2005: 1–5)",
+    )
+    band_width: float = positive(
+        5.0, "W, vertical width of the fringe band", unit="µm", source="[R] choice"
+    )
+    orientation: str = parameter(
+        "linear",
+        "Filament orientation in the band (a measured Θ̄(x) is given as data)",
+        source="SI eq. 22",
+        choices=ORIENTATIONS,
+    )
+    capillary_length: float = positive(
+        CAPILLARY_LENGTH, "L_c of the front's tail", unit="µm", source="SI"
+    )
+    smoothing: float = positive(
+        0.5,
+        "δ, width of the velocity switch at the front and between band and shank",
+        unit="µm",
+        source="[R] choice: about two cells, fixed in µm so refinement converges",
+    )
+    core_radius: float | None = parameter(
+        None,
+        "Radius of the axial core whose bundles point backward (none: half the tube radius)",
+        unit="µm",
+        source="[R] choice",
+        low=0.0,
+        low_open=True,
+    )
+    shank_smoothing: float = positive(
+        0.5,
+        "δ_s, width of the switch between the axial and the cortical bundle",
+        unit="µm",
+        source="[R] choice",
+    )
+    spacing: float = positive(0.2, "Grid spacing", unit="µm", source="choice")
+    max_volume_fraction: float | None = parameter(
+        PACKING_LIMIT,
+        "Packing limit φ_max of the exclusion flux ρ(1 − ρ V_ves/φ_max) v (none: the linear model)",
+        source="random close packing of hard spheres",
+        low=0.0,
+        low_open=True,
+        high=1.0,
+    )
+    secretion_profile: str = parameter(
+        "wall",
+        "Where the dome secretes: R(s) of the wall, or the same total mirrored to "
+        "peak at the shoulder",
+        source="SI (wall); shoulder: a test of the SI's claim",
+        choices=SECRETION_PROFILES,
+    )
+    secretion: str = parameter(
+        "prescribed",
+        "Secretion law at the dome",
+        source="SI (first-order: [R])",
+        choices=SECRETION_LAWS,
+    )
+    advection: str = parameter(
+        "upwind",
+        "Advective face fluxes",
+        source="choice (exponential: Scharfetter–Gummel)",
+        choices=ADVECTION_SCHEMES,
+    )
+    geometry: str = parameter(
+        "cartesian",
+        "Cartesian 2-D section (per µm of depth) or the axisymmetric tube",
+        source="the paper's 2-D section",
+        choices=GEOMETRIES,
+    )
+    scenario: str = parameter(
+        "normal",
+        "Normal growth, growth arrest (SI Fig. 2) or blocked secretion",
+        source="SI",
+        choices=SCENARIOS,
+    )
+    t_end: float = positive(
+        30000.0,
+        "End of the time run",
+        unit="s",
+        source="choice: the 3-D tube is steady after about 17 000 s",
+    )
+    interval: float = positive(200.0, "Time between stored frames", unit="s", source="choice")
+    time_run: bool = parameter(
+        True,
+        "Step the density in time too (the job's check against the steady solve)",
+        source="choice; sweeps of steady states can turn it off",
+    )
+    time_step_fraction: float = parameter(
+        0.9, "Time step as a fraction of the explicit-Euler stability limit", source="choice",
+        low=0.0, low_open=True, high=1.0,
+    )  # fmt: skip
+
+    def __post_init__(self):
+        validate(self)
+        if self.interval > self.t_end:
+            raise ValueError(
+                f"interval must not exceed t_end = {self.t_end} s, got {self.interval} s"
+            )
+        if self.max_volume_fraction is not None and self.advection != "upwind":
+            raise ValueError(
+                "max_volume_fraction (crowding) needs advection = 'upwind', the exclusion "
+                f"process's face flux; got advection = {self.advection!r}"
+            )
+        if self.inflow_volume_fraction >= (self.max_volume_fraction or math.inf):
+            raise ValueError(
+                f"inflow_density = {self.inflow_density} vesicles/µm³ is a volume fraction "
+                f"{self.inflow_volume_fraction:.3g}, at or above max_volume_fraction = "
+                f"{self.max_volume_fraction}"
+            )
+
+    @property
+    def inflow_volume_fraction(self) -> float:
+        """φ_s = ρ_s V_ves of the supply."""
+        return self.inflow_density * self.vesicle_volume
+
+    @property
+    def capacity(self) -> float:
+        """ρ_max = φ_max / V_ves in vesicles/µm³ (inf for the linear model)."""
+        if self.max_volume_fraction is None:
+            return math.inf
+        return self.max_volume_fraction / self.vesicle_volume
+
+    @property
+    def mean_fusion_rate(self) -> float:
+        """R̄ in µm/s."""
+        return self.mean_fusion_rate_per_min / 60

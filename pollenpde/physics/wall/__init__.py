@@ -1,0 +1,53 @@
+"""Part 1: the shape of the growing cell wall, forward and from a measured outline.
+
+.. autosummary::
+   :nosignatures:
+
+   ~shape.solve_wall_shape
+   ~shape.WallShape
+   ~shape.mean_fusion_rate
+   ~parameters.WallParameters
+   ~outline.shape_from_contour
+   ~outline.MeasuredShape
+   ~outline.synthetic_contour
+   ~equator.fit_equator
+   ~summary.shape_summary
+"""
+
+from .equator import fit_equator
+from .outline import (
+    MeasuredShape,
+    OutlineFit,
+    UnresolvedEquatorWarning,
+    check_contour,
+    shape_from_contour,
+    synthetic_contour,
+)
+from .parameters import WallParameters
+from .shape import (
+    NU_PROFILES,
+    SHAPE_METHODS,
+    WallShape,
+    mean_fusion_rate,
+    nu_profile,
+    solve_wall_shape,
+)
+from .summary import shape_summary
+
+__all__ = [
+    "NU_PROFILES",
+    "SHAPE_METHODS",
+    "MeasuredShape",
+    "OutlineFit",
+    "UnresolvedEquatorWarning",
+    "WallParameters",
+    "WallShape",
+    "check_contour",
+    "fit_equator",
+    "mean_fusion_rate",
+    "nu_profile",
+    "shape_from_contour",
+    "shape_summary",
+    "solve_wall_shape",
+    "synthetic_contour",
+]

@@ -1,0 +1,418 @@
+r"""The inverse problem: the wall shape that a measured meridian outline implies.
+
+:func:`shape_from_contour` smooths the points with symmetric smoothing
+splines, reads φ, κs, κθ and ν = (1 − κs/κθ)/2 off the fit, finds the equator
+(:mod:`~pollenpde.physics.wall.equator`) and returns a :class:`MeasuredShape`
+with the whole fit, the points' scatter, the unresolved end of the dome and an
+uncertainty band of ν. :func:`synthetic_contour` makes outlines of solved
+shapes to test it. Lengths in µm, curvatures in µm⁻¹.
+"""
+
+from __future__ import annotations
+
+import functools
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import integrate, interpolate, spatial
+
+from ...core.checks import check_positive
+from ..constants import NUM_POINTS
+from .equator import fit_equator
+from .shape import WallShape, solve_wall_shape
+
+#: Fewest points a measured outline may have.
+MIN_CONTOUR_POINTS = 20
+
+
+#: Multiples of the points' scatter within which the dome's end counts as
+#: unresolved from the shank (:func:`_unresolved`).
+UNRESOLVED_SCATTER = 2.0
+
+
+#: Unresolved fraction of S above which :func:`shape_from_contour` warns.
+UNRESOLVED_WARNING = 0.1
+
+
+#: Resampled fits that give the uncertainty band of ν.
+NU_BAND_SAMPLES = 20
+
+
+@dataclass(frozen=True)
+class OutlineFit:
+    """The smoothed meridian of a measured outline, from the pole to its end.
+
+    All arrays are sampled densely in the spline's parameter and reach past
+    the equator down the shank.
+
+    Attributes:
+        s: Arc length from the pole (µm).
+        r, z: The smoothed meridian (µm; z = 0 at the pole).
+        phi: Tangent angle φ (rad).
+        kappa_s, kappa_theta: Curvatures (1/µm).
+        nu: ν = (1 − κs/κθ)/2, unclipped.
+        points: The measured points, symmetrised onto one half: (∣r∣, z) in µm
+            relative to the fitted axis and pole, shape (2, n).
+        smoothing: The spline penalty λ of the fit (µm³).
+        scatter: RMS distance of the points from the fitted meridian (µm): the
+            noise of each coordinate.
+        unresolved: Length of the dome's end within twice the scatter of the
+            shank cylinder (µm): S is extrapolated across it, and may be off by
+            about as much (a resolution, not a confidence interval).
+        exponent: The exponent q of the dome's approach to the shank,
+            a − r ∝ (z − z_e)^q, in the window that sets S (:func:`fit_equator`).
+        equator_window: That window's w_max (rad).
+    """
+
+    s: np.ndarray
+    r: np.ndarray
+    z: np.ndarray
+    phi: np.ndarray
+    kappa_s: np.ndarray
+    kappa_theta: np.ndarray
+    nu: np.ndarray
+    points: np.ndarray
+    smoothing: float
+    scatter: float
+    unresolved: float
+    exponent: int
+    equator_window: float
+
+
+class UnresolvedEquatorWarning(UserWarning):
+    """The points leave a large part of the dome's end unresolved from the shank."""
+
+
+@dataclass(frozen=True)
+class MeasuredShape(WallShape):
+    """A :class:`WallShape` fitted to a measured outline (:func:`shape_from_contour`).
+
+    Attributes:
+        outline: The whole smoothed meridian and the points (:class:`OutlineFit`).
+        nu_band: Standard deviation of ν at each ``s`` over fits to the
+            fitted outline plus resampled residuals.
+    """
+
+    outline: OutlineFit
+    nu_band: np.ndarray
+
+    def nu_profile(self, u):
+        """ν(u) on u = s/S for :func:`solve_wall_shape`: in [0, ½], ν(0) = 0, ν(1) = ½.
+
+        The measured ν, with a linear correction that enforces the end
+        conditions, clipped to [0, ½].
+        """
+        u = np.asarray(u, dtype=float)
+        nu = np.interp(u, self.s / self.arc_length, self.nu)
+        nu = nu - (1 - u) * self.nu[0] + u * (0.5 - self.nu[-1])
+        return np.clip(nu, 0.0, 0.5)
+
+    def re_solved(self) -> WallShape:
+        """The forward shape of :meth:`nu_profile` and this radius (the SI's iteration,
+        which evaluates ν once on its grid); solved once per shape."""
+        return self._re_solved
+
+    def re_solved_outline(self) -> np.ndarray:
+        """The meridian of :meth:`re_solved`, then its shank as one straight segment down
+        to the lowest measured point: (r, z) in µm, shape (n, 2)."""
+        shape = self.re_solved()
+        depth = max(0.0, -float(self.outline.points[1].min()) - shape.length)
+        return np.column_stack(
+            [np.append(shape.r, shape.radius), np.append(shape.z, shape.z[-1] - depth)]
+        )
+
+    def residual(self) -> tuple[float, float]:
+        """Re-solve the shape from :meth:`nu_profile` and compare it with the points.
+
+        Returns:
+            (the largest distance of a measured point from the re-solved
+            meridian continued by its shank, in µm; that distance / a),
+            computed once per shape.
+        """
+        return self._residual
+
+    @functools.cached_property
+    def _re_solved(self) -> WallShape:
+        return solve_wall_shape(self.nu_profile, self.radius, method="iteration", num_points=2001)
+
+    @functools.cached_property
+    def _residual(self) -> tuple[float, float]:
+        distance = _distances(self.outline.points.T, self.re_solved_outline()).max()
+        return float(distance), float(distance / self.radius)
+
+
+def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape:
+    r"""The wall shape that a measured meridian outline implies.
+
+    The outline is smoothed by a pair of cubic smoothing splines r(t), z(t)
+    in its chord length t (scipy's ``make_smoothing_spline``), fitted to the
+    points and their mirror images so that r is odd and z even in t: the
+    flanks are symmetrised about the fitted axis. From the fit,
+
+    .. math::
+        \varphi = \operatorname{atan2}(-z', r'), \quad
+        \kappa_s = \frac{d\varphi}{ds}, \quad
+        \kappa_\theta = \frac{\sin\varphi}{r}, \quad
+        \nu = \frac{1}{2}\left(1 - \frac{\kappa_s}{\kappa_\theta}\right).
+
+    The equator s = S is where the shank begins. Near it the dome falls
+    short of the shank cylinder as a − r = c (z − z_e)^q, q = 3 or 4; that
+    law is fitted to the points themselves in nested windows, the window
+    chosen by the intersection of confidence intervals (:func:`fit_equator`),
+    and S is the fit's arc length at the height z_e.
+
+    S is ill-conditioned: a stretch of dome lies within the points' scatter
+    of the cylinder (``outline.unresolved``), and S is extrapolated across
+    it. Above a tenth of S this warns.
+
+    Args:
+        r: Distances from the growth axis in µm, ordered along the outline:
+            signed (negative on one flank) for a whole outline, or ≥ 0 for
+            one half from the pole.
+        z: Positions along the growth axis in µm, increasing towards the apex.
+        smoothing: The spline penalty λ in µm³, or None to set it from the
+            points' scatter: the scatter σ² is the five-fold cross-validated
+            error of the fit, and λ the largest one whose residual stays
+            within it (the discrepancy principle; cross-validation alone
+            under-smooths the curvatures).
+
+    Returns:
+        The :class:`MeasuredShape` from the pole to the equator (:data:`NUM_POINTS`
+        points), with the whole fit in ``outline``.
+
+    Raises:
+        ValueError: for too few or non-finite points, an outline without a
+            pole (it does not cross or reach the axis near its top), a
+            shank that never becomes straight, or too few points where the
+            dome turns into it.
+
+    Warns:
+        UnresolvedEquatorWarning: if more than :data:`UNRESOLVED_WARNING` of
+            S is unresolved from the shank.
+    """
+    t, r, z = _chord_parameter(*_checked_outline(r, z))
+    if smoothing is None:
+        smoothing = _smoothing_from_scatter(t, (r, z))
+    else:
+        smoothing = check_positive("smoothing", smoothing)
+    fit = _symmetric_fit(t, r, z, smoothing)
+    points = np.stack([np.abs(r), z - fit["z0"]])
+    equator, exponent, window = fit_equator(fit, points)
+    scatter = _scatter(points, fit)
+    unresolved = _unresolved(fit, equator, scatter)
+    if unresolved > UNRESOLVED_WARNING * equator:
+        warnings.warn(
+            f"the outline leaves the last {unresolved:.3g} µm of the dome "
+            f"({unresolved / equator:.0%} of S = {equator:.3g} µm) within "
+            f"{UNRESOLVED_SCATTER:g}× its scatter ({scatter:.2g} µm) of the shank: S is "
+            f"extrapolated across it, and S, the dome area and ν(u) on u = s/S may be off "
+            f"by about as much",
+            UnresolvedEquatorWarning, stacklevel=2,
+        )  # fmt: skip
+    s = np.linspace(0.0, equator, NUM_POINTS)
+    dome = {
+        name: np.interp(s, fit["s"], fit[name])
+        for name in ("phi", "r", "z", "kappa_s", "kappa_theta", "nu")
+    }
+    outline = OutlineFit(
+        fit["s"], fit["r"], fit["z"], fit["phi"], fit["kappa_s"], fit["kappa_theta"],
+        fit["nu"], points, float(smoothing), scatter, unresolved, exponent, window,
+    )  # fmt: skip
+    return MeasuredShape(
+        s=s, phi=dome["phi"], r=dome["r"], z=dome["z"], kappa_s=dome["kappa_s"],
+        kappa_theta=dome["kappa_theta"], nu=dome["nu"], iterations=0,
+        solver_residual=0.0, outline=outline,
+        nu_band=_nu_band(t, r, z, fit, smoothing, s),
+    )  # fmt: skip
+
+
+def check_contour(r, z) -> None:
+    """Raise ValueError for an outline that :func:`shape_from_contour` cannot take
+    (too few or non-finite points, no pole); the shank is checked by the fit."""
+    _chord_parameter(*_checked_outline(r, z))
+
+
+def _checked_outline(r, z):
+    """Finite 1-D arrays of equal length with enough points, the axis at r = 0."""
+    r, z = np.asarray(r, dtype=float), np.asarray(z, dtype=float)
+    if r.ndim != 1 or r.shape != z.shape:
+        raise ValueError(f"r and z must be 1-D of equal length, got shapes {r.shape}, {z.shape}")
+    if len(r) < MIN_CONTOUR_POINTS:
+        raise ValueError(f"an outline needs at least {MIN_CONTOUR_POINTS} points, got {len(r)}")
+    if not (np.all(np.isfinite(r)) and np.all(np.isfinite(z))):
+        raise ValueError("the outline has non-finite values (NaN or inf)")
+    width = np.abs(r).max()
+    if r.min() < -0.25 * width:  # a whole outline: centre it between its shank flanks
+        low = z < z.min() + 0.2 * (z.max() - z.min())
+        if not (np.any(low & (r > 0)) and np.any(low & (r < 0))):
+            raise ValueError("the outline has no pole: its two flanks do not both reach the shank")
+        r = r - 0.5 * (r[low & (r > 0)].mean() + r[low & (r < 0)].mean())
+    elif r.min() < 0:
+        raise ValueError("a half outline needs r ≥ 0 (or give the whole outline, signed)")
+    return r, z
+
+
+def _chord_parameter(r, z):
+    """(t, r, z): t the chord length along the outline, 0 at the pole, increasing down
+    the positive flank, with the points sorted by t."""
+    chord = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(r), np.diff(z)))])
+    top = int(np.argmax(z))
+    sign = np.sign(r)
+    on_axis = np.nonzero((r[1:-1] == 0) & (sign[:-2] * sign[2:] < 0))[0] + 1
+    crossings = np.union1d(np.nonzero(sign[:-1] * sign[1:] < 0)[0], on_axis)
+    if len(crossings):  # a whole outline: the pole is where it crosses the axis
+        k = crossings[np.argmin(np.abs(crossings - top))]
+        pole = chord[k] + r[k] / (r[k] - r[k + 1]) * (chord[k + 1] - chord[k])
+        t = (chord - pole) * np.sign(r[k + 1])
+    else:  # one half: it must start (or end) near the axis, at the top
+        if r.min() > 0.1 * r.max() or abs(z[np.argmin(r)] - z.max()) > 0.1 * np.ptp(z):
+            raise ValueError("the outline has no pole: it neither crosses nor reaches the axis")
+        if r[0] > r[-1]:
+            r, z, chord = r[::-1], z[::-1], chord[-1] - chord[::-1]
+        t = chord + r[0]
+    order = np.argsort(t, kind="stable")
+    return t[order], r[order], z[order]
+
+
+def _smoothing_from_scatter(t, coordinates, folds=5) -> float:
+    """λ by the discrepancy principle, with the scatter from cross-validation."""
+    span = t.max() - t.min()
+    grid = span**3 * 10.0 ** np.linspace(-13, 1, 29)  # half-decade steps
+    index = np.arange(len(t))
+
+    def cross_validated(lam):
+        error = 0.0
+        for fold in range(folds):
+            test = index % folds == fold
+            for values in coordinates:
+                spline = interpolate.make_smoothing_spline(t[~test], values[~test], lam=lam)
+                error += float(np.sum((spline(t[test]) - values[test]) ** 2))
+        return error
+
+    errors = [cross_validated(lam) for lam in grid]
+    best = int(np.argmin(errors))
+    allowed = errors[best]  # ≈ the scatter summed over the points and coordinates
+    chosen = grid[best]
+    for lam in grid[best + 1 :]:
+        residual = sum(
+            float(np.sum((interpolate.make_smoothing_spline(t, v, lam=lam)(t) - v) ** 2))
+            for v in coordinates
+        )
+        if residual > allowed:
+            break
+        chosen = lam
+    return float(chosen)
+
+
+def _symmetric_fit(t, r, z, smoothing, count=4001) -> dict:
+    """Smoothing splines of the points and their mirror images, r odd and z even in t.
+
+    Returns:
+        Arrays t (the chord parameter), s, r, z, phi, kappa_s, kappa_theta, nu
+        from the pole (t = 0) to the end of the outline, and z0, the pole's
+        height in the data.
+    """
+    mirrored = np.concatenate([-t[::-1], t])
+    order = np.argsort(mirrored, kind="stable")
+    keep = np.concatenate([[True], np.diff(mirrored[order]) > 1e-9 * np.ptp(t)])
+    index = order[keep]
+    radial = np.concatenate([-r[::-1], r])[index]
+    axial = np.concatenate([z[::-1], z])[index]
+    # each point counts twice, so twice the penalty keeps λ's balance with the data
+    spline_r = interpolate.make_smoothing_spline(mirrored[index], radial, lam=2 * smoothing)
+    spline_z = interpolate.make_smoothing_spline(mirrored[index], axial, lam=2 * smoothing)
+    tt = np.linspace(0.0, np.abs(t).max(), count)
+
+    def parity(spline, der, sign):
+        return 0.5 * (spline(tt, der) + sign * (-1) ** der * spline(-tt, der))
+
+    x, x1, x2 = (parity(spline_r, der, -1) for der in (0, 1, 2))
+    y, y1, y2 = (parity(spline_z, der, 1) for der in (0, 1, 2))
+    speed = np.hypot(x1, y1)
+    s = integrate.cumulative_trapezoid(speed, tt, initial=0.0)
+    phi = np.arctan2(-y1, x1)
+    kappa_s = (y1 * x2 - x1 * y2) / speed**3
+    kappa_theta = np.empty_like(s)
+    kappa_theta[1:] = np.sin(phi[1:]) / x[1:]
+    kappa_theta[0] = kappa_s[0]
+    nu = 0.5 * (1 - kappa_s / kappa_theta)
+    return dict(t=tt, s=s, r=x, z=y - y[0], phi=phi, kappa_s=kappa_s,
+                kappa_theta=kappa_theta, nu=nu, z0=float(y[0]))  # fmt: skip
+
+
+def _unresolved(fit, equator, scatter) -> float:
+    """Length (µm) of the dome's end that the fit keeps within twice the points' scatter
+    of the shank cylinder r = a: the points cannot tell it from shank."""
+    s, r = fit["s"], fit["r"]
+    deficit = np.interp(equator, s, r) - r
+    resolved = np.nonzero((s < equator) & (deficit > UNRESOLVED_SCATTER * scatter))[0]
+    return float(equator - (s[resolved[-1]] if len(resolved) else 0.0))
+
+
+def _fitted_points(t, fit) -> tuple[np.ndarray, np.ndarray]:
+    """The fit (r, z) at the points' chord parameters t, in the data's frame (µm)."""
+    along = np.abs(t)
+    return (
+        np.sign(t) * np.interp(along, fit["t"], fit["r"]),
+        np.interp(along, fit["t"], fit["z"]) + fit["z0"],
+    )
+
+
+def _scatter(points, fit) -> float:
+    """RMS distance of the points (∣r∣, z − z0), shape (2, n), from the fitted meridian
+    (µm): the noise σ of each coordinate, since isotropic noise has σ along the normal too."""
+    distance = _distances(points.T, np.stack([fit["r"], fit["z"]], 1))
+    return float(np.sqrt(np.mean(distance**2)))
+
+
+def _distances(points, curve) -> np.ndarray:
+    """Distance of each point from the polyline through `curve` (both shape (n, 2), µm)."""
+    nearest = spatial.cKDTree(curve).query(points)[1]
+    best = np.full(len(points), np.inf)
+    for start in (np.maximum(nearest - 1, 0), np.minimum(nearest, len(curve) - 2)):
+        a, b = curve[start], curve[start + 1]
+        along = np.clip(np.sum((points - a) * (b - a), 1) / np.sum((b - a) ** 2, 1), 0, 1)
+        best = np.minimum(best, np.linalg.norm(points - a - along[:, None] * (b - a), axis=1))
+    return best
+
+
+def _nu_band(t, r, z, fit, smoothing, s, samples=NU_BAND_SAMPLES) -> np.ndarray:
+    """Standard deviation of ν(s) over fits to the fit plus resampled residuals."""
+    rng = np.random.default_rng(0)  # the band is part of the result: reproducible
+    smooth_r, smooth_z = _fitted_points(t, fit)
+    residual_r, residual_z = r - smooth_r, z - smooth_z
+    values = []
+    for _ in range(samples):
+        pick = rng.integers(0, len(t), (2, len(t)))
+        sample = _symmetric_fit(
+            t, smooth_r + residual_r[pick[0]], smooth_z + residual_z[pick[1]], smoothing
+        )
+        values.append(np.interp(s, sample["s"], sample["nu"]))
+    return np.std(values, axis=0)
+
+
+def synthetic_contour(nu="sine", radius: float | None = None, *, num_points: int = 100,
+                      noise: float = 0.0, shank: float = 1.0, rng=None):  # fmt: skip
+    """A whole outline of a solved shape, as a micrograph would give it.
+
+    The meridian of :func:`solve_wall_shape` continued by `shank` × a of
+    straight shank, on both flanks (r < 0 on one), sampled at `num_points`
+    points equidistant in arc length, with Gaussian noise of `noise` × a (µm)
+    on each coordinate.
+
+    Returns:
+        (r, z, the solved :class:`WallShape`)
+    """
+    shape = solve_wall_shape(nu, radius)
+    a = shape.radius
+    arc = np.linspace(-(shape.arc_length + shank * a), shape.arc_length + shank * a, num_points)
+    beyond = np.maximum(np.abs(arc) - shape.arc_length, 0.0)
+    along = np.minimum(np.abs(arc), shape.arc_length)
+    r = np.sign(arc) * np.interp(along, shape.s, shape.r)
+    z = np.interp(along, shape.s, shape.z) - beyond
+    if noise:
+        rng = np.random.default_rng() if rng is None else rng
+        r = r + rng.normal(0.0, noise * a, num_points)
+        z = z + rng.normal(0.0, noise * a, num_points)
+    return r, z, shape

@@ -1,0 +1,180 @@
+"""The reproduction report: each computed number beside the value the SI states.
+
+:func:`write_report` turns the summary of ``pollenpde reproduce`` into
+``report.md``; every number in it is taken from the summary, printed with
+six significant digits.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from ..physics.constants import (
+    APEX_AREA,
+    PACKING_LIMIT,
+    PRINTED_FUSION_RATE,
+    SI_FRINGE_STEPS,
+    SI_SURFACE_TENSION,
+)
+from ..runs.results import claim_settings, value_label
+
+
+def number(value) -> str:
+    """A number as the report prints it (six significant digits)."""
+    return f"{value:.6g}"
+
+
+def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
+    """Rows (quantity, computed, SI value, difference, what it means) of the report."""
+    wall, fringe = summary["wall"], summary["fringe"]
+    actin, ves = summary["actin"], summary["vesicles"]
+    slope = actin["slope_over_pi_per_length"]
+    branch = -1 if slope < 0 else 1
+
+    def relative(computed, stated):
+        return f"{100 * (computed / stated - 1):+.1f} %"
+
+    return [
+        ("mean fusion rate R̄ (µm/min)", wall["mean_fusion_rate"], f"{PRINTED_FUSION_RATE:g}",
+         relative(wall["mean_fusion_rate"], PRINTED_FUSION_RATE),
+         "N_V V_ves / S_A with the SI's own numbers; the SI prints a value 1 % lower."),
+        ("dome area (µm²)", wall["dome_area"], f"{APEX_AREA:g}",
+         relative(wall["dome_area"], APEX_AREA),
+         "The default ν profile and tube radius are chosen to give the SI's apex area."),
+        ("surface tension (J/m²)", fringe["surface_tension"], f"≈ {SI_SURFACE_TENSION:g}",
+         relative(fringe["surface_tension"], SI_SURFACE_TENSION),
+         "L_c G k_B T with the SI's numbers; the SI quotes only the order of magnitude."),
+        ("fringe time t_i (Δt)", actin["fringe_step"], f"{SI_FRINGE_STEPS}",
+         relative(actin["fringe_step"], SI_FRINGE_STEPS),
+         "Our t_i is the steepest rise of ∫∫N after the binding transient; the SI read it "
+         "off its Fig. 1C. It depends on L, ξ̄ and the grid, which the SI does not give."),
+        ("eq. 22 slope × L/π", slope, f"{branch} ({'eq. 22' if branch < 0 else 'mirror'})",
+         f"{slope - branch:+.3g}",
+         f"The line fitted to Θ̄(x) at t_i has the slope {slope:.2f} π/L (eq. 22: −π/L, "
+         f"its mirror: +π/L); the run chose the "
+         f"{'branch of eq. 22' if branch < 0 else 'mirror branch'}."),
+        ("eq. 22 fit R²", actin["r_squared"], "(fitted)", "–",
+         f"A line explains {100 * actin['r_squared']:.0f} % of the variance of Θ̄(x); "
+         f"a sigmoid explains {100 * actin['sigmoid_r_squared']:.1f} %."),
+        ("eq. 22 fit R², weighted by ∫N dΘ", actin["weighted_r_squared"], "(fitted)", "–",
+         f"The same line fit with each x weighted by its network density (slope "
+         f"{actin['weighted_slope_over_pi_per_length']:.2f} π/L): positions that hold "
+         f"almost no network count for little."),
+        ("eq. 22 intercept (rad)", actin["intercept"], f"{-math.pi / 2:.4f}",
+         f"{actin['intercept'] + math.pi / 2:+.3g}",
+         "Θ̄ at the axis: barbed ends backward, as the SI's initial bundle."),
+        ("growth arrest: flux angle (rad)", ves["arrest_flux_angle"],
+         "not significantly different", "–",
+         "‖J‖-weighted mean angle between the flux of normal growth and of growth arrest "
+         f"({math.degrees(ves['arrest_flux_angle']):.1f}°)."),
+        ("growth arrest: density L2", ves["arrest_density_l2"],
+         "not significantly different", "–",
+         "Relative L2 difference of the normalised densities of normal growth and "
+         "growth arrest (without secretion the clear zone fills)."),
+        ("delivered flux / secretion", ves["delivered_over_secretion"], "≫ 1 (qualitative)",
+         "–",
+         "Vesicles delivered across the front per vesicle secreted by the dome; "
+         + ("above 1, so the streaming, not the secretion, sets the flux pattern, as the SI "
+            "argues." if ves["delivered_over_secretion"] > 1 else "not above 1, against the SI.")),
+        ("largest vesicle volume fraction φ", ves["max_volume_fraction"],
+         f"≤ {PACKING_LIMIT} (packing)", "–",
+         "ρ V_ves at its largest; the exclusion flux keeps it below random close packing."),
+        ("clear-zone mean volume fraction φ", ves["clear_zone_volume_fraction"], "–", "–",
+         "Volume-weighted mean of ρ V_ves in the clear zone."),
+    ]  # fmt: skip
+
+
+def claims_lines(claims: dict) -> list[str]:
+    """The SI's statements about the actin run as a table, computed (runs.observations)."""
+    held = sum(row["holds"] for row in claims.values())
+    lines = [
+        "## The SI's statements about the actin run",
+        "",
+        f"{held} of {len(claims)} hold in this run (thresholds: docs/model.md, part 2).",
+        "",
+        "| statement | value | target | holds |",
+        "|---|---|---|---|",
+    ]
+    for name, row in claims.items():
+        verdict = "yes" if row["holds"] else "**no**"
+        lines.append(f"| {name} | {number(row['value'])} | {row['target']} | {verdict} |")
+    return lines
+
+
+def claims_table(
+    rows: list[dict], by=("actin.length", "actin.num_x", "actin.noise_mean")
+) -> list[str]:
+    """An actin claims sweep (results.csv rows) as a table: one line per setting.
+
+    Each line gives the setting (:func:`~pollenpde.runs.results.claim_settings` of
+    `by`), its points, the claims held (mean and range), and the claims that
+    hold at every one of its points.
+    """
+
+    header = " | ".join(key.partition(".")[2] for key in by)
+    lines = [f"| {header} | points | claims held (mean, range) | holding at every point |",
+             "|" + "---|" * (len(by) + 3)]  # fmt: skip
+    for setting, held, always in claim_settings(rows, by)[1]:
+        values = " | ".join(value_label(value) for value in setting)
+        lines.append(
+            f"| {values} | {len(held)} | {sum(held) / len(held):.1f} ({min(held)}–{max(held)}) "
+            f"| {'; '.join(always) or '–'} |"
+        )
+    return lines
+
+
+def scorecard_lines(observations: dict) -> list[str]:
+    """The observations scorecard as a table: each claim in each geometry, computed."""
+    geometries = list(observations)
+    claims = list(dict.fromkeys(claim for rows in observations.values() for claim in rows))
+    held = {name: sum(row["holds"] for row in rows.values()) for name, rows in observations.items()}
+    lines = [
+        "## Observations scorecard",
+        "",
+        "Each row is computed from steady states of the vesicle model "
+        "(pollenpde.runs.observations); "
+        + "; ".join(
+            f"{name}: {held[name]} of {len(observations[name])} hold" for name in geometries
+        )
+        + ".",
+        "",
+        "| claim | target | " + " | ".join(f"{name} | holds" for name in geometries) + " |",
+        "|---|---|" + "---|---|" * len(geometries),
+    ]
+    for claim in claims:
+        target = next(rows[claim]["target"] for rows in observations.values() if claim in rows)
+        cells = []
+        for name in geometries:
+            row = observations[name].get(claim)
+            cells += (
+                ["–", "–"]
+                if row is None
+                else [number(row["value"]), "yes" if row["holds"] else "**no**"]
+            )
+        lines.append(f"| {claim} | {target} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
+    """Write ``report.md``: the comparison table and the figures."""
+    rows = comparisons(summary)
+    lines = [
+        "# pollenpde: reproduction of Kroeger et al. (Biophys. J. 2009)",
+        "",
+        f"Fringe orientation used downstream: {summary['orientation_source']}.",
+        "",
+        *scorecard_lines(summary["observations"]),
+        "",
+        *claims_lines(summary["actin"]["claims"]),
+        "",
+        "## Computed numbers against the SI",
+        "",
+        "| quantity | computed | SI | difference | meaning |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [f"| {q} | {number(c)} | {si} | {d} | {m} |" for q, c, si, d, m in rows]
+    lines += ["", "## Figures", ""]
+    lines += [f"![{name}]({name})" for name in figures if name.endswith(".png")]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path

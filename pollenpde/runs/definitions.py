@@ -1,0 +1,252 @@
+"""Run definitions: one frozen object per job holds everything that determines its result.
+
+A run definition has one field per configuration section that the job reads
+(the parameter classes of the physics modules) and, where a job takes one, a
+measured orientation profile as data. Its :meth:`~RunDefinition.to_dict` is
+canonical: it round-trips through TOML (:func:`~pollenpde.runs.config.load_config`)
+and through a storage file's info, and its :meth:`~RunDefinition.fingerprint`
+is a hash of it. The command line, sweeps, storage, resume, replay and the
+report all build and compare these objects, so two runs with equal
+fingerprints compute the same thing.
+
+=========== =============================================== =====================
+job         sections                                         data
+=========== =============================================== =====================
+wall        ``[wall]``
+fringe      ``[fringe]``                                     measured Θ(x)
+actin       ``[actin]`` (its time settings included)
+vesicles    ``[wall]``, ``[vesicles]`` (geometry, scenario,  measured Θ(x)
+            time settings included)
+reproduce   all five sections
+=========== =============================================== =====================
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import typing
+from typing import ClassVar
+
+from ..core.version import VERSION
+from ..physics.actin import ActinParameters
+from ..physics.fringe import FringeParameters, fringe_front
+from ..physics.geometry import TubeGeometry, grid_shape
+from ..physics.vesicles import VesicleParameters, build_vesicle_model
+from ..physics.wall import WallParameters, shape_from_contour
+from .config import SECTIONS, ReproduceParameters
+from .measured import MeasuredContour, MeasuredOrientation, measured_orientation
+from .observations import ActinClaimTargets
+
+
+class RunDefinition:
+    """Everything that determines a job's result (base of the job definitions)."""
+
+    #: The job's name in the registry (:data:`pollenpde.app.jobs.JOBS`).
+    job: ClassVar[str]
+
+    @classmethod
+    def sections(cls) -> list[str]:
+        """The configuration sections this job reads."""
+        return [field.name for field in dataclasses.fields(cls) if field.name in SECTIONS]  # type: ignore[arg-type]
+
+    @classmethod
+    def from_config(cls, config):
+        """The definition of this job from a :class:`~pollenpde.runs.config.Config`."""
+        return cls(**{name: getattr(config, name) for name in cls.sections()})
+
+    def to_dict(self) -> dict:
+        """The canonical dict: the job, every section's values and any data."""
+        result: dict = {"job": self.job}
+        for field in dataclasses.fields(self):  # type: ignore[arg-type]
+            value = getattr(self, field.name)
+            result[field.name] = None if value is None else dataclasses.asdict(value)
+        return json.loads(json.dumps(result))  # tuples become lists, as in TOML and JSON
+
+    @classmethod
+    def from_dict(cls, data: dict):
+        """Rebuild a definition from :meth:`to_dict` (or a storage file's info)."""
+        if data.get("job") != cls.job:
+            raise ValueError(
+                f"a {cls.job} definition needs job = {cls.job!r}, got {data.get('job')!r}"
+            )
+        hints = typing.get_type_hints(cls)
+        values = {}
+        for field in dataclasses.fields(cls):  # type: ignore[arg-type]
+            value = data.get(field.name)
+            kind = [k for k in typing.get_args(hints[field.name]) if k is not type(None)]
+            values[field.name] = (
+                None if value is None else (kind or [hints[field.name]])[0](**value)
+            )
+        return cls(**values)
+
+    def fingerprint(self) -> str:
+        """A stable hash of :meth:`to_dict` and the package version (16 hex digits)."""
+
+        text = json.dumps([VERSION, self.to_dict()], sort_keys=True, ensure_ascii=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def differences(self, other: RunDefinition) -> list[str]:
+        """The keys in which two definitions differ, as ``section.key: this → other``."""
+        return _differences(self.to_dict(), other.to_dict())
+
+
+def _differences(a: dict, b: dict, prefix: str = "") -> list[str]:
+    found = []
+    for key in dict.fromkeys([*a, *b]):
+        left, right = a.get(key), b.get(key)
+        if isinstance(left, dict) and isinstance(right, dict):
+            found += _differences(left, right, f"{prefix}{key}.")
+        elif left != right:
+            found.append(f"{prefix}{key}: {_short(left)} → {_short(right)}")
+    return found
+
+
+def _short(value) -> str:
+    text = json.dumps(value, ensure_ascii=False)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+@dataclasses.dataclass(frozen=True)
+class WallRun(RunDefinition):
+    """The wall job: the shape of the dome (part 1)."""
+
+    job: ClassVar[str] = "wall"
+    wall: WallParameters = WallParameters()
+    contour: MeasuredContour | None = None
+
+    def make_shape(self):
+        """The dome: fitted to the measured contour if there is one, else solved."""
+        if self.contour is None:
+            return self.wall.make_shape()
+        return shape_from_contour(self.contour.r, self.contour.z)
+
+
+@dataclasses.dataclass(frozen=True)
+class FringeRun(RunDefinition):
+    """The fringe job: the front and its tail (part 3), from a named or measured Θ(x)."""
+
+    job: ClassVar[str] = "fringe"
+    fringe: FringeParameters = FringeParameters()
+    orientation: MeasuredOrientation | None = None
+
+    def make_front(self, orientation=None):
+        """The front of the measured profile, the named one, or `orientation` if given."""
+        params = self.fringe
+        if orientation is None:
+            orientation = params.orientation if self.orientation is None else self.orientation
+        return fringe_front(
+            orientation, params.length, speed_ratio=params.speed_ratio,
+            capillary_length=params.capillary_length, num_points=params.num_points,
+            sigmoid_width=params.sigmoid_width,
+        )  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True)
+class ActinRun(RunDefinition):
+    """The actin job: a time run of SI eq. 18 (part 2)."""
+
+    job: ClassVar[str] = "actin"
+    actin: ActinParameters = ActinParameters()
+    actin_claims: ActinClaimTargets = ActinClaimTargets()
+
+
+@dataclasses.dataclass(frozen=True)
+class VesicleRun(RunDefinition):
+    """The vesicle job: transport in the tube (part 4), with the wall it lives in."""
+
+    job: ClassVar[str] = "vesicles"
+    wall: WallParameters = WallParameters()
+    vesicles: VesicleParameters = VesicleParameters()
+    orientation: MeasuredOrientation | None = None
+
+    def __post_init__(self):
+        # refuse a grid that is too coarse or too large before anything is computed
+        try:
+            grid_shape(
+                self.vesicles.geometry, self.wall.radius, self.vesicles.shank_length,
+                self.vesicles.spacing,
+            )  # fmt: skip
+        except ValueError as err:
+            raise ValueError(f"[vesicles] {err}") from err
+
+    def make_model(self, scenario: str | None = None):
+        """The :class:`~pollenpde.physics.vesicles.VesicleTransportPDE` (of `scenario` if given)."""
+        params = self.vesicles
+        if scenario is not None:
+            params = dataclasses.replace(params, scenario=scenario)
+        return build_vesicle_model(params, wall=self.wall.make_shape(), profile=self.orientation)
+
+    def comparison_scenario(self) -> str:
+        """The scenario the SI compares this run with: arrest for normal growth, else normal."""
+        return "arrest" if self.vesicles.scenario == "normal" else "normal"
+
+
+@dataclasses.dataclass(frozen=True)
+class ReproduceRun(RunDefinition):
+    """The whole model: wall → actin → fringe → vesicles."""
+
+    job: ClassVar[str] = "reproduce"
+    wall: WallParameters = WallParameters()
+    fringe: FringeParameters = FringeParameters()
+    actin: ActinParameters = ActinParameters()
+    vesicles: VesicleParameters = VesicleParameters()
+    reproduce: ReproduceParameters = ReproduceParameters()
+    actin_claims: ActinClaimTargets = ActinClaimTargets()
+
+    def __post_init__(self):
+        VesicleRun(self.wall, self.vesicles)  # checks the vesicle grid before anything runs
+
+    def parts(self, actin_profile=None) -> dict[str, RunDefinition]:
+        """The definitions of the four parts; the actin profile (x, L, Θ̄) feeds parts 3 and 4.
+
+        The profile is used only with ``reproduce.actin_orientation``; it is
+        then scaled onto each part's half-width and put on the cone's branch
+        (:func:`measured_orientation`).
+        """
+        front = vesicle = None
+        if self.reproduce.actin_orientation and actin_profile is not None:
+            x, length, theta = actin_profile
+            front = measured_orientation(x, length, theta, self.fringe.length)
+            half_width = TubeGeometry.fringe_half_width(
+                self.wall.make_shape(), self.vesicles.fringe_distance
+            )
+            vesicle = measured_orientation(x, length, theta, half_width)
+        return {
+            "wall": WallRun(self.wall),
+            "actin": ActinRun(self.actin, self.actin_claims),
+            "fringe": FringeRun(self.fringe, front),
+            "vesicles": VesicleRun(self.wall, self.vesicles, vesicle),
+        }
+
+
+def scorecard_runs(run: VesicleRun, reproduce: ReproduceParameters) -> dict[str, VesicleRun]:
+    """The 2-D section and the 3-D tube that the observations scorecard holds up.
+
+    The section keeps the vesicle parameters; the tube takes the calibrated
+    supply and backward speed of `reproduce`.
+    """
+    section = dataclasses.replace(run.vesicles, geometry="cartesian")
+    tube = dataclasses.replace(
+        run.vesicles, geometry="axisymmetric", inflow_density=reproduce.tube_inflow_density,
+        backward_speed=reproduce.tube_backward_speed,
+    )  # fmt: skip
+    return {
+        "2-D section": dataclasses.replace(run, vesicles=section),
+        "3-D tube": dataclasses.replace(run, vesicles=tube),
+    }
+
+
+#: The run definition of each job, by name.
+DEFINITIONS: dict[str, type[RunDefinition]] = {
+    cls.job: cls for cls in (WallRun, FringeRun, ActinRun, VesicleRun, ReproduceRun)
+}
+
+
+def definition_from_dict(data: dict) -> RunDefinition:
+    """Rebuild any job's definition from its :meth:`~RunDefinition.to_dict`."""
+    job = data.get("job")
+    if job not in DEFINITIONS:
+        raise ValueError(f"no run definition of job {job!r}")
+    return DEFINITIONS[job].from_dict(data)

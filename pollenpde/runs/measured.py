@@ -1,0 +1,118 @@
+"""Measured data that a run definition holds: an orientation profile and an outline.
+
+Both are frozen and hold tuples, so they are part of a definition's canonical
+dict and fingerprint; :meth:`MeasuredContour.read` reads an outline's CSV file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+from ..physics.fringe import cone_branch
+from ..physics.wall import check_contour
+
+
+@dataclasses.dataclass(frozen=True)
+class MeasuredOrientation:
+    """An orientation profile Θ(d) given as data, interpolated linearly.
+
+    Attributes:
+        distance: Distances d from the tube axis in µm, increasing.
+        angle: Θ in rad at those distances (held constant beyond the ends).
+        source: Where the profile comes from (e.g. ``"actin run"``).
+    """
+
+    distance: tuple[float, ...]
+    angle: tuple[float, ...]
+    source: str = "measured"
+
+    def __post_init__(self):
+        distance, angle = np.asarray(self.distance, float), np.asarray(self.angle, float)
+        if distance.ndim != 1 or distance.shape != angle.shape or distance.size < 2:
+            raise ValueError("a measured orientation needs ≥ 2 distances with one angle each")
+        if not (np.all(np.isfinite(distance)) and np.all(np.isfinite(angle))):
+            raise ValueError("a measured orientation must be finite")
+        if np.any(np.diff(distance) <= 0):
+            raise ValueError("the distances of a measured orientation must increase")
+        object.__setattr__(self, "distance", tuple(float(d) for d in distance))
+        object.__setattr__(self, "angle", tuple(float(a) for a in angle))
+
+    def __call__(self, distance):
+        """Θ in rad at distance ∣d∣ from the axis (µm)."""
+        return np.interp(np.abs(distance), self.distance, self.angle)
+
+
+@dataclasses.dataclass(frozen=True)
+class MeasuredContour:
+    """A measured meridian outline (µm), the input of
+    :func:`~pollenpde.physics.wall.shape_from_contour`.
+
+    Attributes:
+        r: Distances from the growth axis, signed for a whole outline.
+        z: Positions along the growth axis, increasing towards the apex.
+        source: Where the outline comes from (e.g. the CSV file's name).
+    """
+
+    r: tuple[float, ...]
+    z: tuple[float, ...]
+    source: str = "measured"
+
+    def __post_init__(self):
+        r, z = np.asarray(self.r, float).ravel(), np.asarray(self.z, float).ravel()
+        if r.shape != z.shape:
+            raise ValueError(f"a measured contour needs one z per r, got {r.size} and {z.size}")
+        check_contour(r, z)
+        object.__setattr__(self, "r", tuple(float(v) for v in r))
+        object.__setattr__(self, "z", tuple(float(v) for v in z))
+
+    @classmethod
+    def read(cls, path) -> MeasuredContour:
+        """The outline of a CSV file (:func:`~pollenpde.runs.measured.read_contour`)."""
+        r, z = read_contour(path)
+        return cls(tuple(r), tuple(z), source=Path(path).name)
+
+
+def read_contour(path) -> tuple[np.ndarray, np.ndarray]:
+    """The points (r, z) in µm of an outline CSV: columns ``r,z``, a header, ``#`` comments.
+
+    Raises:
+        ValueError: if the file cannot be read, lacks the columns, or has bad rows.
+    """
+    try:
+        with open(path, encoding="utf-8") as file:
+            lines = [(number, line.split("#")[0].strip()) for number, line in enumerate(file, 1)]
+    except (OSError, UnicodeDecodeError) as err:
+        raise ValueError(f"{path}: cannot read the outline ({err})") from err
+    rows = [(number, line) for number, line in lines if line]
+    if not rows:
+        raise ValueError(f"{path}: the outline file is empty")
+    header = [name.strip() for name in rows[0][1].split(",")]
+    if "r" not in header or "z" not in header:
+        raise ValueError(
+            f"{path}: an outline needs a header with the columns r,z (µm), got {header}"
+        )
+    columns = [header.index("r"), header.index("z")]
+    points = []
+    for number, line in rows[1:]:
+        fields = line.split(",")
+        try:
+            points.append([float(fields[column]) for column in columns])
+        except (ValueError, IndexError):
+            raise ValueError(f"{path}, line {number}: expected numbers r,z, got {line!r}") from None
+    values = np.array(points, dtype=float).reshape(-1, 2)
+    return values[:, 0], values[:, 1]
+
+
+def measured_orientation(x, length: float, theta, half_width: float) -> MeasuredOrientation:
+    """Θ̄(x) of an actin run as the profile Θ(d) of a front with half-width `half_width` (µm).
+
+    The actin model's axis-to-cortex distance [0, L] is scaled onto
+    [0, half_width] and the profile is put on the cone's branch
+    (:func:`~pollenpde.physics.fringe.cone_branch`).
+    """
+
+    scaled = np.asarray(x) * half_width / length
+    return MeasuredOrientation(tuple(scaled), tuple(cone_branch(theta)), source="actin run")

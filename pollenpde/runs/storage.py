@@ -1,0 +1,200 @@
+"""Runs on disk: py-pde file storage that records the complete run definition.
+
+A time run writes its frames to a :class:`RunStorage`, a py-pde
+:class:`~pde.storage.FileStorage` (HDF5) whose `info` holds the job, the
+run definition's :meth:`~pollenpde.runs.definitions.RunDefinition.to_dict` and its
+fingerprint. So :func:`read_run` rebuilds exactly the model that wrote a
+file, and :func:`start_time_run` resumes a run only with the same definition.
+
+Consistency on disk:
+
+- The file is closed after every frame, so a killed run keeps every frame it
+  stored. The frame count is taken from the datasets, never from a stale
+  attribute.
+- Every write takes an exclusive lock on the sidecar ``<file>.lock``;
+  :func:`read_run` takes a shared one while it copies the file, so a replay
+  can read a run that is still being written without disturbing it.
+- :func:`claim_output` gives one process at a time an output folder.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import os
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Literal
+
+from pde import FileStorage, MemoryStorage
+
+from .definitions import RunDefinition, definition_from_dict
+
+
+class RunFileError(ValueError):
+    """A storage file or output folder that cannot be used as asked (exit status 2)."""
+
+
+@contextlib.contextmanager
+def frame_lock(path: str | Path, exclusive: bool):
+    """Hold a lock on ``<path>.lock``: exclusive to write, shared to read."""
+    lock = Path(f"{path}.lock")
+    with open(lock, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+class RunStorage(FileStorage):
+    """A py-pde FileStorage that closes its file after every frame, under a lock.
+
+    py-pde's ``end_writing`` writes the final attributes through the open file
+    handle, which this mode has already closed; we reopen it for appending
+    first.
+    """
+
+    def __init__(
+        self, path: str | Path, definition: RunDefinition, write_mode: Literal["truncate", "append"]
+    ):
+        super().__init__(
+            str(path), info=run_info(definition), write_mode=write_mode, keep_opened=False
+        )
+
+    def _open(self, mode="reading", info=None) -> None:
+        super()._open(mode, info)
+        if mode == "appending":  # the frames really stored, not a stale attribute
+            self._data_length = len(self._times)
+            self.info["data_length"] = self._data_length
+
+    def start_writing(self, field, info=None) -> None:
+        """Open the file (truncated or appending) and close it again, under the lock."""
+        with frame_lock(self.filename, exclusive=True):
+            super().start_writing(field, info)
+            self.close()
+
+    def _append_data(self, data, time: float) -> None:
+        with frame_lock(self.filename, exclusive=True):
+            super()._append_data(data, time)
+
+    def end_writing(self) -> None:
+        """Write the final attributes, reopening the closed file first."""
+        if not self._is_writing:
+            return
+        with frame_lock(self.filename, exclusive=True):
+            if self._file is None:
+                self._open("appending")
+            super().end_writing()
+
+
+def run_info(definition: RunDefinition) -> dict:
+    """What a storage file records: the job, the complete definition and its fingerprint."""
+    return {
+        "job": definition.job,
+        "definition": definition.to_dict(),
+        "fingerprint": definition.fingerprint(),
+    }
+
+
+def read_run(path: str | Path) -> tuple[RunDefinition, MemoryStorage]:
+    """The run definition and the frames of a storage file, read into memory.
+
+    The file is copied under a shared lock, so a run that is still writing it
+    is not disturbed and no half-written frame is read.
+
+    Raises:
+        RunFileError: if there is no such file or it holds no pollenpde run.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise RunFileError(f"no storage file at {path}")
+    with tempfile.TemporaryDirectory() as folder:
+        copy = Path(folder) / path.name
+        with frame_lock(path, exclusive=False):
+            shutil.copyfile(path, copy)
+        try:
+            stored = FileStorage(str(copy), write_mode="readonly")
+        except OSError as err:
+            raise RunFileError(f"{path} is not an HDF5 storage file: {err}") from err
+        info = dict(stored.info)
+        if "definition" not in info:
+            stored.close()
+            raise RunFileError(f"{path} holds no pollenpde run (no run definition)")
+        first = stored[0] if len(stored) else None
+        times, data = list(stored.times[:]), list(stored.data[:])
+        frames = MemoryStorage(times=times, data=data, field_obj=first, info=info)  # type: ignore[arg-type]
+        stored.close()
+    return definition_from_dict(info["definition"]), frames
+
+
+def start_time_run(path: Path, definition: RunDefinition, resume: bool):
+    """The storage of a time run and the stored frame (t, state) to continue from.
+
+    Without `resume` (or without a file) a new file is written and the start
+    is None. With `resume`, the stored definition must equal `definition`;
+    the storage then appends after the last stored frame.
+
+    Raises:
+        RunFileError: if the stored run has another definition (naming the keys
+            that differ) or no frame.
+    """
+    if not (resume and path.is_file()):
+        return RunStorage(path, definition, "truncate"), None
+    frames = check_resume(path, definition)
+    print(f"resuming {path} from t = {frames.times[-1]:g}")
+    return RunStorage(path, definition, "append"), (float(frames.times[-1]), frames[-1])
+
+
+def check_resume(path: Path, definition: RunDefinition) -> MemoryStorage:
+    """The stored frames of `path`, if a run of `definition` can resume from them.
+
+    Raises:
+        RunFileError: if the stored definition differs (naming the keys) or
+            the file holds no frame.
+    """
+    stored, frames = read_run(path)
+    if stored.fingerprint() != definition.fingerprint():
+        changes = "; ".join(stored.differences(definition)) or "another pollenpde version"
+        raise RunFileError(
+            f"{path} holds a run with another definition ({changes}); rerun without "
+            f"--resume to replace it, or resume with the stored parameters"
+        )
+    if len(frames) == 0:
+        raise RunFileError(f"{path} holds no frame to resume from; rerun without --resume")
+    return frames
+
+
+@contextlib.contextmanager
+def claim_output(folder: Path):
+    """Hold `folder` for this process: create it, check it is writable, lock it.
+
+    Raises:
+        RunFileError: if `folder` is a file, cannot be created or written, or
+            another pollenpde process is writing into it.
+    """
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise RunFileError(f"--out {folder} is a file, not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle = open(folder / ".pollenpde.lock", "a+")  # noqa: SIM115 (held for the block)
+    except OSError as err:
+        raise RunFileError(f"cannot write into --out {folder}: {err.strerror}") from err
+    with handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError as err:
+            handle.seek(0)
+            owner = handle.read().strip() or "another process"
+            raise RunFileError(
+                f"--out {folder} is in use by a running pollenpde job ({owner}); wait for it "
+                f"to finish or choose another --out"
+            ) from err
+        if not os.access(folder, os.W_OK):
+            raise RunFileError(f"cannot write into --out {folder}: permission denied")
+        handle.truncate(0)
+        handle.write(f"process {os.getpid()}\n")
+        handle.flush()
+        yield folder

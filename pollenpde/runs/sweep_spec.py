@@ -1,0 +1,126 @@
+"""Sweep specifications: many run definitions of one job, read and checked from TOML.
+
+A specification is a TOML file::
+
+    job = "vesicles"              # any job of pollenpde.runs.definitions.DEFINITIONS
+
+    [base.vesicles]               # configuration applied to every point
+    spacing = 0.8
+
+    [product.vesicles]            # Cartesian product of these lists ...
+    diffusivity = [0.1, 0.25, 0.5]
+
+    # ... or an explicit list of points instead:
+    # [[points]]
+    # vesicles.diffusivity = 0.1
+
+Every point is checked when the specification is read: its complete run
+definition is built, so a bad value stops the sweep before anything runs.
+:mod:`pollenpde.app.sweep` runs the points.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+from pathlib import Path
+
+from .config import Config, ConfigError, read_toml
+from .definitions import DEFINITIONS
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepSpec:
+    """A parsed sweep: the job, the base configuration and the points.
+
+    Attributes:
+        job: Which job each point runs.
+        base: ``{section: {key: value}}`` applied to every point.
+        points: One ``{"section.key": value}`` dict per point, with the values
+            as the run definition holds them (an int given for a float is a float).
+        definitions: The complete run definition of each point, as dicts.
+    """
+
+    job: str
+    base: dict
+    points: list
+    definitions: list
+
+    @property
+    def parameters(self) -> list[str]:
+        """The swept keys, ``section.key``, in order of appearance."""
+        return list(dict.fromkeys(key for point in self.points for key in point))
+
+
+def _flatten(table: dict, what: str) -> dict:
+    """{"vesicles": {"diffusivity": x}} → {"vesicles.diffusivity": x}."""
+    flat = {}
+    for section, values in table.items():
+        if not isinstance(values, dict):
+            raise ConfigError(f"{what}: '{section}' must be a table of keys, got {values!r}")
+        for key, value in values.items():
+            flat[f"{section}.{key}"] = value
+    return flat
+
+
+def _points(data: dict, where: str) -> list[dict]:
+    """The points of a specification's ``[product]`` or ``[[points]]``."""
+    if ("product" in data) == ("points" in data):
+        raise ConfigError(
+            f"{where}give either [product.<section>] lists or [[points]], not both or none"
+        )
+    if "product" in data:
+        product = _flatten(data["product"], f"{where}[product]")
+        for key, values in product.items():
+            if not isinstance(values, list) or not values:
+                raise ConfigError(f"{where}product value of {key} must be a non-empty list")
+        return [dict(zip(product, combo)) for combo in itertools.product(*product.values())]
+    return [_flatten(point, f"{where}[[points]]") for point in data["points"]]
+
+
+def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
+    """Read and check a sweep specification (see the module docstring).
+
+    Args:
+        path: The specification (TOML).
+        base: A configuration file applied to every point under the spec's
+            own ``[base]`` tables (which win where both set a key).
+
+    Raises:
+        ConfigError: for an unknown job, section or key, a bad value at any
+            point, a base configuration that does not load, or no points.
+    """
+
+    where = f"{path}: "
+    data = read_toml(path, "sweep specification")
+    unknown = set(data) - {"job", "base", "product", "points"}
+    if unknown:
+        raise ConfigError(
+            f"{where}unknown entries {sorted(unknown)}; allowed: job, base, product, points"
+        )
+    job = data.get("job")
+    if job not in DEFINITIONS:
+        raise ConfigError(f"{where}job must be one of {', '.join(DEFINITIONS)}, got {job!r}")
+    sections = read_toml(base, "configuration file") if base is not None else {}
+    for section, values in data.get("base", {}).items():
+        sections[section] = {**sections.get(section, {}), **values}
+    config = Config().updated(sections, f"{where}[base] ")
+    points = _points(data, where)
+    if not points:
+        raise ConfigError(f"{where}the sweep has no points")
+    checked, definitions = [], []
+    for index, point in enumerate(points):
+        label = f"{where}point {index} "
+        point_config = config.updated(point, label)
+        try:
+            definition = DEFINITIONS[job].from_config(point_config)
+        except ValueError as err:
+            raise ConfigError(f"{label}{err}") from err
+        checked.append({key: _value(point_config, key) for key in point})
+        definitions.append(definition.to_dict())
+    return SweepSpec(job, sections, checked, definitions)
+
+
+def _value(config: Config, key: str):
+    section, _, name = key.partition(".")
+    return getattr(getattr(config, section), name)

@@ -1,0 +1,170 @@
+"""Tests of parameter sweeps on Dask and of the reproduction report."""
+
+import csv
+import json
+
+import pytest
+
+from pollenpde import ConfigError
+from pollenpde.app import cli
+from pollenpde.runs.sweep_spec import load_spec
+
+SPEC = """
+job = "vesicles"
+
+[base.vesicles]
+spacing = 0.8
+inflow_density = 20.0
+
+[product.vesicles]
+diffusivity = [0.1, 0.3, 0.4, 0.5]
+"""
+
+
+@pytest.mark.slow
+def test_sweep_on_a_local_cluster(tmp_path):
+    spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+    spec.write_text(SPEC)
+    command = ["sweep", str(spec), "--workers", "2", "--out", str(out)]
+    assert cli.main(command) == 1  # one point fails: D = 0.1 cannot supply the secretion
+    with (out / "results.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert [row["status"] for row in rows] == ["failed", "done", "done", "done"]
+    assert "prescribed secretion takes more vesicles" in rows[0]["error"]
+    assert (out / "point-000" / "error.txt").is_file()
+    diffusivities = [float(row["vesicles.diffusivity"]) for row in rows]
+    assert diffusivities == [0.1, 0.3, 0.4, 0.5]
+    for row in rows[1:]:
+        summary = json.loads((out / f"point-{int(row['point']):03d}" / "summary.json").read_text())
+        assert float(row["delivered"]) == pytest.approx(summary["delivered"])
+    assert (out / "sweep_vesicles_diffusivity.png").stat().st_size > 10_000
+    import pyarrow.parquet
+
+    table = pyarrow.parquet.read_table(out / "results.parquet").to_pylist()
+    assert [row["status"] for row in table] == [row["status"] for row in rows]
+    assert table[1]["delivered"] == pytest.approx(float(rows[1]["delivered"]))
+    finished = [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)]
+
+    assert cli.main(command) == 1  # the rerun skips the finished points, reruns the failed one
+    with (out / "results.csv").open() as stream:
+        again = list(csv.DictReader(stream))
+    assert [row["status"] for row in again] == ["failed", "skipped", "skipped", "skipped"]
+    assert [
+        (out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)
+    ] == finished
+    assert again[2]["delivered"] == rows[2]["delivered"]
+    assert [row["fingerprint"] for row in again] == [row["fingerprint"] for row in rows]
+    assert len({row["fingerprint"] for row in rows}) == 4
+
+    spec.write_text(SPEC.replace("spacing = 0.8", "spacing = 0.6"))  # another [base]
+    assert cli.main(command) == 1
+    with (out / "results.csv").open() as stream:
+        changed = list(csv.DictReader(stream))
+    assert [row["status"] for row in changed] == ["failed", "done", "done", "done"]
+    assert {row["fingerprint"] for row in changed}.isdisjoint(row["fingerprint"] for row in rows)
+    assert all(changed[k]["delivered"] != rows[k]["delivered"] for k in (1, 2, 3))
+    assert not (out / "point-000" / "summary.json").exists()  # a failure has no stale numbers
+
+    config = tmp_path / "base.toml"
+    config.write_text("[vesicles]\nsmoothing = 0.6\n")
+    cli.main([*command, "--config", str(config)])  # another --config recomputes
+    with (out / "results.csv").open() as stream:
+        again = list(csv.DictReader(stream))
+    assert [row["status"] for row in again][1:] == ["done"] * 3
+    assert {row["fingerprint"] for row in again}.isdisjoint(row["fingerprint"] for row in changed)
+
+
+@pytest.mark.slow
+def test_sweep_on_an_existing_cluster(tmp_path):
+    from distributed import LocalCluster
+
+    spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+    spec.write_text('job = "wall"\n[product.wall]\nradius = [4.0, 6.0]\nnu = ["sine", "linear"]\n')
+    with LocalCluster(n_workers=1, processes=True, dashboard_address=None) as cluster:
+        command = ["sweep", str(spec), "--scheduler", cluster.scheduler_address, "--out", str(out)]
+        assert cli.main(command) == 0
+    with (out / "results.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == 4 and {row["status"] for row in rows} == {"done"}
+    for row in rows:  # the dome scales with the radius squared
+        assert float(row["radius"]) == float(row["wall.radius"])
+    areas = {(float(r["wall.radius"]), r["wall.nu"]): float(r["dome_area"]) for r in rows}
+    assert areas[(6.0, "sine")] / areas[(4.0, "sine")] == pytest.approx(2.25, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ('job = "dance"\n[product.wall]\nradius = [1.0]\n', "job must be one of"),
+        ('job = "wall"\n[product.wall]\ncolour = [1.0]\n', r"\[wall\] has no key 'colour'"),
+        ('job = "wall"\n[product.leaf]\nsize = [1.0]\n', r"unknown section \[leaf\]"),
+        ('job = "wall"\n[product.wall]\nradius = 3.0\n', "must be a non-empty list"),
+        ('job = "wall"\n', "either"),
+        ('job = "wall"\n[base.wall]\nradius = -1.0\n[product.wall]\nnu = ["sine"]\n', "radius"),
+    ],
+)
+def test_bad_sweep_specs(tmp_path, text, match):
+    path = tmp_path / "spec.toml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=match):
+        load_spec(path)
+
+
+def test_points_are_checked_and_converted_when_loaded(tmp_path):
+    path = tmp_path / "spec.toml"
+    path.write_text('job = "vesicles"\n[product.vesicles]\ndiffusivity = [1, 0.5]\n')
+    spec = load_spec(path)
+    assert [point["vesicles.diffusivity"] for point in spec.points] == [1.0, 0.5]
+    assert all(isinstance(point["vesicles.diffusivity"], float) for point in spec.points)
+    path.write_text('job = "vesicles"\n[product.vesicles]\ndiffusivity = [0.5, "fast"]\n')
+    with pytest.raises(
+        ConfigError, match=r"point 1 \[vesicles\] diffusivity must be of type float"
+    ):
+        load_spec(path)
+    path.write_text('job = "vesicles"\n[product.vesicles]\nspacing = [0.4, 1e-5]\n')
+    with pytest.raises(ConfigError, match=r"point 1 .*GiB"):
+        load_spec(path)
+    path.write_text(
+        'job = "vesicles"\n[product.vesicles]\ngeometry = ["cartesian", "axisymmetric"]\n'
+    )
+    assert [d["vesicles"]["geometry"] for d in load_spec(path).definitions] == [
+        "cartesian",
+        "axisymmetric",
+    ]
+
+
+def test_unreachable_scheduler_exits_2(tmp_path, capsys):
+    path = tmp_path / "spec.toml"
+    path.write_text('job = "wall"\n[product.wall]\nradius = [4.0]\n')
+    command = ["sweep", str(path), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "o")]
+    assert cli.main(command) == 2
+    err = capsys.readouterr().err
+    assert "--scheduler tcp://127.0.0.1:9 cannot be reached" in err and "Traceback" not in err
+
+
+def test_base_configuration_file(tmp_path):
+    config, spec = tmp_path / "base.toml", tmp_path / "spec.toml"
+    config.write_text("[vesicles]\nspacing = 0.5\nforward_speed = 0.6\n")
+    spec.write_text(
+        'job = "vesicles"\n[base.vesicles]\nspacing = 0.8\n'
+        "[product.vesicles]\ndiffusivity = [0.2]\n"
+    )
+    loaded = load_spec(spec, base=config)
+    assert loaded.base == {"vesicles": {"spacing": 0.8, "forward_speed": 0.6}}  # the spec wins
+    config.write_text("[vesicles]\nspeed = 1.0\n")
+    with pytest.raises(ConfigError, match="has no key 'speed'"):
+        load_spec(spec, base=config)
+
+
+def test_explicit_points(tmp_path):
+    path = tmp_path / "spec.toml"
+    path.write_text(
+        'job = "fringe"\n[[points]]\nfringe.length = 4.0\n'
+        "[[points]]\nfringe.length = 6.0\nfringe.orientation = 'sigmoid'\n"
+    )
+    spec = load_spec(path)
+    assert spec.points == [
+        {"fringe.length": 4.0},
+        {"fringe.length": 6.0, "fringe.orientation": "sigmoid"},
+    ]
+    assert spec.parameters == ["fringe.length", "fringe.orientation"]

@@ -1,0 +1,174 @@
+"""Tests of vesicle crowding: the exclusion flux, its steady state and its bounds (issue 9)."""
+
+import warnings
+
+import numpy as np
+import pde
+import pytest
+from scipy.sparse import linalg as sparse_linalg
+
+from pollenpde import VesicleParameters, balance, build_vesicle_model, simulate_vesicles
+from pollenpde.numerics.finite_volume import CrowdedTransport, solve_crowded
+from pollenpde.physics.constants import APEX_AREA, VESICLES_PER_MIN
+from pollenpde.physics.vesicles import model as vesicle_model
+from pollenpde.physics.vesicles.model import PackingWarning
+
+CASES = [("cartesian", 0.25), ("cartesian", 1.0), ("axisymmetric", 0.25), ("axisymmetric", 1.0)]
+
+
+@pytest.fixture(scope="module", params=CASES, ids=lambda case: f"{case[0]}-D{case[1]}")
+def crowded(request):
+    """A coarse crowded model and its steady state, in both geometries and at D = 1 µm²/s."""
+    geometry, diffusivity = request.param
+    model = build_vesicle_model(
+        VesicleParameters(geometry=geometry, spacing=0.4, diffusivity=diffusivity)
+    )
+    return model, model.steady_state()
+
+
+def test_steady_state_is_stationary_under_the_evolution_rate(crowded):
+    model, steady = crowded
+    assert model.stationarity(steady) <= 1e-8
+    assert model.steady_info["residual"] <= 1e-8 and model.steady_info["iterations"] > 0
+
+
+def test_density_stays_between_zero_and_packing(crowded):
+    model, steady = crowded
+    values = steady.data[model.domain_mask]
+    assert values.min() >= 0
+    assert values.max() <= model.params.capacity
+    assert values.max() * model.params.vesicle_volume <= model.params.max_volume_fraction
+
+
+def test_global_balance_closes_to_round_off(crowded):
+    model, steady = crowded
+    budget = balance(model, steady)
+    scale = budget["inflow"] + budget["outflow"] + budget["secretion"]
+    assert abs(budget["residual"]) <= 1e-12 * scale
+    assert abs(budget["rate_of_content"]) <= 1e-8 * scale
+    assert budget["delivered"] - budget["retrieved"] == pytest.approx(
+        budget["secretion_clear_zone"], rel=1e-6
+    )
+
+
+def test_mirror_symmetry():
+    model = build_vesicle_model(VesicleParameters(spacing=0.4))
+    steady = model.steady_state()
+    np.testing.assert_allclose(steady.data, steady.data[::-1], rtol=1e-8, atol=1e-8)
+
+
+def test_compiled_rate_matches_numpy(rng):
+    model = build_vesicle_model(VesicleParameters(spacing=0.4))
+    state = pde.ScalarField(model.grid, rng.uniform(0, model.params.capacity, model.grid.shape))
+    state.data *= model.domain_mask
+    compiled = model.make_pde_rhs(state, backend="numba")(state.data, 0.0)
+    np.testing.assert_allclose(compiled, model.evolution_rate(state).data, rtol=1e-11, atol=1e-9)
+
+
+def test_jacobian_matches_finite_differences(rng):
+    model = build_vesicle_model(VesicleParameters(geometry="axisymmetric", spacing=0.5))
+    crowding = model.crowding
+    values = rng.uniform(0.1, 0.9, len(model.raster.cell_volume)) * crowding.capacity
+    jacobian = crowding.jacobian(values)
+    for column in rng.choice(len(values), 12, replace=False):
+        step = np.zeros_like(values)
+        step[column] = 1e-4
+        numeric = (crowding.rate(values + step) - crowding.rate(values - step)) / 2e-4
+        np.testing.assert_allclose(jacobian[:, column].toarray().ravel(), numeric, atol=1e-7)
+
+
+@pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
+def test_time_stepping_reaches_the_crowded_steady_state(geometry):
+    model = build_vesicle_model(VesicleParameters(geometry=geometry, spacing=0.5, interval=100.0))
+    steady = model.steady_state()
+    final, info = simulate_vesicles(model, progress=False, tolerance=1e-10)
+    mask = model.domain_mask
+    error = np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(steady.data[mask])
+    assert error <= 1e-4
+    assert info["t_final"] < model.params.t_end  # stopped by the steady-state tracker
+
+
+def test_large_packing_limit_is_the_linear_solve():
+    model = build_vesicle_model(VesicleParameters(spacing=0.4, max_volume_fraction=None))
+    operator = model.operator
+    linear = sparse_linalg.spsolve(operator.matrix.tocsc(), -operator.source)
+    loose = CrowdedTransport.build(operator, 1e16)
+    start = model.raster.to_domain(model.initial_state().data)
+    solution = solve_crowded(loose, start)
+    np.testing.assert_allclose(solution.values, linear, rtol=1e-8)
+    np.testing.assert_allclose(loose.rate(linear), operator.rate(linear), atol=1e-9)
+
+
+def test_linear_model_warns_above_packing():
+    linear = VesicleParameters(
+        geometry="axisymmetric", spacing=0.4, max_volume_fraction=None, inflow_density=20.0
+    )
+    model = build_vesicle_model(linear)
+    with pytest.warns(PackingWarning, match="above random close packing"):
+        steady = model.steady_state()
+    assert steady.data.max() * model.params.vesicle_volume > 0.64
+    crowded = build_vesicle_model(VesicleParameters(geometry="axisymmetric", spacing=0.4))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PackingWarning)
+        crowded.steady_state()
+
+
+@pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
+def test_secretion_is_normalised_exactly(geometry):
+    """N_V × dome area / S_A at the SI's rate, to round-off, on the staircase wall."""
+    model = build_vesicle_model(VesicleParameters(geometry=geometry, spacing=0.2))
+    secretion = balance(model, model.initial_state())["secretion"]
+    assert secretion == pytest.approx(model.total_secretion_capacity(), rel=1e-12)
+    if geometry == "axisymmetric":
+        expected = VESICLES_PER_MIN / 60 * model.wall.dome_area / APEX_AREA
+        assert secretion == pytest.approx(expected, rel=1e-9)
+
+
+def test_supply_below_the_secretion_is_a_clear_error():
+    model = build_vesicle_model(VesicleParameters(spacing=0.4, inflow_density=5.0))
+    with pytest.raises(ValueError, match="prescribed secretion takes more vesicles"):
+        model.steady_state()
+
+
+def test_crowding_needs_upwind_faces():
+    with pytest.raises(ValueError, match="needs advection = 'upwind'"):
+        build_vesicle_model(VesicleParameters(spacing=0.4, advection="exponential"))
+    build_vesicle_model(
+        VesicleParameters(spacing=0.4, advection="exponential", max_volume_fraction=None)
+    )
+
+
+@pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
+def test_nested_start_reaches_the_same_steady_state(geometry, monkeypatch):
+    """From the steady state at twice the spacing, Newton converges to the cold start's state."""
+    nested = build_vesicle_model(VesicleParameters(geometry=geometry, spacing=0.2))
+    assert nested.domain_mask.sum() > vesicle_model.NESTED_CELLS
+    steady = nested.steady_state()
+    info = nested.steady_info
+    monkeypatch.setattr(vesicle_model, "NESTED_CELLS", 10**9)
+    cold = build_vesicle_model(VesicleParameters(geometry=geometry, spacing=0.2))
+    reference = cold.steady_state()
+    assert info["start_spacing"] == pytest.approx(0.4, rel=0.05)
+    assert cold.steady_info["start_spacing"] is None
+    assert info["factorizations"] < cold.steady_info["factorizations"]
+    assert nested.stationarity(steady) <= 1e-8
+    mask = nested.domain_mask
+    error = np.linalg.norm(steady.data[mask] - reference.data[mask])
+    assert error <= 1e-8 * np.linalg.norm(reference.data[mask])
+
+
+def test_resampling_keeps_linear_fields_and_the_range():
+    coarse = build_vesicle_model(VesicleParameters(spacing=0.4)).raster
+    fine = build_vesicle_model(VesicleParameters(spacing=0.2)).raster
+
+    def linear(raster):
+        lateral, axial = np.meshgrid(*raster.grid.axes_coords, indexing="ij")
+        return raster.to_domain(2.0 + 0.3 * lateral - 0.1 * axial)
+
+    values = coarse.resample(linear(coarse), fine)
+    assert values.min() >= linear(coarse).min() and values.max() <= linear(coarse).max()
+    # bilinear interpolation is exact for a linear field between domain centres
+    lateral, axial = np.meshgrid(*fine.grid.axes_coords, indexing="ij")
+    deep = fine.to_domain((np.abs(lateral) < 2.0) & (axial < -3.0) & (axial > -15.0))
+    assert deep.sum() > 100
+    np.testing.assert_allclose(values[deep], linear(fine)[deep], rtol=1e-12)

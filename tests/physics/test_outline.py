@@ -1,0 +1,214 @@
+"""Tests of the wall from a measured outline: ν(s), a and S from a contour (issue 11)."""
+
+import dataclasses
+import json
+import warnings
+
+import numpy as np
+import pytest
+
+from pollenpde import MeasuredContour, WallRun, shape_from_contour, synthetic_contour
+from pollenpde.app import cli
+from pollenpde.physics.wall.outline import UnresolvedEquatorWarning
+
+SMOOTH_PROFILES = ["linear", "quadratic", "sine"]
+#: q of a − r ∝ (z − z_e)^q: ν′(1) ≠ 0 for the linear and quadratic profiles, 0 for the sine
+EXPONENTS = {"linear": 3, "quadratic": 3, "sine": 4}
+
+
+def nu_rms(measured, true):
+    """RMS of ν(s) − ν_true(s) on the true dome, the measured ν taken from the whole fit."""
+    outline = measured.outline
+    nu = np.clip(np.interp(true.s, outline.s, outline.nu), 0, 0.5)
+    return float(np.sqrt(np.mean((nu - true.nu) ** 2)))
+
+
+@pytest.mark.parametrize("num_points", [50, 100, 200])
+@pytest.mark.parametrize("nu", SMOOTH_PROFILES)
+def test_round_trip_gives_back_nu_radius_and_arc_length(nu, num_points):
+    r, z, true = synthetic_contour(nu, num_points=num_points)
+    measured = shape_from_contour(r, z)
+    assert nu_rms(measured, true) <= 0.01
+    assert measured.radius == pytest.approx(true.radius, rel=1e-3)
+    assert measured.arc_length == pytest.approx(true.arc_length, rel=0.005)  # measured ≤ 0.17 %
+    assert measured.outline.exponent == EXPONENTS[nu]
+
+
+@pytest.mark.parametrize("nu", SMOOTH_PROFILES)
+def test_equator_window_widens_with_noise_and_coarser_points(nu):
+    def window(num_points, noise=0.0, seed=0):
+        rng = np.random.default_rng(seed)
+        r, z, _ = synthetic_contour(nu, num_points=num_points, noise=noise, rng=rng)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UnresolvedEquatorWarning)
+            return shape_from_contour(r, z).outline.equator_window
+
+    dense = window(200)
+    assert dense <= 0.025  # clean and dense: the narrowest windows, with the least bias
+    assert window(30) > dense
+    assert np.median([window(100, 0.01, seed) for seed in range(4)]) > 2 * window(100)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("nu", SMOOTH_PROFILES)
+def test_noise_of_one_percent_keeps_nu_within_five_hundredths(nu, seed):
+    r, z, true = synthetic_contour(nu, num_points=100, noise=0.01, rng=np.random.default_rng(seed))
+    with pytest.warns(UnresolvedEquatorWarning, match="within 2× its scatter"):
+        measured = shape_from_contour(r, z)
+    assert nu_rms(measured, true) <= 0.05
+    assert measured.radius == pytest.approx(true.radius, rel=0.01)
+    assert 0 < measured.nu_band.max() < 0.05  # the band is there, and of the error's size
+
+
+@pytest.mark.parametrize("nu", SMOOTH_PROFILES)
+def test_scatter_is_the_noise(nu):
+    for seed in range(3):
+        rng = np.random.default_rng(seed)
+        r, z, true = synthetic_contour(nu, num_points=200, noise=0.01, rng=rng)
+        with pytest.warns(UnresolvedEquatorWarning):
+            measured = shape_from_contour(r, z)
+        assert measured.outline.scatter == pytest.approx(0.01 * true.radius, rel=0.1)
+    clean = shape_from_contour(*synthetic_contour(nu, num_points=200)[:2])
+    assert clean.outline.scatter < 1e-5 * true.radius
+
+
+@pytest.mark.parametrize("nu", SMOOTH_PROFILES)
+def test_unresolved_end_of_the_dome_bounds_the_error_of_s(nu):
+    r, z, true = synthetic_contour(nu, num_points=100)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UnresolvedEquatorWarning)
+        clean = shape_from_contour(r, z)
+    assert 0 < clean.outline.unresolved < 0.1 * clean.arc_length
+    covered = 0
+    for seed in range(4):
+        r, z, _ = synthetic_contour(nu, num_points=100, noise=0.01, rng=np.random.default_rng(seed))
+        with pytest.warns(UnresolvedEquatorWarning):
+            noisy = shape_from_contour(r, z)
+        assert noisy.outline.unresolved > clean.outline.unresolved
+        covered += abs(noisy.arc_length - true.arc_length) <= noisy.outline.unresolved
+    assert covered >= 3  # measured: 12 of these 12 (docs/model.md)
+
+
+def test_pole_on_a_point_of_the_outline():
+    r, z, true = synthetic_contour("sine", num_points=101)
+    assert r[50] == 0  # an odd count puts the middle point on the axis: that is the pole
+    for points in ((r, z), (r[::-1], z[::-1])):
+        measured = shape_from_contour(*points)
+        assert nu_rms(measured, true) <= 0.01
+        assert measured.radius == pytest.approx(true.radius, rel=1e-3)
+        assert measured.arc_length == pytest.approx(true.arc_length, rel=0.005)
+
+
+def test_hemisphere_on_a_cylinder():
+    r, z, true = synthetic_contour("hemisphere", num_points=200)
+    measured = shape_from_contour(r, z)
+    outline, a = measured.outline, true.radius
+    dome = outline.s < 0.8 * true.arc_length
+    shank = (outline.s > true.arc_length + 0.3 * a) & (outline.s < 0.9 * outline.s[-1])
+    assert np.abs(outline.nu[dome]).max() < 0.05
+    assert np.abs(outline.nu[shank] - 0.5).max() < 0.05
+    assert measured.radius == pytest.approx(a, rel=1e-3)
+
+
+@pytest.mark.filterwarnings("ignore::pollenpde.physics.wall.UnresolvedEquatorWarning")
+def test_result_does_not_depend_on_flank_order_or_height():
+    r, z, _ = synthetic_contour("sine", num_points=120, noise=0.005, rng=np.random.default_rng(2))
+    reference = shape_from_contour(r, z)
+    for other in ((-r, z), (r[::-1], z[::-1]), (r, z + 7.3)):
+        again = shape_from_contour(*other)
+        assert again.arc_length == pytest.approx(reference.arc_length, rel=1e-6)
+        assert again.radius == pytest.approx(reference.radius, rel=1e-9)
+        np.testing.assert_allclose(again.nu, reference.nu, atol=1e-6)
+
+
+def test_half_outline_and_offset_axis():
+    r, z, true = synthetic_contour("quadratic", num_points=200)
+    half = r >= 0
+    measured = shape_from_contour(r[half], z[half])
+    assert nu_rms(measured, true) <= 0.01
+    assert measured.radius == pytest.approx(true.radius, rel=1e-3)
+    assert measured.arc_length == pytest.approx(true.arc_length, rel=0.005)
+    shifted = shape_from_contour(r + 0.8, z)  # the axis is found between the flanks
+    assert shifted.radius == pytest.approx(true.radius, rel=1e-3)
+
+
+def test_nu_profile_re_solves_the_outline():
+    r, z, true = synthetic_contour("sine", num_points=150)
+    measured = shape_from_contour(r, z)
+    u = np.linspace(0, 1, 11)
+    assert measured.nu_profile(0.0) == 0 and measured.nu_profile(1.0) == 0.5
+    assert np.all((measured.nu_profile(u) >= 0) & (measured.nu_profile(u) <= 0.5))
+    again = measured.re_solved()
+    assert again.dome_area == pytest.approx(true.dome_area, rel=0.01)
+    distance, fraction = measured.residual()
+    assert fraction < 5e-4 and distance == pytest.approx(fraction * measured.radius)
+    # the same check sees a wrong ν: the linear profile's on the sine's outline
+    wrong = dataclasses.replace(measured, nu=0.5 * measured.s / measured.arc_length)
+    assert wrong.residual()[1] > 10 * fraction
+
+
+def write_csv(path, r, z, header="r,z"):
+    lines = ["# a measured outline, µm", header, *(f"{a},{b}" for a, b in zip(r, z, strict=True))]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_wall_command_with_a_contour(tmp_path, capsys):
+    rng = np.random.default_rng(4)
+    r, z, true = synthetic_contour("sine", num_points=120, noise=0.003, rng=rng)
+    source = write_csv(tmp_path / "tip.csv", r, z)
+    out = tmp_path / "out"
+    assert cli.main(["wall", "--contour", str(source), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["contour"] == "tip.csv" and summary["points"] == 120
+    assert summary["unresolved_fraction"] > 0.1  # 0.3 % noise: S is uncertain, and it says so
+    assert summary["equator_exponent"] in (3, 4)
+    assert "pollenpde: warning: the outline leaves the last" in capsys.readouterr().err
+    assert summary["radius"] == pytest.approx(true.radius, rel=0.01)
+    assert summary["outline_distance_fraction"] < 0.03
+    assert {"wall_outline.png", "wall_nu.png"} <= set(summary["figures"])
+    for name in summary["figures"]:
+        assert (out / name).stat().st_size > 10_000
+    definition = WallRun.from_dict(summary["definition"])
+    assert definition.contour.r == pytest.approx(tuple(r))
+    assert definition.fingerprint() != WallRun().fingerprint()
+
+
+def bad_outlines():
+    r, z, _ = synthetic_contour("sine", num_points=80)
+    cut = np.abs(r) < 4.5  # the top of the dome only: it never turns straight
+    gap = (np.abs(r) > 4.0) & (z > -12.4)  # the dome's end (above z(S) = −12.41) cut out
+    return {
+        "too few": (r[:10], z[:10], "at least 20 points"),
+        "not finite": (np.where(np.arange(80) == 5, np.nan, r), z, "non-finite"),
+        "no pole": (np.abs(r[:30]) + 2.0, z[:30], "no pole"),
+        "never straight": (r[cut], z[cut], "never becomes straight"),
+        "no equator": (r[~gap], z[~gap], "the equator cannot be fitted"),
+    }
+
+
+@pytest.mark.parametrize(
+    "case", ["too few", "not finite", "no pole", "never straight", "no equator"]
+)
+def test_bad_contour_files_exit_2(tmp_path, capsys, case):
+    r, z, message = bad_outlines()[case]
+    source = write_csv(tmp_path / "bad.csv", r, z)
+    assert cli.main(["wall", "--contour", str(source), "--out", str(tmp_path / "out")]) == 2
+    assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [("x,y\n1,2\n", "columns r,z"), ("r,z\n1,abc\n", "line 2"), ("# nothing\n", "empty")],
+)
+def test_unreadable_contour_files_exit_2(tmp_path, capsys, text, message):
+    source = tmp_path / "bad.csv"
+    source.write_text(text)
+    assert cli.main(["wall", "--contour", str(source), "--out", str(tmp_path / "out")]) == 2
+    assert message in capsys.readouterr().err
+    assert cli.main(["wall", "--contour", str(tmp_path / "missing.csv")]) == 2
+
+
+def test_measured_contour_is_checked_on_construction():
+    with pytest.raises(ValueError, match="one z per r"):
+        MeasuredContour((1.0, 2.0), (1.0,))

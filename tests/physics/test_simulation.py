@@ -1,0 +1,119 @@
+"""Tests of time runs: the health check, Ctrl-C and resuming (pollenpde.physics.simulation)."""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pde
+import pytest
+
+from pollenpde import (
+    ActinParameters,
+    UnstableRunError,
+    VesicleParameters,
+    build_vesicle_model,
+    simulate_actin,
+    simulate_vesicles,
+)
+from pollenpde.app import cli
+from pollenpde.numerics import time_run
+from pollenpde.numerics.time_run import InterruptTracker
+
+SMALL_ACTIN = "[actin]\nnum_x = 16\nnum_theta = 18\ndt = 0.02\nt_end = {t_end}\n"
+SMALL_VESICLES = "[vesicles]\nspacing = 0.5\ninterval = 100.0\n"
+
+
+def test_unstable_time_step_stops_the_run():
+    model = build_vesicle_model(VesicleParameters(spacing=0.5))
+    with pytest.raises(UnstableRunError, match="above the stability limit"):
+        simulate_vesicles(model, dt=3 * model.stable_time_step(), progress=False)
+
+
+def test_stiff_reactions_are_named():
+    """dt within the diffusion limit, but γ dt = 4: the reaction term overshoots."""
+    params = ActinParameters(num_x=16, num_theta=18, gamma=200.0, dt=0.02, t_end=2.0,
+                             interval=0.1)  # fmt: skip
+    assert params.dt < params.stable_time_step()
+    with pytest.raises(UnstableRunError, match="stiff reaction terms"):
+        simulate_actin(params, progress=False)
+
+
+def test_no_diffusion_has_no_stability_limit():
+    assert ActinParameters(mu1=0.0, mu2=0.0).stable_time_step() == math.inf
+
+
+class SignalAt(InterruptTracker):
+    """Sends SIGINT to this process at a given time, as Ctrl-C would."""
+
+    at = 0.0
+
+    def handle(self, field, t):
+        if t >= self.at and not self.requested:
+            os.kill(os.getpid(), signal.SIGINT)
+        super().handle(field, t)
+
+
+def _frames(path):
+    storage = pde.FileStorage(str(path), write_mode="readonly")
+    try:
+        return np.array(storage.times), np.array(storage.data)
+    finally:
+        storage.close()
+
+
+@pytest.mark.parametrize(
+    "job, text, at, interval, name",
+    [("actin", SMALL_ACTIN.format(t_end=40.0), 21.0, 2.0, "actin.h5"),
+     ("vesicles", SMALL_VESICLES, 700.0, 100.0, "vesicles.h5")],
+)  # fmt: skip
+def test_sigint_stops_at_a_frame_and_resume_matches(tmp_path, monkeypatch, capsys, job, text,
+                                                    at, interval, name):  # fmt: skip
+    config = tmp_path / "run.toml"
+    config.write_text(text)
+    cut, whole = tmp_path / "cut", tmp_path / "whole"
+    command = [job, "--config", str(config)]
+    monkeypatch.setattr(time_run, "InterruptTracker", type("At", (SignalAt,), {"at": at}))
+    assert cli.main([*command, "--out", str(cut)]) == 130
+    err = capsys.readouterr().err
+    assert "interrupted at t = " in err and f"--out {cut}" in err and "--resume" in err
+    assert not (cut / "summary.json").exists()  # no result is reported
+    times, _ = _frames(cut / name)
+    assert at <= times[-1] <= at + interval  # stopped at the next frame, which is stored
+    monkeypatch.undo()
+    assert cli.main([*command, "--out", str(cut), "--resume"]) == 0
+    assert cli.main([*command, "--out", str(whole)]) == 0
+    resumed, reference = _frames(cut / name), _frames(whole / name)
+    np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)  # the same frames ...
+    np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)  # ... equal
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["sigint", "kill"])
+def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop):
+    """A real Ctrl-C (exit 130, with the resume command) or kill -9, then --resume."""
+    config = tmp_path / "long.toml"
+    config.write_text(SMALL_ACTIN.format(t_end=3000.0))
+    out, whole = tmp_path / "cut", tmp_path / "whole"
+    command = ["actin", "--config", str(config)]
+    storage = out / "actin.h5"
+    process = start_and_wait(
+        [sys.executable, "-m", "pollenpde", *command, "--out", str(out)], storage, subprocess.PIPE
+    )
+    process.send_signal(stop)
+    _, err = process.communicate(timeout=60)
+    if stop == signal.SIGINT:
+        assert process.returncode == 130, err
+        assert "continue with: pollenpde actin" in err and "--resume" in err
+    stopped, _ = _frames(storage)
+    assert 1 <= len(stopped) < 1501, "the run must stop part-way"
+    if stop == signal.SIGINT:
+        assert len(stopped) > 1  # the frame at the stop is stored too
+    assert cli.main([*command, "--out", str(out), "--resume"]) == 0
+    assert cli.main([*command, "--out", str(whole)]) == 0
+    resumed, reference = _frames(storage), _frames(whole / "actin.h5")
+    assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 2, ..., 3000 once each
+    np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)
+    np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)

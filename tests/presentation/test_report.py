@@ -1,0 +1,71 @@
+"""Tests of the report and the claims map (pollenpde.presentation)."""
+
+import json
+import re
+
+import pytest
+
+from pollenpde.app import cli
+from pollenpde.presentation.report import claims_table, number
+from pollenpde.presentation.sweep_maps import save_claims_map
+from pollenpde.runs.results import result_row
+
+
+@pytest.mark.slow
+def test_reproduce_report_matches_summary(tmp_path):
+    config = tmp_path / "quick.toml"
+    config.write_text("[actin]\nnum_x = 20\nnum_theta = 18\ndt = 0.02\n[vesicles]\nspacing = 0.5\n")
+    assert cli.main(["reproduce", "--config", str(config), "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    report = (tmp_path / "report.md").read_text()
+    computed = {}
+    for line in report.splitlines():
+        cells = [cell.strip() for cell in line.strip("|").split("|")]
+        if len(cells) == 5 and cells[0] not in ("quantity", "---"):
+            computed[cells[0]] = cells[1]
+    expected = {
+        "mean fusion rate R̄ (µm/min)": summary["wall"]["mean_fusion_rate"],
+        "surface tension (J/m²)": summary["fringe"]["surface_tension"],
+        "fringe time t_i (Δt)": summary["actin"]["fringe_step"],
+        "eq. 22 slope × L/π": summary["actin"]["slope_over_pi_per_length"],
+        "eq. 22 fit R²": summary["actin"]["r_squared"],
+        "eq. 22 fit R², weighted by ∫N dΘ": summary["actin"]["weighted_r_squared"],
+        "growth arrest: flux angle (rad)": summary["vesicles"]["arrest_flux_angle"],
+        "growth arrest: density L2": summary["vesicles"]["arrest_density_l2"],
+        "delivered flux / secretion": summary["vesicles"]["delivered_over_secretion"],
+    }
+    for quantity, value in expected.items():
+        assert computed[quantity] == number(value), quantity
+    claims = summary["actin"]["claims"]
+    for name, row in claims.items():  # each statement's row: value, target, verdict
+        verdict = "yes" if row["holds"] else "**no**"
+        assert f"| {name} | {number(row['value'])} | {row['target']} | {verdict} |" in report
+    for name in re.findall(r"!\[[^]]*\]\(([^)]+)\)", report):
+        assert (tmp_path / name).stat().st_size > 10_000
+    assert len(re.findall(r"!\[", report)) >= 10  # main Figs. 2A-C, 4, SI Figs. 1, 2
+    # the observations scorecard, in both geometries, in the summary and the report
+    assert "## Observations scorecard" in report
+    assert set(summary["observations"]) == {"2-D section", "3-D tube"}
+    for rows in summary["observations"].values():
+        assert len(rows) == 12
+        for claim, row in rows.items():
+            assert set(row) == {"value", "target", "holds"}
+            assert f"| {claim} | {row['target']} |" in report
+    assert summary["vesicles"]["max_volume_fraction"] <= 0.64
+    assert 0 < summary["vesicles"]["clear_zone_volume_fraction"] < 0.64
+
+
+def test_claims_are_counted_per_point_and_mapped(tmp_path):
+    claims = {"a": {"value": 1.0, "target": "≥ 1", "holds": True},
+              "b": {"value": 0.0, "target": "≥ 1", "holds": False}}  # fmt: skip
+    rows = []
+    for index, (length, seed) in enumerate([(30.0, 1), (30.0, 2), (40.0, 1)]):
+        outcome = {"status": "done", "error": "", "fingerprint": "f",
+                   "values": {"fringe_time": 1.0, "claims": claims}}  # fmt: skip
+        rows.append(result_row(index, {"actin.length": length, "actin.seed": seed}, outcome))
+    assert rows[0]["claims_held"] == 1 and rows[0]["holds: a"] == 1 and rows[0]["holds: b"] == 0
+    assert save_claims_map(tmp_path / "claims.png", rows) == "claims.png"
+    assert (tmp_path / "claims.png").stat().st_size > 10_000
+    table = claims_table(rows, by=("actin.length",))
+    assert table[0].startswith("| length | points |")
+    assert table[2:] == ["| 30 | 2 | 1.0 (1–1) | a |", "| 40 | 1 | 1.0 (1–1) | a |"]

@@ -1,0 +1,119 @@
+"""Tests of the calibration and the observations scorecard (pollenpde.runs.observations)."""
+
+import dataclasses
+import math
+
+import pytest
+
+from pollenpde import ActinRun, VesicleParameters, VesicleRun, balance
+from pollenpde.physics.vesicles.analysis import region_density
+from pollenpde.physics.vesicles.parameters import CALIBRATED_SUPPLY
+from pollenpde.runs import observations
+from pollenpde.runs.config import TUBE_BACKWARD_SPEED, TUBE_SUPPLY
+from pollenpde.runs.observations import calibrate_vesicles, scorecard
+
+COARSE = VesicleRun(vesicles=VesicleParameters(spacing=0.4))
+
+
+def test_calibration_meets_its_target_and_is_reproducible():
+    start = dataclasses.replace(
+        COARSE, vesicles=dataclasses.replace(COARSE.vesicles, inflow_density=40.0)
+    )
+    first = calibrate_vesicles(start, {"delivered_over_secretion": 6.0})
+    assert first.achieved["delivered_over_secretion"] == pytest.approx(6.0, rel=1e-3)
+    model = first.run.make_model()
+    budget = balance(model, model.steady_state())
+    assert budget["delivered"] / budget["secretion"] == pytest.approx(6.0, rel=1e-3)
+    again = calibrate_vesicles(start, {"delivered_over_secretion": 6.0})
+    assert again.parameters == first.parameters and again.evaluations == first.evaluations
+    with pytest.raises(ValueError, match="unknown targets"):
+        calibrate_vesicles(start, {"happiness": 1.0})
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "geometry, supply, backward",
+    [("cartesian", CALIBRATED_SUPPLY, 0.8), ("axisymmetric", TUBE_SUPPLY, TUBE_BACKWARD_SPEED)],
+)
+def test_documented_calibrations_are_reproduced(geometry, supply, backward):
+    """The defaults are what calibrate_vesicles gives at the default grid (to the 4 digits kept)."""
+    params = VesicleParameters(geometry=geometry, inflow_density=supply, backward_speed=backward)
+    calibration = calibrate_vesicles(VesicleRun(vesicles=params))
+    assert calibration.parameters["inflow_density"] == pytest.approx(supply, rel=1e-3)
+    assert calibration.achieved["delivered_over_secretion"] == pytest.approx(10, rel=1e-3)
+
+
+def test_scorecard_rows_are_computed():
+    card = scorecard(COARSE)
+    model = COARSE.make_model()
+    steady = model.steady_state()
+    budget = balance(model, steady)
+    row = card["delivered / secretion"]
+    assert row.value == pytest.approx(budget["delivered"] / budget["secretion"], rel=1e-9)
+    cone = region_density(model, steady, "clear_zone") / region_density(model, steady, "shank")
+    assert card["V-shaped accumulation: clear zone / shank density"].value == pytest.approx(cone)
+    assert card["largest volume fraction"].value <= 0.64
+    for claim, entry in card.items():
+        assert isinstance(entry.holds, bool) and entry.target, claim
+    # the same claims respond to the model: a larger supply delivers more
+    richer = dataclasses.replace(
+        COARSE, vesicles=dataclasses.replace(COARSE.vesicles, inflow_density=90.0)
+    )
+    assert scorecard(richer)["delivered / secretion"].value > 1.2 * row.value
+    slow_core = dataclasses.replace(COARSE.vesicles, geometry="axisymmetric", backward_speed=3.0,
+                                    inflow_density=TUBE_SUPPLY)  # fmt: skip
+    tube = scorecard(dataclasses.replace(COARSE, vesicles=slow_core))
+    assert tube["backward corridor faster: backward / forward speed"].value > 2
+    assert tube["motor speeds (µm/s)"].value == 3.0
+
+
+def si_like_values(**changes):
+    """Run-summary numbers of an actin run that shows everything the SI describes."""
+    values = dict(
+        network_fraction_initial=0.76, network_fraction_at_fringe=0.9,
+        network_fraction_final=0.98, slope_over_pi_per_length=-1.05, r_squared=0.97,
+        weighted_r_squared=0.95, late_orientation_axis=-math.pi / 2 + 0.1,
+        late_orientation_cortex=math.pi / 2 - 0.1, fringe_step=12_000, fringe_rise=6.0,
+        density_variation_at_fringe=0.1,
+    )  # fmt: skip
+    return {**values, **changes}
+
+
+def test_actin_claims_hold_for_the_si_picture_and_each_fails_alone():
+    rows = observations.actin_claims(si_like_values())
+    assert len(rows) == 8 and all(row.holds for row in rows.values())
+    broken = {
+        "sudden rise of ∫∫N": dict(fringe_rise=1.5),
+        "near-uniform density at t_i": dict(density_variation_at_fringe=1.3),
+        "network fraction between early and late": dict(network_fraction_at_fringe=0.99),
+        "Θ̄ linear: slope L/π (absolute)": dict(slope_over_pi_per_length=1.5),
+        "Θ̄ linear: R²": dict(r_squared=0.5),
+        "Θ̄ linear: R² weighted by density": dict(weighted_r_squared=0.5),
+        "two late bundles: largest ΔΘ (rad)": dict(late_orientation_axis=math.pi / 2),
+        "t_i / 10⁴ Δt": dict(fringe_step=30_200),
+    }
+    for name, change in broken.items():
+        rows = observations.actin_claims(si_like_values(**change))
+        assert [claim for claim, row in rows.items() if not row.holds] == [name]
+    # angles wrap: −π/2 + 2π is the same bundle
+    wrapped = si_like_values(late_orientation_axis=3 * math.pi / 2)
+    assert observations.actin_claims(wrapped)["two late bundles: largest ΔΘ (rad)"].holds
+
+
+def test_fringe_time_scales():
+    scales, units = observations.fringe_time_scales(
+        {"fringe_time": 100.0, "length": 40.0}, growth_rate=7 / 60, radius=5.65
+    )
+    assert scales["fringe_age_at_1um"] == pytest.approx(60 / 7)
+    assert scales["time_unit_at_5um"] == pytest.approx(5 * 60 / 7 / 100)
+    assert scales["si_dt_at_5um"] == pytest.approx(1e3 * 5 * 60 / 7 / 1e4)
+    assert set(units) == set(scales)
+
+
+def test_claim_targets_belong_to_the_run_definition():
+    strict = observations.ActinClaimTargets(r_squared=0.99)
+    rows = observations.actin_claims(si_like_values(), strict)
+    assert not rows["Θ̄ linear: R²"].holds and rows["Θ̄ linear: R²"].target == "≥ 0.99"
+    assert ActinRun(actin_claims=strict).fingerprint() != ActinRun().fingerprint()
+    with pytest.raises(ValueError, match="r_squared"):
+        observations.ActinClaimTargets(r_squared=1.5)

@@ -1,0 +1,111 @@
+"""Tests of runs on disk: complete definitions, replay, resume, one writer per folder."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pde
+import pytest
+
+from pollenpde import VesicleParameters, VesicleRun, WallParameters, balance, read_run
+from pollenpde.app import cli
+
+QUADRATIC = "[wall]\nnu = 'quadratic'\n[vesicles]\nspacing = 0.8\n"
+
+
+@pytest.fixture(scope="module")
+def quadratic_run(tmp_path_factory):
+    """A vesicle run with a non-default wall, through the command."""
+    out = tmp_path_factory.mktemp("quadratic")
+    config = out / "quadratic.toml"
+    config.write_text(QUADRATIC)
+    assert cli.main(["vesicles", "--config", str(config), "--out", str(out / "run")]) == 0
+    return config, out / "run"
+
+
+def test_storage_records_the_complete_definition(quadratic_run):
+    _config, out = quadratic_run
+    definition, frames = read_run(out / "vesicles.h5")
+    expected = VesicleRun(WallParameters(nu="quadratic"), VesicleParameters(spacing=0.8))
+    assert definition == expected
+    assert frames.info["fingerprint"] == expected.fingerprint()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["fingerprint"] == expected.fingerprint()
+
+
+def test_replay_rebuilds_the_stored_model(quadratic_run, tmp_path):
+    _, out = quadratic_run
+    summary = json.loads((out / "summary.json").read_text())
+    assert cli.main(["replay", str(out / "vesicles.h5"), "--out", str(tmp_path)]) == 0
+    replayed = json.loads((tmp_path / "summary.json").read_text())
+    assert replayed["secretion"] == pytest.approx(summary["secretion"], rel=1e-9)
+    default = VesicleRun(vesicles=VesicleParameters(spacing=0.8)).make_model()
+    assert balance(default, default.steady_state())["secretion"] > 1.2 * replayed["secretion"]
+
+
+def test_replay_takes_no_config(quadratic_run, tmp_path):
+    config, out = quadratic_run
+    with pytest.raises(SystemExit) as stop:  # argparse: exit status 2
+        cli.main(["replay", str(out / "vesicles.h5"), "--config", str(config)])
+    assert stop.value.code == 2
+
+
+def test_resume_with_another_definition_names_the_keys(quadratic_run, tmp_path, capsys):
+    _config, out = quadratic_run
+    changed = tmp_path / "changed.toml"
+    changed.write_text(QUADRATIC.replace("quadratic", "sine"))
+    before = (out / "vesicles.h5").stat().st_mtime_ns
+    status = cli.main(["vesicles", "--config", str(changed), "--out", str(out), "--resume"])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert 'wall.nu: "quadratic" → "sine"' in err and "Traceback" not in err
+    assert (out / "vesicles.h5").stat().st_mtime_ns == before  # untouched
+
+
+def test_vesicles_resume_continues_the_stored_run(quadratic_run):
+    config, out = quadratic_run
+    frames = len(read_run(out / "vesicles.h5")[1])
+    assert cli.main(["vesicles", "--config", str(config), "--out", str(out), "--resume"]) == 0
+    assert len(read_run(out / "vesicles.h5")[1]) >= frames
+
+
+def test_reproduce_resume_refuses_another_wall_before_computing(tmp_path, capsys):
+    out = tmp_path / "run"
+    out.mkdir()
+    stored = VesicleRun(WallParameters(nu="quadratic"), VesicleParameters(spacing=0.8))
+    from pollenpde.runs.storage import RunStorage
+
+    storage = RunStorage(out / "vesicles.h5", stored, "truncate")
+    model = stored.make_model()
+    storage.start_writing(model.initial_state())
+    storage.append(model.initial_state(), 0.0)
+    storage.end_writing()
+    config = tmp_path / "run.toml"
+    config.write_text("[vesicles]\nspacing = 0.8\n[actin]\nt_end = 50.0\n")
+    status = cli.main(["reproduce", "--config", str(config), "--out", str(out), "--resume"])
+    assert status == 2
+    assert "wall.nu" in capsys.readouterr().err
+    assert not (out / "actin.h5").exists()  # refused before the actin run
+
+
+@pytest.mark.slow
+def test_one_writer_per_folder_and_replay_of_a_running_run(tmp_path, capsys, start_and_wait):
+    config = tmp_path / "long.toml"
+    config.write_text("[actin]\nnum_x = 16\nnum_theta = 18\ndt = 0.02\nt_end = 1500.0\n")
+    out = tmp_path / "busy"
+    storage = out / "actin.h5"
+    command = [sys.executable, "-m", "pollenpde", "actin", "--config", str(config)]
+    first = start_and_wait([*command, "--out", str(out)], storage, subprocess.PIPE, 100_000)
+    assert first.poll() is None, "the first run must still be running"
+    status = cli.main(["actin", "--config", str(config), "--out", str(out)])
+    assert status == 2
+    assert "in use by a running pollenpde job" in capsys.readouterr().err
+    for _ in range(3):  # replays read the file while it is written
+        assert cli.main(["replay", str(storage), "--out", str(tmp_path / "replay")]) == 0
+    _, err = first.communicate(timeout=300)
+    assert first.returncode == 0, err
+    frames = pde.FileStorage(str(storage), write_mode="readonly")
+    assert len(frames) == 751 and np.allclose(np.diff(frames.times), 2.0)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["t_end"] == pytest.approx(1500.0)

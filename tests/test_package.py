@@ -1,0 +1,116 @@
+"""Tests of the package's structure: the version, the layers, module sizes and the facade."""
+
+import ast
+import importlib
+import importlib.metadata
+import types
+from pathlib import Path
+
+import grimp
+import pytest
+
+import pollenpde
+
+PACKAGE = Path(pollenpde.__file__).parent
+MODULES = sorted(PACKAGE.rglob("*.py"))
+#: Longest module, in lines.
+MAX_LINES = 800
+
+
+def test_version_comes_from_the_installed_metadata():
+    assert pollenpde.__version__ == importlib.metadata.version("pollenpde")
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(PACKAGE)))
+def test_module_is_short(path):
+    assert len(path.read_text(encoding="utf-8").splitlines()) <= MAX_LINES
+
+
+def _deferred_internal_imports(tree):
+    """(line, module) of every pollenpde import made inside a function."""
+    found = []
+    for function in ast.walk(tree):
+        if not isinstance(function, ast.FunctionDef | ast.AsyncFunctionDef):
+            continue
+        for node in ast.walk(function):
+            internal = isinstance(node, ast.ImportFrom) and (
+                node.level > 0 or (node.module or "").startswith("pollenpde")
+            )
+            internal = internal or (
+                isinstance(node, ast.Import)
+                and any(alias.name.startswith("pollenpde") for alias in node.names)
+            )
+            if internal:
+                found.append((node.lineno, ast.unparse(node)))
+    return found
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(PACKAGE)))
+def test_internal_imports_are_at_module_top(path):
+    """Deferred imports are only for optional heavy dependencies, never pollenpde's own."""
+    assert _deferred_internal_imports(ast.parse(path.read_text(encoding="utf-8"))) == []
+
+
+def test_the_detector_finds_a_deferred_import():
+    tree = ast.parse("def f():\n    from .wall import WallShape\n    import numpy\n")
+    assert _deferred_internal_imports(tree) == [(2, "from .wall import WallShape")]
+
+
+def _cycle(graph) -> list[str]:
+    """One import cycle among the modules of `graph`, or [] (depth-first search)."""
+    state: dict[str, int] = {}
+    stack: list[str] = []
+
+    def visit(module):
+        state[module], stack[len(stack) :] = 1, [module]
+        for imported in sorted(graph.find_modules_directly_imported_by(module)):
+            if state.get(imported) == 1:
+                return [*stack[stack.index(imported) :], imported]
+            if imported not in state and (found := visit(imported)):
+                return found
+        state[module] = 2
+        stack.pop()
+        return []
+
+    for module in sorted(graph.modules):
+        if module not in state and (found := visit(module)):
+            return found
+    return []
+
+
+def test_the_package_has_no_import_cycle():
+    graph = grimp.build_graph("pollenpde")
+    assert _cycle(graph) == []
+
+
+def test_the_cycle_finder_finds_a_cycle():
+    edges = {"a": {"b"}, "b": {"c"}, "c": {"a"}}
+
+    graph = types.SimpleNamespace(
+        modules=set(edges), find_modules_directly_imported_by=lambda module: edges[module]
+    )
+    assert _cycle(graph) == ["a", "b", "c", "a"]
+    edges["c"] = set()
+    assert _cycle(graph) == []
+
+
+def test_facade_exports_resolve_and_are_documented():
+    api = (PACKAGE.parent / "docs" / "api.rst").read_text(encoding="utf-8")
+    for name in pollenpde.__all__:
+        assert getattr(pollenpde, name) is not None
+        assert f".{name}\n" in api, f"docs/api.rst does not list {name}"
+
+
+@pytest.mark.parametrize("layer", ["core", "numerics", "physics", "runs", "presentation", "app"])
+def test_layers_import_on_their_own(layer):
+    assert importlib.import_module(f"pollenpde.{layer}").__doc__
+
+
+def test_readme_is_a_short_door_with_a_two_command_quick_start():
+    readme = (PACKAGE.parent / "README.md").read_text(encoding="utf-8")
+    assert len(readme) <= 10_000
+    quick_start = readme.split("## Quick start", 1)[1].split("```bash\n", 1)[1].split("```")[0]
+    assert quick_start.splitlines() == [
+        'pip install ".[dev]" && pollenpde reproduce',
+        "python -m pytest",
+    ]
