@@ -27,7 +27,7 @@ from ..runs.config import ConfigError, dump_config, load_config
 from ..runs.storage import RunFileError, claim_output
 from ..runs.sweep_spec import load_spec
 from .jobs import JOBS, run_replay
-from .sweep import run_sweep
+from .sweep import SweepInterrupted, run_sweep
 
 OUTPUT = Path("pollenpde-output")
 
@@ -125,18 +125,33 @@ def definition_of(args):
 def _run_job(args) -> int:
     definition = definition_of(args)
     with claim_output(args.out):
-        args.job.execute(definition, args.out, getattr(args, "resume", False))
+        try:
+            args.job.execute(definition, args.out, getattr(args, "resume", False))
+        except ConfigError as err:  # a key found bad once the model is built: name the file
+            if args.config is None or str(err).startswith(f"{args.config}:"):
+                raise
+            raise ConfigError(f"{args.config}: {err}") from err
     return 0
 
 
+def _check_movie(path: Path | None) -> None:
+    """Refuse a movie file that cannot be written, before anything is drawn."""
+    if path is None:
+        return
+    if path.suffix.lower() != ".gif":
+        raise RunFileError(f"--movie {path} must be a .gif file (no ffmpeg needed)")
+    if not path.parent.is_dir():
+        raise RunFileError(f"--movie {path}: the folder {path.parent} does not exist")
+
+
 def _run_replay(args) -> int:
+    _check_movie(args.movie)
     with claim_output(args.out):
         run_replay(args.file, args.out, args.movie).write(args.out)
     return 0
 
 
 def _run_sweep(args) -> int:
-
     spec = load_spec(args.spec, base=args.config)  # a bad one stops here (exit status 2)
     if args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
@@ -187,6 +202,9 @@ def main(argv=None) -> int:
         hint = f"; continue with: {_resume_hint(argv)}" if resumable else ""
         print(f"pollenpde: {err}, every frame up to it is stored in {args.out}{hint}",
               file=sys.stderr)  # fmt: skip
+        return 130
+    except SweepInterrupted as err:
+        print(f"pollenpde: sweep {err}", file=sys.stderr)
         return 130
     except KeyboardInterrupt:
         print("pollenpde: interrupted", file=sys.stderr)

@@ -13,19 +13,20 @@ from __future__ import annotations
 
 import dataclasses
 import time
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from ..core.parameters import describe
-from ..numerics.time_run import frame_interrupts
+from ..numerics.time_run import MAX_STEPS, frame_interrupts
 from ..physics.actin import orientation_fits, run_summary
-from ..physics.constants import DEFAULT_RADIUS
+from ..physics.constants import DEFAULT_RADIUS, PACKING_LIMIT
 from ..physics.fringe import front_summary
 from ..physics.simulation import simulate_actin, simulate_vesicles
 from ..physics.trackers import NetworkTracker, TubeTracker
-from ..physics.vesicles import balance, transport_summary
+from ..physics.vesicles import JammedTubeWarning, balance, transport_summary
 from ..physics.wall import WallParameters, shape_summary
 from ..presentation import figures as plotting
 from ..presentation.report import write_report
@@ -43,7 +44,7 @@ from ..runs.definitions import (
 from ..runs.measured import MeasuredContour
 from ..runs.observations import actin_claims, fringe_time_scales, scorecard
 from ..runs.storage import RunFileError, check_resume, read_run, start_time_run
-from .output import JobResult, print_table, write_summary
+from .output import JobResult, clear_results, print_table, write_summary
 
 
 def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
@@ -51,7 +52,7 @@ def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
     and 2B and summarise."""
     params = run.wall
     try:
-        shape = run.make_shape()
+        shape = run.make_shape(progress=True)
     except ValueError as err:  # a measured outline whose shank never becomes straight
         if run.contour is None:
             raise
@@ -159,6 +160,8 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
     """Steady state, the SI's comparison scenario and, unless ``time_run`` is off, a time
     run into ``vesicles.h5`` (continued, `resume`) checked against the steady state."""
     model = run.make_model()
+    if run.vesicles.time_run:
+        _check_time_run(model)
     clock = time.perf_counter()
     steady = model.steady_state()
     direct_time = time.perf_counter() - clock
@@ -169,6 +172,13 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
     values, units = transport_summary(model, steady, normal, arrest)
     values["time_direct_solve"] = direct_time
     units["time_direct_solve"] = "s"
+    if values["jammed"]:
+        warnings.warn(
+            f"the tube is jammed: its largest volume fraction {values['max_volume_fraction']:.3g} "
+            f"is at random close packing ({PACKING_LIMIT}), and delivery is limited by it; "
+            f"lower inflow_density or raise backward_speed (docs/model.md, part 4)",
+            JammedTubeWarning, stacklevel=2,
+        )  # fmt: skip
     panels = plotting.save_vesicle_panels
     figures = [
         panels(out / "vesicles_density.png", [(model, steady, f"{model.scenario}, steady")]),
@@ -179,6 +189,27 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
         figures.append(_vesicle_time_run(run, model, steady, out, resume, values, units))
     title = f"vesicles (part 4), {run.vesicles.geometry}, {model.scenario}"
     return JobResult(title, values, units, figures)
+
+
+def _check_time_run(model) -> None:
+    """Refuse time settings that the stable time step cannot meet, before the solve.
+
+    Raises:
+        ConfigError: if a frame interval is shorter than one time step, or the
+            run would take more than :data:`~pollenpde.numerics.time_run.MAX_STEPS`.
+    """
+    params, dt = model.params, model.time_step()
+    if params.interval < dt:
+        raise ConfigError(
+            f"[vesicles] interval = {params.interval} s is shorter than one time step, "
+            f"{dt:.3g} s (time_step_fraction × the stability limit); raise interval and t_end"
+        )
+    if params.t_end / dt > MAX_STEPS:
+        raise ConfigError(
+            f"[vesicles] time_step_fraction = {params.time_step_fraction} gives a time step of "
+            f"{dt:.3g} s and {params.t_end / dt:.3g} steps to t_end = {params.t_end} s, more "
+            f"than {MAX_STEPS:.0e}; raise time_step_fraction or lower t_end"
+        )
 
 
 def _vesicle_time_run(run, model, steady, out: Path, resume: bool, values, units) -> str:
@@ -335,7 +366,9 @@ class Job:
     writes_summary: bool = True
 
     def execute(self, definition: RunDefinition, out: Path, resume: bool = False) -> JobResult:
-        """Run the job into `out` and write its summary."""
+        """Run the job into `out` (after removing an earlier job's results) and write its
+        summary."""
+        clear_results(out)
         result = self.run(definition, out, resume)
         if self.writes_summary:
             result.write(out, definition)

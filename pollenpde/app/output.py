@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -35,13 +36,54 @@ class JobResult:
         return self
 
 
+def clear_results(out: Path) -> list[str]:
+    """Remove the results of an earlier job from `out`: its ``summary.json`` and the
+    figures (and report) it lists, so that no file in `out` outlives the run it describes.
+
+    Returns:
+        The names removed.
+    """
+    summary = out / "summary.json"
+    if not summary.is_file():
+        return []
+    try:
+        listed = json.loads(summary.read_text(encoding="utf-8")).get("figures", [])
+    except (ValueError, UnicodeDecodeError, AttributeError):
+        listed = []
+    names = [name for name in listed if isinstance(name, str) and Path(name).name == name]
+    for name in [*names, "report.md", summary.name]:
+        (out / name).unlink(missing_ok=True)
+    return [*names, "report.md", summary.name]
+
+
+def _finite(value, key: str, undefined: dict):
+    """`value` with every NaN or infinity replaced by None, its key noted in `undefined`."""
+    if isinstance(value, float) and not math.isfinite(value):
+        undefined[key] = f"not finite ({value})"
+        return None
+    if isinstance(value, dict):
+        return {name: _finite(item, f"{key}.{name}" if key else name, undefined)
+                for name, item in value.items()}  # fmt: skip
+    if isinstance(value, list | tuple):
+        return [_finite(item, f"{key}[{index}]", undefined) for index, item in enumerate(value)]
+    return value
+
+
 def write_summary(out: Path, values, units, figures, definition=None) -> Path:
-    """Write ``summary.json`` with the values, their units, the figures and the definition."""
-    summary = dict(values, units=units, figures=figures)
+    """Write ``summary.json`` with the values, their units, the figures and the definition.
+
+    The file is strict JSON: a value that is not finite is written as null, and
+    its key is listed under ``"undefined"`` with the reason.
+    """
+    undefined: dict = {}
+    summary = _finite(dict(values, units=units, figures=figures), "", undefined)
+    if undefined:
+        summary["undefined"] = undefined
     if definition is not None:
         summary.update(fingerprint=definition.fingerprint(), definition=definition.to_dict())
     path = out / "summary.json"
-    path.write_text(json.dumps(summary, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+    text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
+    path.write_text(text + "\n", encoding="utf-8")
     return path
 
 
@@ -49,7 +91,7 @@ def print_table(title: str, values: dict, units: dict, file=None) -> None:
     """Print `values` as a two-column table with units."""
     file = sys.stdout if file is None else file
     rows = [
-        (key, f"{value:.6g}" if isinstance(value, float) else str(value))
+        (key, f"{value:.6g}" if isinstance(value, float) else "–" if value is None else str(value))
         for key, value in values.items()
         if not isinstance(value, dict)
     ]

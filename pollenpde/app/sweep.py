@@ -18,7 +18,10 @@ swept parameter, each output against it.
 
 from __future__ import annotations
 
+import contextlib
 import json
+import signal
+import threading
 import traceback
 from pathlib import Path
 
@@ -70,6 +73,24 @@ def run_point(definition: dict, where: str) -> dict:
     return dict(outcome, status="done", values=json.loads(summary.read_text()))
 
 
+class SweepInterrupted(Exception):
+    """A sweep stopped by Ctrl-C; its finished points are in the results table (exit 130)."""
+
+
+@contextlib.contextmanager
+def _sigint_ignored():
+    """Ignore SIGINT while the worker processes start, so that they inherit it: Ctrl-C
+    then reaches this process alone, which stops the sweep in order."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _client(workers: int, scheduler: str | None):
     """(client, cluster or None): a local cluster of `workers`, or the scheduler's."""
     from distributed import Client, LocalCluster
@@ -79,9 +100,10 @@ def _client(workers: int, scheduler: str | None):
             return Client(scheduler, timeout="10s"), None
         except (OSError, TimeoutError) as err:
             raise ConfigError(f"--scheduler {scheduler} cannot be reached: {err}") from err
-    cluster = LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
-    )
+    with _sigint_ignored():
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        )
     return Client(cluster), cluster
 
 
@@ -99,33 +121,56 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
 
     Raises:
         ConfigError: if the scheduler cannot be reached.
+        SweepInterrupted: after Ctrl-C, once the table of the finished points
+            is written (the other points have the status ``"interrupted"``).
     """
     from distributed import as_completed
 
     out.mkdir(parents=True, exist_ok=True)
     folders = [str(out / f"point-{index:03d}") for index in range(len(spec.points))]
     client, cluster = _client(workers, scheduler)
+    outcomes: list = [None] * len(spec.points)
+    interrupted = False
     try:
         futures = {
             client.submit(run_point, definition, folder, pure=False): index
             for index, (definition, folder) in enumerate(zip(spec.definitions, folders))
         }
-        outcomes: list = [None] * len(futures)
-        for done, future in enumerate(as_completed(futures), start=1):
-            index = futures[future]
-            outcomes[index] = future.result()
-            status = outcomes[index]["status"]
-            print(f"point {index:3d} {status:<8} ({done}/{len(futures)}) {spec.points[index]}")
+        try:
+            for done, future in enumerate(as_completed(futures), start=1):
+                index = futures[future]
+                outcomes[index] = future.result()
+                status = outcomes[index]["status"]
+                print(f"point {index:3d} {status:<8} ({done}/{len(futures)}) {spec.points[index]}")
+        except KeyboardInterrupt:
+            interrupted = True
+            client.cancel(list(futures))
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
-    rows = [result_row(index, point, outcome) for index, (point, outcome) in
-            enumerate(zip(spec.points, outcomes))]  # fmt: skip
+    rows = [
+        result_row(index, point, outcome or _interrupted(definition))
+        for index, (point, definition, outcome) in
+        enumerate(zip(spec.points, spec.definitions, outcomes))
+    ]  # fmt: skip
     write_table(out, rows)
     plot_sweep(out, spec.parameters, rows)
     if any("peclet" in row for row in rows):
         save_regime_map(out / "sweep_regime_map.png", rows)
     if any("claims_held" in row for row in rows):
         save_claims_map(out / "sweep_claims.png", rows)
+    if interrupted:
+        finished = sum(outcome is not None for outcome in outcomes)
+        raise SweepInterrupted(
+            f"interrupted with {finished} of {len(rows)} points finished, which "
+            f"{out / 'results.csv'} holds; the same command continues the sweep (finished "
+            f"points are skipped)"
+        )
     return rows
+
+
+def _interrupted(definition: dict) -> dict:
+    """The outcome of a point that Ctrl-C stopped before it finished."""
+    fingerprint = definition_from_dict(definition).fingerprint()
+    return {"status": "interrupted", "error": "", "fingerprint": fingerprint, "values": {}}

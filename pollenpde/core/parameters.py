@@ -18,6 +18,8 @@ import types
 import typing
 from typing import Any
 
+from .checks import shown
+
 #: The key of pollenpde's entry in a dataclass field's metadata.
 METADATA_KEY = "pollenpde"
 
@@ -70,7 +72,7 @@ class Spec:
             return
         if self.choices is not None:
             if value not in self.choices:
-                raise ValueError(f"{name} must be {self.allowed(kind)}, got {value!r}")
+                raise ValueError(f"{name} must be {self.allowed(kind)}, got {shown(value)}")
             return
         if kind not in (int, float):
             return
@@ -80,7 +82,7 @@ class Spec:
         if self.high is not None:
             ok = ok and (value < self.high if self.high_open else value <= self.high)
         if not ok:
-            raise ValueError(f"{name} must be {self.allowed(kind)}, got {value!r}")
+            raise ValueError(f"{name} must be {self.allowed(kind)}, got {shown(value)}")
 
 
 def parameter(default, doc: str, *, unit: str = "–", source: str, **allowed) -> Any:
@@ -117,7 +119,9 @@ def _coerce(name: str, kind: type, optional: bool, value):
     if kind in (str, bool) and isinstance(value, kind):
         return value
     allowed = f"{kind.__name__} or {NONE!r}" if optional else kind.__name__
-    raise ValueError(f"{name} must be of type {allowed}, got {value!r} ({type(value).__name__})")
+    raise ValueError(
+        f"{name} must be of type {allowed}, got {shown(value)} ({type(value).__name__})"
+    )
 
 
 def validate(obj) -> None:

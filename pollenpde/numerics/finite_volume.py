@@ -291,6 +291,17 @@ class CrowdedTransport:
         return self.operator.wall_flux(values)
 
 
+class NotConverged(RuntimeError):
+    """The steady solve did not reach its tolerance in `steps` pseudo-time steps."""
+
+    def __init__(self, steps: int, residual: float):
+        super().__init__(
+            f"the crowded steady state did not converge in {steps} steps "
+            f"(relative residual {residual:.3g})"
+        )
+        self.steps, self.residual = steps, residual
+
+
 class Infeasible(RuntimeError):
     """No steady state with ρ ≥ 0: Newton's step wants `lowest` (vesicles/µm³) somewhere."""
 
@@ -360,7 +371,7 @@ def solve_crowded(
         Infeasible: if Δτ must shrink 10⁶-fold because the steps want ρ < 0
             (a prescribed secretion that the supply cannot meet has no steady
             state).
-        RuntimeError: if the residual does not reach `tolerance` (relative,
+        NotConverged: if the residual does not reach `tolerance` (relative,
             :func:`relative_residual`) in `max_steps`.
     """
     capacity = transport.capacity  # a start at ρ = 0 exactly could not move off the bound
@@ -381,11 +392,7 @@ def solve_crowded(
                 raise Infeasible(step.lowest)
         else:
             values, previous = step.values, residual
-    residual = relative_residual(transport, values)
-    raise RuntimeError(
-        f"the crowded steady state did not converge in {max_steps} steps "
-        f"(relative residual {residual:.3g})"
-    )
+    raise NotConverged(max_steps, relative_residual(transport, values))
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,9 @@ import threading
 from pde.trackers.base import TrackerBase
 from pde.trackers.interrupts import ConstantInterrupts
 
+#: Most time steps a run may take (1e8 steps of a small grid take about an hour).
+MAX_STEPS = 10**8
+
 
 class RunInterrupted(Exception):
     """A time run ended early by SIGINT; `time` is the last frame's time."""

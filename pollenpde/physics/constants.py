@@ -26,6 +26,9 @@ PRINTED_FUSION_RATE = 0.0244
 DEFAULT_RADIUS = 5.65
 #: Default number of points along the meridian (and along the fringe front).
 NUM_POINTS = 401
+#: Radii of tip-growing cells in µm, about: fungal hyphae and root hairs from 1 µm,
+#: pollen tubes 2–10 µm, algal rhizoids and giant hyphae up to some tens of µm.
+TIP_RADIUS = (1.0, 50.0)
 
 # --- part 2, actin --------------------------------------------------------------
 

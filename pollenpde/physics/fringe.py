@@ -111,11 +111,13 @@ ORIENTATIONS = ("linear", "sigmoid")
 class FringeParameters:
     """Parameters of the fringe front (part 3); see :mod:`pollenpde.core.parameters`."""
 
-    length: float = positive(
+    length: float = parameter(
         DEFAULT_RADIUS,
         "Half-width L of the fringe, axis to cortex",
         unit="µm",
         source="choice: the default tube radius",
+        low=0.1,
+        high=1000.0,
     )
     orientation: str = parameter(
         "linear",
@@ -137,13 +139,26 @@ class FringeParameters:
     capillary_length: float = positive(
         CAPILLARY_LENGTH, "Capillary length L_c of the tail, < L", unit="µm", source="SI"
     )
-    actin_concentration: float = positive(
-        ACTIN_CONCENTRATION, "G-actin concentration G", unit="µM", source="SI"
+    actin_concentration: float = parameter(
+        ACTIN_CONCENTRATION,
+        "G-actin concentration G (cells: up to a few hundred)",
+        unit="µM",
+        source="SI",
+        low=0.0,
+        low_open=True,
+        high=1000.0,
     )
-    temperature: float = positive(TEMPERATURE, "Temperature T", unit="K", source="choice")
+    temperature: float = parameter(
+        TEMPERATURE,
+        "Temperature T (a living cell: 0–50 °C)",
+        unit="K",
+        source="choice",
+        low=273.0,
+        high=323.0,
+    )
     num_points: int = parameter(
         NUM_POINTS, "Points of the front outside the tail", unit="points", source="choice",
-        low=11,
+        low=11, high=10**6,
     )  # fmt: skip
 
     def __post_init__(self):

@@ -80,7 +80,7 @@ def simulate_vesicles(model, trackers=(), *, tolerance=1e-9, progress=True, star
 
     params = model.params
     stable = model.stable_time_step()
-    dt = params.time_step_fraction * stable if dt is None else dt
+    dt = model.time_step() if dt is None else dt
     t_start, state = (0.0, model.initial_state()) if start is None else start
     rate = model.make_pde_rhs(state, backend="numpy")
     steady = SteadyStateTracker(frame_interrupts(params.interval, start), atol=tolerance,

@@ -21,8 +21,8 @@ from ..runs.results import claim_settings, value_label
 
 
 def number(value) -> str:
-    """A number as the report prints it (six significant digits)."""
-    return f"{value:.6g}"
+    """A number as the report prints it (six significant digits; – for an undefined one)."""
+    return "–" if value is None else f"{value:.6g}"
 
 
 def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:

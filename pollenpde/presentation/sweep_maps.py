@@ -8,15 +8,16 @@ from pathlib import Path
 import numpy as np
 
 from ..physics.constants import PACKING_LIMIT
+from ..physics.vesicles import JAMMED
 from ..runs.observations import SI_CLAIMS, si_claims
-from ..runs.results import claim_settings, value_label, value_order
+from ..runs.results import FINISHED, claim_settings, value_label, value_order
 
 
 def plot_sweep(out: Path, parameters: list[str], rows: list[dict]) -> list[Path]:
     """One figure per swept parameter: every numeric output against it (finished points)."""
     import matplotlib.pyplot as plt
 
-    finished = [row for row in rows if row["status"] != "failed"]
+    finished = [row for row in rows if row["status"] in FINISHED]
     skip = {"point", "status", "error", "fingerprint", *parameters}
     outputs = [key for key in dict.fromkeys(k for row in finished for k in row) if key not in skip]
     paths = []
@@ -72,13 +73,13 @@ def save_regime_map(path, rows) -> str:
                              layout="constrained")  # fmt: skip
     for axes_row, name in zip(axes, groups):
         chosen = [row for row in rows if group(row) == name]
-        done = [row for row in chosen if row["status"] != "failed"]
-        failed = len(chosen) - len(done)
+        done = [row for row in chosen if row["status"] in FINISHED]
+        failed = sum(row["status"] == "failed" for row in chosen)
         for ax, claim in zip(axes_row, claims):
             for row in done:
                 holds = si_claims(row)[claim]
                 color, marker = ("tab:green", "o") if holds else ("tab:red", "s")
-                jammed = row["max_volume_fraction"] > 0.95 * PACKING_LIMIT
+                jammed = row["max_volume_fraction"] > JAMMED * PACKING_LIMIT
                 ax.scatter(row["peclet"], row["supply_number"], s=60, c=color, marker=marker,
                            edgecolors="k" if jammed else "none", linewidths=1.5)  # fmt: skip
             ax.set_xscale("log")

@@ -29,11 +29,12 @@ import json
 import typing
 from typing import ClassVar
 
+from ..core.checks import shown
 from ..core.version import VERSION
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters, fringe_front
 from ..physics.geometry import TubeGeometry, grid_shape
-from ..physics.vesicles import VesicleParameters, build_vesicle_model
+from ..physics.vesicles import VesicleParameters, build_vesicle_model, tube_geometry
 from ..physics.wall import WallParameters, shape_from_contour
 from .config import SECTIONS, ReproduceParameters
 from .measured import MeasuredContour, MeasuredOrientation, measured_orientation
@@ -69,7 +70,7 @@ class RunDefinition:
         """Rebuild a definition from :meth:`to_dict` (or a storage file's info)."""
         if data.get("job") != cls.job:
             raise ValueError(
-                f"a {cls.job} definition needs job = {cls.job!r}, got {data.get('job')!r}"
+                f"a {cls.job} definition needs job = {cls.job!r}, got {shown(data.get('job'))}"
             )
         hints = typing.get_type_hints(cls)
         values = {}
@@ -116,11 +117,12 @@ class WallRun(RunDefinition):
     wall: WallParameters = WallParameters()
     contour: MeasuredContour | None = None
 
-    def make_shape(self):
-        """The dome: fitted to the measured contour if there is one, else solved."""
+    def make_shape(self, progress: bool = False):
+        """The dome: fitted to the measured contour if there is one (with a progress bar
+        if asked for), else solved."""
         if self.contour is None:
             return self.wall.make_shape()
-        return shape_from_contour(self.contour.r, self.contour.z)
+        return shape_from_contour(self.contour.r, self.contour.z, progress=progress)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -162,8 +164,10 @@ class VesicleRun(RunDefinition):
     orientation: MeasuredOrientation | None = None
 
     def __post_init__(self):
-        # refuse a grid that is too coarse or too large before anything is computed
+        # refuse a tube that cannot exist, or a grid that is too coarse or too large,
+        # before anything is computed
         try:
+            tube_geometry(self.wall.make_shape(), self.vesicles, self.orientation)
             grid_shape(
                 self.vesicles.geometry, self.wall.radius, self.vesicles.shank_length,
                 self.vesicles.spacing,
@@ -248,5 +252,5 @@ def definition_from_dict(data: dict) -> RunDefinition:
     """Rebuild any job's definition from its :meth:`~RunDefinition.to_dict`."""
     job = data.get("job")
     if job not in DEFINITIONS:
-        raise ValueError(f"no run definition of job {job!r}")
+        raise ValueError(f"no run definition of job {shown(job)}")
     return DEFINITIONS[job].from_dict(data)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.checks import shown
 from ..physics.fringe import cone_branch
 from ..physics.wall import check_contour
 
@@ -76,13 +77,14 @@ class MeasuredContour:
 
 
 def read_contour(path) -> tuple[np.ndarray, np.ndarray]:
-    """The points (r, z) in µm of an outline CSV: columns ``r,z``, a header, ``#`` comments.
+    """The points (r, z) in µm of an outline CSV: columns ``r,z``, a header, ``#`` comments
+    (UTF-8, with or without a byte-order mark).
 
     Raises:
         ValueError: if the file cannot be read, lacks the columns, or has bad rows.
     """
     try:
-        with open(path, encoding="utf-8") as file:
+        with open(path, encoding="utf-8-sig") as file:
             lines = [(number, line.split("#")[0].strip()) for number, line in enumerate(file, 1)]
     except (OSError, UnicodeDecodeError) as err:
         raise ValueError(f"{path}: cannot read the outline ({err})") from err
@@ -92,7 +94,7 @@ def read_contour(path) -> tuple[np.ndarray, np.ndarray]:
     header = [name.strip() for name in rows[0][1].split(",")]
     if "r" not in header or "z" not in header:
         raise ValueError(
-            f"{path}: an outline needs a header with the columns r,z (µm), got {header}"
+            f"{path}: an outline needs a header with the columns r,z (µm), got {shown(header)}"
         )
     columns = [header.index("r"), header.index("z")]
     points = []
@@ -101,7 +103,9 @@ def read_contour(path) -> tuple[np.ndarray, np.ndarray]:
         try:
             points.append([float(fields[column]) for column in columns])
         except (ValueError, IndexError):
-            raise ValueError(f"{path}, line {number}: expected numbers r,z, got {line!r}") from None
+            raise ValueError(
+                f"{path}, line {number}: expected numbers r,z, got {shown(line)}"
+            ) from None
     values = np.array(points, dtype=float).reshape(-1, 2)
     return values[:, 0], values[:, 1]
 

@@ -27,6 +27,8 @@ def result_row(index: int, point: dict, outcome: dict) -> dict:
     return row
 
 
+#: The statuses of a point whose numbers are in its row (not failed or interrupted).
+FINISHED = ("done", "skipped")
 #: Prefix of the columns that hold each claim's verdict (1 or 0) in a sweep's rows.
 CLAIM_COLUMN = "holds: "
 
@@ -58,7 +60,7 @@ def claim_settings(rows: list[dict], by) -> tuple[list[str], list[tuple]]:
         (the claim names, [(setting, claims held at each of its points, the
         claims that hold at every one of them)]), numbers in order of value.
     """
-    done = [row for row in rows if row["status"] != "failed" and "claims_held" in row]
+    done = [row for row in rows if row["status"] in FINISHED and "claims_held" in row]
     columns = dict.fromkeys(key for row in done for key in row)
     names = [key[len(CLAIM_COLUMN) :] for key in columns if key.startswith(CLAIM_COLUMN)]
     groups: dict[tuple, list[dict]] = {}

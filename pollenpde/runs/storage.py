@@ -23,6 +23,8 @@ import contextlib
 import fcntl
 import os
 import shutil
+import subprocess
+import sys
 import tempfile
 from pathlib import Path
 from typing import Literal
@@ -51,6 +53,11 @@ def frame_lock(path: str | Path, exclusive: bool):
 class RunStorage(FileStorage):
     """A py-pde FileStorage that closes its file after every frame, under a lock.
 
+    A fresh run (``"truncate"``) replaces an existing file whole, and the
+    file's attributes name `definition` from the first frame on: py-pde's
+    FileStorage reads the attributes of an existing file into its `info` when
+    it is built, which would otherwise label the new frames with the old run.
+
     py-pde's ``end_writing`` writes the final attributes through the open file
     handle, which this mode has already closed; we reopen it for appending
     first.
@@ -59,9 +66,13 @@ class RunStorage(FileStorage):
     def __init__(
         self, path: str | Path, definition: RunDefinition, write_mode: Literal["truncate", "append"]
     ):
+        if write_mode == "truncate":
+            with frame_lock(path, exclusive=True):
+                Path(path).unlink(missing_ok=True)
         super().__init__(
             str(path), info=run_info(definition), write_mode=write_mode, keep_opened=False
         )
+        self.info.update(run_info(definition))  # not the info read from an existing file
 
     def _open(self, mode="reading", info=None) -> None:
         super()._open(mode, info)
@@ -98,14 +109,63 @@ def run_info(definition: RunDefinition) -> dict:
     }
 
 
+#: Seconds a probe may take to read a storage file, and more per MiB of it.
+PROBE_SECONDS = (20.0, 0.1)
+
+#: The probe that reads a copied storage file in a child process: exit 0 when it
+#: holds a definition, 3 when it has none, 4 (with the reason) when it is damaged.
+_PROBE = """
+import json, sys
+import h5py
+try:
+    with h5py.File(sys.argv[1], "r") as file:
+        attributes = {key: json.loads(value) for key, value in file.attrs.items()}
+        file["times"][:], file["data"][:]
+except Exception as err:
+    print(f"{type(err).__name__}: {err}")
+    sys.exit(4)
+sys.exit(0 if "definition" in attributes else 3)
+"""
+
+
+def _probe(copy: Path, path: Path) -> None:
+    """Read the copy of `path` in a child process, which a damaged file cannot hang.
+
+    Raises:
+        RunFileError: if the file is damaged, cannot be read in time, or holds
+            no pollenpde run.
+    """
+    seconds = PROBE_SECONDS[0] + PROBE_SECONDS[1] * copy.stat().st_size / 2**20
+    try:
+        probe = subprocess.run(
+            [sys.executable, "-c", _PROBE, str(copy)], capture_output=True, text=True,
+            timeout=seconds,
+        )  # fmt: skip
+    except subprocess.TimeoutExpired:
+        raise RunFileError(
+            f"{path} is damaged: reading it did not finish in {seconds:.0f} s"
+        ) from None
+    reason = probe.stdout.strip().replace(str(copy), path.name)
+    if probe.returncode == 3:
+        raise RunFileError(f"{path} holds no pollenpde run (no run definition)")
+    if probe.returncode != 0:
+        raise RunFileError(
+            f"{path} is damaged or not a pollenpde storage file"
+            + (f" ({reason[:150]})" if reason else "")
+        )
+
+
 def read_run(path: str | Path) -> tuple[RunDefinition, MemoryStorage]:
     """The run definition and the frames of a storage file, read into memory.
 
     The file is copied under a shared lock, so a run that is still writing it
-    is not disturbed and no half-written frame is read.
+    is not disturbed and no half-written frame is read. The copy is read
+    first in a child process (:func:`_probe`), so that a damaged file is
+    reported, not hung on.
 
     Raises:
-        RunFileError: if there is no such file or it holds no pollenpde run.
+        RunFileError: if there is no such file, it is damaged, it holds no
+            pollenpde run, or its definition cannot be rebuilt.
     """
     path = Path(path)
     if not path.is_file():
@@ -114,19 +174,18 @@ def read_run(path: str | Path) -> tuple[RunDefinition, MemoryStorage]:
         copy = Path(folder) / path.name
         with frame_lock(path, exclusive=False):
             shutil.copyfile(path, copy)
-        try:
-            stored = FileStorage(str(copy), write_mode="readonly")
-        except OSError as err:
-            raise RunFileError(f"{path} is not an HDF5 storage file: {err}") from err
+        _probe(copy, path)
+        stored = FileStorage(str(copy), write_mode="readonly")
         info = dict(stored.info)
-        if "definition" not in info:
-            stored.close()
-            raise RunFileError(f"{path} holds no pollenpde run (no run definition)")
         first = stored[0] if len(stored) else None
         times, data = list(stored.times[:]), list(stored.data[:])
         frames = MemoryStorage(times=times, data=data, field_obj=first, info=info)  # type: ignore[arg-type]
         stored.close()
-    return definition_from_dict(info["definition"]), frames
+    try:
+        definition = definition_from_dict(info["definition"])
+    except (TypeError, ValueError, AttributeError) as err:
+        raise RunFileError(f"{path} holds a run definition that cannot be rebuilt: {err}") from err
+    return definition, frames
 
 
 def start_time_run(path: Path, definition: RunDefinition, resume: bool):

@@ -2,6 +2,7 @@
 
 import json
 
+import h5py
 import numpy as np
 import pytest
 
@@ -91,8 +92,12 @@ def test_replay_rejects_other_files(tmp_path):
     with pytest.raises(RunFileError, match="no storage file"):
         read_run(tmp_path / "missing.h5")
     (tmp_path / "other.h5").write_text("not HDF5")
-    with pytest.raises(RunFileError, match="holds no pollenpde run"):
+    with pytest.raises(RunFileError, match="is damaged or not a pollenpde storage file"):
         read_run(tmp_path / "other.h5")
+    with h5py.File(tmp_path / "plain.h5", "w") as file:  # HDF5 frames, but no run definition
+        file["times"], file["data"] = [0.0], [[1.0]]
+    with pytest.raises(RunFileError, match="holds no pollenpde run"):
+        read_run(tmp_path / "plain.h5")
 
 
 @pytest.mark.slow

@@ -2,10 +2,14 @@
 
 import csv
 import json
+import os
+import signal
+import subprocess
+import sys
 
 import pytest
 
-from pollenpde import ConfigError
+from pollenpde import ConfigError, read_run
 from pollenpde.app import cli
 from pollenpde.runs.sweep_spec import load_spec
 
@@ -72,6 +76,10 @@ def test_sweep_on_a_local_cluster(tmp_path):
         again = list(csv.DictReader(stream))
     assert [row["status"] for row in again][1:] == ["done"] * 3
     assert {row["fingerprint"] for row in again}.isdisjoint(row["fingerprint"] for row in changed)
+    for row in again[1:]:  # each point's storage names the run it holds, not an earlier one
+        stored, _ = read_run(out / f"point-{int(row['point']):03d}" / "vesicles.h5")
+        assert stored.fingerprint() == row["fingerprint"]
+        assert stored.vesicles.smoothing == 0.6
 
 
 @pytest.mark.slow
@@ -101,6 +109,27 @@ def test_sweep_on_an_existing_cluster(tmp_path):
         ('job = "wall"\n[product.wall]\nradius = 3.0\n', "must be a non-empty list"),
         ('job = "wall"\n', "either"),
         ('job = "wall"\n[base.wall]\nradius = -1.0\n[product.wall]\nnu = ["sine"]\n', "radius"),
+        ('job = "wall"\npoints = 5\n', r"points must be a list of tables \[\[points\]\], got 5"),
+        ('job = "wall"\npoints = [1, 2]\n', "points must be a list of tables"),
+        ('job = "wall"\nbase = 5\n[product.wall]\nradius = [5.0]\n', "base must be a table"),
+        (
+            'job = "wall"\n[base]\nwall = 5\n[product.wall]\nradius = [5.0]\n',
+            r"\[base\] wall must be a table",
+        ),
+        ('job = "wall"\nproduct = 5\n', r"\[product\] must be a table, got 5"),
+        ('job = "vesicles"\n[product.vesicles]\n', "has no keys: it would sweep nothing"),
+        (
+            'job = "wall"\n[product.vesicles]\ndiffusivity = [0.1, 0.2]\n',
+            r"job 'wall' reads the sections \[wall\]; sweeping vesicles.diffusivity would not",
+        ),
+        ('job = "wall"\n[product.wall]\nradius = [5.0, 5]\n', "points 0 and 1 are the same run"),
+        (
+            'job = "wall"\n[product.wall]\n'
+            + "".join(
+                f"{key} = {list(range(1, 31))}\n" for key in ("pressure", "thickness", "num_points")
+            ),
+            r"the product has 2.7e\+04 points, more than 10000",
+        ),
     ],
 )
 def test_bad_sweep_specs(tmp_path, text, match):
@@ -168,3 +197,36 @@ def test_explicit_points(tmp_path):
         {"fringe.length": 6.0, "fringe.orientation": "sigmoid"},
     ]
     assert spec.parameters == ["fringe.length", "fringe.orientation"]
+
+
+@pytest.mark.slow
+def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
+    """SIGINT to the process group: exit 130, no traceback, the finished points in the table."""
+    spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+    spec.write_text(
+        'job = "vesicles"\n[base.vesicles]\nspacing = 0.8\ninflow_density = 20.0\n'
+        "t_end = 3000.0\n[product.vesicles]\ndiffusivity = [0.3, 0.35, 0.4, 0.45, 0.5, 0.55]\n"
+    )
+    command = [sys.executable, "-m", "pollenpde", "sweep", str(spec), "--workers", "2"]
+    process = subprocess.Popen(
+        [*command, "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True, start_new_session=True,
+    )  # fmt: skip
+    reported = 0
+    for line in process.stdout:  # type: ignore[union-attr]
+        reported += " done " in line  # the client has two finished points
+        if reported == 2:
+            break
+    os.killpg(process.pid, signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err
+    assert "Traceback" not in err
+    assert "the same command continues the sweep" in err
+    with (out / "results.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    finished = [row for row in rows if row["status"] == "done"]
+    assert len(finished) >= 2 and len(rows) == 6
+    assert {row["status"] for row in rows} <= {"done", "interrupted"}
+    for row in finished:
+        summary = json.loads((out / f"point-{int(row['point']):03d}" / "summary.json").read_text())
+        assert summary["fingerprint"] == row["fingerprint"]

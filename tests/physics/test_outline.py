@@ -9,7 +9,7 @@ import pytest
 
 from pollenpde import MeasuredContour, WallRun, shape_from_contour, synthetic_contour
 from pollenpde.app import cli
-from pollenpde.physics.wall.outline import UnresolvedEquatorWarning
+from pollenpde.physics.wall.outline import OutlineWarning, UnresolvedEquatorWarning
 
 SMOOTH_PROFILES = ["linear", "quadratic", "sine"]
 #: q of a − r ∝ (z − z_e)^q: ν′(1) ≠ 0 for the linear and quadratic profiles, 0 for the sine
@@ -184,12 +184,19 @@ def bad_outlines():
         "no pole": (np.abs(r[:30]) + 2.0, z[:30], "no pole"),
         "never straight": (r[cut], z[cut], "never becomes straight"),
         "no equator": (r[~gap], z[~gap], "the equator cannot be fitted"),
+        "shuffled": (
+            *np.random.default_rng(3).permutation(np.stack([r, z]), axis=1),
+            "not in order along the outline",
+        ),
+        "reversed z": (r, -z, "flip the sign of z"),
+        "all zero": (np.zeros(80), np.zeros(80), "at least 20 points"),
+        "one z": (r, np.zeros(80), "degenerate"),
+        "too many": (np.resize(r, 6000), np.resize(z, 6000), "thin it"),
+        "one flank three times": (np.where(r > 0, 3 * r, r), z, "not one axisymmetric tip"),
     }
 
 
-@pytest.mark.parametrize(
-    "case", ["too few", "not finite", "no pole", "never straight", "no equator"]
-)
+@pytest.mark.parametrize("case", list(bad_outlines()))
 def test_bad_contour_files_exit_2(tmp_path, capsys, case):
     r, z, message = bad_outlines()[case]
     source = write_csv(tmp_path / "bad.csv", r, z)
@@ -207,6 +214,36 @@ def test_unreadable_contour_files_exit_2(tmp_path, capsys, text, message):
     assert cli.main(["wall", "--contour", str(source), "--out", str(tmp_path / "out")]) == 2
     assert message in capsys.readouterr().err
     assert cli.main(["wall", "--contour", str(tmp_path / "missing.csv")]) == 2
+
+
+def test_duplicated_points_and_a_byte_order_mark_are_read(tmp_path):
+    r, z, _ = synthetic_contour("sine", num_points=60)
+    source = write_csv(tmp_path / "tip.csv", np.repeat(r, 2), np.repeat(z, 2))
+    source.write_text("\ufeff" + source.read_text(encoding="utf-8"), encoding="utf-8")
+    contour = MeasuredContour.read(source)
+    assert len(contour.r) == 120
+    twice = shape_from_contour(contour.r, contour.z)  # each point given twice counts once
+    once = shape_from_contour(r, z)
+    assert twice.arc_length == pytest.approx(once.arc_length, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [(lambda r, z: (np.where(r > 0, 1.3 * r, r), z), "of its radius off the midline"),
+     (lambda r, z: (r / 1000, z / 1000), "outside the range of tip-growing cells")],
+    ids=["one flank 1.3 times", "in mm"],
+)  # fmt: skip
+def test_outlines_that_may_not_be_what_they_claim_warn(change, message):
+    r, z, _ = synthetic_contour("sine", num_points=100)
+    with pytest.warns(OutlineWarning, match=message):
+        shape_from_contour(*change(r, z))
+
+
+def test_a_symmetric_outline_does_not_warn():
+    r, z, _ = synthetic_contour("sine", num_points=100)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", OutlineWarning)
+        shape_from_contour(r + 0.8, z)  # an axis off r = 0 is no asymmetry
 
 
 def test_measured_contour_is_checked_on_construction():

@@ -2,6 +2,7 @@
 
 import math
 import os
+import shlex
 import signal
 import subprocess
 import sys
@@ -15,10 +16,13 @@ from pollenpde import (
     UnstableRunError,
     VesicleParameters,
     build_vesicle_model,
+    load_config,
+    read_run,
     simulate_actin,
     simulate_vesicles,
 )
 from pollenpde.app import cli
+from pollenpde.app.jobs import JOBS
 from pollenpde.numerics import time_run
 from pollenpde.numerics.time_run import InterruptTracker
 
@@ -65,16 +69,22 @@ def _frames(path):
 
 
 @pytest.mark.parametrize(
-    "job, text, at, interval, name",
-    [("actin", SMALL_ACTIN.format(t_end=40.0), 21.0, 2.0, "actin.h5"),
-     ("vesicles", SMALL_VESICLES, 700.0, 100.0, "vesicles.h5")],
+    "job, text, other, at, interval, name",
+    [("actin", SMALL_ACTIN.format(t_end=40.0), SMALL_ACTIN.format(t_end=10.0), 21.0, 2.0,
+      "actin.h5"),
+     ("vesicles", SMALL_VESICLES, SMALL_VESICLES + "diffusivity = 0.3\n", 700.0, 100.0,
+      "vesicles.h5")],
 )  # fmt: skip
-def test_sigint_stops_at_a_frame_and_resume_matches(tmp_path, monkeypatch, capsys, job, text,
-                                                    at, interval, name):  # fmt: skip
-    config = tmp_path / "run.toml"
+def test_sigint_stops_at_a_frame_and_the_printed_command_resumes(
+    tmp_path, monkeypatch, capsys, job, text, other, at, interval, name
+):
+    """Ctrl-C in a folder that held another run, then the command the message prints."""
+    config, earlier = tmp_path / "run.toml", tmp_path / "other.toml"
     config.write_text(text)
+    earlier.write_text(other)
     cut, whole = tmp_path / "cut", tmp_path / "whole"
     command = [job, "--config", str(config)]
+    assert cli.main([job, "--config", str(earlier), "--out", str(cut)]) == 0
     monkeypatch.setattr(time_run, "InterruptTracker", type("At", (SignalAt,), {"at": at}))
     assert cli.main([*command, "--out", str(cut)]) == 130
     err = capsys.readouterr().err
@@ -82,8 +92,12 @@ def test_sigint_stops_at_a_frame_and_resume_matches(tmp_path, monkeypatch, capsy
     assert not (cut / "summary.json").exists()  # no result is reported
     times, _ = _frames(cut / name)
     assert at <= times[-1] <= at + interval  # stopped at the next frame, which is stored
+    interrupted = JOBS[job].definition.from_config(load_config(config))
+    assert read_run(cut / name)[0] == interrupted  # the file names the run it holds
     monkeypatch.undo()
-    assert cli.main([*command, "--out", str(cut), "--resume"]) == 0
+    printed = shlex.split(err.split("continue with: ", 1)[1].strip())
+    assert printed[0] == "pollenpde" and "--resume" in printed
+    assert cli.main(printed[1:]) == 0
     assert cli.main([*command, "--out", str(whole)]) == 0
     resumed, reference = _frames(cut / name), _frames(whole / name)
     np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)  # the same frames ...

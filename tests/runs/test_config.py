@@ -45,7 +45,10 @@ def test_every_parameter_has_metadata():
         assert set(data[section]) == {item.name for item in described}
         for item in described:
             assert item.spec.doc and item.spec.source and item.spec.unit
-    assert "# Vesicle diffusivity D [µm²/s] (a finite number > 0)" in text
+    assert (
+        "# Vesicle diffusivity D (Stokes–Einstein in water: about 3 for r = 85 nm) [µm²/s] "
+        "(a finite number in (0, 10])" in text
+    )
     assert (
         "ρ = v_p / v_MF, tube speed over polymerisation speed [–] (a finite number in (0, 1])"
         in text
@@ -68,7 +71,7 @@ def test_guide_tables_come_from_the_metadata():
         ("[actin]\nnum_x = true\n", r"\[actin\] num_x must be of type int"),
         (
             "[vesicles]\ndiffusivity = -0.1\n",
-            r"\[vesicles\] diffusivity must be a finite number > 0",
+            r"\[vesicles\] diffusivity must be a finite number in \(0, 10\]",
         ),
         ("[wall]\nnu = 'cubic'\n", r"\[wall\] nu must be one of"),
         ("[actin]\ndt = 1.0\n", r"\[actin\] dt = 1.0 exceeds the explicit-Euler stability"),

@@ -63,6 +63,33 @@ def test_resume_with_another_definition_names_the_keys(quadratic_run, tmp_path, 
     assert (out / "vesicles.h5").stat().st_mtime_ns == before  # untouched
 
 
+@pytest.mark.parametrize(
+    "job, first, second",
+    [("actin", "[actin]\nnum_x = 16\nnum_theta = 18\nt_end = 12.0\ninterval = 2.0\n",
+      "[actin]\nnum_x = 16\nnum_theta = 18\nt_end = 16.0\ninterval = 2.0\nseed = 7\n"),
+     ("vesicles", "[vesicles]\nspacing = 0.8\ndiffusivity = 0.3\n",
+      "[vesicles]\nspacing = 0.8\ndiffusivity = 0.25\n")],
+)  # fmt: skip
+def test_a_second_run_into_one_folder_names_itself(tmp_path, job, first, second):
+    """The storage, the summary and a replay name the second run, not the first."""
+    out = tmp_path / "out"
+    for number, text in enumerate((first, second)):
+        config = tmp_path / f"run{number}.toml"
+        config.write_text(text)
+        assert cli.main([job, "--config", str(config), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    stored, frames = read_run(out / f"{job}.h5")
+    assert stored.fingerprint() == summary["fingerprint"] == frames.info["fingerprint"]
+    assert stored.to_dict() == summary["definition"]
+    if job == "actin":
+        assert stored.actin.seed == 7 and len(frames) == 9
+    else:
+        assert stored.vesicles.diffusivity == 0.25
+    assert cli.main(["replay", str(out / f"{job}.h5"), "--out", str(tmp_path / "replay")]) == 0
+    replayed = json.loads((tmp_path / "replay" / "summary.json").read_text())
+    assert replayed["fingerprint"] == summary["fingerprint"]
+
+
 def test_vesicles_resume_continues_the_stored_run(quadratic_run):
     config, out = quadratic_run
     frames = len(read_run(out / "vesicles.h5")[1])

@@ -10,6 +10,7 @@ from pde import CartesianGrid, FieldCollection
 
 from ...core.memory import check_memory
 from ...core.parameters import parameter, positive, validate
+from ...numerics.time_run import MAX_STEPS
 from ..constants import KERNEL_STRENGTH, KERNEL_WIDTH, SI_RATES
 from .model import BOUNDARIES_X, NOISE_MEAN, ActinNetworkPDE, actin_grid, initial_actin_state
 
@@ -106,7 +107,13 @@ class ActinParameters:
     )
     t_end: float = positive(600.0, "Duration of the run", unit="time", source="choice")
     interval: float = positive(2.0, "Time between stored frames", unit="time", source="choice")
-    seed: int = parameter(1, "Seed of the noise", source="choice", low=0)  # fmt: skip
+    seed: int = parameter(
+        1,
+        "Seed of the noise",
+        source="choice (a 64-bit integer, as tables store it)",
+        low=0,
+        high=2**63 - 1,
+    )
 
     def __post_init__(self):
         validate(self)
@@ -119,6 +126,11 @@ class ActinParameters:
         if self.interval < self.dt or self.interval > self.t_end:
             raise ValueError(
                 f"interval must lie in [dt, t_end] = [{self.dt}, {self.t_end}], got {self.interval}"
+            )
+        if self.t_end / self.dt > MAX_STEPS:
+            raise ValueError(
+                f"dt = {self.dt} needs {self.t_end / self.dt:.3g} steps to t_end = {self.t_end}, "
+                f"more than {MAX_STEPS:.0e}; raise dt or lower t_end"
             )
         limit = self.stable_time_step()
         if self.dt > limit:

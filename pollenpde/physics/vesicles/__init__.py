@@ -12,6 +12,8 @@
 """
 
 from .analysis import (
+    JAMMED,
+    JammedTubeWarning,
     apex_profile,
     balance,
     flux,
@@ -20,12 +22,20 @@ from .analysis import (
     streaming,
     transport_summary,
 )
-from .model import PackingWarning, VesicleTransportPDE, build_vesicle_model, dome_total
+from .model import (
+    PackingWarning,
+    VesicleTransportPDE,
+    build_vesicle_model,
+    dome_total,
+    tube_geometry,
+)
 from .parameters import CALIBRATED_SUPPLY, SCENARIOS, VesicleParameters
 
 __all__ = [
     "CALIBRATED_SUPPLY",
+    "JAMMED",
     "SCENARIOS",
+    "JammedTubeWarning",
     "PackingWarning",
     "VesicleParameters",
     "VesicleTransportPDE",
@@ -38,4 +48,5 @@ __all__ = [
     "region_density",
     "streaming",
     "transport_summary",
+    "tube_geometry",
 ]

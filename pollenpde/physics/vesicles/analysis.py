@@ -14,6 +14,7 @@ import math
 import numpy as np
 from pde import CartesianGrid, ScalarField, VectorField
 
+from ..constants import PACKING_LIMIT
 from .model import VesicleTransportPDE
 
 
@@ -183,8 +184,26 @@ def apex_profile(model, state) -> dict:
     }
 
 
+#: A tube counts as jammed where its largest volume fraction is above this part of
+#: random close packing (choice; the regime map draws such points with a black edge).
+JAMMED = 0.95
+
+
+class JammedTubeWarning(UserWarning):
+    """A steady state whose largest volume fraction sits at random close packing."""
+
+
+def _ratio(numerator: float, denominator: float) -> float | None:
+    """numerator / denominator, or None (undefined) where the denominator is 0."""
+    return numerator / denominator if denominator > 0 else None
+
+
 def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
     """The numbers of a steady vesicle pattern (main Fig. 4, SI Fig. 2), with units.
+
+    Ratios whose denominator is zero (no secretion, R̄ = 0) are None, and
+    ``jammed`` says whether the largest volume fraction is above
+    :data:`JAMMED` × the packing limit.
 
     Args:
         model, steady: The model and its steady state.
@@ -200,8 +219,7 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
     values = dict(budget)
     values.update(
         scenario=model.scenario,
-        delivered_over_secretion=budget["delivered"] / budget["secretion"]
-        if budget["secretion"] > 0 else float("nan"),
+        delivered_over_secretion=_ratio(budget["delivered"], budget["secretion"]),
         clear_zone_over_shank=region_density(model, steady, "clear_zone")
         / region_density(model, steady, "shank"),
         arrest_density_l2=difference["density_l2"],
@@ -211,8 +229,8 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         clear_zone_volume_fraction=region_density(model, steady, "clear_zone")
         * params.vesicle_volume,
         peclet=params.forward_speed * model.wall.radius / params.diffusivity,
-        supply_number=params.inflow_volume_fraction * params.forward_speed
-        / params.mean_fusion_rate,
+        supply_number=_ratio(params.inflow_volume_fraction * params.forward_speed,
+                             params.mean_fusion_rate),
         **streaming(model, steady),
         **apex_profile(model, steady),
         steady_iterations=model.steady_info["iterations"],
@@ -221,6 +239,7 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
     values["backward_over_forward_speed"] = values["backward_speed"] / max(
         values["forward_speed"], 1e-300
     )
+    values["jammed"] = values["max_volume_fraction"] > JAMMED * PACKING_LIMIT
     per = "per µm depth" if isinstance(model.grid, CartesianGrid) else "3-D"
     rates = ("inflow", "outflow", "secretion", "secretion_clear_zone", "delivered", "retrieved",
              "rate_of_content", "residual", "secretion_continuous")  # fmt: skip
@@ -231,7 +250,9 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         arrest_density_l2="relative L2 of ρ/⟨ρ⟩, normal vs arrest",
         arrest_flux_angle="rad, |J|-weighted, normal vs arrest",
         max_volume_fraction="φ = ρ V_ves, largest", clear_zone_volume_fraction="φ, clear-zone mean",
-        peclet="v_f a / D", supply_number="ρ_s V_ves v_f / R̄",
+        peclet="v_f a / D", supply_number="ρ_s V_ves v_f / R̄ (none when R̄ = 0)",
+        delivered_over_secretion="ratio (none without secretion)",
+        jammed=f"largest φ above {JAMMED:g} × packing ({PACKING_LIMIT})",
         cortex_flux="vesicles µm⁻² s⁻¹ (axial, shank mid-section)",
         axis_flux="vesicles µm⁻² s⁻¹ (axial, shank mid-section)",
         backward_speed="µm/s (mean |J|/ρ where J backward)",

@@ -52,6 +52,7 @@ from ...numerics.finite_volume import (
     NEAR_START_STEP,
     CrowdedTransport,
     Infeasible,
+    NotConverged,
     TransportOperator,
     relative_residual,
     solve_crowded,
@@ -268,6 +269,10 @@ class VesicleTransportPDE(PDEBase):
         speed = np.abs(self.velocity).reshape(2, -1).max(axis=1)
         return 1 / (2 * self.params.diffusivity * np.sum(spacings**-2) + np.sum(speed / spacings))
 
+    def time_step(self) -> float:
+        """The time step of a time run in s: ``time_step_fraction`` × :meth:`stable_time_step`."""
+        return self.params.time_step_fraction * self.stable_time_step()
+
     def initial_state(self) -> ScalarField:
         """A tube filled at the inflow density, ρ = ρ_s inside the wall (vesicles/µm³).
 
@@ -297,7 +302,8 @@ class VesicleTransportPDE(PDEBase):
 
         Raises:
             ValueError: if the prescribed secretion takes more vesicles than the
-                supply brings (the steady density would be negative somewhere).
+                supply brings (the steady density would be negative somewhere),
+                or the crowded solve does not converge (saying what to change).
         """
         if self.crowding is None:
             op = self.operator
@@ -321,6 +327,13 @@ class VesicleTransportPDE(PDEBase):
                 solution = solve_crowded(self.crowding, start, initial_step=step)
             except Infeasible as err:
                 raise ValueError(self._overdrawn(err.lowest)) from err
+            except NotConverged as err:
+                raise ValueError(
+                    f"{err}; the transport is extreme for this grid (Péclet number "
+                    f"{self.params.forward_speed * self.wall.radius / self.params.diffusivity:.3g})"
+                    f": use a finer spacing, a diffusivity nearer 0.1–1 µm²/s, or "
+                    f"max_volume_fraction = 'none' (the linear model)"
+                ) from err
             values = solution.values
             self.steady_info = {
                 "iterations": solution.iterations,
@@ -425,6 +438,54 @@ def _transport_rate(
         out[cells[row]] = rate[row]
 
 
+def tube_geometry(
+    wall: WallShape, params: VesicleParameters, profile: Callable | None = None
+) -> tuple[TubeGeometry, Callable]:
+    """The tube of `params` in the dome `wall`, and the orientation Θ(∣x∣) of its band.
+
+    Every geometric impossibility is found here, before a grid exists, and
+    named by the key that causes it.
+
+    Raises:
+        ValueError: if the core is not inside the tube, the front does not
+            meet the dome, the dome is narrower than the capillary length at
+            d_F, or the fringe band reaches beyond the shank cut.
+    """
+    radius, distance = wall.radius, params.fringe_distance
+    if params.core_radius is not None and params.core_radius >= radius:
+        raise ValueError(
+            f"core_radius = {params.core_radius} µm must be smaller than the tube radius "
+            f"a = {radius:.4g} µm"
+        )
+    if distance >= wall.length:
+        raise ValueError(
+            f"fringe_distance = {distance} µm must lie on the dome, whose length is "
+            f"{wall.length:.4g} µm (set by [wall] radius and nu)"
+        )
+    half_width = TubeGeometry.fringe_half_width(wall, distance)
+    if half_width <= params.capillary_length:
+        raise ValueError(
+            f"fringe_distance = {distance} µm puts the front where the dome's radius is "
+            f"{half_width:.3g} µm, not above capillary_length = {params.capillary_length} µm; "
+            f"raise fringe_distance or lower capillary_length"
+        )
+    theta = orientation_profile(params.orientation if profile is None else profile, half_width)
+    front = fringe_front(theta, half_width, capillary_length=params.capillary_length)
+    reach = distance + front.depth + params.band_width
+    if params.shank_length <= reach:
+        raise ValueError(
+            f"band_width = {params.band_width} µm with fringe_distance = {distance} µm and "
+            f"the front's depth {front.depth:.3g} µm reaches {reach:.4g} µm behind the tip, "
+            f"beyond shank_length = {params.shank_length} µm; lower band_width or "
+            f"fringe_distance, or raise shank_length"
+        )
+    tube = TubeGeometry(
+        wall, front, fringe_distance=distance, band_width=params.band_width,
+        shank_length=params.shank_length,
+    )  # fmt: skip
+    return tube, theta
+
+
 def build_vesicle_model(
     params: VesicleParameters | None = None,
     *,
@@ -449,19 +510,13 @@ def build_vesicle_model(
         profile: A measured Θ(∣x∣) in the fringe band, a callable of the
             distance from the axis in µm (e.g. Θ̄(x) of an actin run scaled to
             the half-width L), instead of the named ``params.orientation``.
+
+    Raises:
+        ValueError: for a tube that cannot exist (:func:`tube_geometry`).
     """
     params = VesicleParameters() if params is None else params
     wall = solve_wall_shape() if wall is None else wall
-    half_width = TubeGeometry.fringe_half_width(wall, params.fringe_distance)
-    theta = orientation_profile(params.orientation if profile is None else profile, half_width)
-    front = fringe_front(theta, half_width, capillary_length=params.capillary_length)
-    tube = TubeGeometry(
-        wall,
-        front,
-        fringe_distance=params.fringe_distance,
-        band_width=params.band_width,
-        shank_length=params.shank_length,
-    )
+    tube, theta = tube_geometry(wall, params, profile)
     raster = tube.rasterize(tube.make_grid(params.geometry, params.spacing))
     deposition = np.zeros_like(wall.s)
     if params.scenario == "normal":

@@ -35,8 +35,14 @@ class VesicleParameters:
     (docs/model.md, part 4).
     """
 
-    diffusivity: float = positive(
-        0.25, "Vesicle diffusivity D", unit="µm²/s", source="[R] choice (range 0.1–0.5)"
+    diffusivity: float = parameter(
+        0.25,
+        "Vesicle diffusivity D (Stokes–Einstein in water: about 3 for r = 85 nm)",
+        unit="µm²/s",
+        source="[R] choice (range 0.1–0.5)",
+        low=0.0,
+        low_open=True,
+        high=10.0,
     )
     forward_speed: float = positive(
         0.8,

@@ -18,6 +18,7 @@ from .equator import fit_equator
 from .outline import (
     MeasuredShape,
     OutlineFit,
+    OutlineWarning,
     UnresolvedEquatorWarning,
     check_contour,
     shape_from_contour,
@@ -39,6 +40,7 @@ __all__ = [
     "SHAPE_METHODS",
     "MeasuredShape",
     "OutlineFit",
+    "OutlineWarning",
     "UnresolvedEquatorWarning",
     "WallParameters",
     "WallShape",

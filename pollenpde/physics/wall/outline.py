@@ -16,14 +16,26 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import integrate, interpolate, spatial
+from tqdm.auto import tqdm
 
 from ...core.checks import check_positive
-from ..constants import NUM_POINTS
+from ..constants import NUM_POINTS, TIP_RADIUS
 from .equator import fit_equator
 from .shape import WallShape, solve_wall_shape
 
 #: Fewest points a measured outline may have.
 MIN_CONTOUR_POINTS = 20
+#: Most points a measured outline may have (10 000 take about 30 s to fit; a few
+#: hundred fix the shape as well).
+MAX_CONTOUR_POINTS = 5000
+#: A step between neighbouring points longer than this part of the outline's diagonal
+#: is a jump; points with jumps at more than a tenth of their steps are out of order
+#: (20 ordered points step about 0.09 of it, shuffled ones mostly more than 0.2).
+ORDER_JUMP = 0.2
+#: Distance of the pole from the midline between the flanks, in units of the radius,
+#: above which an outline warns, and above which it is refused as not one
+#: axisymmetric tip (choice: flanks 1.3 times apart give 0.13, 3 times apart 0.5).
+ASYMMETRY_WARNING, ASYMMETRY_REFUSED = 0.05, 0.25
 
 
 #: Multiples of the points' scatter within which the dome's end counts as
@@ -35,6 +47,8 @@ UNRESOLVED_SCATTER = 2.0
 UNRESOLVED_WARNING = 0.1
 
 
+#: Smoothing penalties λ the cross-validation tries (half-decade steps).
+SMOOTHING_GRID = 29
 #: Resampled fits that give the uncertainty band of ν.
 NU_BAND_SAMPLES = 20
 
@@ -78,6 +92,11 @@ class OutlineFit:
     unresolved: float
     exponent: int
     equator_window: float
+
+
+class OutlineWarning(UserWarning):
+    """An outline that is fitted, but may not be what it claims: asymmetric flanks, or a
+    radius outside the range of tip-growing cells (wrong units?)."""
 
 
 class UnresolvedEquatorWarning(UserWarning):
@@ -142,7 +161,9 @@ class MeasuredShape(WallShape):
         return float(distance), float(distance / self.radius)
 
 
-def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape:
+def shape_from_contour(
+    r, z, *, smoothing: float | None = None, progress: bool = False
+) -> MeasuredShape:
     r"""The wall shape that a measured meridian outline implies.
 
     The outline is smoothed by a pair of cubic smoothing splines r(t), z(t)
@@ -176,41 +197,49 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
             error of the fit, and λ the largest one whose residual stays
             within it (the discrepancy principle; cross-validation alone
             under-smooths the curvatures).
+        progress: Whether to show a progress bar over the fits (about 10 s
+            for the largest outline, :data:`MAX_CONTOUR_POINTS` points).
 
     Returns:
         The :class:`MeasuredShape` from the pole to the equator (:data:`NUM_POINTS`
         points), with the whole fit in ``outline``.
 
     Raises:
-        ValueError: for too few or non-finite points, an outline without a
-            pole (it does not cross or reach the axis near its top), a
-            shank that never becomes straight, or too few points where the
-            dome turns into it.
+        ValueError: for an outline :func:`check_contour` refuses, a shank
+            that never becomes straight, or too few points where the dome
+            turns into it.
 
     Warns:
         UnresolvedEquatorWarning: if more than :data:`UNRESOLVED_WARNING` of
             S is unresolved from the shank.
+        OutlineWarning: if the pole lies more than :data:`ASYMMETRY_WARNING` of
+            the radius off the midline between the flanks, or the radius lies outside
+            :data:`~pollenpde.physics.constants.TIP_RADIUS` (wrong units?).
     """
-    t, r, z = _chord_parameter(*_checked_outline(r, z))
-    if smoothing is None:
-        smoothing = _smoothing_from_scatter(t, (r, z))
-    else:
-        smoothing = check_positive("smoothing", smoothing)
-    fit = _symmetric_fit(t, r, z, smoothing)
-    points = np.stack([np.abs(r), z - fit["z0"]])
-    equator, exponent, window = fit_equator(fit, points)
-    scatter = _scatter(points, fit)
-    unresolved = _unresolved(fit, equator, scatter)
-    if unresolved > UNRESOLVED_WARNING * equator:
+    r, z, asymmetry = _checked_outline(r, z)
+    if asymmetry > ASYMMETRY_WARNING:
         warnings.warn(
-            f"the outline leaves the last {unresolved:.3g} µm of the dome "
-            f"({unresolved / equator:.0%} of S = {equator:.3g} µm) within "
-            f"{UNRESOLVED_SCATTER:g}× its scatter ({scatter:.2g} µm) of the shank: S is "
-            f"extrapolated across it, and S, the dome area and ν(u) on u = s/S may be off "
-            f"by about as much",
-            UnresolvedEquatorWarning, stacklevel=2,
+            f"the outline's pole lies {asymmetry:.0%} of its radius off the midline between "
+            f"its flanks; it is fitted as one axisymmetric tip about that midline, which it "
+            f"may not be",
+            OutlineWarning, stacklevel=2,
         )  # fmt: skip
-    s = np.linspace(0.0, equator, NUM_POINTS)
+    t, r, z = _chord_parameter(r, z)
+    fits = NU_BAND_SAMPLES + (SMOOTHING_GRID if smoothing is None else 0)
+    with tqdm(total=fits, desc="fitting the outline", unit="fit", disable=not progress,
+              leave=False) as bar:  # fmt: skip
+        if smoothing is None:
+            smoothing = _smoothing_from_scatter(t, (r, z), bar.update)
+        else:
+            smoothing = check_positive("smoothing", smoothing)
+        fit = _symmetric_fit(t, r, z, smoothing)
+        points = np.stack([np.abs(r), z - fit["z0"]])
+        equator, exponent, window = fit_equator(fit, points)
+        scatter = _scatter(points, fit)
+        unresolved = _unresolved(fit, equator, scatter)
+        _warn_unresolved_or_scaled(fit, equator, scatter, unresolved)
+        s = np.linspace(0.0, equator, NUM_POINTS)
+        band = _nu_band(t, r, z, fit, smoothing, s, bar.update)
     dome = {
         name: np.interp(s, fit["s"], fit[name])
         for name in ("phi", "r", "z", "kappa_s", "kappa_theta", "nu")
@@ -222,35 +251,105 @@ def shape_from_contour(r, z, *, smoothing: float | None = None) -> MeasuredShape
     return MeasuredShape(
         s=s, phi=dome["phi"], r=dome["r"], z=dome["z"], kappa_s=dome["kappa_s"],
         kappa_theta=dome["kappa_theta"], nu=dome["nu"], iterations=0,
-        solver_residual=0.0, outline=outline,
-        nu_band=_nu_band(t, r, z, fit, smoothing, s),
+        solver_residual=0.0, outline=outline, nu_band=band,
     )  # fmt: skip
 
 
+def _warn_unresolved_or_scaled(fit, equator: float, scatter: float, unresolved: float) -> None:
+    """Warn when much of the dome's end is unresolved, or the radius is not a cell's."""
+    if unresolved > UNRESOLVED_WARNING * equator:
+        warnings.warn(
+            f"the outline leaves the last {unresolved:.3g} µm of the dome "
+            f"({unresolved / equator:.0%} of S = {equator:.3g} µm) within "
+            f"{UNRESOLVED_SCATTER:g}× its scatter ({scatter:.2g} µm) of the shank: S is "
+            f"extrapolated across it, and S, the dome area and ν(u) on u = s/S may be off "
+            f"by about as much",
+            UnresolvedEquatorWarning, stacklevel=3,
+        )  # fmt: skip
+    radius = float(np.interp(equator, fit["s"], fit["r"]))
+    if not TIP_RADIUS[0] <= radius <= TIP_RADIUS[1]:
+        warnings.warn(
+            f"the outline's radius {radius:.3g} µm lies outside the range of tip-growing "
+            f"cells, about {TIP_RADIUS[0]:g}–{TIP_RADIUS[1]:g} µm: are its coordinates in µm?",
+            OutlineWarning, stacklevel=3,
+        )  # fmt: skip
+
+
 def check_contour(r, z) -> None:
-    """Raise ValueError for an outline that :func:`shape_from_contour` cannot take
-    (too few or non-finite points, no pole); the shank is checked by the fit."""
-    _chord_parameter(*_checked_outline(r, z))
+    """Raise ValueError for an outline that :func:`shape_from_contour` cannot take: too few
+    distinct, too many or non-finite points, points out of order, the apex at the bottom,
+    a pole more than :data:`ASYMMETRY_REFUSED` of the radius off the flanks' midline, or
+    no pole. The shank is checked by
+    the fit."""
+    _chord_parameter(*_checked_outline(r, z)[:2])
 
 
 def _checked_outline(r, z):
-    """Finite 1-D arrays of equal length with enough points, the axis at r = 0."""
+    """(r, z, asymmetry): finite 1-D arrays of equal length with enough distinct points in
+    order along the outline, the apex on top and the axis at r = 0, and the distance
+    of the pole (the top point) from the midline between the two flanks' shanks, in
+    units of the radius (0 for a half outline).
+
+    Raises:
+        ValueError: for an outline that cannot be fitted as it is given
+            (:func:`check_contour`).
+    """
     r, z = np.asarray(r, dtype=float), np.asarray(z, dtype=float)
     if r.ndim != 1 or r.shape != z.shape:
         raise ValueError(f"r and z must be 1-D of equal length, got shapes {r.shape}, {z.shape}")
-    if len(r) < MIN_CONTOUR_POINTS:
-        raise ValueError(f"an outline needs at least {MIN_CONTOUR_POINTS} points, got {len(r)}")
+    if len(r) > MAX_CONTOUR_POINTS:
+        raise ValueError(
+            f"an outline of {len(r)} points is more than {MAX_CONTOUR_POINTS}; thin it (every "
+            f"{-(-len(r) // 1000)}th point leaves about 1000, plenty for the fit)"
+        )
     if not (np.all(np.isfinite(r)) and np.all(np.isfinite(z))):
         raise ValueError("the outline has non-finite values (NaN or inf)")
-    width = np.abs(r).max()
-    if r.min() < -0.25 * width:  # a whole outline: centre it between its shank flanks
+    distinct = np.concatenate([[True], (np.diff(r) != 0) | (np.diff(z) != 0)])
+    r, z = r[distinct], z[distinct]  # a point given twice in a row counts once
+    if len(r) < MIN_CONTOUR_POINTS:
+        raise ValueError(
+            f"an outline needs at least {MIN_CONTOUR_POINTS} points (distinct), got {len(r)}"
+        )
+    if np.ptp(r) == 0 or np.ptp(z) == 0:
+        raise ValueError("the outline is degenerate: all its points share one r or one z")
+    _check_order(r, z)
+    asymmetry = 0.0
+    if r.min() < -0.25 * np.abs(r).max():  # a whole outline: centre it between its flanks
         low = z < z.min() + 0.2 * (z.max() - z.min())
         if not (np.any(low & (r > 0)) and np.any(low & (r < 0))):
             raise ValueError("the outline has no pole: its two flanks do not both reach the shank")
-        r = r - 0.5 * (r[low & (r > 0)].mean() + r[low & (r < 0)].mean())
+        right, left = r[low & (r > 0)].mean(), -r[low & (r < 0)].mean()
+        middle, radius = 0.5 * (right - left), 0.5 * (right + left)
+        cap = r[z > z.max() - 0.1 * radius]  # the top of the dome, about the pole
+        asymmetry = abs(0.5 * (cap.max() + cap.min()) - middle) / radius
+        if asymmetry > ASYMMETRY_REFUSED:
+            raise ValueError(
+                f"the outline's pole lies {asymmetry:.0%} of its radius off the midline "
+                f"between its flanks (shank radii {left:.3g} and {right:.3g} µm about the pole): "
+                f"not one axisymmetric tip (at most {ASYMMETRY_REFUSED:.0%}); give one half"
+            )
+        r = r - middle
     elif r.min() < 0:
         raise ValueError("a half outline needs r ≥ 0 (or give the whole outline, signed)")
-    return r, z
+    return r, z, asymmetry
+
+
+def _check_order(r, z) -> None:
+    """Refuse points out of order along the outline, or an apex at the bottom."""
+    size = float(np.hypot(np.ptp(r), np.ptp(z)))
+    jumps = int(np.sum(np.hypot(np.diff(r), np.diff(z)) > ORDER_JUMP * size))
+    if jumps > max(3, 0.1 * len(r)):  # a gap in an ordered outline makes one or two
+        raise ValueError(
+            f"the points are not in order along the outline: {jumps} steps between "
+            f"neighbours are longer than {ORDER_JUMP:g} of its size ({size:.3g} µm); order "
+            f"them from one flank over the pole to the other (or from the pole down)"
+        )
+    apex = z[np.argmin(np.abs(r - 0.5 * (r.max() + r.min())) if r.min() < 0 else r)]
+    if apex < z.min() + 0.5 * np.ptp(z):
+        raise ValueError(
+            f"z must increase towards the apex, but the outline's narrow end is at its bottom "
+            f"(z = {apex:.3g} µm); flip the sign of z"
+        )
 
 
 def _chord_parameter(r, z):
@@ -275,10 +374,11 @@ def _chord_parameter(r, z):
     return t[order], r[order], z[order]
 
 
-def _smoothing_from_scatter(t, coordinates, folds=5) -> float:
-    """λ by the discrepancy principle, with the scatter from cross-validation."""
+def _smoothing_from_scatter(t, coordinates, tick, folds=5) -> float:
+    """λ by the discrepancy principle, with the scatter from cross-validation; `tick()`
+    after each λ of the grid."""
     span = t.max() - t.min()
-    grid = span**3 * 10.0 ** np.linspace(-13, 1, 29)  # half-decade steps
+    grid = span**3 * 10.0 ** np.linspace(-13, 1, SMOOTHING_GRID)  # half-decade steps
     index = np.arange(len(t))
 
     def cross_validated(lam):
@@ -290,7 +390,10 @@ def _smoothing_from_scatter(t, coordinates, folds=5) -> float:
                 error += float(np.sum((spline(t[test]) - values[test]) ** 2))
         return error
 
-    errors = [cross_validated(lam) for lam in grid]
+    errors = []
+    for lam in grid:
+        errors.append(cross_validated(lam))
+        tick()
     best = int(np.argmin(errors))
     allowed = errors[best]  # ≈ the scatter summed over the points and coordinates
     chosen = grid[best]
@@ -377,8 +480,9 @@ def _distances(points, curve) -> np.ndarray:
     return best
 
 
-def _nu_band(t, r, z, fit, smoothing, s, samples=NU_BAND_SAMPLES) -> np.ndarray:
-    """Standard deviation of ν(s) over fits to the fit plus resampled residuals."""
+def _nu_band(t, r, z, fit, smoothing, s, tick, samples=NU_BAND_SAMPLES) -> np.ndarray:
+    """Standard deviation of ν(s) over fits to the fit plus resampled residuals; `tick()`
+    after each fit."""
     rng = np.random.default_rng(0)  # the band is part of the result: reproducible
     smooth_r, smooth_z = _fitted_points(t, fit)
     residual_r, residual_z = r - smooth_r, z - smooth_z
@@ -389,6 +493,7 @@ def _nu_band(t, r, z, fit, smoothing, s, samples=NU_BAND_SAMPLES) -> np.ndarray:
             t, smooth_r + residual_r[pick[0]], smooth_z + residual_z[pick[1]], smoothing
         )
         values.append(np.interp(s, sample["s"], sample["nu"]))
+        tick()
     return np.std(values, axis=0)
 
 

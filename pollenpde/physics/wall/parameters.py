@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 from dataclasses import dataclass
 
-from ...core.parameters import parameter, positive, validate
+import numpy as np
+
+from ...core.parameters import parameter, validate
 from ..constants import DEFAULT_RADIUS, GROWTH_RATE_PER_MIN, NUM_POINTS
 from .shape import DEFAULT_NU_PROFILE, NU_PROFILES, SHAPE_METHODS, WallShape, solve_wall_shape
 
@@ -13,11 +17,13 @@ from .shape import DEFAULT_NU_PROFILE, NU_PROFILES, SHAPE_METHODS, WallShape, so
 class WallParameters:
     """Parameters of the cell-wall model (part 1); see :mod:`pollenpde.core.parameters`."""
 
-    radius: float = positive(
+    radius: float = parameter(
         DEFAULT_RADIUS,
-        "Tube radius a",
+        "Tube radius a (tip-growing cells: about 1–50)",
         unit="µm",
         source="choice: with nu = 'sine' the dome area is the SI's S_A = 415 µm² (0.01 %)",
+        low=0.1,
+        high=1000.0,
     )
     nu: str = parameter(
         DEFAULT_NU_PROFILE,
@@ -25,20 +31,40 @@ class WallParameters:
         source="choice: ν = ½ sin²(πu/2), smooth at both ends",
         choices=tuple(NU_PROFILES),
     )
-    growth_rate_per_min: float = positive(
-        GROWTH_RATE_PER_MIN, "Axial growth rate v_g", unit="µm/min", source="SI"
+    growth_rate_per_min: float = parameter(
+        GROWTH_RATE_PER_MIN,
+        "Axial growth rate v_g",
+        unit="µm/min",
+        source="SI",
+        low=0.0,
+        low_open=True,
+        high=1000.0,
     )
-    pressure: float = positive(
-        0.2, "Turgor pressure p", unit="MPa", source="choice: typical turgor; scales stresses only"
+    pressure: float = parameter(
+        0.2,
+        "Turgor pressure p",
+        unit="MPa",
+        source="choice: typical turgor; scales stresses only",
+        low=0.0,
+        low_open=True,
+        high=10.0,
     )
-    thickness: float = positive(
+    thickness: float = parameter(
         0.2,
         "Wall thickness τ",
         unit="µm",
         source="choice; scales the stresses and the uncalibrated deposition rate only",
+        low=0.0,
+        low_open=True,
+        high=10.0,
     )
     num_points: int = parameter(
-        NUM_POINTS, "Points along the meridian", unit="points", source="choice", low=11
+        NUM_POINTS,
+        "Points along the meridian",
+        unit="points",
+        source="choice (converged at a few hundred)",
+        low=11,
+        high=10**6,
     )
     method: str = parameter(
         "shooting", "Shape solver: ODE shooting or the SI's fixed-point iteration (eqs. 14–16)",
@@ -49,12 +75,24 @@ class WallParameters:
         validate(self)
 
     def make_shape(self) -> WallShape:
-        """The solved dome shape of these parameters."""
-        return solve_wall_shape(
-            self.nu, self.radius, method=self.method, num_points=self.num_points
-        )
+        """The solved dome shape of these parameters (solved once per parameters and
+        process; its arrays are read-only)."""
+        return _solved_shape(self)
 
     @property
     def growth_rate(self) -> float:
         """Axial growth rate v_g in µm/s."""
         return self.growth_rate_per_min / 60
+
+
+@functools.lru_cache(maxsize=16)
+def _solved_shape(params: WallParameters) -> WallShape:
+    """The shape of `params`, shared by every run that needs it: read-only arrays."""
+    shape = solve_wall_shape(
+        params.nu, params.radius, method=params.method, num_points=params.num_points
+    )
+    for field in dataclasses.fields(shape):
+        value = getattr(shape, field.name)
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return shape
