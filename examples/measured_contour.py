@@ -9,16 +9,23 @@ coupling ν(s) comes with its uncertainty band, the outline is compared with
 the shape re-solved from that ν, and the stresses and deposition rate follow,
 as for a solved shape. Where the dome meets the shank is the one number the
 outline pins down poorly, and the shape says by how much (it warns here).
+Last, the vesicles flow in the measured tip: the dome, its deposition rate
+R(s) and the fringe front d_F behind its pole all come from the outline.
 With your own CSV (columns ``r,z`` in µm), run ``pollenpde wall --contour
-outline.csv``.
+outline.csv`` and ``pollenpde vesicles --contour outline.csv``.
 """
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 from pollenpde import (
+    MeasuredContour,
+    VesicleParameters,
+    VesicleRun,
+    balance,
     plot_measured_nu,
     plot_measured_outline,
+    plot_vesicles,
     plot_wall_stresses,
     shape_from_contour,
     synthetic_contour,
@@ -43,8 +50,17 @@ print(f"re-solved outline: largest distance {distance:.3f} µm = {fraction:.2%} 
 sigma_s, _ = measured.stresses(pressure=0.2, thickness=0.2)  # MPa, µm
 print(f"meridional stress at the pole: {sigma_s[0]:.2f} MPa")
 
-fig, (left, middle, right) = plt.subplots(1, 3, figsize=(14, 4.5), layout="constrained")
-plot_measured_outline(measured, ax=left)
-plot_measured_nu(measured, ax=middle)
-plot_wall_stresses(measured, 0.2, 0.2, ax=right)
+# the transport in the measured tip (the 2-D section on a coarse grid)
+tip = VesicleRun(vesicles=VesicleParameters(spacing=0.4), contour=MeasuredContour(r, z))
+model = tip.make_model()
+steady = model.steady_state()
+budget = balance(model, steady)
+print(f"vesicles in the measured tip: delivered {budget['delivered']:.1f}, secreted "
+      f"{budget['secretion']:.2f} vesicles/s per µm of depth")  # fmt: skip
+
+fig, axes = plt.subplots(1, 4, figsize=(18, 4.5), layout="constrained")
+plot_measured_outline(measured, ax=axes[0])
+plot_measured_nu(measured, ax=axes[1])
+plot_wall_stresses(measured, 0.2, 0.2, ax=axes[2])
+plot_vesicles(model, steady, ax=axes[3], title="vesicles in the measured tip")
 fig.savefig("measured_contour.png", dpi=120)

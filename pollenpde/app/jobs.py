@@ -172,6 +172,9 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
     values, units = transport_summary(model, steady, normal, arrest)
     values["time_direct_solve"] = direct_time
     units["time_direct_solve"] = "s"
+    values["observations"] = observation_rows(run)
+    if run.contour is not None:
+        values["contour"] = run.contour.source
     if values["jammed"]:
         warnings.warn(
             f"the tube is jammed: its largest volume fraction {values['max_volume_fraction']:.3g} "
@@ -189,6 +192,11 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
         figures.append(_vesicle_time_run(run, model, steady, out, resume, values, units))
     title = f"vesicles (part 4), {run.vesicles.geometry}, {model.scenario}"
     return JobResult(title, values, units, figures)
+
+
+def observation_rows(run: VesicleRun) -> dict:
+    """The observations scorecard of the run's geometry, as ``summary.json`` holds it."""
+    return {claim: row.to_dict() for claim, row in scorecard(run).items()}
 
 
 def _check_time_run(model) -> None:
@@ -290,9 +298,10 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
         results[name] = JOBS[name].run(later[name], out, resume)
     values: dict = {name: dict(part.values, units=part.units) for name, part in results.items()}
     values["orientation_source"] = "actin run" if run.reproduce.actin_orientation else "eq. 22"
+    vesicle_run, computed = later["vesicles"], results["vesicles"].values["observations"]
     values["observations"] = {
-        name: {claim: row.to_dict() for claim, row in scorecard(part).items()}
-        for name, part in scorecard_runs(later["vesicles"], run.reproduce).items()  # type: ignore[arg-type]
+        name: computed if part == vesicle_run else observation_rows(part)  # type: ignore[arg-type]
+        for name, part in scorecard_runs(vesicle_run).items()  # type: ignore[arg-type]
     }
     figures = [name for part in results.values() for name in part.figures]
     write_summary(out, values, {}, figures, run)
@@ -383,23 +392,30 @@ def _vesicle_options() -> tuple[Option, ...]:
     )  # fmt: skip
 
 
+#: ``--contour FILE.csv``: a measured tip outline in place of the solved dome.
+CONTOUR = DataInput(
+    "--contour", "contour", MeasuredContour.read,
+    "the dome of a measured outline instead of the solved one: CSV with columns r,z in µm "
+    "(a header line, # comments)",
+)  # fmt: skip
+
 #: Every job, by name: read by the CLI, sweeps, the configuration and reproduce.
 JOBS: dict[str, Job] = {
     job.name: job
     for job in (
         Job("wall", "cell-wall shape, stresses and deposition rate (part 1)", WallRun, run_wall,
-            inputs=(DataInput("--contour", "contour", MeasuredContour.read,
-                              "fit a measured outline instead: CSV with columns r,z in µm "
-                              "(a header line, # comments)"),)),
+            inputs=(CONTOUR,)),
         Job("fringe", "fringe front with its capillary tail (part 3)", FringeRun, run_fringe),
         Job("actin", "actin network and free filaments over (x, Θ) (part 2, SI Fig. 1)",
             ActinRun, run_actin, resumable=True),
         Job("vesicles", "vesicle density and flux in the tube (part 4, main Fig. 4, SI Fig. 2)",
-            VesicleRun, run_vesicles, resumable=True, options=_vesicle_options()),
+            VesicleRun, run_vesicles, resumable=True, options=_vesicle_options(),
+            inputs=(CONTOUR,)),
         Job("reproduce", "the whole model: every figure, summary.json and report.md",
             ReproduceRun, run_reproduce, resumable=True, writes_summary=False,
             options=(Option("--actin-orientation", "reproduce.actin_orientation",
                             "feed the actin run's Θ̄(x) into the fringe front and the vesicle "
-                            "flow (overrides [reproduce] actin_orientation)", boolean=True),)),
+                            "flow (overrides [reproduce] actin_orientation)", boolean=True),),
+            inputs=(CONTOUR,)),
     )
 }  # fmt: skip

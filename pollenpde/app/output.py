@@ -104,5 +104,6 @@ def print_table(title: str, values: dict, units: dict, file=None) -> None:
             print(f"  {key}:", file=file)
             for name, row in claims.items():
                 verdict = "holds" if row["holds"] else "does not hold"
-                print(f"    {name:<44} {row['value']:>10.4g}  target {row['target']}: {verdict}",
-                      file=file)  # fmt: skip
+                value = row["value"]
+                shown = f"{value:>10.4g}" if isinstance(value, int | float) else f"{'–':>10}"
+                print(f"    {name:<44} {shown}  target {row['target']}: {verdict}", file=file)

@@ -3,24 +3,28 @@
 A sweep specification (:mod:`pollenpde.runs.sweep_spec`) names the job, a base
 configuration and the points; every point's complete run definition is built
 and checked when it is read, so a bad value stops the sweep
-before anything runs. Each point runs in its own folder ``point-NNN/`` of
-the output folder on a ``dask.distributed`` cluster: a
+before anything runs. The points run on a ``dask.distributed`` cluster: a
 :class:`~distributed.LocalCluster` with N workers, or an existing cluster by
-its scheduler address. A point is skipped only when its folder holds a
-finished summary with the same job and run-definition fingerprint, so a
-rerun continues a sweep, and a change of ``[base]``, ``--config`` or ``job``
-recomputes every point it touches. A failing point is recorded with its error
-(in ``error.txt`` and the table), never with stale numbers, and does not stop
-the others. The results go into ``results.csv`` (and ``results.parquet``
-where pyarrow is installed), with each point's fingerprint, and one plot per
-swept parameter, each output against it.
+its scheduler address, whose workers need not share a disk with the client.
+Each point runs in a temporary folder of its worker, and its files (summary,
+figures, storage) come back to the client, which writes them into the
+point's folder ``point-NNN/`` of the output folder. A point is skipped only
+when that folder, on the client, holds a finished summary with the same job
+and run-definition fingerprint, so a rerun continues a sweep, and a change of
+``[base]``, ``--config`` or ``job`` recomputes every point it touches. A
+failing point is recorded with its error (in ``error.txt`` and the table),
+never with stale numbers, and does not stop the others. The results go into
+``results.csv`` (and ``results.parquet`` where pyarrow is installed), with each
+point's fingerprint, and one plot per swept parameter, each output against it.
 """
 
 from __future__ import annotations
 
 import contextlib
 import json
+import shutil
 import signal
+import tempfile
 import threading
 import traceback
 from pathlib import Path
@@ -35,42 +39,64 @@ from ..runs.sweep_spec import SweepSpec
 from .jobs import JOBS
 
 
-def run_point(definition: dict, where: str) -> dict:
-    """Run one point of a sweep in `folder` (on a Dask worker, one BLAS thread); never raises.
+def run_point(definition: dict) -> dict:
+    """Run one point of a sweep in a temporary folder (on a Dask worker, one BLAS thread) and
+    bring back what it wrote; never raises.
 
-    The point is skipped when the folder's ``summary.json`` is finished and
-    carries the same fingerprint; otherwise any old summary is removed first,
-    so a failure can never leave stale numbers behind.
+    The worker needs no disk that the client shares: the point's files come
+    back in the outcome and the client writes them (:func:`store_point`).
 
     Returns:
-        dict with ``status`` (``"done"``, ``"skipped"`` or ``"failed"``),
-        ``error`` (the message of a failure), ``fingerprint`` and ``values``.
+        dict with ``status`` (``"done"`` or ``"failed"``), ``error`` (the message
+        of a failure), ``fingerprint``, ``values`` (the summary) and ``files``
+        (name → bytes: the summary, figures, storage, ``point.json`` and, for a
+        failure, ``error.txt``).
     """
     import matplotlib
 
     matplotlib.use("Agg")
 
     run = definition_from_dict(definition)
-    fingerprint = run.fingerprint()
-    folder = Path(where)
-    folder.mkdir(parents=True, exist_ok=True)
-    summary, error = folder / "summary.json", folder / "error.txt"
-    outcome = {"status": "skipped", "error": "", "fingerprint": fingerprint, "values": {}}
-    if summary.is_file() and not error.is_file():
-        values = json.loads(summary.read_text())
-        if values.get("fingerprint") == fingerprint:
-            return dict(outcome, values=values)
-    summary.unlink(missing_ok=True)
-    error.unlink(missing_ok=True)
-    (folder / "point.json").write_text(json.dumps(definition, indent=2) + "\n")
+    outcome = {"status": "done", "error": "", "fingerprint": run.fingerprint(), "values": {}}
+    with tempfile.TemporaryDirectory(prefix="pollenpde-point-") as where:
+        folder = Path(where)
+        (folder / "point.json").write_text(json.dumps(definition, indent=2) + "\n")
+        try:
+            # one BLAS thread per worker: the workers already fill the cores
+            with threadpool_limits(limits=1, user_api="blas"):
+                JOBS[run.job].execute(run, folder)
+            outcome["values"] = json.loads((folder / "summary.json").read_text())
+        except Exception as err:  # a failing point is recorded, not raised
+            (folder / "error.txt").write_text(traceback.format_exc())
+            outcome.update(status="failed", error=f"{type(err).__name__}: {err}")
+        outcome["files"] = {
+            path.name: path.read_bytes()
+            for path in sorted(folder.iterdir())
+            if path.is_file() and not path.name.endswith(".lock")
+        }
+    return outcome
+
+
+def finished_point(folder: Path, fingerprint: str) -> dict | None:
+    """The summary in `folder` if it is a finished run of `fingerprint`, else None."""
+    summary = folder / "summary.json"
+    if not summary.is_file() or (folder / "error.txt").is_file():
+        return None
     try:
-        # one BLAS thread per worker: the workers already fill the cores
-        with threadpool_limits(limits=1, user_api="blas"):
-            JOBS[run.job].execute(run, folder)
-    except Exception as err:  # a failing point is recorded, not raised
-        error.write_text(traceback.format_exc())
-        return dict(outcome, status="failed", error=f"{type(err).__name__}: {err}")
-    return dict(outcome, status="done", values=json.loads(summary.read_text()))
+        values = json.loads(summary.read_text(encoding="utf-8"))
+    except ValueError:
+        return None
+    return values if values.get("fingerprint") == fingerprint else None
+
+
+def store_point(folder: Path, files: dict[str, bytes]) -> None:
+    """Replace the point's folder by the files that came back, ``summary.json`` last, so
+    that an interruption never leaves a summary beside another run's files."""
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    for name in sorted(files, key=lambda name: name == "summary.json"):
+        (folder / name).write_bytes(files[name])
 
 
 class SweepInterrupted(Exception):
@@ -127,32 +153,44 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
     from distributed import as_completed
 
     out.mkdir(parents=True, exist_ok=True)
-    folders = [str(out / f"point-{index:03d}") for index in range(len(spec.points))]
-    client, cluster = _client(workers, scheduler)
+    folders = [out / f"point-{index:03d}" for index in range(len(spec.points))]
+    fingerprints = [
+        definition_from_dict(definition).fingerprint() for definition in spec.definitions
+    ]
     outcomes: list = [None] * len(spec.points)
+    for index, (folder, fingerprint) in enumerate(zip(folders, fingerprints)):
+        values = finished_point(folder, fingerprint)  # the client's folder, not a worker's
+        if values is not None:
+            outcomes[index] = {"status": "skipped", "error": "", "fingerprint": fingerprint,
+                               "values": values}  # fmt: skip
+            _report(spec, outcomes, index)
+    pending = [index for index, outcome in enumerate(outcomes) if outcome is None]
     interrupted = False
-    try:
-        futures = {
-            client.submit(run_point, definition, folder, pure=False): index
-            for index, (definition, folder) in enumerate(zip(spec.definitions, folders))
-        }
+    if pending:
+        client, cluster = _client(workers, scheduler)
         try:
-            for done, future in enumerate(as_completed(futures), start=1):
-                index = futures[future]
-                outcomes[index] = future.result()
-                status = outcomes[index]["status"]
-                print(f"point {index:3d} {status:<8} ({done}/{len(futures)}) {spec.points[index]}")
-        except KeyboardInterrupt:
-            interrupted = True
-            client.cancel(list(futures))
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+            futures = {
+                client.submit(run_point, spec.definitions[index], pure=False): index
+                for index in pending
+            }
+            try:
+                for future in as_completed(futures):
+                    index = futures[future]
+                    outcome = future.result()
+                    store_point(folders[index], outcome.pop("files"))
+                    outcomes[index] = outcome
+                    _report(spec, outcomes, index)
+            except KeyboardInterrupt:
+                interrupted = True
+                client.cancel(list(futures))
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
     rows = [
-        result_row(index, point, outcome or _interrupted(definition))
-        for index, (point, definition, outcome) in
-        enumerate(zip(spec.points, spec.definitions, outcomes))
+        result_row(index, point, outcome or _interrupted(fingerprint))
+        for index, (point, fingerprint, outcome) in
+        enumerate(zip(spec.points, fingerprints, outcomes))
     ]  # fmt: skip
     write_table(out, rows)
     plot_sweep(out, spec.parameters, rows)
@@ -170,7 +208,13 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
     return rows
 
 
-def _interrupted(definition: dict) -> dict:
+def _interrupted(fingerprint: str) -> dict:
     """The outcome of a point that Ctrl-C stopped before it finished."""
-    fingerprint = definition_from_dict(definition).fingerprint()
     return {"status": "interrupted", "error": "", "fingerprint": fingerprint, "values": {}}
+
+
+def _report(spec: SweepSpec, outcomes: list, index: int) -> None:
+    """Print one point's status and how many points have finished."""
+    finished = sum(outcome is not None for outcome in outcomes)
+    status = outcomes[index]["status"]
+    print(f"point {index:3d} {status:<8} ({finished}/{len(outcomes)}) {spec.points[index]}")

@@ -50,7 +50,7 @@ def save_regime_map(path, rows) -> str:
     """Where each SI claim holds over the Péclet and the supply number.
 
     One row of panels per geometry and backward speed, one column per claim.
-    A point whose clear zone is jammed (largest φ within 5 % of the packing
+    A point whose clear zone is jammed (largest φ within 1 % of the packing
     limit) has a black edge; points with no steady state (the supply cannot
     meet the secretion) are counted in the panel title.
 

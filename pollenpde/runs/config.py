@@ -20,7 +20,7 @@ import json
 import tomllib
 from pathlib import Path
 
-from ..core.parameters import NONE, describe, parameter, positive, validate
+from ..core.parameters import NONE, describe, parameter, validate
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters
 from ..physics.vesicles import VesicleParameters
@@ -32,15 +32,6 @@ class ConfigError(ValueError):
     """A configuration that cannot be used; the message says where and why (exit status 2)."""
 
 
-#: ρ_s (vesicles/µm³) at which the default 3-D tube with a 3 µm/s backward corridor
-#: delivers 10 × its secretion (pollenpde.runs.observations.calibrate_vesicles at 0.2 µm).
-TUBE_SUPPLY = 36.15
-
-
-#: The 3-D tube's backward motor speed in µm/s (volumetric STICS: up to about 3 µm/s).
-TUBE_BACKWARD_SPEED = 3.0
-
-
 @dataclasses.dataclass(frozen=True)
 class ReproduceParameters:
     """Options of the whole-model job (``[reproduce]``)."""
@@ -49,18 +40,6 @@ class ReproduceParameters:
         False,
         "Feed the actin run's Θ̄(x) at t_i into the fringe front and the vesicle flow",
         source="choice (default: SI eq. 22)",
-    )
-    tube_inflow_density: float = positive(
-        TUBE_SUPPLY,
-        "ρ_s of the 3-D tube in the observations scorecard",
-        unit="vesicles/µm³",
-        source="calibrated with tube_backward_speed: delivered = 10 × secretion (docs/model.md)",
-    )
-    tube_backward_speed: float = positive(
-        TUBE_BACKWARD_SPEED,
-        "v_b of the 3-D tube in the observations scorecard",
-        unit="µm/s",
-        source="choice: the backward speed of volumetric STICS (about 3 µm/s)",
     )
 
     def __post_init__(self):

@@ -35,7 +35,7 @@ from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters, fringe_front
 from ..physics.geometry import TubeGeometry, grid_shape
 from ..physics.vesicles import VesicleParameters, build_vesicle_model, tube_geometry
-from ..physics.wall import WallParameters, shape_from_contour
+from ..physics.wall import WallParameters
 from .config import SECTIONS, ReproduceParameters
 from .measured import MeasuredContour, MeasuredOrientation, measured_orientation
 from .observations import ActinClaimTargets
@@ -120,9 +120,13 @@ class WallRun(RunDefinition):
     def make_shape(self, progress: bool = False):
         """The dome: fitted to the measured contour if there is one (with a progress bar
         if asked for), else solved."""
-        if self.contour is None:
-            return self.wall.make_shape()
-        return shape_from_contour(self.contour.r, self.contour.z, progress=progress)
+        return dome_shape(self.wall, self.contour, progress)
+
+
+def dome_shape(wall: WallParameters, contour: MeasuredContour | None, progress: bool = False):
+    """The dome of a run: the measured outline's shape if there is one (the ``[wall]``
+    radius and ν are then unused), else the one solved from `wall`."""
+    return wall.make_shape() if contour is None else contour.shape(progress)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -162,25 +166,34 @@ class VesicleRun(RunDefinition):
     wall: WallParameters = WallParameters()
     vesicles: VesicleParameters = VesicleParameters()
     orientation: MeasuredOrientation | None = None
+    contour: MeasuredContour | None = None
 
     def __post_init__(self):
-        # refuse a tube that cannot exist, or a grid that is too coarse or too large,
-        # before anything is computed
+        # refuse an outline that does not fit, a tube that cannot exist, or a grid that
+        # is too coarse or too large, before anything is computed
+        shape = self.make_shape()
         try:
-            tube_geometry(self.wall.make_shape(), self.vesicles, self.orientation)
+            tube_geometry(shape, self.vesicles, self.orientation)
             grid_shape(
-                self.vesicles.geometry, self.wall.radius, self.vesicles.shank_length,
+                self.vesicles.geometry, shape.radius, self.vesicles.shank_length,
                 self.vesicles.spacing,
             )  # fmt: skip
         except ValueError as err:
             raise ValueError(f"[vesicles] {err}") from err
+
+    def make_shape(self):
+        """The dome the vesicles live in: the measured outline's, or the solved one."""
+        try:
+            return dome_shape(self.wall, self.contour)
+        except ValueError as err:  # a measured outline that cannot be fitted
+            raise ValueError(f"{self.contour.source}: {err}") from err  # type: ignore[union-attr]
 
     def make_model(self, scenario: str | None = None):
         """The :class:`~pollenpde.physics.vesicles.VesicleTransportPDE` (of `scenario` if given)."""
         params = self.vesicles
         if scenario is not None:
             params = dataclasses.replace(params, scenario=scenario)
-        return build_vesicle_model(params, wall=self.wall.make_shape(), profile=self.orientation)
+        return build_vesicle_model(params, wall=self.make_shape(), profile=self.orientation)
 
     def comparison_scenario(self) -> str:
         """The scenario the SI compares this run with: arrest for normal growth, else normal."""
@@ -198,9 +211,11 @@ class ReproduceRun(RunDefinition):
     vesicles: VesicleParameters = VesicleParameters()
     reproduce: ReproduceParameters = ReproduceParameters()
     actin_claims: ActinClaimTargets = ActinClaimTargets()
+    contour: MeasuredContour | None = None
 
     def __post_init__(self):
-        VesicleRun(self.wall, self.vesicles)  # checks the vesicle grid before anything runs
+        # checks the outline, the tube and the vesicle grid before anything runs
+        VesicleRun(self.wall, self.vesicles, contour=self.contour)
 
     def parts(self, actin_profile=None) -> dict[str, RunDefinition]:
         """The definitions of the four parts; the actin profile (x, L, Θ̄) feeds parts 3 and 4.
@@ -214,32 +229,37 @@ class ReproduceRun(RunDefinition):
             x, length, theta = actin_profile
             front = measured_orientation(x, length, theta, self.fringe.length)
             half_width = TubeGeometry.fringe_half_width(
-                self.wall.make_shape(), self.vesicles.fringe_distance
+                dome_shape(self.wall, self.contour), self.vesicles.fringe_distance
             )
             vesicle = measured_orientation(x, length, theta, half_width)
         return {
-            "wall": WallRun(self.wall),
+            "wall": WallRun(self.wall, self.contour),
             "actin": ActinRun(self.actin, self.actin_claims),
             "fringe": FringeRun(self.fringe, front),
-            "vesicles": VesicleRun(self.wall, self.vesicles, vesicle),
+            "vesicles": VesicleRun(self.wall, self.vesicles, vesicle, self.contour),
         }
 
 
-def scorecard_runs(run: VesicleRun, reproduce: ReproduceParameters) -> dict[str, VesicleRun]:
+#: The geometries of the observations scorecard, by the name the report gives them.
+SCORECARD_GEOMETRIES = {"2-D section": "cartesian", "3-D tube": "axisymmetric"}
+
+
+def scorecard_runs(run: VesicleRun) -> dict[str, VesicleRun]:
     """The 2-D section and the 3-D tube that the observations scorecard holds up.
 
-    The section keeps the vesicle parameters; the tube takes the calibrated
-    supply and backward speed of `reproduce`.
+    Both keep the vesicle parameters; a supply or backward speed left at none
+    takes each geometry's calibrated value
+    (:data:`~pollenpde.physics.vesicles.CALIBRATIONS`).
     """
-    section = dataclasses.replace(run.vesicles, geometry="cartesian")
-    tube = dataclasses.replace(
-        run.vesicles, geometry="axisymmetric", inflow_density=reproduce.tube_inflow_density,
-        backward_speed=reproduce.tube_backward_speed,
-    )  # fmt: skip
     return {
-        "2-D section": dataclasses.replace(run, vesicles=section),
-        "3-D tube": dataclasses.replace(run, vesicles=tube),
+        name: dataclasses.replace(run, vesicles=dataclasses.replace(run.vesicles, geometry=kind))
+        for name, kind in SCORECARD_GEOMETRIES.items()
     }
+
+
+def geometry_name(run: VesicleRun) -> str:
+    """The scorecard's name of the run's geometry (``"2-D section"`` or ``"3-D tube"``)."""
+    return {kind: name for name, kind in SCORECARD_GEOMETRIES.items()}[run.vesicles.geometry]
 
 
 #: The run definition of each job, by name.

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..core.checks import shown
 from ..physics.fringe import cone_branch
-from ..physics.wall import check_contour
+from ..physics.wall import MeasuredShape, check_contour, shape_from_contour
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,6 +74,25 @@ class MeasuredContour:
         """The outline of a CSV file (:func:`~pollenpde.runs.measured.read_contour`)."""
         r, z = read_contour(path)
         return cls(tuple(r), tuple(z), source=Path(path).name)
+
+    def shape(self, progress: bool = False) -> MeasuredShape:
+        """The :class:`~pollenpde.physics.wall.MeasuredShape` of this outline, fitted once
+        per outline and process (with a progress bar, if asked for, while it is fitted;
+        its arrays are read-only)."""
+        if self not in _FITTED:
+            shape = shape_from_contour(self.r, self.z, progress=progress)
+            for value in (shape.s, shape.phi, shape.r, shape.z, shape.kappa_s,
+                          shape.kappa_theta, shape.nu):  # fmt: skip
+                value.flags.writeable = False
+            while len(_FITTED) >= FITTED_KEPT:
+                _FITTED.pop(next(iter(_FITTED)))
+            _FITTED[self] = shape
+        return _FITTED[self]
+
+
+#: Fitted outlines kept per process (a fit takes about 1 s at 100 points).
+FITTED_KEPT = 8
+_FITTED: dict[MeasuredContour, MeasuredShape] = {}
 
 
 def read_contour(path) -> tuple[np.ndarray, np.ndarray]:

@@ -58,15 +58,17 @@ APEX_DEPLETION = 0.8
 
 @dataclasses.dataclass(frozen=True)
 class Row:
-    """One claim: the computed value, the target in words, whether it holds."""
+    """One claim: the computed value (None where it is undefined, e.g. a ratio to no
+    secretion), the target in words, whether it holds."""
 
-    value: float
+    value: float | None
     target: str
     holds: bool
 
     def to_dict(self) -> dict:
         """As summary.json writes it."""
-        return {"value": self.value, "target": self.target, "holds": bool(self.holds)}
+        value = None if self.value is None else float(self.value)
+        return {"value": value, "target": self.target, "holds": bool(self.holds)}
 
 
 def scorecard(run) -> dict[str, Row]:
@@ -77,7 +79,7 @@ def scorecard(run) -> dict[str, Row]:
             by normal growth, growth arrest and blocked secretion, and its
             secretion profile by the shoulder profile, as each claim needs.
     """
-    params = run.vesicles
+    params = run.vesicles.calibrated()
 
     def steady(**changes):
         variant = dataclasses.replace(run, vesicles=dataclasses.replace(params, **changes))
@@ -90,7 +92,7 @@ def scorecard(run) -> dict[str, Row]:
     shoulder = steady(scenario="normal", secretion_profile="shoulder")
     model, state = normal
     budget = balance(model, state)
-    ratio = budget["delivered"] / budget["secretion"]
+    ratio = budget["delivered"] / budget["secretion"] if budget["secretion"] > 0 else None
     arrested, not_secreting = (
         pattern_difference(*normal, *arrest),
         pattern_difference(*normal, *blocked),
@@ -133,7 +135,7 @@ def scorecard(run) -> dict[str, Row]:
                                    top_speed <= MYOSIN_XI_SPEED),
         "largest volume fraction": Row(fraction, f"≤ {packing:g} (packing)", fraction <= packing),
         "delivered / secretion": Row(ratio, f"≈ {SUPPLY_RATIO[0]:g} ({low:g}–{high:g}, reviews)",
-                                     low <= ratio <= high),
+                                     ratio is not None and low <= ratio <= high),
     }  # fmt: skip
 
 
@@ -217,7 +219,7 @@ def calibrate_vesicles(run, targets=None, free=("inflow_density",), bounds=None)
         raise ValueError(
             f"unknown targets {sorted(set(targets) - known)}; allowed: {sorted(known)}"
         )
-    start = {name: float(getattr(run.vesicles, name)) for name in free}
+    start = {name: float(getattr(run.vesicles.calibrated(), name)) for name in free}
     bounds = {name: (value / 20, value * 20) for name, value in start.items()} | (bounds or {})
     evaluations = 0
 

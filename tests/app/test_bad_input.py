@@ -12,6 +12,7 @@ import h5py
 import pytest
 
 from pollenpde.app import cli
+from pollenpde.physics.vesicles import JAMMED
 from pollenpde.runs import storage
 
 VESICLES = "[vesicles]\nspacing = 0.8\ntime_run = false\n"
@@ -76,16 +77,18 @@ def test_zero_fusion_rate_is_no_division_by_zero(tmp_path, capsys):
 
 
 def test_a_jammed_tube_warns_and_says_so(tmp_path, capsys):
-    """The 3-D tube at v_b = 0.8 µm/s jams (docs/model.md): a warning and a summary flag."""
+    """The 3-D tube at v_b = 0.8 µm/s jams (docs/model.md): a warning and a summary flag;
+    at its calibrated v_b = 3 µm/s it does not."""
     config, out = tmp_path / "run.toml", tmp_path / "out"
-    config.write_text(VESICLES + 'geometry = "axisymmetric"\n')
+    config.write_text(VESICLES + 'geometry = "axisymmetric"\nbackward_speed = 0.8\n')
     assert cli.main(["vesicles", "--config", str(config), "--out", str(out)]) == 0
     assert "pollenpde: warning: the tube is jammed" in capsys.readouterr().err
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["jammed"] is True and summary["max_volume_fraction"] > 0.95 * 0.64
-    config.write_text(VESICLES)  # the calibrated 2-D section is not
-    assert cli.main(["vesicles", "--config", str(config), "--out", str(out)]) == 0
-    assert json.loads((out / "summary.json").read_text())["jammed"] is False
+    assert summary["jammed"] is True and summary["max_volume_fraction"] > JAMMED * 0.64
+    for calibrated in (VESICLES, VESICLES + 'geometry = "axisymmetric"\n'):
+        config.write_text(calibrated)
+        assert cli.main(["vesicles", "--config", str(config), "--out", str(out)]) == 0
+        assert json.loads((out / "summary.json").read_text())["jammed"] is False
 
 
 def test_summary_json_has_no_nan(tmp_path):
@@ -146,6 +149,25 @@ def test_a_storage_file_that_hangs_its_reader_is_refused(stored_run, monkeypatch
     with pytest.raises(storage.RunFileError, match="did not finish in 1 s"):
         storage.read_run(stored_run)
     assert time.perf_counter() - clock < 10
+
+
+def test_no_corruption_of_the_file_header_hangs_or_passes(stored_run, tmp_path, monkeypatch):
+    """5 kB zeroed anywhere in the first 20 kB (h5py hung on some such files): each is
+    reported as damaged, in time, or read as the run it is."""
+    monkeypatch.setattr(storage, "PROBE_SECONDS", (5.0, 0.0))
+    data = stored_run.read_bytes()
+    definition, frames = storage.read_run(stored_run)
+    for offset in range(0, 20_000, 1000):
+        damaged = bytearray(data)
+        damaged[offset : offset + 5000] = bytes(5000)
+        path = tmp_path / f"zeroed-{offset}.h5"
+        path.write_bytes(bytes(damaged))
+        try:
+            read = storage.read_run(path)
+        except storage.RunFileError as err:
+            assert "is damaged" in str(err) or "no pollenpde run" in str(err), offset
+        else:  # the zeros fell where nothing is read: the same run and frames
+            assert read[0] == definition and len(read[1]) == len(frames), offset
 
 
 def test_replay_of_a_definition_with_an_unknown_key(stored_run, tmp_path, capsys):

@@ -4,6 +4,7 @@ import csv
 import json
 import os
 import signal
+import socket
 import subprocess
 import sys
 
@@ -230,3 +231,56 @@ def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
     for row in finished:
         summary = json.loads((out / f"point-{int(row['point']):03d}" / "summary.json").read_text())
         assert summary["fingerprint"] == row["fingerprint"]
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+@pytest.mark.slow
+def test_sweep_on_a_cluster_without_a_shared_disk(tmp_path):
+    """A real `dask scheduler` and two `dask worker` processes, each in its own folder:
+    every point's files reach the client's --out, and a rerun skips every point."""
+    from distributed import Client
+
+    address = f"tcp://127.0.0.1:{_free_port()}"
+    dask = [sys.executable, "-m", "dask"]
+    homes = [tmp_path / name for name in ("scheduler", "worker-1", "worker-2")]
+    for home in homes:
+        home.mkdir()
+    processes = [subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port",
+                                   address.rsplit(":", 1)[1], "--no-dashboard"],
+                                  cwd=homes[0], stderr=subprocess.DEVNULL)]  # fmt: skip
+    try:
+        with Client(address, timeout="60s") as client:
+            processes += [
+                subprocess.Popen([*dask, "worker", address, "--nthreads", "1", "--no-dashboard",
+                                  "--local-directory", str(home)], cwd=home,
+                                 stderr=subprocess.DEVNULL)
+                for home in homes[1:]
+            ]  # fmt: skip
+            client.wait_for_workers(2, timeout=120)
+        spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+        spec.write_text('job = "wall"\n[product.wall]\nradius = [4.0, 5.0, 6.0, 7.0]\n')
+        command = ["sweep", str(spec), "--scheduler", address, "--out", str(out)]
+        assert cli.main(command) == 0
+        with (out / "results.csv").open() as stream:
+            rows = list(csv.DictReader(stream))
+        assert [row["status"] for row in rows] == ["done"] * 4
+        for row in rows:
+            folder = out / f"point-{int(row['point']):03d}"
+            summary = json.loads((folder / "summary.json").read_text())
+            assert summary["fingerprint"] == row["fingerprint"]
+            assert all((folder / name).stat().st_size > 10_000 for name in summary["figures"])
+        for home in homes[1:]:  # the workers kept nothing of the points
+            assert not list(home.rglob("summary.json"))
+        assert cli.main(command) == 0  # a rerun reads the client's folders: every point skipped
+        with (out / "results.csv").open() as stream:
+            assert {row["status"] for row in csv.DictReader(stream)} == {"skipped"}
+    finally:
+        for process in processes:
+            process.terminate()
+        for process in processes:
+            process.wait(timeout=60)

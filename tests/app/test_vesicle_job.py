@@ -1,11 +1,13 @@
 """Tests of vesicle time runs: tracker, storage, replay and the command (part 4)."""
 
+import dataclasses
 import json
 
 import numpy as np
 import pytest
 
 from pollenpde import (
+    MeasuredContour,
     TubePlotTracker,
     TubeTracker,
     VesicleParameters,
@@ -13,6 +15,7 @@ from pollenpde import (
     balance,
     read_run,
     simulate_vesicles,
+    synthetic_contour,
 )
 from pollenpde.app import cli, jobs
 from pollenpde.runs.storage import RunStorage
@@ -37,9 +40,11 @@ def test_tracker_records_the_budget(time_run):
     model, history, _final, _info, out = time_run
     data = history.data
     assert len(history.times) == len(data["inflow"]) >= 5
-    # the supply enters only into free room: at most ρ_s u A, less as the tube fills
-    assert np.all(np.array(data["inflow"]) <= model.operator.cut_inflow.sum() * (1 + 1e-12))
-    assert data["inflow"][-1] < data["inflow"][0]
+    # the supply enters only into free room: ρ_s u A (1 − ρ/ρ_max), at most ρ_s u A
+    free = model.operator.cut_inflow.sum()
+    assert np.all(np.array(data["inflow"]) <= free * (1 + 1e-12))
+    filled = 1 - model.params.inflow_density / model.params.capacity  # the tube starts at ρ_s
+    assert data["inflow"][0] == pytest.approx(free * filled, rel=1e-12)
     content = np.array(data["content"])
     filled = model.params.inflow_density * model.raster.cell_volume.sum()
     assert content[0] == pytest.approx(filled)  # starts filled at ρ_s
@@ -96,3 +101,68 @@ def test_vesicles_command(tmp_path):
     assert (tmp_path / "vesicles.h5").is_file()
     for name in summary["figures"]:
         assert (tmp_path / name).stat().st_size > 10_000
+
+
+def test_the_3d_tube_runs_calibrated_at_its_defaults(tmp_path, capsys):
+    """`pollenpde vesicles --geometry axisymmetric` is the scorecard's tube: not jammed."""
+    config, out = tmp_path / "steady.toml", tmp_path / "out"
+    config.write_text("[vesicles]\ntime_run = false\n")  # the steady state at the default grid
+    command = ["vesicles", "--geometry", "axisymmetric", "--config", str(config)]
+    assert cli.main([*command, "--out", str(out)]) == 0
+    assert "jammed" not in capsys.readouterr().err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["max_volume_fraction"] < 0.64 and summary["jammed"] is False
+    assert summary["delivered_over_secretion"] == pytest.approx(10, abs=0.5)
+    rows = summary["observations"]
+    assert len(rows) == 12 and rows["delivered / secretion"]["holds"]
+    assert rows["largest volume fraction"]["value"] == pytest.approx(
+        summary["max_volume_fraction"], rel=1e-12
+    )
+
+
+def _outline_csv(path, r, z):
+    path.write_text("r,z\n" + "".join(f"{a},{b}\n" for a, b in zip(r, z, strict=True)))
+    return path
+
+
+def test_a_measured_outline_goes_through_the_transport(tmp_path):
+    """An outline of the solved dome gives the transport of the solved dome (to 1e-3)."""
+    r, z, _ = synthetic_contour("sine", num_points=200)
+    source = _outline_csv(tmp_path / "tip.csv", r, z)
+    config = tmp_path / "coarse.toml"
+    config.write_text("[vesicles]\nspacing = 0.4\ntime_run = false\n")
+    measured, solved = tmp_path / "measured", tmp_path / "solved"
+    command = ["vesicles", "--config", str(config)]
+    assert cli.main([*command, "--contour", str(source), "--out", str(measured)]) == 0
+    assert cli.main([*command, "--out", str(solved)]) == 0
+    tip, dome = (json.loads((out / "summary.json").read_text()) for out in (measured, solved))
+    for key in ("content", "secretion", "delivered"):
+        assert tip[key] == pytest.approx(dome[key], rel=1e-3), key
+    assert tip["contour"] == "tip.csv"
+    definition = VesicleRun.from_dict(tip["definition"])
+    assert definition.contour.r == pytest.approx(tuple(r))  # part of the definition ...
+    assert tip["fingerprint"] != dome["fingerprint"]  # ... and of its fingerprint
+
+
+def test_the_secretion_scales_with_the_measured_dome_area(tmp_path):
+    """N_V scales with the dome's area: a tip of twice the radius secretes 4 × in 3-D."""
+    r, z, _ = synthetic_contour("sine", num_points=200)
+    params = VesicleParameters(geometry="axisymmetric", spacing=0.5, time_run=False)
+    small = VesicleRun(vesicles=params, contour=MeasuredContour(r, z)).make_model()
+    large_params = dataclasses.replace(params, spacing=1.0, shank_length=80.0,
+                                       fringe_distance=10.0, band_width=10.0)  # fmt: skip
+    large = VesicleRun(vesicles=large_params, contour=MeasuredContour(2 * r, 2 * z)).make_model()
+    ratio = large.total_secretion_capacity() / small.total_secretion_capacity()
+    area = large.wall.dome_area / small.wall.dome_area
+    assert area == pytest.approx(4, rel=1e-3) and ratio == pytest.approx(area, rel=1e-9)
+
+
+def test_a_bad_outline_stops_the_vesicles_before_any_transport(tmp_path, capsys):
+    r, z, _ = synthetic_contour("sine", num_points=80)
+    cut = np.abs(r) < 4.5  # the top of the dome only: it never becomes straight
+    source = _outline_csv(tmp_path / "top.csv", r[cut], z[cut])
+    out = tmp_path / "out"
+    assert cli.main(["vesicles", "--contour", str(source), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "top.csv" in err and "never becomes straight" in err and "Traceback" not in err
+    assert not (out / "summary.json").exists()

@@ -100,8 +100,13 @@ def test_large_packing_limit_is_the_linear_solve():
 
 
 def test_linear_model_warns_above_packing():
+    """The 3-D tube at v_b = 0.8 µm/s fills its clear zone past packing without crowding."""
     linear = VesicleParameters(
-        geometry="axisymmetric", spacing=0.4, max_volume_fraction=None, inflow_density=20.0
+        geometry="axisymmetric",
+        spacing=0.4,
+        max_volume_fraction=None,
+        inflow_density=20.0,
+        backward_speed=0.8,
     )
     model = build_vesicle_model(linear)
     with pytest.warns(PackingWarning, match="above random close packing"):

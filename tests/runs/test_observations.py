@@ -6,10 +6,9 @@ import math
 import pytest
 
 from pollenpde import ActinRun, VesicleParameters, VesicleRun, balance
+from pollenpde.physics.vesicles import CALIBRATIONS
 from pollenpde.physics.vesicles.analysis import region_density
-from pollenpde.physics.vesicles.parameters import CALIBRATED_SUPPLY
 from pollenpde.runs import observations
-from pollenpde.runs.config import TUBE_BACKWARD_SPEED, TUBE_SUPPLY
 from pollenpde.runs.observations import calibrate_vesicles, scorecard
 
 COARSE = VesicleRun(vesicles=VesicleParameters(spacing=0.4))
@@ -31,16 +30,30 @@ def test_calibration_meets_its_target_and_is_reproducible():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "geometry, supply, backward",
-    [("cartesian", CALIBRATED_SUPPLY, 0.8), ("axisymmetric", TUBE_SUPPLY, TUBE_BACKWARD_SPEED)],
-)
-def test_documented_calibrations_are_reproduced(geometry, supply, backward):
-    """The defaults are what calibrate_vesicles gives at the default grid (to the 4 digits kept)."""
-    params = VesicleParameters(geometry=geometry, inflow_density=supply, backward_speed=backward)
+@pytest.mark.parametrize("geometry", list(CALIBRATIONS))
+def test_documented_calibrations_are_reproduced(geometry):
+    """Each geometry's calibrated ρ_s is what calibrate_vesicles gives on its grid (4 digits)."""
+    recorded = CALIBRATIONS[geometry]
+    params = VesicleParameters(geometry=geometry, spacing=recorded.spacing)
+    assert params.calibrated().inflow_density == recorded.inflow_density
+    assert params.calibrated().backward_speed == recorded.backward_speed
     calibration = calibrate_vesicles(VesicleRun(vesicles=params))
-    assert calibration.parameters["inflow_density"] == pytest.approx(supply, rel=1e-3)
+    assert calibration.parameters["inflow_density"] == pytest.approx(
+        recorded.inflow_density, rel=1e-3
+    )
     assert calibration.achieved["delivered_over_secretion"] == pytest.approx(10, rel=1e-3)
+
+
+def test_each_geometry_runs_at_its_calibrated_values_unless_set():
+    tube = VesicleParameters(geometry="axisymmetric")
+    assert tube.inflow_density is None  # the definition records "calibrated"
+    model = VesicleRun(vesicles=dataclasses.replace(tube, spacing=0.5)).make_model()
+    assert model.params.inflow_density == CALIBRATIONS["axisymmetric"].inflow_density == 36.15
+    assert model.params.backward_speed == CALIBRATIONS["axisymmetric"].backward_speed == 3.0
+    section = VesicleParameters(spacing=0.5).calibrated()
+    assert (section.inflow_density, section.backward_speed) == (59.94, 0.8)
+    chosen = VesicleParameters(geometry="axisymmetric", inflow_density=20.0).calibrated()
+    assert (chosen.inflow_density, chosen.backward_speed) == (20.0, 3.0)
 
 
 def test_scorecard_rows_are_computed():
@@ -60,8 +73,7 @@ def test_scorecard_rows_are_computed():
         COARSE, vesicles=dataclasses.replace(COARSE.vesicles, inflow_density=90.0)
     )
     assert scorecard(richer)["delivered / secretion"].value > 1.2 * row.value
-    slow_core = dataclasses.replace(COARSE.vesicles, geometry="axisymmetric", backward_speed=3.0,
-                                    inflow_density=TUBE_SUPPLY)  # fmt: skip
+    slow_core = dataclasses.replace(COARSE.vesicles, geometry="axisymmetric")
     tube = scorecard(dataclasses.replace(COARSE, vesicles=slow_core))
     assert tube["backward corridor faster: backward / forward speed"].value > 2
     assert tube["motor speeds (µm/s)"].value == 3.0

@@ -29,12 +29,13 @@ from .model import (
     dome_total,
     tube_geometry,
 )
-from .parameters import CALIBRATED_SUPPLY, SCENARIOS, VesicleParameters
+from .parameters import CALIBRATIONS, SCENARIOS, Calibration, VesicleParameters
 
 __all__ = [
-    "CALIBRATED_SUPPLY",
+    "CALIBRATIONS",
     "JAMMED",
     "SCENARIOS",
+    "Calibration",
     "JammedTubeWarning",
     "PackingWarning",
     "VesicleParameters",

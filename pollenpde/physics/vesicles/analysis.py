@@ -186,7 +186,9 @@ def apex_profile(model, state) -> dict:
 
 #: A tube counts as jammed where its largest volume fraction is above this part of
 #: random close packing (choice; the regime map draws such points with a black edge).
-JAMMED = 0.95
+#: Measured at 0.2 µm: the calibrated 3-D tube peaks at 0.975 of packing and delivers
+#: 10 × its secretion; at v_b = 0.8 µm/s it peaks at 0.998 and delivers 0.91 ×.
+JAMMED = 0.99
 
 
 class JammedTubeWarning(UserWarning):

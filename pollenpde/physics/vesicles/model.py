@@ -514,7 +514,7 @@ def build_vesicle_model(
     Raises:
         ValueError: for a tube that cannot exist (:func:`tube_geometry`).
     """
-    params = VesicleParameters() if params is None else params
+    params = (VesicleParameters() if params is None else params).calibrated()
     wall = solve_wall_shape() if wall is None else wall
     tube, theta = tube_geometry(wall, params, profile)
     raster = tube.rasterize(tube.make_grid(params.geometry, params.spacing))

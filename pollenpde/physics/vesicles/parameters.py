@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ...core.parameters import parameter, positive, validate
 from ...numerics.finite_volume import ADVECTION_SCHEMES
@@ -22,9 +22,38 @@ SECRETION_LAWS = ("prescribed", "first-order")
 SECRETION_PROFILES = ("wall", "shoulder")
 
 
-#: ρ_s in vesicles/µm³ at which the default 2-D section delivers 10 × its secretion
-#: (pollenpde.runs.observations.calibrate_vesicles at 0.2 µm; φ_s = 0.156).
-CALIBRATED_SUPPLY = 59.94
+@dataclass(frozen=True)
+class Calibration:
+    """The supply and the backward speed of one geometry, and how they were found.
+
+    Attributes:
+        inflow_density: ρ_s in vesicles/µm³.
+        backward_speed: v_b in µm/s.
+        spacing: The grid spacing (µm) of the calibration.
+        how: What was chosen and what was calibrated, to which target.
+    """
+
+    inflow_density: float
+    backward_speed: float
+    spacing: float
+    how: str
+
+
+#: The calibrated ρ_s and v_b of each geometry: ρ_s from
+#: :func:`pollenpde.runs.observations.calibrate_vesicles` (delivered = 10 × secretion)
+#: with the other parameters at their defaults (docs/model.md, part 4; a slow test
+#: recalibrates both).
+CALIBRATIONS = {
+    "cartesian": Calibration(
+        59.94, 0.8, 0.2,
+        "v_b = v_f (a choice); ρ_s calibrated to delivered = 10 × secretion (φ_s = 0.156)",
+    ),
+    "axisymmetric": Calibration(
+        36.15, 3.0, 0.2,
+        "v_b = 3 µm/s, the backward speed of volumetric STICS (at 0.8 µm/s the tube jams "
+        "at every supply); ρ_s calibrated to delivered = 10 × secretion",
+    ),
+}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -50,17 +79,24 @@ class VesicleParameters:
         unit="µm/s",
         source="[R] choice (range 0.5–1; STICS: 0.1–1 forward)",
     )
-    backward_speed: float = positive(
-        0.8,
-        "Myosin speed v_b along backward-pointing filaments (axial core)",
+    backward_speed: float | None = parameter(
+        None,
+        "Myosin speed v_b along backward-pointing filaments (axial core; none: the "
+        "geometry's calibrated value, 0.8 in 2-D, 3 in 3-D)",
         unit="µm/s",
-        source="[R] choice (STICS: up to about 3 backward; myosin XI: at most 7)",
+        source="[R] per geometry, CALIBRATIONS (STICS: up to about 3 backward; myosin XI: "
+        "at most 7)",
+        low=0.0,
+        low_open=True,
     )
-    inflow_density: float = positive(
-        CALIBRATED_SUPPLY,
-        "Density ρ_s of vesicles arriving at the shank cut",
+    inflow_density: float | None = parameter(
+        None,
+        "Density ρ_s of vesicles arriving at the shank cut (none: the geometry's "
+        "calibrated value, 59.94 in 2-D, 36.15 in 3-D)",
         unit="vesicles/µm³",
-        source="calibrated: delivered = 10 × secretion in the 2-D section (docs/model.md)",
+        source="calibrated per geometry: delivered = 10 × secretion (CALIBRATIONS)",
+        low=0.0,
+        low_open=True,
     )
     vesicle_volume: float = positive(
         VESICLE_VOLUME, "Volume V_ves of one vesicle", unit="µm³", source="SI"
@@ -181,15 +217,30 @@ class VesicleParameters:
             )
         if self.inflow_volume_fraction >= (self.max_volume_fraction or math.inf):
             raise ValueError(
-                f"inflow_density = {self.inflow_density} vesicles/µm³ is a volume fraction "
+                f"inflow_density = {self.supply} vesicles/µm³ is a volume fraction "
                 f"{self.inflow_volume_fraction:.3g}, at or above max_volume_fraction = "
                 f"{self.max_volume_fraction}"
             )
 
+    def calibrated(self) -> VesicleParameters:
+        """These parameters with the geometry's calibrated ρ_s and v_b (:data:`CALIBRATIONS`)
+        wherever they are None; a model is built from these."""
+        backward = self.backward_speed
+        if backward is None:
+            backward = CALIBRATIONS[self.geometry].backward_speed
+        return replace(self, inflow_density=self.supply, backward_speed=backward)
+
+    @property
+    def supply(self) -> float:
+        """ρ_s in vesicles/µm³: ``inflow_density``, or the geometry's calibrated value."""
+        if self.inflow_density is None:
+            return CALIBRATIONS[self.geometry].inflow_density
+        return self.inflow_density
+
     @property
     def inflow_volume_fraction(self) -> float:
         """φ_s = ρ_s V_ves of the supply."""
-        return self.inflow_density * self.vesicle_volume
+        return self.supply * self.vesicle_volume
 
     @property
     def capacity(self) -> float:
