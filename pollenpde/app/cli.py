@@ -42,10 +42,8 @@ def _add_job(commands, job) -> None:
         "--config", type=Path, help="TOML file of parameters (pollenpde config --dump)"
     )
     for option in job.options:
-        if option.boolean:
-            sub.add_argument(option.flag, action="store_const", const=True, help=option.help)
-        else:
-            sub.add_argument(option.flag, choices=option.choices, help=option.help)
+        optional = {} if option.const is None else {"nargs": "?", "const": option.const}
+        sub.add_argument(option.flag, choices=option.choices, help=option.help, **optional)
     for data in job.inputs:
         sub.add_argument(data.flag, type=Path, metavar="FILE", help=data.help)
     if job.resumable:

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..core.parameters import describe
 from ..numerics.time_run import MAX_STEPS, frame_interrupts
-from ..physics.actin import orientation_fits, run_summary
+from ..physics.actin import LineFit, orientation_fits, run_summary
 from ..physics.constants import DEFAULT_RADIUS, PACKING_LIMIT
 from ..physics.fringe import front_summary
 from ..physics.simulation import simulate_actin, simulate_vesicles
@@ -31,7 +31,7 @@ from ..physics.wall import WallParameters, shape_summary
 from ..presentation import figures as plotting
 from ..presentation.report import write_report
 from ..presentation.views import write_actin_movie, write_vesicle_movie
-from ..runs.config import SECTIONS, ConfigError
+from ..runs.config import ORIENTATION_SOURCES, SECTIONS, ConfigError
 from ..runs.definitions import (
     ActinRun,
     FringeRun,
@@ -152,7 +152,8 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
         time_compilation="s", time_stepping="s", time_steps="Δt", time_t_final="model time"
     )
     x = stored[0].grid.axes_coords[0]  # type: ignore[union-attr]
-    profile = (x, params.length, history.orientation[history.fringe.index])
+    line = LineFit(values["slope"], values["intercept"], values["r_squared"])
+    profile = (x, params.length, history.orientation[history.fringe.index], line)
     return JobResult("actin network (part 2)", values, units, figures, {"orientation": profile})
 
 
@@ -280,12 +281,45 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
     return result
 
 
+def _steady_parts(run: ReproduceRun, profile, source: str) -> dict:
+    """The later parts of `run` with Θ(x) from `source`; ValueError if it has no steady front."""
+    parts = run.parts(profile, source)
+    parts["fringe"].make_front()  # type: ignore[attr-defined]
+    return parts
+
+
+def chain_parts(run: ReproduceRun, profile) -> dict:
+    """The fringe and vesicle parts fed by the actin run's `profile` as
+    ``[reproduce] actin_orientation`` says.
+
+    Raises:
+        ValueError: if that orientation has no steady front, naming a setting
+            whose orientation has one.
+    """
+    source = run.reproduce.actin_orientation
+    try:
+        return _steady_parts(run, profile, source)
+    except ValueError as err:
+        # the actin run's own orientations first: eq. 22 always has a front
+        for other in (name for name in reversed(ORIENTATION_SOURCES) if name != source):
+            try:
+                _steady_parts(run, profile, other)
+            except ValueError:
+                continue
+            raise ValueError(
+                f"{err}; with [reproduce] actin_orientation = {source!r} there is no steady "
+                f"fringe front, with {other!r} there is"
+            ) from err
+        raise
+
+
 def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResult:
     """The whole model: wall → actin → fringe → vesicles; writes summary.json and report.md."""
 
+    source = run.reproduce.actin_orientation
     first = run.parts()
     if resume:  # refuse another definition before anything is computed
-        checked = ["actin"] if run.reproduce.actin_orientation else ["actin", "vesicles"]
+        checked = ["actin"] if source != "eq. 22" else ["actin", "vesicles"]
         for name in checked:
             if (out / f"{name}.h5").is_file():
                 check_resume(out / f"{name}.h5", first[name])
@@ -293,11 +327,11 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
         "wall": JOBS["wall"].run(first["wall"], out, resume),
         "actin": JOBS["actin"].run(first["actin"], out, resume),
     }
-    later = run.parts(results["actin"].data["orientation"])
+    later = chain_parts(run, results["actin"].data["orientation"])
     for name in ("fringe", "vesicles"):
         results[name] = JOBS[name].run(later[name], out, resume)
     values: dict = {name: dict(part.values, units=part.units) for name, part in results.items()}
-    values["orientation_source"] = "actin run" if run.reproduce.actin_orientation else "eq. 22"
+    values["orientation_source"] = source
     vesicle_run, computed = later["vesicles"], results["vesicles"].values["observations"]
     values["observations"] = {
         name: computed if part == vesicle_run else observation_rows(part)  # type: ignore[arg-type]
@@ -322,7 +356,8 @@ class Option:
     flag: str
     key: str
     help: str
-    boolean: bool = False
+    #: The value the flag sets when it is given without one (None: a value is required).
+    const: str | None = None
 
     @property
     def choices(self) -> tuple | None:
@@ -375,9 +410,11 @@ class Job:
     writes_summary: bool = True
 
     def execute(self, definition: RunDefinition, out: Path, resume: bool = False) -> JobResult:
-        """Run the job into `out` (after removing an earlier job's results) and write its
-        summary."""
-        clear_results(out)
+        """Run the job into `out` and write its summary. A fresh run first removes an
+        earlier job's results; a resumed one keeps them until it rewrites them, so that a
+        refused resume loses nothing (they belong to the same definition)."""
+        if not resume:
+            clear_results(out)
         result = self.run(definition, out, resume)
         if self.writes_summary:
             result.write(out, definition)
@@ -415,7 +452,9 @@ JOBS: dict[str, Job] = {
             ReproduceRun, run_reproduce, resumable=True, writes_summary=False,
             options=(Option("--actin-orientation", "reproduce.actin_orientation",
                             "feed the actin run's Θ̄(x) into the fringe front and the vesicle "
-                            "flow (overrides [reproduce] actin_orientation)", boolean=True),),
+                            "flow: the line fitted to it (the default, as the SI did) or "
+                            "Θ̄(x) itself (overrides [reproduce] actin_orientation)",
+                            const="fitted"),),
             inputs=(CONTOUR,)),
     )
 }  # fmt: skip

@@ -36,16 +36,12 @@ class JobResult:
         return self
 
 
-def clear_results(out: Path) -> list[str]:
+def clear_results(out: Path) -> None:
     """Remove the results of an earlier job from `out`: its ``summary.json`` and the
-    figures (and report) it lists, so that no file in `out` outlives the run it describes.
-
-    Returns:
-        The names removed.
-    """
+    figures (and report) it lists, so that no file in `out` outlives the run it describes."""
     summary = out / "summary.json"
     if not summary.is_file():
-        return []
+        return
     try:
         listed = json.loads(summary.read_text(encoding="utf-8")).get("figures", [])
     except (ValueError, UnicodeDecodeError, AttributeError):
@@ -53,7 +49,6 @@ def clear_results(out: Path) -> list[str]:
     names = [name for name in listed if isinstance(name, str) and Path(name).name == name]
     for name in [*names, "report.md", summary.name]:
         (out / name).unlink(missing_ok=True)
-    return [*names, "report.md", summary.name]
 
 
 def _finite(value, key: str, undefined: dict):

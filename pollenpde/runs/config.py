@@ -32,14 +32,20 @@ class ConfigError(ValueError):
     """A configuration that cannot be used; the message says where and why (exit status 2)."""
 
 
+#: Where the fringe and the vesicle flow of ``reproduce`` take Θ(x) from.
+ORIENTATION_SOURCES = ("eq. 22", "fitted", "measured")
+
+
 @dataclasses.dataclass(frozen=True)
 class ReproduceParameters:
     """Options of the whole-model job (``[reproduce]``)."""
 
-    actin_orientation: bool = parameter(
-        False,
-        "Feed the actin run's Θ̄(x) at t_i into the fringe front and the vesicle flow",
+    actin_orientation: str = parameter(
+        "eq. 22",
+        "The Θ(x) of the fringe front and the vesicle flow: SI eq. 22, the line fitted to "
+        "the actin run's Θ̄(x) at t_i (as the SI did), or that Θ̄(x) itself",
         source="choice (default: SI eq. 22)",
+        choices=ORIENTATION_SOURCES,
     )
 
     def __post_init__(self):

@@ -217,21 +217,30 @@ class ReproduceRun(RunDefinition):
         # checks the outline, the tube and the vesicle grid before anything runs
         VesicleRun(self.wall, self.vesicles, contour=self.contour)
 
-    def parts(self, actin_profile=None) -> dict[str, RunDefinition]:
-        """The definitions of the four parts; the actin profile (x, L, Θ̄) feeds parts 3 and 4.
+    def parts(self, actin_profile=None, source: str | None = None) -> dict[str, RunDefinition]:
+        """The definitions of the four parts; the actin profile feeds parts 3 and 4.
 
-        The profile is used only with ``reproduce.actin_orientation``; it is
-        then scaled onto each part's half-width and put on the cone's branch
-        (:func:`measured_orientation`).
+        Args:
+            actin_profile: (x, L, Θ̄(x) at t_i, the :class:`~pollenpde.physics.actin.LineFit`
+                of Θ̄) of the actin run, or None before it has run.
+            source: Which Θ(x) parts 3 and 4 take (default
+                ``reproduce.actin_orientation``): ``"eq. 22"``, the fitted
+                line sampled at x (``"fitted"``) or Θ̄(x) (``"measured"``), each
+                scaled onto the part's half-width and put on the cone's branch
+                (:func:`measured_orientation`).
         """
+        source = self.reproduce.actin_orientation if source is None else source
         front = vesicle = None
-        if self.reproduce.actin_orientation and actin_profile is not None:
-            x, length, theta = actin_profile
-            front = measured_orientation(x, length, theta, self.fringe.length)
+        if source != "eq. 22" and actin_profile is not None:
+            x, length, theta, line = actin_profile
+            if source == "fitted":
+                theta = line(x)
+            label = f"actin run ({source})"
+            front = measured_orientation(x, length, theta, self.fringe.length, label)
             half_width = TubeGeometry.fringe_half_width(
                 dome_shape(self.wall, self.contour), self.vesicles.fringe_distance
             )
-            vesicle = measured_orientation(x, length, theta, half_width)
+            vesicle = measured_orientation(x, length, theta, half_width, label)
         return {
             "wall": WallRun(self.wall, self.contour),
             "actin": ActinRun(self.actin, self.actin_claims),

@@ -129,7 +129,9 @@ def read_contour(path) -> tuple[np.ndarray, np.ndarray]:
     return values[:, 0], values[:, 1]
 
 
-def measured_orientation(x, length: float, theta, half_width: float) -> MeasuredOrientation:
+def measured_orientation(
+    x, length: float, theta, half_width: float, source: str = "actin run"
+) -> MeasuredOrientation:
     """Θ̄(x) of an actin run as the profile Θ(d) of a front with half-width `half_width` (µm).
 
     The actin model's axis-to-cortex distance [0, L] is scaled onto
@@ -138,4 +140,4 @@ def measured_orientation(x, length: float, theta, half_width: float) -> Measured
     """
 
     scaled = np.asarray(x) * half_width / length
-    return MeasuredOrientation(tuple(scaled), tuple(cone_branch(theta)), source="actin run")
+    return MeasuredOrientation(tuple(scaled), tuple(cone_branch(theta)), source=source)

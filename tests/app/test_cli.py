@@ -52,3 +52,16 @@ def test_unknown_command_fails():
     )
     assert result.returncode != 0
     assert "invalid choice" in result.stderr
+
+
+@pytest.mark.parametrize(
+    "words, source",
+    [([], None), (["--actin-orientation"], "fitted"), (["--actin-orientation", "measured"],
+                                                      "measured")],
+)  # fmt: skip
+def test_actin_orientation_option(words, source):
+    """The flag alone feeds the fitted line (as the SI did); a value picks the source."""
+    args = cli.build_parser().parse_args(["reproduce", *words])
+    assert args.actin_orientation == source
+    with pytest.raises(SystemExit):
+        cli.build_parser().parse_args(["reproduce", "--actin-orientation", "guessed"])

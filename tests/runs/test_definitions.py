@@ -6,6 +6,7 @@ import subprocess
 import sys
 import tomllib
 
+import numpy as np
 import pytest
 
 from pollenpde import (
@@ -15,8 +16,10 @@ from pollenpde import (
     VesicleRun,
     WallParameters,
 )
-from pollenpde.app.jobs import JOBS
-from pollenpde.runs.config import config_from_tables, dump_config
+from pollenpde.app.jobs import JOBS, chain_parts
+from pollenpde.physics.actin import fit_orientation_line
+from pollenpde.physics.fringe import cone_branch
+from pollenpde.runs.config import ReproduceParameters, config_from_tables, dump_config
 from pollenpde.runs.definitions import DEFINITIONS, definition_from_dict
 
 MEASURED = MeasuredOrientation((0.0, 2.0, 5.65), (-1.6, -2.9, -4.6), source="actin run")
@@ -81,3 +84,58 @@ def test_definitions_refuse_bad_grids_before_computing():
         VesicleRun(vesicles=VesicleParameters(spacing=3.0))
     with pytest.raises(ValueError, match="needs about"):
         ReproduceRun(vesicles=VesicleParameters(spacing=1e-5))
+
+
+def _actin_profile(theta, length=40.0, cells=40):
+    """(x, L, Θ̄(x), its fitted line), as the actin job hands it to reproduce."""
+    x = (np.arange(cells) + 0.5) * length / cells
+    values = theta(x)
+    return x, length, values, fit_orientation_line(x, values)
+
+
+def _eq22_like(x):
+    """Eq. 22, kept just below −π/2 at the axis, with a bump that crosses −π/2 at x ≈ 5."""
+    return -np.pi * x / 40 - np.pi / 2 - 0.4 + np.exp(-(((x - 5) / 2) ** 2))
+
+
+@pytest.mark.parametrize("mirror", [False, True])
+def test_the_fitted_source_feeds_the_fitted_line_to_the_fringe(mirror):
+    """Parts 3 and 4 get the line fitted to Θ̄(x): its slope and intercept to 1e-12."""
+
+    def smooth(x):  # eq. 22 below −π/2 at the axis, with a ripple: a steady front either way
+        return -np.pi * x / 40 - np.pi / 2 - 0.4 + 0.05 * np.sin(x)
+
+    x, length, theta, line = _actin_profile((lambda x: np.pi - smooth(x)) if mirror else smooth)
+    run = ReproduceRun(reproduce=ReproduceParameters(actin_orientation="fitted"))
+    parts = run.parts((x, length, theta, line))
+    half_widths = {"fringe": run.fringe.length, "vesicles": None}
+    for name, half_width in half_widths.items():
+        orientation = parts[name].orientation
+        assert orientation.source == "actin run (fitted)"
+        distance, angle = np.array(orientation.distance), np.array(orientation.angle)
+        scale = (half_width or distance[-1] / x[-1] * length) / length
+        slope, intercept = np.polyfit(distance, angle, 1)
+        expected_slope, expected_intercept = line.slope / scale, line.intercept
+        if mirror:  # put on the cone's branch: Θ → π − Θ, then shifted by 2π
+            expected_slope, expected_intercept = -expected_slope, np.pi - expected_intercept
+            expected_intercept -= (
+                2 * np.pi * np.round((expected_intercept + np.pi / 2) / (2 * np.pi))
+            )
+        np.testing.assert_allclose([slope, intercept], [expected_slope, expected_intercept],
+                                   rtol=1e-12)  # fmt: skip
+    measured = run.parts((x, length, theta, line), "measured")["fringe"].orientation
+    assert measured.angle == pytest.approx(tuple(cone_branch(theta)), abs=1e-15)
+    assert run.parts((x, length, theta, line), "eq. 22")["fringe"].orientation is None
+
+
+def test_an_orientation_without_a_steady_front_names_one_that_has_it():
+    profile = _actin_profile(_eq22_like)
+    measured = ReproduceRun(reproduce=ReproduceParameters(actin_orientation="measured"))
+    with pytest.raises(ValueError, match="no steady front") as error:
+        chain_parts(measured, profile)
+    assert "with 'fitted' there is" in str(error.value)
+    fitted = dataclasses.replace(
+        measured, reproduce=ReproduceParameters(actin_orientation="fitted")
+    )
+    parts = chain_parts(fitted, profile)
+    assert parts["fringe"].make_front().depth > 0

@@ -61,6 +61,7 @@ def test_resume_with_another_definition_names_the_keys(quadratic_run, tmp_path, 
     assert status == 2
     assert 'wall.nu: "quadratic" → "sine"' in err and "Traceback" not in err
     assert (out / "vesicles.h5").stat().st_mtime_ns == before  # untouched
+    assert (out / "summary.json").is_file()  # a refused resume removes no result
 
 
 @pytest.mark.parametrize(

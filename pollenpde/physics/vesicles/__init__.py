@@ -29,13 +29,13 @@ from .model import (
     dome_total,
     tube_geometry,
 )
-from .parameters import CALIBRATIONS, SCENARIOS, Calibration, VesicleParameters
+from .parameters import CALIBRATIONS, SCENARIOS, GeometryCalibration, VesicleParameters
 
 __all__ = [
     "CALIBRATIONS",
     "JAMMED",
     "SCENARIOS",
-    "Calibration",
+    "GeometryCalibration",
     "JammedTubeWarning",
     "PackingWarning",
     "VesicleParameters",

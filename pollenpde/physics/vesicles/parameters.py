@@ -23,7 +23,7 @@ SECRETION_PROFILES = ("wall", "shoulder")
 
 
 @dataclass(frozen=True)
-class Calibration:
+class GeometryCalibration:
     """The supply and the backward speed of one geometry, and how they were found.
 
     Attributes:
@@ -44,11 +44,11 @@ class Calibration:
 #: with the other parameters at their defaults (docs/model.md, part 4; a slow test
 #: recalibrates both).
 CALIBRATIONS = {
-    "cartesian": Calibration(
+    "cartesian": GeometryCalibration(
         59.94, 0.8, 0.2,
         "v_b = v_f (a choice); ρ_s calibrated to delivered = 10 × secretion (φ_s = 0.156)",
     ),
-    "axisymmetric": Calibration(
+    "axisymmetric": GeometryCalibration(
         36.15, 3.0, 0.2,
         "v_b = 3 µm/s, the backward speed of volumetric STICS (at 0.8 µm/s the tube jams "
         "at every supply); ρ_s calibrated to delivered = 10 × secretion",
