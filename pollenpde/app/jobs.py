@@ -337,6 +337,12 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
         name: computed if part == vesicle_run else observation_rows(part)  # type: ignore[arg-type]
         for name, part in scorecard_runs(vesicle_run).items()  # type: ignore[arg-type]
     }
+    if source != "eq. 22":  # the computed chain's scorecard beside eq. 22's
+        reference = dataclasses.replace(vesicle_run, orientation=None)
+        values["observations_eq22"] = {
+            name: observation_rows(part)
+            for name, part in scorecard_runs(reference).items()  # type: ignore[arg-type]
+        }
     figures = [name for part in results.values() for name in part.figures]
     write_summary(out, values, {}, figures, run)
     write_report(out / "report.md", values, figures)

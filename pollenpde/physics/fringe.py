@@ -286,25 +286,37 @@ def _integrate_intervals(func, edges):
     return np.sum(half * _GAUSS_WEIGHTS * func(nodes), axis=1)
 
 
-def _check_steady_front(theta, length, speed_ratio):
-    """Raise ValueError where cos Θ = 0 inside (0, L] without sin Θ = ρ there."""
+def _singular_points(theta, length, speed_ratio) -> list[tuple[float, float]]:
+    """(x, sin Θ) where cos Θ = 0 inside (0, L] without sin Θ = ρ: there the front would
+    have to advance without polymerising, and f′ has a pole."""
     x = np.linspace(0.0, length, 2001)[1:]
     cos = np.cos(theta(x))
-    suspects = list(np.flatnonzero(np.abs(cos) < 1e-9))
+    suspects = [float(x[k]) for k in np.flatnonzero(np.abs(cos) < 1e-9)]
     for k in np.flatnonzero(np.sign(cos[:-1]) * np.sign(cos[1:]) < 0):
-        root = optimize.brentq(lambda y: np.cos(theta(y)), x[k], x[k + 1], xtol=1e-14)
-        suspects.append(root)
-    for point in suspects:
-        point = x[point] if isinstance(point, (int, np.integer)) else point
-        sin = float(np.sin(theta(point)))
-        if abs(sin - speed_ratio) > 1e-6:
+        suspects.append(optimize.brentq(lambda y: np.cos(theta(y)), x[k], x[k + 1], xtol=1e-14))
+    points = [(point, float(np.sin(theta(point)))) for point in sorted(suspects)]
+    return [(point, sin) for point, sin in points if abs(sin - speed_ratio) > 1e-6]
+
+
+def _tail_start(theta, length, speed_ratio, capillary_length) -> float:
+    """Where the search for the tail's join begins: 0, or the last pole of f′ within the
+    capillary length, which the tail then covers (docs/model.md, part 3).
+
+    Raises:
+        ValueError: for a pole at or beyond the capillary length, on the front itself.
+    """
+    poles = _singular_points(theta, length, speed_ratio)
+    for point, sin in poles:
+        if point >= capillary_length:
             raise ValueError(
                 f"no steady front: the filaments are parallel to the front "
                 f"(cos Θ = 0) at x = {point:.4g} µm, where sin Θ = {sin:.4g} differs "
                 f"from speed_ratio = {speed_ratio:.4g}; the front would have to "
                 f"advance there without polymerising (need speed_ratio = 1 and "
-                f"Θ = π/2 at such points)"
+                f"Θ = π/2 at such points, or such a point within the capillary "
+                f"length {capillary_length:g} µm, which the tail covers)"
             )
+    return poles[-1][0] if poles else 0.0
 
 
 def fringe_front(
@@ -342,7 +354,7 @@ def fringe_front(
     )
     num_points = check_count("num_points", num_points, 11)
     theta = orientation_profile(orientation, length, sigmoid_width)
-    _check_steady_front(theta, length, speed_ratio)
+    start = _tail_start(theta, length, speed_ratio, capillary_length)
 
     def slope(x):
         return front_slope(theta(x), speed_ratio)
@@ -350,11 +362,13 @@ def fringe_front(
     def circle_slope(x):
         return x / np.sqrt(capillary_length**2 - x**2)
 
-    near, far = 1e-6 * capillary_length, (1 - 1e-12) * capillary_length
+    near = start + 1e-6 * (capillary_length - start)
+    far = (1 - 1e-12) * capillary_length
+    where = "at the axis" if start == 0 else f"past the pole at x = {start:.4g} µm"
     if not slope(near) > circle_slope(near):
         raise ValueError(
-            f"no capillary tail: the front slope at the axis is {slope(near):.4g} "
-            "but must be positive (the front must fall towards the axis, Θ(0) near −π/2)"
+            f"no capillary tail: the front slope {where} is {slope(near):.4g} but must "
+            "exceed the circle's (the front must fall towards the axis, Θ near −π/2)"
         )
     x_join = optimize.brentq(
         lambda x: circle_slope(x) - slope(x), near, far, xtol=1e-14, rtol=1e-14

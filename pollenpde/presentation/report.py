@@ -156,6 +156,20 @@ def scorecard_lines(observations: dict) -> list[str]:
     return lines
 
 
+def _scorecards(summary: dict) -> dict:
+    """The scorecard of each geometry; with an orientation from the actin run, each beside
+    the one of eq. 22."""
+    chain = summary["observations"]
+    if "observations_eq22" not in summary:
+        return chain
+    source = summary["orientation_source"]
+    return {
+        f"{name}, {label}": rows
+        for name in chain
+        for label, rows in ((source, chain[name]), ("eq. 22", summary["observations_eq22"][name]))
+    }
+
+
 def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
     """Write ``report.md``: the comparison table and the figures."""
     rows = comparisons(summary)
@@ -164,7 +178,7 @@ def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
         "",
         f"Fringe orientation used downstream: {summary['orientation_source']}.",
         "",
-        *scorecard_lines(summary["observations"]),
+        *scorecard_lines(_scorecards(summary)),
         "",
         *claims_lines(summary["actin"]["claims"]),
         "",

@@ -116,6 +116,35 @@ def test_no_steady_front_is_an_error(kwargs, match):
         fringe_front(kwargs.pop("orientation"), kwargs.pop("length"), **kwargs)
 
 
+def test_a_pole_inside_the_capillary_tail_is_covered_by_it():
+    """Θ crossing −π/2 (cos Θ = 0, sin Θ = −1 ≠ ρ) within L_c: the tail joins past it.
+
+    This is the line fitted to the default actin run's Θ̄(x) at t_i, on the cone's
+    branch (slope +1.52 π/L, intercept −2.39 rad, reflected): it crosses −π/2 at
+    0.97 µm of the 5.65 µm half-width.
+    """
+
+    def fitted(x):
+        return -0.7487 - 1.5239 * np.pi * np.asarray(x) / 5.65
+
+    pole = (-np.pi / 2 + 0.7487) / (-1.5239 * np.pi / 5.65)
+    front = fringe_front(fitted, 5.65)
+    assert pole < front.x_join < front.capillary_length
+    outside = front.x[front.x >= front.x_join]
+    slope = np.gradient(front(outside), outside)
+    expected = (np.sin(fitted(outside)) - 1) / np.cos(fitted(outside))
+    np.testing.assert_allclose(slope[5:-5], expected[5:-5], rtol=2e-3)
+    with pytest.raises(ValueError, match=r"no steady front.*at x = 0\.97"):
+        fringe_front(fitted, 5.65, capillary_length=0.9)  # the pole now lies on the front
+
+
+def test_eq22_front_is_unchanged_by_the_pole_search():
+    """Without poles the join is searched from the axis, as before: the SI's numbers."""
+    front = fringe_front("linear", 5.65)
+    assert front.x_join == pytest.approx(1.3894667138069727, rel=1e-12)
+    assert front.depth == pytest.approx(4.4459707638214905, rel=1e-12)
+
+
 def test_parameters_validate():
     assert FringeParameters().capillary_length == 1.5
     with pytest.raises(ValueError, match="capillary_length"):

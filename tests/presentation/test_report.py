@@ -69,3 +69,19 @@ def test_claims_are_counted_per_point_and_mapped(tmp_path):
     table = claims_table(rows, by=("actin.length",))
     assert table[0].startswith("| length | points |")
     assert table[2:] == ["| 30 | 2 | 1.0 (1–1) | a |", "| 40 | 1 | 1.0 (1–1) | a |"]
+
+
+@pytest.mark.slow
+def test_the_computed_chain_runs_at_the_defaults(tmp_path):
+    """`reproduce --actin-orientation`: the fitted line of the actin run feeds the fringe and
+    the vesicles, and the report sets that chain's scorecard beside eq. 22's."""
+    assert cli.main(["reproduce", "--actin-orientation", "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["orientation_source"] == "fitted"
+    assert summary["fringe"]["orientation"] == "actin run (fitted)"
+    assert set(summary["observations"]) == set(summary["observations_eq22"])
+    report = (tmp_path / "report.md").read_text()
+    assert "Fringe orientation used downstream: fitted." in report
+    assert "2-D section, fitted | holds | 2-D section, eq. 22 | holds" in report
+    eq22 = summary["observations_eq22"]["2-D section"]["delivered / secretion"]["value"]
+    assert eq22 == pytest.approx(10.0, rel=1e-3)  # eq. 22's flow is the calibrated one
