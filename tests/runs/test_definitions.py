@@ -94,8 +94,9 @@ def _actin_profile(theta, length=40.0, cells=40):
 
 
 def _eq22_like(x):
-    """Eq. 22, kept just below −π/2 at the axis, with a bump that crosses −π/2 at x ≈ 5."""
-    return -np.pi * x / 40 - np.pi / 2 - 0.4 + np.exp(-(((x - 5) / 2) ** 2))
+    """Eq. 22, kept below −π/2 at the axis, with a bump that crosses −π/2 mid-band (beyond
+    the capillary length, where the tail cannot cover it)."""
+    return -np.pi * x / 40 - np.pi / 2 - 0.4 + 2.2 * np.exp(-(((x - 20) / 2) ** 2))
 
 
 @pytest.mark.parametrize("mirror", [False, True])
