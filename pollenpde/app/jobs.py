@@ -56,7 +56,7 @@ def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
     except ValueError as err:  # a measured outline whose shank never becomes straight
         if run.contour is None:
             raise
-        raise ConfigError(f"{run.contour.source}: {err}") from err
+        raise ConfigError(str(err)) from err
     values, units = shape_summary(params, shape)
     mean_rate = values["mean_fusion_rate"]
     calibrated = shape.calibrated_deposition_rate(mean_rate / 60) * 60  # µm/min

@@ -183,10 +183,7 @@ class VesicleRun(RunDefinition):
 
     def make_shape(self):
         """The dome the vesicles live in: the measured outline's, or the solved one."""
-        try:
-            return dome_shape(self.wall, self.contour)
-        except ValueError as err:  # a measured outline that cannot be fitted
-            raise ValueError(f"{self.contour.source}: {err}") from err  # type: ignore[union-attr]
+        return dome_shape(self.wall, self.contour)
 
     def make_model(self, scenario: str | None = None):
         """The :class:`~pollenpde.physics.vesicles.VesicleTransportPDE` (of `scenario` if given)."""
@@ -264,11 +261,6 @@ def scorecard_runs(run: VesicleRun) -> dict[str, VesicleRun]:
         name: dataclasses.replace(run, vesicles=dataclasses.replace(run.vesicles, geometry=kind))
         for name, kind in SCORECARD_GEOMETRIES.items()
     }
-
-
-def geometry_name(run: VesicleRun) -> str:
-    """The scorecard's name of the run's geometry (``"2-D section"`` or ``"3-D tube"``)."""
-    return {kind: name for name, kind in SCORECARD_GEOMETRIES.items()}[run.vesicles.geometry]
 
 
 #: The run definition of each job, by name.

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..core.checks import shown
 from ..physics.fringe import cone_branch
-from ..physics.wall import MeasuredShape, check_contour, shape_from_contour
+from ..physics.wall import MeasuredShape, check_contour, read_only, shape_from_contour
 
 
 @dataclasses.dataclass(frozen=True)
@@ -78,12 +78,16 @@ class MeasuredContour:
     def shape(self, progress: bool = False) -> MeasuredShape:
         """The :class:`~pollenpde.physics.wall.MeasuredShape` of this outline, fitted once
         per outline and process (with a progress bar, if asked for, while it is fitted;
-        its arrays are read-only)."""
+        its arrays are read-only).
+
+        Raises:
+            ValueError: naming the outline's source, if it cannot be fitted.
+        """
         if self not in _FITTED:
-            shape = shape_from_contour(self.r, self.z, progress=progress)
-            for value in (shape.s, shape.phi, shape.r, shape.z, shape.kappa_s,
-                          shape.kappa_theta, shape.nu):  # fmt: skip
-                value.flags.writeable = False
+            try:
+                shape = read_only(shape_from_contour(self.r, self.z, progress=progress))
+            except ValueError as err:
+                raise ValueError(f"{self.source}: {err}") from err
             while len(_FITTED) >= FITTED_KEPT:
                 _FITTED.pop(next(iter(_FITTED)))
             _FITTED[self] = shape

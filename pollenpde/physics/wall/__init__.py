@@ -31,6 +31,7 @@ from .shape import (
     WallShape,
     mean_fusion_rate,
     nu_profile,
+    read_only,
     solve_wall_shape,
 )
 from .summary import shape_summary
@@ -48,6 +49,7 @@ __all__ = [
     "fit_equator",
     "mean_fusion_rate",
     "nu_profile",
+    "read_only",
     "shape_from_contour",
     "shape_summary",
     "solve_wall_shape",

@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 from dataclasses import dataclass
 
-import numpy as np
-
 from ...core.parameters import parameter, validate
 from ..constants import DEFAULT_RADIUS, GROWTH_RATE_PER_MIN, NUM_POINTS
-from .shape import DEFAULT_NU_PROFILE, NU_PROFILES, SHAPE_METHODS, WallShape, solve_wall_shape
+from .shape import (
+    DEFAULT_NU_PROFILE,
+    NU_PROFILES,
+    SHAPE_METHODS,
+    WallShape,
+    read_only,
+    solve_wall_shape,
+)
 
 
 @dataclass(frozen=True)
@@ -88,11 +92,8 @@ class WallParameters:
 @functools.lru_cache(maxsize=16)
 def _solved_shape(params: WallParameters) -> WallShape:
     """The shape of `params`, shared by every run that needs it: read-only arrays."""
-    shape = solve_wall_shape(
-        params.nu, params.radius, method=params.method, num_points=params.num_points
+    return read_only(
+        solve_wall_shape(
+            params.nu, params.radius, method=params.method, num_points=params.num_points
+        )
     )
-    for field in dataclasses.fields(shape):
-        value = getattr(shape, field.name)
-        if isinstance(value, np.ndarray):
-            value.flags.writeable = False
-    return shape

@@ -29,9 +29,11 @@ deposition rate :math:`R` in µm/s (volume of wall material per area and time).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from scipy import integrate, optimize
@@ -404,6 +406,19 @@ def _solve_iteration(nu, u, tol=1e-13, damping=0.5, max_iter=10_000):
 
 
 SHAPE_METHODS = {"shooting": _solve_shooting, "iteration": _solve_iteration}
+
+
+_Shape = TypeVar("_Shape", bound="WallShape")
+
+
+def read_only(shape: _Shape) -> _Shape:
+    """`shape` with every array read-only, so that runs sharing one cached shape cannot
+    change it under each other; returns it."""
+    for field in dataclasses.fields(shape):
+        value = getattr(shape, field.name)
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return shape
 
 
 def solve_wall_shape(
