@@ -36,8 +36,10 @@ from .physics.fringe import (
     surface_tension,
 )
 from .physics.simulation import simulate_actin, simulate_vesicles
+from .physics.tip import TipNotConverged, TipParameters, TipSolution, solve_tip
 from .physics.trackers import NetworkTracker, TubeTracker
 from .physics.vesicles import (
+    FusionZone,
     VesicleParameters,
     VesicleTransportPDE,
     balance,
@@ -46,11 +48,14 @@ from .physics.vesicles import (
     pattern_difference,
 )
 from .physics.wall import (
+    GrownShape,
     MeasuredShape,
+    NoTipError,
     WallParameters,
     WallShape,
     mean_fusion_rate,
     shape_from_contour,
+    shape_from_deposition,
     solve_wall_shape,
     synthetic_contour,
 )
@@ -63,9 +68,10 @@ from .presentation.figures import (
     plot_wall_shape,
     plot_wall_stresses,
 )
+from .presentation.tip_figures import plot_tip_deposition, plot_tip_outline
 from .presentation.views import NetworkPlotTracker, TubePlotTracker
 from .runs.config import Config, ConfigError, load_config
-from .runs.definitions import ActinRun, FringeRun, ReproduceRun, VesicleRun, WallRun
+from .runs.definitions import ActinRun, FringeRun, ReproduceRun, TipRun, VesicleRun, WallRun
 from .runs.measured import MeasuredContour, MeasuredOrientation
 from .runs.storage import read_run
 
@@ -81,13 +87,20 @@ __all__ = [
     "FringeFront",
     "FringeParameters",
     "FringeRun",
+    "FusionZone",
+    "GrownShape",
     "MeasuredContour",
     "MeasuredOrientation",
     "MeasuredShape",
     "NetworkPlotTracker",
     "NetworkTracker",
+    "NoTipError",
     "ReproduceRun",
     "RunInterrupted",
+    "TipNotConverged",
+    "TipParameters",
+    "TipRun",
+    "TipSolution",
     "TubePlotTracker",
     "TubeTracker",
     "UnstableRunError",
@@ -113,14 +126,18 @@ __all__ = [
     "plot_fringe_front",
     "plot_measured_nu",
     "plot_measured_outline",
+    "plot_tip_deposition",
+    "plot_tip_outline",
     "plot_vesicles",
     "plot_wall_shape",
     "plot_wall_stresses",
     "read_run",
     "shape_from_contour",
+    "shape_from_deposition",
     "sigmoid_orientation",
     "simulate_actin",
     "simulate_vesicles",
+    "solve_tip",
     "solve_wall_shape",
     "surface_tension",
     "synthetic_contour",

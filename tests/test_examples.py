@@ -5,6 +5,8 @@ from pathlib import Path
 
 import pytest
 
+from pollenpde.runs.sweep_spec import load_spec
+
 EXAMPLES = Path(__file__).parents[1] / "examples"
 
 #: Text replacements that shorten an example; each must match, so that an
@@ -37,3 +39,10 @@ def test_example_runs(name, tmp_path, monkeypatch, capsys):
     assert printed.strip(), f"{name} printed nothing"
     pictures = list(tmp_path.glob("*.png"))
     assert pictures and all(picture.stat().st_size > 10_000 for picture in pictures)
+
+
+@pytest.mark.parametrize("name", sorted(path.name for path in EXAMPLES.glob("*.toml")))
+def test_example_sweeps_load(name):
+    """Every sweep specification in examples/ is a valid sweep (its points are checked)."""
+    spec = load_spec(EXAMPLES / name)
+    assert spec.points and len(spec.definitions) == len(spec.points)

@@ -23,6 +23,7 @@ from pathlib import Path
 
 from ..numerics.health import UnstableRunError
 from ..numerics.time_run import RunInterrupted
+from ..physics.tip import TipNotConverged
 from ..runs.config import ConfigError, dump_config, load_config
 from ..runs.storage import RunFileError, claim_output
 from ..runs.sweep_spec import load_spec
@@ -207,7 +208,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("pollenpde: interrupted", file=sys.stderr)
         return 130
-    except (UnstableRunError, ValueError) as err:
+    except (UnstableRunError, TipNotConverged, ValueError) as err:
         print(f"pollenpde: {err}", file=sys.stderr)
         return 1
 

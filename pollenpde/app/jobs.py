@@ -12,6 +12,7 @@ command-line options that set keys of its configuration, and its run function.
 from __future__ import annotations
 
 import dataclasses
+import sys
 import time
 import warnings
 from collections.abc import Callable
@@ -25,10 +26,12 @@ from ..physics.actin import LineFit, orientation_fits, run_summary
 from ..physics.constants import DEFAULT_RADIUS, PACKING_LIMIT
 from ..physics.fringe import front_summary
 from ..physics.simulation import simulate_actin, simulate_vesicles
+from ..physics.tip import TipNotConverged, solve_tip, tip_summary
 from ..physics.trackers import NetworkTracker, TubeTracker
 from ..physics.vesicles import JammedTubeWarning, balance, transport_summary
-from ..physics.wall import WallParameters, shape_summary
+from ..physics.wall import NoTipError, WallParameters, shape_summary
 from ..presentation import figures as plotting
+from ..presentation import tip_figures
 from ..presentation.report import write_report
 from ..presentation.views import write_actin_movie, write_vesicle_movie
 from ..runs.config import ORIENTATION_SOURCES, SECTIONS, ConfigError
@@ -37,12 +40,13 @@ from ..runs.definitions import (
     FringeRun,
     ReproduceRun,
     RunDefinition,
+    TipRun,
     VesicleRun,
     WallRun,
     scorecard_runs,
 )
 from ..runs.measured import MeasuredContour
-from ..runs.observations import actin_claims, fringe_time_scales, scorecard
+from ..runs.observations import actin_claims, fringe_time_scales, scorecard, tip_scorecard
 from ..runs.storage import RunFileError, check_resume, read_run, start_time_run
 from .output import JobResult, clear_results, print_table, write_summary
 
@@ -313,8 +317,19 @@ def chain_parts(run: ReproduceRun, profile) -> dict:
         raise
 
 
+def _tip_part(run: ReproduceRun, out: Path) -> tuple[JobResult | None, str | None]:
+    """Part 5 of reproduce: the tip's result, or None and why there is no tip (the other
+    parts stand without it, and the scorecard says so)."""
+    try:
+        return run_tip(run.tip_run(), out), None
+    except (NoTipError, TipNotConverged) as err:
+        print(f"pollenpde: part 5: {err}", file=sys.stderr)
+        return None, f"{type(err).__name__}: {err}"
+
+
 def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResult:
-    """The whole model: wall → actin → fringe → vesicles; writes summary.json and report.md."""
+    """The whole model: wall → actin → fringe → vesicles, then the self-consistent tip;
+    writes summary.json and report.md."""
 
     source = run.reproduce.actin_orientation
     first = run.parts()
@@ -330,7 +345,14 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
     later = chain_parts(run, results["actin"].data["orientation"])
     for name in ("fringe", "vesicles"):
         results[name] = JOBS[name].run(later[name], out, resume)
+    tip, tip_error = _tip_part(run, out)
+    if tip is not None:
+        results["tip"] = tip
     values: dict = {name: dict(part.values, units=part.units) for name, part in results.items()}
+    values["tip_observations"] = {
+        name: row.to_dict()
+        for name, row in tip_scorecard(None if tip is None else tip.values, tip_error).items()
+    }
     values["orientation_source"] = source
     vesicle_run, computed = later["vesicles"], results["vesicles"].values["observations"]
     values["observations"] = {
@@ -350,6 +372,26 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
         print_table(part.title, part.values, part.units)
     print(f"summary.json and report.md written to {out}")
     return JobResult("pollenpde reproduce", values, {}, [*figures, "report.md"])
+
+
+def run_tip(run: TipRun, out: Path, resume: bool = False) -> JobResult:
+    """Solve the self-consistent tip (part 5) with a progress line per transport solve,
+    draw its outline, deposition, mechanics and convergence, and summarise."""
+    started = time.perf_counter()
+
+    def report(iteration: int, change: float) -> None:
+        print(f"tip: transport solve {iteration}: change of shape {change:.3g} a "
+              f"({time.perf_counter() - started:.1f} s)", flush=True)  # fmt: skip
+
+    solution = solve_tip(run.wall, run.vesicles, run.tip, on_step=report)
+    values, units = tip_summary(solution, run.wall)
+    values["fusion_zone"] = run.tip.fusion_zone
+    values["convergence_history"] = solution.changes
+    units["convergence_history"] = "max |Δr|, |Δz| / a of each transport solve"
+    values["time_solve"] = time.perf_counter() - started
+    units["time_solve"] = "s"
+    figures = tip_figures.save_tip_figures(out, solution, run.wall.pressure, run.tip.tolerance)
+    return JobResult("self-consistent tip (part 5)", values, units, figures)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -462,5 +504,7 @@ JOBS: dict[str, Job] = {
                             "Θ̄(x) itself (overrides [reproduce] actin_orientation)",
                             const="fitted"),),
             inputs=(CONTOUR,)),
+        Job("tip", "the self-consistent tip: the wall grows where the vesicles fuse (part 5)",
+            TipRun, run_tip),
     )
 }  # fmt: skip

@@ -31,7 +31,7 @@ from pathlib import Path
 
 from threadpoolctl import threadpool_limits
 
-from ..presentation.sweep_maps import plot_sweep, save_claims_map, save_regime_map
+from ..presentation.sweep_maps import plot_sweep, save_claims_map, save_regime_map, save_tip_map
 from ..runs.config import ConfigError
 from ..runs.definitions import definition_from_dict
 from ..runs.results import result_row, write_table
@@ -198,6 +198,8 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
         save_regime_map(out / "sweep_regime_map.png", rows)
     if any("claims_held" in row for row in rows):
         save_claims_map(out / "sweep_claims.png", rows)
+    if spec.job == "tip":
+        save_tip_map(out / "sweep_tip_map.png", rows)
     if interrupted:
         finished = sum(outcome is not None for outcome in outcomes)
         raise SweepInterrupted(
@@ -217,4 +219,7 @@ def _report(spec: SweepSpec, outcomes: list, index: int) -> None:
     """Print one point's status and how many points have finished."""
     finished = sum(outcome is not None for outcome in outcomes)
     status = outcomes[index]["status"]
-    print(f"point {index:3d} {status:<8} ({finished}/{len(outcomes)}) {spec.points[index]}")
+    print(
+        f"point {index:3d} {status:<8} ({finished}/{len(outcomes)}) {spec.points[index]}",
+        flush=True,
+    )  # a progress line: seen at once, also through a pipe

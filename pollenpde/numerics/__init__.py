@@ -1,4 +1,5 @@
-"""Numerics that know no model: finite volumes on a raster, time runs, their health check.
+"""Numerics that know no model: finite volumes on a raster, time runs, their health check,
+fixed points.
 
 .. autosummary::
    :nosignatures:
@@ -10,4 +11,5 @@
    ~time_run.solve_euler
    ~time_run.InterruptTracker
    ~health.HealthTracker
+   ~fixed_point.anderson
 """

@@ -76,7 +76,7 @@ class TransportOperator:
         cut_inflow: Vesicles/s entering through each cut face.
         cut_outflow: Vesicles/s leaving through each cut face = cut_outflow @ ρ.
         wall_fixed: Prescribed secretion through each wall face (vesicles/s).
-        wall_rate: First-order secretion through each wall face = wall_rate @ ρ.
+        wall_rate: Secretion k A ρ through each wall face = wall_rate @ ρ (vesicles/s).
     """
 
     raster: Raster
@@ -103,7 +103,7 @@ class TransportOperator:
         advection: str,
         inflow_density: float,
         wall_secretion: np.ndarray,
-        first_order: bool,
+        wall_uptake: np.ndarray,
     ) -> TransportOperator:
         """Build the operator (once per model).
 
@@ -114,10 +114,10 @@ class TransportOperator:
             diffusivity: D in µm²/s.
             advection: ``"upwind"`` or ``"exponential"``.
             inflow_density: ρ_s at the cut where the flow enters (vesicles/µm³).
-            wall_secretion: Vesicles/s through each wall face: prescribed, or
-                at ρ = ρ_s for the first-order law.
-            first_order: Secretion k ρ with k = wall_secretion / ρ_s instead
-                of the prescribed flux.
+            wall_secretion: Prescribed vesicles/s through each wall face.
+            wall_uptake: k A through each wall face (µm³/s), whose secretion is
+                k A ρ of the cell behind it: the first-order and the fusion law.
+                A face may have both.
         """
         count = len(raster.cell_volume)
         faces = raster.interior
@@ -147,16 +147,10 @@ class TransportOperator:
         matrix = matrix - gather(cut.cell, count) @ outflow
 
         wall = raster.wall
-        if first_order:
-            wall_fixed = np.zeros(len(wall))
-            wall_rate = face_matrix(
-                np.arange(len(wall)), wall.cell, wall_secretion / inflow_density,
-                (len(wall), count),
-            )  # fmt: skip
+        wall_rate = face_matrix(np.arange(len(wall)), wall.cell, wall_uptake, (len(wall), count))
+        if np.any(wall_uptake):  # (else the matrix keeps its structure, without zeros)
             matrix = matrix - gather(wall.cell, count) @ wall_rate
-        else:
-            wall_fixed, wall_rate = wall_secretion, sparse.csr_matrix((len(wall), count))
-            source = source - np.bincount(wall.cell, wall_secretion, minlength=count)
+        source = source - np.bincount(wall.cell, wall_secretion, minlength=count)
         return cls(
             raster=raster,
             velocity=velocity,
@@ -168,7 +162,7 @@ class TransportOperator:
             interior_flux=interior_flux,
             cut_inflow=inflow,
             cut_outflow=outflow,
-            wall_fixed=wall_fixed,
+            wall_fixed=wall_secretion,
             wall_rate=wall_rate,
         )
 

@@ -1,4 +1,4 @@
-"""The model's physics: the wall, actin, the fringe, the tube and the vesicles.
+"""The model's physics: the wall, actin, the fringe, the tube, the vesicles and the tip.
 
 Physics draws nothing and knows no run: each part takes its parameter object
 and returns arrays, shapes, py-pde fields and summaries as dicts.
@@ -14,4 +14,5 @@ and returns arrays, shapes, py-pde fields and summaries as dicts.
    vesicles
    trackers
    simulation
+   tip
 """

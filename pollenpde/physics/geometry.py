@@ -78,8 +78,9 @@ class TubeGeometry:
 
     Args:
         wall: The dome's shape (part 1); its radius is the tube radius a.
-        front: The fringe front (part 3) with half-width L, which should be
-            the wall radius at y = −fringe_distance (see :meth:`from_parts`).
+        front: The fringe front (part 3) with half-width L, the wall radius
+            at y = −fringe_distance: on the dome, or a on the shank behind a
+            short dome.
         fringe_distance: Distance d_F of the front's meeting with the wall
             behind the tip in µm (choice: 5 µm; the fringe starts 1–5 µm
             behind the apex, Lovy-Wheeler et al. 2005).
@@ -102,11 +103,6 @@ class TubeGeometry:
         self.fringe_distance = check_positive("fringe_distance", fringe_distance)
         self.band_width = check_positive("band_width", band_width)
         self.shank_length = check_positive("shank_length", shank_length)
-        if fringe_distance >= wall.length:
-            raise ValueError(
-                f"fringe_distance = {fringe_distance} µm must lie on the dome, whose "
-                f"length is {wall.length:.4g} µm"
-            )
         if shank_length <= fringe_distance + front.depth + band_width:
             raise ValueError(
                 f"shank_length = {shank_length} µm must exceed the fringe's reach "
@@ -121,7 +117,8 @@ class TubeGeometry:
 
     @classmethod
     def fringe_half_width(cls, wall: WallShape, fringe_distance: float) -> float:
-        """The wall radius at y = −fringe_distance, the half-width L of the front (µm)."""
+        """The wall radius at y = −fringe_distance, the half-width L of the front (µm):
+        on the dome, or the tube radius a where d_F lies behind it."""
         return float(np.interp(-fringe_distance, wall.z[::-1], wall.r[::-1]))
 
     @property

@@ -8,5 +8,6 @@ Nothing here runs a model: pass the results of the physics and the runs.
    figures
    views
    sweep_maps
+   tip_figures
    report
 """

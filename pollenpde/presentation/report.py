@@ -85,21 +85,29 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
     ]  # fmt: skip
 
 
-def claims_lines(claims: dict) -> list[str]:
-    """The SI's statements about the actin run as a table, computed (runs.observations)."""
-    held = sum(row["holds"] for row in claims.values())
-    lines = [
-        "## The SI's statements about the actin run",
-        "",
-        f"{held} of {len(claims)} hold in this run (thresholds: docs/model.md, part 2).",
-        "",
-        "| statement | value | target | holds |",
-        "|---|---|---|---|",
-    ]
-    for name, row in claims.items():
+def verdict_lines(heading: str, intro: str, rows: dict, label: str) -> list[str]:
+    """A table of rows with a value, a target and whether each holds, under a heading;
+    `intro` gets the count held."""
+    held = sum(row["holds"] for row in rows.values())
+    lines = [f"## {heading}", "", f"{held} of {len(rows)} {intro}", "",
+             f"| {label} | value | target | holds |", "|---|---|---|---|"]  # fmt: skip
+    for name, row in rows.items():
         verdict = "yes" if row["holds"] else "**no**"
         lines.append(f"| {name} | {number(row['value'])} | {row['target']} | {verdict} |")
     return lines
+
+
+def claims_lines(claims: dict) -> list[str]:
+    """The SI's statements about the actin run as a table, computed (runs.observations)."""
+    return verdict_lines("The SI's statements about the actin run",
+                         "hold in this run (thresholds: docs/model.md, part 2).", claims,
+                         "statement")  # fmt: skip
+
+
+def tip_lines(observations: dict) -> list[str]:
+    """Part 5, the self-consistent tip, against the SI's dome (runs.observations)."""
+    return verdict_lines("Part 5: the self-consistent tip against the SI's dome",
+                         "hold (docs/model.md, part 5).", observations, "row")  # fmt: skip
 
 
 def claims_table(
@@ -181,6 +189,8 @@ def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
         *scorecard_lines(_scorecards(summary)),
         "",
         *claims_lines(summary["actin"]["claims"]),
+        "",
+        *tip_lines(summary["tip_observations"]),
         "",
         "## Computed numbers against the SI",
         "",

@@ -142,3 +142,87 @@ def save_claims_map(path, rows) -> str:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path.name
+
+
+#: The columns of a tip sweep that :func:`save_tip_map` draws, with their labels.
+TIP_OUTPUTS = {
+    "apex_curvature_times_radius": "κ₀ a",
+    "dome_length_over_radius": "dome length / a",
+    "growth_rate_per_min": "v_g (µm/min)",
+}
+
+
+def tip_zone_label(row) -> str:
+    """The fusion zone of a tip sweep's row, with its position and width where they count."""
+    zone = row.get("tip.fusion_zone", "as configured")
+    width, position = row.get("tip.fusion_width"), row.get("tip.fusion_position")
+    if zone == "apex":
+        return f"apex\nw = {value_label(width)}"
+    if zone == "annulus":
+        return f"annulus\ns₀ = {value_label(position)}, w = {value_label(width)}"
+    return str(zone)
+
+
+def failure_reason(error: str) -> str:
+    """The short reason of a failed tip point: which tip does not exist, or a solver failure."""
+    for reason in ("no convex apex", "no closure", "jammed", "did not converge"):
+        if reason in error:
+            return reason
+    return "other"
+
+
+def save_tip_map(path, rows) -> str:
+    """κ₀a, the dome length / a and v_g of a tip sweep by fusion zone (part 5).
+
+    Colour: the fringe distance d_F; marker: the backward speed; dashed: the SI's dome
+    (the rows' ``*_si`` columns). Points whose tip does not exist (or whose solver
+    failed) are counted above each zone by their reason.
+
+    Args:
+        path: PNG file to write.
+        rows: Rows of a tip sweep (``results.csv``).
+    """
+    import matplotlib.pyplot as plt
+
+    zones = list(dict.fromkeys(tip_zone_label(row) for row in rows))
+    finished = [row for row in rows if row["status"] in FINISHED]
+    reference = {key: finished[0][f"{key}_si"] for key in TIP_OUTPUTS
+                 if finished and f"{key}_si" in finished[0]}  # fmt: skip
+    distances = sorted({row.get("vesicles.fringe_distance") for row in rows} - {None})
+    speeds = sorted({row.get("vesicles.backward_speed") for row in rows} - {None})
+    markers = dict(zip(speeds, "os^vD"))
+    colours = dict(zip(distances, plt.get_cmap("viridis")(np.linspace(0, 0.9, len(distances)))))
+    fig, axes = plt.subplots(len(TIP_OUTPUTS), 1, figsize=(1.3 * len(zones) + 2, 7.5),
+                             sharex=True, layout="constrained")  # fmt: skip
+    for ax, (key, label) in zip(axes, TIP_OUTPUTS.items()):
+        for row in finished:
+            if key not in row:
+                continue
+            jitter = 0.08 * (distances.index(row.get("vesicles.fringe_distance")) - 1)
+            ax.scatter(zones.index(tip_zone_label(row)) + jitter, row[key], s=40,
+                       color=colours.get(row.get("vesicles.fringe_distance"), "k"),
+                       marker=markers.get(row.get("vesicles.backward_speed"), "o"))  # fmt: skip
+        if key in reference:
+            ax.axhline(reference[key], color="0.5", ls="--", lw=1, label="SI dome")
+        ax.set_ylabel(label)
+    for index, zone in enumerate(zones):
+        failed = [failure_reason(row["error"]) for row in rows
+                  if tip_zone_label(row) == zone and row["status"] == "failed"]  # fmt: skip
+        if failed:
+            counts = {reason: failed.count(reason) for reason in dict.fromkeys(failed)}
+            text = "\n".join(f"{count} {reason}" for reason, count in counts.items())
+            axes[0].text(index, 1.02, text, transform=axes[0].get_xaxis_transform(),
+                         ha="center", va="bottom", fontsize=6, color="tab:red")  # fmt: skip
+    axes[-1].set_xticks(range(len(zones)), zones, fontsize=7)
+    handles = [plt.Line2D([], [], ls="", marker="o", color=colour, label=f"d_F = {d:g} µm")
+               for d, colour in colours.items()]  # fmt: skip
+    handles += [plt.Line2D([], [], ls="", marker=marker, color="0.3", label=f"v_b = {v:g} µm/s")
+                for v, marker in markers.items()]  # fmt: skip
+    axes[-1].legend(handles=handles, fontsize=6, loc="upper left", ncols=2)
+    if reference:
+        axes[0].legend(fontsize=6, loc="lower right")
+    fig.suptitle("the self-consistent tip by fusion zone (red: points without a tip)",
+                 fontsize="small")  # fmt: skip
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path.name

@@ -1,7 +1,8 @@
 """Configuration files: every parameter of every part from one TOML file.
 
 A configuration has the sections of :data:`SECTIONS`
-(``[wall]``, ``[fringe]``, ``[actin]``, ``[vesicles]``, ``[reproduce]``), whose
+(``[wall]``, ``[fringe]``, ``[actin]``, ``[vesicles]``, ``[reproduce]``,
+``[actin_claims]``, ``[tip]``), whose
 keys are the field names of the parameter classes. Missing keys keep their
 defaults. :func:`dump_config` writes all values with their meaning, unit,
 allowed range and source (from the fields' metadata,
@@ -23,6 +24,7 @@ from pathlib import Path
 from ..core.parameters import NONE, describe, parameter, validate
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters
+from ..physics.tip import TipParameters
 from ..physics.vesicles import VesicleParameters
 from ..physics.wall import WallParameters
 from .observations import ActinClaimTargets
@@ -62,6 +64,7 @@ class Config:
     vesicles: VesicleParameters = VesicleParameters()
     reproduce: ReproduceParameters = ReproduceParameters()
     actin_claims: ActinClaimTargets = ActinClaimTargets()
+    tip: TipParameters = TipParameters()
 
     def updated(self, changes: dict, where: str = "") -> Config:
         """A copy with ``{"section.key": value}`` or ``{section: {key: value}}`` changes.

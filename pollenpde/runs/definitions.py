@@ -17,7 +17,10 @@ fringe      ``[fringe]``                                     measured Θ(x)
 actin       ``[actin]`` (its time settings included)
 vesicles    ``[wall]``, ``[vesicles]`` (geometry, scenario,  measured Θ(x)
             time settings included)
-reproduce   all five sections
+reproduce   all sections (part 5 the tip's)
+tip         ``[wall]`` (a, τ, the SI's ν), ``[vesicles]``
+            (transport; always the 3-D tube, fusion law),
+            ``[tip]``
 =========== =============================================== =====================
 """
 
@@ -34,6 +37,7 @@ from ..core.version import VERSION
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters, fringe_front
 from ..physics.geometry import TubeGeometry, grid_shape
+from ..physics.tip import TipParameters, tip_transport
 from ..physics.vesicles import VesicleParameters, build_vesicle_model, tube_geometry
 from ..physics.wall import WallParameters
 from .config import SECTIONS, ReproduceParameters
@@ -171,6 +175,11 @@ class VesicleRun(RunDefinition):
     def __post_init__(self):
         # refuse an outline that does not fit, a tube that cannot exist, or a grid that
         # is too coarse or too large, before anything is computed
+        if self.vesicles.secretion == "fusion":
+            raise ValueError(
+                "[vesicles] secretion = 'fusion' is the law of the self-consistent tip: run "
+                "pollenpde tip, whose [tip] section sets the fusion zone"
+            )
         shape = self.make_shape()
         try:
             tube_geometry(shape, self.vesicles, self.orientation)
@@ -198,6 +207,26 @@ class VesicleRun(RunDefinition):
 
 
 @dataclasses.dataclass(frozen=True)
+class TipRun(RunDefinition):
+    """The tip job: the self-consistent tip (part 5). The transport is ``[vesicles]`` in
+    the 3-D tube with the fusion law (its geometry, secretion, scenario and time keys are
+    not read); the radius a, the thickness τ and the start (the SI's dome) are ``[wall]``'s."""
+
+    job: ClassVar[str] = "tip"
+    wall: WallParameters = WallParameters()
+    vesicles: VesicleParameters = VesicleParameters()
+    tip: TipParameters = TipParameters()
+
+    def __post_init__(self):
+        try:
+            transport = tip_transport(self.vesicles)
+            grid_shape("axisymmetric", self.wall.radius, transport.shank_length,
+                       transport.spacing)  # fmt: skip
+        except ValueError as err:
+            raise ValueError(f"[vesicles] {err}") from err
+
+
+@dataclasses.dataclass(frozen=True)
 class ReproduceRun(RunDefinition):
     """The whole model: wall → actin → fringe → vesicles."""
 
@@ -208,11 +237,18 @@ class ReproduceRun(RunDefinition):
     vesicles: VesicleParameters = VesicleParameters()
     reproduce: ReproduceParameters = ReproduceParameters()
     actin_claims: ActinClaimTargets = ActinClaimTargets()
+    tip: TipParameters = TipParameters()
     contour: MeasuredContour | None = None
 
     def __post_init__(self):
-        # checks the outline, the tube and the vesicle grid before anything runs
+        # checks the outline, the tube, the vesicle grid and the tip before anything runs
         VesicleRun(self.wall, self.vesicles, contour=self.contour)
+        self.tip_run()
+
+    def tip_run(self) -> TipRun:
+        """Part 5, the self-consistent tip: of ``[wall]``'s radius and dome (also with a
+        measured contour), with the transport of ``[vesicles]``."""
+        return TipRun(self.wall, self.vesicles, self.tip)
 
     def parts(self, actin_profile=None, source: str | None = None) -> dict[str, RunDefinition]:
         """The definitions of the four parts; the actin profile feeds parts 3 and 4.
@@ -265,7 +301,7 @@ def scorecard_runs(run: VesicleRun) -> dict[str, VesicleRun]:
 
 #: The run definition of each job, by name.
 DEFINITIONS: dict[str, type[RunDefinition]] = {
-    cls.job: cls for cls in (WallRun, FringeRun, ActinRun, VesicleRun, ReproduceRun)
+    cls.job: cls for cls in (WallRun, FringeRun, ActinRun, VesicleRun, ReproduceRun, TipRun)
 }
 
 

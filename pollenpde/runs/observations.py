@@ -383,3 +383,43 @@ def fringe_time_scales(values: dict, growth_rate: float, radius: float) -> tuple
     values_out["length_unit"] = radius / values["length"]
     units["length_unit"] = "µm per model length unit (L = a)"
     return values_out, units
+
+
+#: How far the self-consistent tip's dome length / a and κ₀a may lie from the SI's
+#: dome's and still count as its shape (relative), and the largest distance between
+#: the meridians (/ a): our choice, the SI gives no tolerance.
+TIP_SHAPE_TOLERANCE = (0.25, 0.1)
+
+
+def tip_scorecard(values: dict | None, error: str | None = None) -> dict[str, Row]:
+    """The self-consistent tip (part 5) against the SI's dome.
+
+    Args:
+        values: The tip's summary (:func:`~pollenpde.physics.tip.tip_summary`), or None
+            if no tip was found.
+        error: Why not (a tip that does not exist, or a solver failure).
+    """
+    relative, distance = TIP_SHAPE_TOLERANCE
+    if values is None:
+        return {"closure: a self-consistent tip exists": Row(None, error or "", False)}
+
+    def near(key):
+        computed, si = values[key], values[f"{key}_si"]
+        return Row(computed, f"{si:.3g} ± {relative:.0%} (SI's dome)",
+                   abs(computed / si - 1) <= relative)  # fmt: skip
+
+    return {
+        "closure: a self-consistent tip exists": Row(
+            values["fixed_point_residual"], "a fixed point (change of shape / a)", True
+        ),
+        "convex apex: κ₀a > 0": Row(
+            values["apex_curvature_times_radius"], "> 0", values["apex_curvature_times_radius"] > 0
+        ),
+        "radius a (held by the shank)": Row(values["radius"], "the SI's dome's a", True),
+        "dome length / a": near("dome_length_over_radius"),
+        "apex curvature κ₀a": near("apex_curvature_times_radius"),
+        "meridian within the SI's dome": Row(
+            values["distance_from_si_shape"], f"< {distance} a",
+            values["distance_from_si_shape"] < distance,
+        ),
+    }  # fmt: skip

@@ -31,7 +31,7 @@ VESICLES = "[vesicles]\nspacing = 0.8\ntime_run = false\n"
         ("vesicles", VESICLES + "core_radius = 100.0\n",
          "[vesicles] core_radius = 100.0 µm must be smaller than the tube radius"),
         ("vesicles", VESICLES + "fringe_distance = 100.0\n",
-         "[vesicles] fringe_distance = 100.0 µm must lie on the dome"),
+         "[vesicles] band_width = 5.0 µm with fringe_distance = 100.0 µm and"),
         ("vesicles", VESICLES + "band_width = 100.0\n",
          "[vesicles] band_width = 100.0 µm with fringe_distance = 5.0 µm"),
         ("vesicles", VESICLES + "fringe_distance = 1e-6\n",

@@ -220,7 +220,7 @@ def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
             break
     os.killpg(process.pid, signal.SIGINT)
     _, err = process.communicate(timeout=120)
-    assert process.returncode == 130, err
+    assert process.returncode == 130, (process.returncode, err)
     assert "Traceback" not in err
     assert "the same command continues the sweep" in err
     with (out / "results.csv").open() as stream:

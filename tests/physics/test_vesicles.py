@@ -6,7 +6,13 @@ import numpy as np
 import pde
 import pytest
 
-from pollenpde import VesicleParameters, balance, build_vesicle_model, pattern_difference
+from pollenpde import (
+    VesicleParameters,
+    balance,
+    build_vesicle_model,
+    pattern_difference,
+    solve_wall_shape,
+)
 from pollenpde import flux as vesicle_flux
 from pollenpde.physics.geometry import TubeGeometry
 
@@ -177,8 +183,24 @@ def test_bad_input():
     with pytest.raises(ValueError, match="secretion"):
         VesicleParameters(secretion="zero")
     model = build_vesicle_model(VesicleParameters(spacing=0.4))
-    with pytest.raises(ValueError, match="fringe_distance"):
+    with pytest.raises(ValueError, match="fringe's reach"):
         TubeGeometry(model.wall, model.geometry.front, fringe_distance=50.0)
+    with pytest.raises(ValueError, match="y = -fringe_distance"):  # a front of another width
+        TubeGeometry(model.wall, model.geometry.front, fringe_distance=10.0)
+    with pytest.raises(ValueError, match="secretion = 'fusion' needs a fusion zone"):
+        build_vesicle_model(VesicleParameters(spacing=0.4, secretion="fusion"))
+
+
+def test_front_behind_a_short_dome_meets_the_shank():
+    """d_F beyond the dome's length: the front spans the whole tube (L = a), and the
+    clear zone holds the dome and the shank above the front."""
+    wall = solve_wall_shape("hemisphere", 4.0)  # length 4 µm
+    model = build_vesicle_model(VesicleParameters(spacing=0.4, fringe_distance=6.0), wall=wall)
+    assert model.geometry.front.length == pytest.approx(4.0, rel=1e-12)
+    lateral, axial = np.meshgrid(*model.grid.axes_coords, indexing="ij")
+    clear = model.regions["clear_zone"]
+    assert clear[(np.abs(lateral) < 3.5) & (axial > -5.5) & model.domain_mask].all()
+    assert not clear[axial < -6.0 - model.geometry.front.depth].any()
 
 
 @pytest.mark.slow

@@ -7,7 +7,7 @@ import pytest
 
 from pollenpde.app import cli
 from pollenpde.presentation.report import claims_table, number
-from pollenpde.presentation.sweep_maps import save_claims_map
+from pollenpde.presentation.sweep_maps import failure_reason, save_claims_map, save_tip_map
 from pollenpde.runs.results import result_row
 
 
@@ -53,6 +53,13 @@ def test_reproduce_report_matches_summary(tmp_path):
             assert f"| {claim} | {row['target']} |" in report
     assert summary["vesicles"]["max_volume_fraction"] <= 0.64
     assert 0 < summary["vesicles"]["clear_zone_volume_fraction"] < 0.64
+    # part 5, the self-consistent tip, with its rows against the SI's dome
+    assert "## Part 5: the self-consistent tip against the SI's dome" in report
+    tip = summary["tip_observations"]
+    assert tip["closure: a self-consistent tip exists"]["holds"]
+    assert summary["tip"]["fixed_point_residual"] < 1e-6
+    for name, row in tip.items():
+        assert f"| {name} | {number(row['value'])} | {row['target']} |" in report
 
 
 def test_claims_are_counted_per_point_and_mapped(tmp_path):
@@ -69,6 +76,28 @@ def test_claims_are_counted_per_point_and_mapped(tmp_path):
     table = claims_table(rows, by=("actin.length",))
     assert table[0].startswith("| length | points |")
     assert table[2:] == ["| 30 | 2 | 1.0 (1–1) | a |", "| 40 | 1 | 1.0 (1–1) | a |"]
+
+
+def test_tip_map_draws_the_tips_and_counts_those_that_do_not_exist(tmp_path):
+    values = {"apex_curvature_times_radius": 0.7, "apex_curvature_times_radius_si": 1.27,
+              "dome_length_over_radius": 0.6, "dome_length_over_radius_si": 2.2,
+              "growth_rate_per_min": 0.6}  # fmt: skip
+    rows = []
+    for index, (zone, error) in enumerate([
+        ("dome", ""), ("annulus", "NoTipError: no closure: the iteration lengthened"),
+        ("apex", "NoTipError: the transport is jammed on this dome"),
+        ("apex", "TipNotConverged: the tip's fixed point did not converge in 40"),
+    ]):  # fmt: skip
+        outcome = {"status": "failed" if error else "done", "error": error, "fingerprint": "f",
+                   "values": {} if error else values}  # fmt: skip
+        point = {"tip.fusion_zone": zone, "tip.fusion_width": 2.0,
+                 "vesicles.fringe_distance": 5.0, "vesicles.backward_speed": 3.0}  # fmt: skip
+        rows.append(result_row(index, point, outcome))
+    assert [failure_reason(row["error"]) for row in rows[1:]] == [
+        "no closure", "jammed", "did not converge",
+    ]  # fmt: skip
+    assert save_tip_map(tmp_path / "tip.png", rows) == "tip.png"
+    assert (tmp_path / "tip.png").stat().st_size > 10_000
 
 
 @pytest.mark.slow

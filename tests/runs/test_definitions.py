@@ -12,6 +12,7 @@ import pytest
 from pollenpde import (
     MeasuredOrientation,
     ReproduceRun,
+    TipRun,
     VesicleParameters,
     VesicleRun,
     WallParameters,
@@ -19,6 +20,7 @@ from pollenpde import (
 from pollenpde.app.jobs import JOBS, chain_parts
 from pollenpde.physics.actin import fit_orientation_line
 from pollenpde.physics.fringe import cone_branch
+from pollenpde.physics.tip import tip_transport
 from pollenpde.runs.config import ReproduceParameters, config_from_tables, dump_config
 from pollenpde.runs.definitions import DEFINITIONS, definition_from_dict
 
@@ -140,3 +142,17 @@ def test_an_orientation_without_a_steady_front_names_one_that_has_it():
     )
     parts = chain_parts(fitted, profile)
     assert parts["fringe"].make_front().depth > 0
+
+
+def test_the_fusion_law_belongs_to_the_tip():
+    """[vesicles] secretion = 'fusion' is refused by the vesicle job (its zone is [tip]'s),
+    and the tip runs the transport in the 3-D tube with it whatever [vesicles] says."""
+    with pytest.raises(ValueError, match="pollenpde tip"):
+        VesicleRun(vesicles=VesicleParameters(secretion="fusion"))
+    transport = tip_transport(VesicleParameters(geometry="cartesian", scenario="arrest"))
+    assert (transport.geometry, transport.secretion, transport.scenario) == (
+        "axisymmetric", "fusion", "normal",
+    )  # fmt: skip
+    run = TipRun()
+    assert TipRun.from_dict(run.to_dict()) == run
+    assert ReproduceRun().tip_run() == run

@@ -9,7 +9,7 @@ from pollenpde import ActinRun, VesicleParameters, VesicleRun, balance
 from pollenpde.physics.vesicles import CALIBRATIONS
 from pollenpde.physics.vesicles.analysis import region_density
 from pollenpde.runs import observations
-from pollenpde.runs.observations import calibrate_vesicles, scorecard
+from pollenpde.runs.observations import calibrate_vesicles, scorecard, tip_scorecard
 
 COARSE = VesicleRun(vesicles=VesicleParameters(spacing=0.4))
 
@@ -129,3 +129,21 @@ def test_claim_targets_belong_to_the_run_definition():
     assert ActinRun(actin_claims=strict).fingerprint() != ActinRun().fingerprint()
     with pytest.raises(ValueError, match="r_squared"):
         observations.ActinClaimTargets(r_squared=1.5)
+
+
+def test_tip_scorecard_sets_the_tip_beside_the_si_dome():
+    values = {
+        "fixed_point_residual": 5e-7, "radius": 5.65, "distance_from_si_shape": 0.18,
+        "apex_curvature_times_radius": 0.73, "apex_curvature_times_radius_si": 1.27,
+        "dome_length_over_radius": 2.0, "dome_length_over_radius_si": 2.2,
+    }  # fmt: skip
+    rows = tip_scorecard(values)
+    assert rows["closure: a self-consistent tip exists"].holds
+    assert rows["convex apex: κ₀a > 0"].holds
+    assert rows["dome length / a"].holds  # 9 % from the SI's
+    assert not rows["apex curvature κ₀a"].holds  # 43 % from it
+    assert not rows["meridian within the SI's dome"].holds
+    missing = tip_scorecard(None, "NoTipError: no convex apex")
+    assert list(missing) == ["closure: a self-consistent tip exists"]
+    row = missing["closure: a self-consistent tip exists"]
+    assert not row.holds and row.value is None and "no convex apex" in row.target

@@ -6,6 +6,7 @@
    ~model.build_vesicle_model
    ~model.VesicleTransportPDE
    ~parameters.VesicleParameters
+   ~fusion.FusionZone
    ~analysis.flux
    ~analysis.balance
    ~analysis.transport_summary
@@ -22,6 +23,7 @@ from .analysis import (
     streaming,
     transport_summary,
 )
+from .fusion import FUSION_ZONES, FusionZone
 from .model import (
     PackingWarning,
     VesicleTransportPDE,
@@ -33,8 +35,10 @@ from .parameters import CALIBRATIONS, SCENARIOS, GeometryCalibration, VesiclePar
 
 __all__ = [
     "CALIBRATIONS",
+    "FUSION_ZONES",
     "JAMMED",
     "SCENARIOS",
+    "FusionZone",
     "GeometryCalibration",
     "JammedTubeWarning",
     "PackingWarning",

@@ -20,8 +20,9 @@ in the core and forward near the cortex: sin Θ = tanh((∣x∣ − r_c)/δ_s).
 
 Boundaries: no flux through the shank wall; secretion through the dome,
 either prescribed, J·n = R(s)/V_ves (vesicles µm⁻² s⁻¹, the SI's choice,
-normalised to the continuous dome), or first-order, J·n = k(s) ρ with
-k = R(s)/(V_ves ρ_s); at the shank cut inflow of density ρ_s into free room
+normalised to the continuous dome), first-order, J·n = k(s) ρ with
+k = R(s)/(V_ves ρ_s), or fusion, J·n = k(s) ρ with k(s) of a fusion zone
+(:mod:`~pollenpde.physics.vesicles.fusion`); at the shank cut inflow of density ρ_s into free room
 where v_y > 0 (cortex) and free advective outflow where v_y < 0 (axis), no
 diffusive flux.
 
@@ -62,6 +63,7 @@ from ..constants import PACKING_LIMIT
 from ..fringe import fringe_front, orientation_profile
 from ..geometry import TubeGeometry
 from ..wall import WallShape, solve_wall_shape
+from .fusion import FusionZone
 from .parameters import VesicleParameters
 
 #: Domain cells above which the crowded steady solve starts from the steady
@@ -132,7 +134,7 @@ class VesicleTransportPDE(PDEBase):
 
     explicit_time_dependence = False
 
-    def __init__(self, params, geometry, raster: Raster, orientation, deposition_rate):
+    def __init__(self, params, geometry, raster: Raster, orientation, deposition_rate, fusion=None):
         """
         Args:
             params: The :class:`VesicleParameters` (their scenario included).
@@ -140,10 +142,15 @@ class VesicleTransportPDE(PDEBase):
             raster: The tube rasterised on the model's grid.
             orientation: Θ(∣x∣) in rad in the fringe band, ∣x∣ in µm.
             deposition_rate: R(s) in µm/s at the wall's arc lengths ``geometry.wall.s``.
+            fusion: The :class:`~pollenpde.physics.vesicles.fusion.FusionZone` of the
+                fusion law (``secretion = "fusion"``), else None.
         """
         super().__init__()
+        if (params.secretion == "fusion") != (fusion is not None):
+            raise ValueError("secretion = 'fusion' needs a fusion zone, and only it takes one")
         self.params, self.geometry, self.raster = params, geometry, raster
-        self.orientation, self.deposition_rate = orientation, deposition_rate
+        self.orientation, self.deposition_rate, self.fusion = orientation, deposition_rate, fusion
+        secretion, uptake = self._wall_secretion()
         lateral, axial = np.meshgrid(*self.grid.axes_coords, indexing="ij")
         self.velocity = np.stack(self._velocity(lateral, axial)) * self.domain_mask
         self.operator = TransportOperator.assemble(
@@ -153,8 +160,8 @@ class VesicleTransportPDE(PDEBase):
             diffusivity=params.diffusivity,
             advection=params.advection,
             inflow_density=params.inflow_density,
-            wall_secretion=self._wall_secretion(),
-            first_order=params.secretion == "first-order",
+            wall_secretion=secretion,
+            wall_uptake=uptake,
         )
         self.steady_info: dict = {}
         self.crowding = (
@@ -198,14 +205,23 @@ class VesicleTransportPDE(PDEBase):
         v = self._velocity(faces.lateral, faces.axial)
         return np.where(faces.axis == 0, v[0], v[1])
 
-    def _wall_secretion(self) -> np.ndarray:
-        """R(s) ν·n A / V_ves through each wall face: vesicles/s (at ρ_s if first order).
+    def _wall_secretion(self) -> tuple[np.ndarray, np.ndarray]:
+        """(prescribed vesicles/s, uptake k A in µm³/s) of each wall face, by the law.
 
-        Scaled so that the faces secrete exactly the continuous dome's
-        ∫R dA / V_ves (:meth:`total_secretion_capacity`): the staircase wall's
-        area differs from the dome's by about 0.1 %.
+        Prescribed: R(s) ν·n A / V_ves, scaled so that the faces secrete exactly
+        the continuous dome's ∫R dA / V_ves (:meth:`total_secretion_capacity`;
+        the staircase wall's area differs from the dome's by about 0.1 %).
+        First order: the same at ρ = ρ_s, so k A = that / ρ_s. Fusion: k(s) ν·n A
+        of the fusion zone (zero under growth arrest and blocked secretion).
         """
         raster, on_dome = self.raster, self.raster.on_dome
+        none = np.zeros(len(raster.wall))
+        if self.fusion is not None:
+            if self.scenario != "normal":
+                return none, none
+            s = np.where(on_dome, raster.wall_arc_length, np.inf)
+            area = np.where(on_dome, raster.wall_projection * raster.wall.area, 0.0)
+            return none, self.fusion.velocity(s, self.wall.arc_length) * area
         rate = np.zeros(len(raster.wall))
         rate[on_dome] = (
             np.interp(raster.wall_arc_length[on_dome], self.wall.s, self.deposition_rate)
@@ -213,7 +229,10 @@ class VesicleTransportPDE(PDEBase):
             * raster.wall.area[on_dome]
         )
         total = rate.sum()
-        return rate * (self.total_secretion_capacity() / total) if total > 0 else rate
+        rate = rate * (self.total_secretion_capacity() / total) if total > 0 else rate
+        if self.params.secretion == "first-order":
+            return none, rate / self.params.inflow_density
+        return rate, none
 
     def _domain_values(self, state: ScalarField) -> np.ndarray:
         if state.grid != self.grid:
@@ -365,7 +384,7 @@ class VesicleTransportPDE(PDEBase):
             return None
         raster = self.geometry.rasterize(grid)
         return VesicleTransportPDE(
-            params, self.geometry, raster, self.orientation, self.deposition_rate
+            params, self.geometry, raster, self.orientation, self.deposition_rate, self.fusion
         )
 
     def _overdrawn(self, lowest: float) -> str:
@@ -447,20 +466,16 @@ def tube_geometry(
     named by the key that causes it.
 
     Raises:
-        ValueError: if the core is not inside the tube, the front does not
-            meet the dome, the dome is narrower than the capillary length at
-            d_F, or the fringe band reaches beyond the shank cut.
+        ValueError: if the core is not inside the tube, the tube is narrower
+            than the capillary length at d_F, or the fringe band reaches beyond
+            the shank cut. (The front may meet the wall on the dome or, d_F
+            behind a short dome, on the shank, where L = a.)
     """
     radius, distance = wall.radius, params.fringe_distance
     if params.core_radius is not None and params.core_radius >= radius:
         raise ValueError(
             f"core_radius = {params.core_radius} µm must be smaller than the tube radius "
             f"a = {radius:.4g} µm"
-        )
-    if distance >= wall.length:
-        raise ValueError(
-            f"fringe_distance = {distance} µm must lie on the dome, whose length is "
-            f"{wall.length:.4g} µm (set by [wall] radius and nu)"
         )
     half_width = TubeGeometry.fringe_half_width(wall, distance)
     if half_width <= params.capillary_length:
@@ -491,6 +506,7 @@ def build_vesicle_model(
     *,
     wall: WallShape | None = None,
     profile: Callable | None = None,
+    fusion: FusionZone | None = None,
 ) -> VesicleTransportPDE:
     """Build the vesicle transport model of the default tube (or of a given wall).
 
@@ -510,6 +526,7 @@ def build_vesicle_model(
         profile: A measured Θ(∣x∣) in the fringe band, a callable of the
             distance from the axis in µm (e.g. Θ̄(x) of an actin run scaled to
             the half-width L), instead of the named ``params.orientation``.
+        fusion: The fusion zone of ``params.secretion = "fusion"`` (part 5).
 
     Raises:
         ValueError: for a tube that cannot exist (:func:`tube_geometry`).
@@ -527,4 +544,4 @@ def build_vesicle_model(
         total = dome_total(wall, mirrored, cartesian)
         if total > 0:
             deposition = mirrored * dome_total(wall, deposition, cartesian) / total
-    return VesicleTransportPDE(params, tube, raster, theta, deposition)
+    return VesicleTransportPDE(params, tube, raster, theta, deposition, fusion)

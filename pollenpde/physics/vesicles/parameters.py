@@ -15,7 +15,9 @@ from ..geometry import GEOMETRIES
 SCENARIOS = ("normal", "arrest", "no-secretion")
 
 
-SECRETION_LAWS = ("prescribed", "first-order")
+#: Secretion at the dome: J·n = R(s)/V_ves, k ρ with k = R(s)/(V_ves ρ_s), or k(s) ρ with
+#: k(s) of a fusion zone (:mod:`~pollenpde.physics.vesicles.fusion`, the tip of part 5).
+SECRETION_LAWS = ("prescribed", "first-order", "fusion")
 
 
 #: Where the dome secretes: as the wall needs (R(s) of part 1), or mirrored to the shoulder.
@@ -165,8 +167,8 @@ class VesicleParameters:
     )
     secretion: str = parameter(
         "prescribed",
-        "Secretion law at the dome",
-        source="SI (first-order: [R])",
+        "Secretion law at the dome (fusion: k(s) of the [tip] fusion zone)",
+        source="SI (first-order, fusion: [R])",
         choices=SECRETION_LAWS,
     )
     advection: str = parameter(

@@ -6,6 +6,8 @@
    ~shape.solve_wall_shape
    ~shape.WallShape
    ~shape.mean_fusion_rate
+   ~deposition.shape_from_deposition
+   ~deposition.GrownShape
    ~parameters.WallParameters
    ~outline.shape_from_contour
    ~outline.MeasuredShape
@@ -14,6 +16,7 @@
    ~summary.shape_summary
 """
 
+from .deposition import GrownShape, NoTipError, shape_from_deposition
 from .equator import fit_equator
 from .outline import (
     MeasuredShape,
@@ -39,7 +42,9 @@ from .summary import shape_summary
 __all__ = [
     "NU_PROFILES",
     "SHAPE_METHODS",
+    "GrownShape",
     "MeasuredShape",
+    "NoTipError",
     "OutlineFit",
     "OutlineWarning",
     "UnresolvedEquatorWarning",
@@ -51,6 +56,7 @@ __all__ = [
     "nu_profile",
     "read_only",
     "shape_from_contour",
+    "shape_from_deposition",
     "shape_summary",
     "solve_wall_shape",
     "synthetic_contour",

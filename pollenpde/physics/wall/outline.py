@@ -157,7 +157,7 @@ class MeasuredShape(WallShape):
 
     @functools.cached_property
     def _residual(self) -> tuple[float, float]:
-        distance = _distances(self.outline.points.T, self.re_solved_outline()).max()
+        distance = distances_from_curve(self.outline.points.T, self.re_solved_outline()).max()
         return float(distance), float(distance / self.radius)
 
 
@@ -465,11 +465,11 @@ def _fitted_points(t, fit) -> tuple[np.ndarray, np.ndarray]:
 def _scatter(points, fit) -> float:
     """RMS distance of the points (∣r∣, z − z0), shape (2, n), from the fitted meridian
     (µm): the noise σ of each coordinate, since isotropic noise has σ along the normal too."""
-    distance = _distances(points.T, np.stack([fit["r"], fit["z"]], 1))
+    distance = distances_from_curve(points.T, np.stack([fit["r"], fit["z"]], 1))
     return float(np.sqrt(np.mean(distance**2)))
 
 
-def _distances(points, curve) -> np.ndarray:
+def distances_from_curve(points, curve) -> np.ndarray:
     """Distance of each point from the polyline through `curve` (both shape (n, 2), µm)."""
     nearest = spatial.cKDTree(curve).query(points)[1]
     best = np.full(len(points), np.inf)

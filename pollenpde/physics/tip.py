@@ -1,0 +1,429 @@
+r"""The self-consistent tip (part 5): the wall grows where the vesicles fuse.
+
+The paper prescribes the dome's secretion from the wall's need. Here the loop
+is closed: a dome of radius a (the shank exists behind the tip) sets the tube
+and its fringe; the crowded vesicle transport, with the fusion law
+J·n = k(s) ρ of a fusion zone (:mod:`~pollenpde.physics.vesicles.fusion`),
+reaches a steady state; the fusion flux builds the wall at
+
+.. math::
+    R(s) = V_{ves}\, k(s)\, \rho_w(s), \qquad
+    v_g = \frac{\int R\, dA}{2\pi a \tau},
+
+and R(s) builds a dome (:func:`~pollenpde.physics.wall.shape_from_deposition`),
+rescaled to the radius a. The fixed point of
+
+    dome → tube → steady transport → ρ_w(s) → R(s) → dome
+
+is a tip that builds itself, growing at the v_g its own delivery sustains.
+The iterate is the tangent angle φ(u) on u = s/S; the map is accelerated by
+Anderson mixing (:func:`~pollenpde.numerics.fixed_point.anderson`), and the
+change of a step is max ∣Δr∣, ∣Δz∣ / a over u.
+
+ρ_w(s) is the density of the cells behind the dome's wall faces, averaged with
+a Gaussian kernel one cell wide, so that R(s) is smooth and the map continuous
+in the shape between the grid's cells.
+
+Mechanics follows from the fixed point: the flow coupling the wall must have,
+ν = (1 − κs/κθ)/2, and the extensibility Φ(s) of SI eq. 3, both predictions to
+set beside the SI's assumed sine ν.
+
+Units: µm, s; ρ in vesicles/µm³; R in µm/s; k in µm/s.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from pde import ScalarField
+from scipy import integrate
+
+from ..core.parameters import parameter, validate
+from ..numerics.fixed_point import anderson
+from .geometry import TubeGeometry
+from .vesicles import (
+    JAMMED,
+    FusionZone,
+    VesicleParameters,
+    VesicleTransportPDE,
+    build_vesicle_model,
+)
+from .wall import WallParameters, WallShape
+from .wall.deposition import SUBSTEPS, NoTipError, check_convex_apex, close_dome
+from .wall.outline import distances_from_curve
+
+#: The tip's capillary length is at most this part of the front's half-width L, so
+#: that the fringe exists for the narrow domes the iteration may visit ([R] choice).
+CAPILLARY_FRACTION = 0.5
+#: Width of the kernel that averages the wall faces' densities into ρ_w(s), in cells.
+KERNEL_CELLS = 1.0
+
+
+@dataclass(frozen=True)
+class TipParameters(FusionZone):
+    """The self-consistent tip (``[tip]``): the fusion zone and the fixed-point solver."""
+
+    tolerance: float = parameter(
+        1e-6, "Largest change of shape max ∣Δr∣, ∣Δz∣ of the last step, in units of a",
+        source="choice", low=0.0, low_open=True, high=0.1,
+    )  # fmt: skip
+    max_iterations: int = parameter(
+        40, "Most transport solves of the fixed point", unit="solves", source="choice",
+        low=1, high=1000,
+    )  # fmt: skip
+    memory: int = parameter(
+        2, "Past steps in Anderson's least squares (0: damped Picard)", unit="steps",
+        source="choice: measured in benchmarks/tip.py", low=0, high=20,
+    )  # fmt: skip
+    mixing: float = parameter(
+        0.5, "β, the weight of the new image in each step", source="choice (Picard at 1 "
+        "oscillates with period 2)", low=0.0, low_open=True, high=1.0,
+    )  # fmt: skip
+
+    def __post_init__(self):
+        validate(self)
+
+    @property
+    def zone(self) -> FusionZone:
+        """The fusion zone of these parameters."""
+        names = [field.name for field in dataclasses.fields(FusionZone)]
+        return FusionZone(**{name: getattr(self, name) for name in names})
+
+
+class TipNotConverged(RuntimeError):
+    """The fixed point of the tip was not reached (a solver failure, not a tip that
+    does not exist)."""
+
+
+@dataclass(frozen=True)
+class WallDelivery:
+    """What the transport delivers to one dome.
+
+    Attributes:
+        model: The vesicle model on the dome.
+        state: Its steady density (vesicles/µm³).
+        face_arc_length: s of each dome face (µm).
+        face_density: ρ of the cell behind each dome face (vesicles/µm³).
+        face_flux: Vesicles/s fusing through each dome face.
+        density: ρ_w(s) averaged over the faces (vesicles/µm³), a callable of s (µm).
+        fusion_velocity: k(s) (µm/s), a callable of s.
+        capillary_length: The L_c the fringe used (µm).
+    """
+
+    model: VesicleTransportPDE
+    state: ScalarField
+    face_arc_length: np.ndarray
+    face_density: np.ndarray
+    face_flux: np.ndarray
+    density: Callable
+    fusion_velocity: Callable
+    capillary_length: float
+
+    @property
+    def wall(self) -> WallShape:
+        """The dome."""
+        return self.model.wall
+
+    def deposition(self, s) -> np.ndarray:
+        """R(s) = V_ves k(s) ρ_w(s) in µm/s."""
+        volume = self.model.params.vesicle_volume
+        return volume * self.fusion_velocity(s) * self.density(s)
+
+    def growth_rate(self, thickness: float) -> float:
+        """v_g = ∫ R dA / (2π a τ) in µm/s over the continuous dome."""
+        total = self.wall.integrate(self.deposition(self.wall.s))
+        return total / (2 * math.pi * self.wall.radius * thickness)
+
+
+def dome_of_angles(phi: np.ndarray, radius: float) -> WallShape:
+    """The dome of radius a whose tangent angle is φ(u) on equidistant u = s/S ∈ [0, 1]."""
+    u = np.linspace(0.0, 1.0, len(phi))
+    r = integrate.cumulative_simpson(np.cos(phi), x=u, initial=0.0)
+    z = -integrate.cumulative_simpson(np.sin(phi), x=u, initial=0.0)
+    length = radius / r[-1]  # S in µm
+    kappa_s = np.gradient(phi, u) / length
+    kappa_theta = np.empty_like(u)
+    kappa_theta[1:] = np.sin(phi[1:]) / (r[1:] * length)
+    kappa_theta[0] = kappa_s[0]
+    return WallShape(
+        s=u * length, phi=np.asarray(phi, dtype=float), r=r * length, z=z * length,
+        kappa_s=kappa_s, kappa_theta=kappa_theta, nu=0.5 * (1 - kappa_s / kappa_theta),
+        iterations=0, solver_residual=0.0,
+    )  # fmt: skip
+
+
+def tip_transport(vesicles: VesicleParameters) -> VesicleParameters:
+    """The transport of the tip: `vesicles` in the 3-D tube with the fusion law.
+
+    Raises:
+        ValueError: for the linear model (the tip needs crowding).
+    """
+    if vesicles.max_volume_fraction is None:
+        raise ValueError("the tip needs the crowded transport: set [vesicles] max_volume_fraction")
+    return dataclasses.replace(
+        vesicles, geometry="axisymmetric", secretion="fusion", scenario="normal", time_run=False
+    )
+
+
+def deliver(wall: WallShape, vesicles: VesicleParameters, tip: TipParameters) -> WallDelivery:
+    """The steady transport of the tip's vesicles to `wall` and its fusion flux.
+
+    Raises:
+        ~pollenpde.physics.wall.deposition.NoTipError: if the dome outgrows the modelled
+            tube, or the tube jams (a volume fraction ≥ JAMMED × packing).
+    """
+    if wall.length >= vesicles.shank_length - vesicles.band_width:
+        raise NoTipError(
+            f"no closure: the iteration lengthened the dome to {wall.length:.3g} µm, beyond "
+            f"the modelled tube (shank_length = {vesicles.shank_length} µm); no tip of radius "
+            f"{wall.radius:.3g} µm closes with this fusion zone (it is too narrow or too far "
+            f"from the pole for the radius)"
+        )
+    half_width = TubeGeometry.fringe_half_width(wall, vesicles.fringe_distance)
+    capillary = min(vesicles.capillary_length, CAPILLARY_FRACTION * half_width)
+    params = dataclasses.replace(vesicles, capillary_length=capillary)
+    model = build_vesicle_model(params, wall=wall, fusion=tip.zone)
+    state = model.steady_state()
+    values = model.raster.to_domain(state.data)
+    packing = params.max_volume_fraction or math.inf  # (the tip's transport is crowded)
+    if values.max() * params.vesicle_volume >= JAMMED * packing:
+        raise NoTipError(
+            f"the transport is jammed on this dome: the volume fraction reaches "
+            f"{values.max() * params.vesicle_volume:.3g}, the packing limit is "
+            f"{params.max_volume_fraction}"
+        )
+    raster = model.raster
+    on_dome = raster.on_dome
+    faces = raster.wall
+    # per unit length of the meridian (ν·n A / 2π r), so that the pole, where the faces'
+    # areas vanish, weighs as much as the shoulder
+    weight = raster.wall_projection[on_dome] * faces.area[on_dome] / np.abs(faces.lateral[on_dome])
+    s_faces = raster.wall_arc_length[on_dome]
+    rho_faces = values[faces.cell[on_dome]]
+    density = _smoothed_density(
+        s_faces, rho_faces, weight, KERNEL_CELLS * params.spacing, wall.arc_length
+    )
+    return WallDelivery(
+        model=model,
+        state=state,
+        face_arc_length=s_faces,
+        face_density=rho_faces,
+        face_flux=model.transport.wall_flux(values)[on_dome],
+        density=density,
+        fusion_velocity=lambda s: tip.zone.velocity(s, wall.arc_length),
+        capillary_length=capillary,
+    )
+
+
+def _smoothed_density(s, rho, weight, width, arc_length) -> Callable:
+    """ρ_w(s): the faces' densities averaged with a Gaussian kernel of `width` (µm).
+
+    Nadaraya–Watson weights w_f exp(−(s − s_f)²/(2 width²)), with the faces mirrored at
+    the pole so that ρ_w is even there; continuous in s and in the faces' data. It is
+    evaluated every quarter width on [0, S] and interpolated linearly in between.
+    """
+    centres = np.concatenate([s, -s])
+    weights = np.concatenate([weight, weight])
+    values = np.concatenate([rho, rho])
+    nodes = np.linspace(0.0, arc_length, int(np.ceil(4 * arc_length / width)) + 1)
+    distance = ((nodes.reshape(-1, 1) - centres) / width) ** 2
+    kernel = np.exp(-0.5 * (distance - distance.min(axis=1, keepdims=True))) * weights
+    smoothed = kernel @ values / kernel.sum(axis=1)
+
+    def density(points):
+        return np.interp(points, nodes, smoothed)
+
+    return density
+
+
+def grown_dome(delivery: WallDelivery, radius: float) -> WallShape:
+    """The dome that the delivery's R(s) builds on [0, S], rescaled to the radius a."""
+    wall = delivery.wall
+    s = np.linspace(0.0, wall.arc_length, SUBSTEPS * (len(wall.s) - 1) + 1)
+    rate = delivery.deposition(s)
+    check_convex_apex(rate)
+    try:
+        dome = close_dome(s, rate)
+    except RuntimeError as err:  # Newton's method failed: the solver, not the tip
+        raise TipNotConverged(str(err)) from err
+    return dome_of_angles(dome.shape(growth_rate=1.0, thickness=1.0).phi, radius)
+
+
+def shape_change(a: WallShape, b: WallShape) -> float:
+    """max ∣Δr∣, ∣Δz∣ / a between two domes of one radius, at equal u = s/S."""
+    return float(max(np.abs(a.r - b.r).max(), np.abs(a.z - b.z).max()) / a.radius)
+
+
+@dataclass(frozen=True)
+class TipSolution:
+    """The self-consistent tip (:func:`solve_tip`).
+
+    Attributes:
+        shape: The dome at the fixed point (µm).
+        delivery: The transport's :class:`WallDelivery` to it.
+        growth_rate: v_g = ∫R dA / (2π a τ) in µm/s.
+        thickness: τ in µm.
+        reference: The SI's dome of the same radius (``[wall]`` ν), the start.
+        changes: The change of shape of each step (/ a).
+        converged: Whether the last change is below the tolerance.
+    """
+
+    shape: WallShape
+    delivery: WallDelivery
+    growth_rate: float
+    thickness: float
+    reference: WallShape
+    changes: list
+    converged: bool
+
+    @property
+    def iterations(self) -> int:
+        """Transport solves of the fixed point."""
+        return len(self.changes)
+
+
+def solve_tip(
+    wall: WallParameters,
+    vesicles: VesicleParameters,
+    tip: TipParameters,
+    on_step: Callable[[int, float], None] | None = None,
+) -> TipSolution:
+    """The fixed point dome → transport → R(s) → dome at the radius of `wall` (module docstring).
+
+    Args:
+        wall: The SI's dome (its radius a, its ν for the start) and τ.
+        vesicles: The transport (run in the 3-D tube with the fusion law, crowded).
+        tip: The fusion zone and the solver.
+        on_step: Called with (iteration, change) after each transport solve.
+
+    Raises:
+        ~pollenpde.physics.wall.deposition.NoTipError: if a dome on the way has no
+            convex apex, no closure, or a jammed tube: the tip does not exist.
+        TipNotConverged: if `tip.max_iterations` run out (a solver failure).
+    """
+    transport = tip_transport(vesicles)
+    reference = wall.make_shape()
+    radius = reference.radius
+    start = np.interp(
+        np.linspace(0, 1, len(reference.s)), reference.s / reference.arc_length, reference.phi
+    )
+
+    def step(phi):
+        # an accelerated iterate may leave [0, π/2]; the dome it stands for may not
+        phi = np.clip(phi, 0.0, 0.5 * np.pi)
+        return grown_dome(deliver(dome_of_angles(phi, radius), transport, tip), radius).phi
+
+    def change(phi, image):
+        return shape_change(dome_of_angles(phi, radius), dome_of_angles(image, radius))
+
+    result = anderson(
+        step, start, tolerance=tip.tolerance, max_iterations=tip.max_iterations,
+        memory=tip.memory, mixing=tip.mixing, change=change, on_step=on_step,
+    )  # fmt: skip
+    if not result.converged:
+        raise TipNotConverged(
+            f"the tip's fixed point did not converge in {result.iterations} transport solves "
+            f"(last change {result.changes[-1]:.3g} a); raise [tip] max_iterations or lower "
+            f"mixing"
+        )
+    shape = dome_of_angles(result.x, radius)
+    delivery = deliver(shape, transport, tip)
+    return TipSolution(
+        shape=shape, delivery=delivery, growth_rate=delivery.growth_rate(wall.thickness),
+        thickness=wall.thickness, reference=reference, changes=result.changes,
+        converged=True,
+    )  # fmt: skip
+
+
+def meridian_distance(a: WallShape, b: WallShape) -> float:
+    """The largest distance of either meridian from the other, each continued by its
+    shank down to the deeper dome's end, in units of a (a symmetric Hausdorff distance)."""
+    depth = max(a.length, b.length)
+
+    def outline(shape):
+        return np.column_stack(
+            [np.append(shape.r, shape.radius), np.append(shape.z, -depth - shape.radius)]
+        )
+
+    first, second = outline(a), outline(b)
+    largest = max(
+        distances_from_curve(first, second).max(), distances_from_curve(second, first).max()
+    )
+    return float(largest / a.radius)
+
+
+def deposition_mismatch(solution: TipSolution) -> float:
+    """max over s of ∣∫₀ˢ r R_delivered ds − τ v_g r sin φ∣ / (τ v_g a): how far the
+    deposition the transport delivers is from the one the dome needs (mass balance
+    across each parallel circle, the well-conditioned form of R = τ v_g cos φ (κs + κθ))."""
+    shape = solution.shape
+    delivered = integrate.cumulative_simpson(
+        shape.r * solution.delivery.deposition(shape.s), x=shape.s, initial=0.0
+    )
+    need = solution.thickness * solution.growth_rate
+    return float(
+        np.max(np.abs(delivered - need * shape.r * np.sin(shape.phi))) / (need * shape.radius)
+    )
+
+
+def tip_summary(solution: TipSolution, wall: WallParameters) -> tuple[dict, dict]:
+    """The numbers of the self-consistent tip beside the SI's dome, with units.
+
+    Returns:
+        (values, units)
+    """
+    shape, reference, delivery = solution.shape, solution.reference, solution.delivery
+    radius = shape.radius
+    deposition = delivery.deposition(shape.s)
+    total = shape.integrate(deposition)
+    values = {
+        "radius": radius,
+        "growth_rate_per_min": solution.growth_rate * 60,
+        "growth_rate_si_per_min": wall.growth_rate_per_min,
+        "thickness_times_growth_rate": solution.thickness * solution.growth_rate * 60,
+        "dome_length_over_radius": shape.length / radius,
+        "dome_length_over_radius_si": reference.length / radius,
+        "apex_curvature_times_radius": float(shape.kappa_s[0] * radius),
+        "apex_curvature_times_radius_si": float(reference.kappa_s[0] * radius),
+        "distance_from_si_shape": meridian_distance(shape, reference),
+        "fusion_weighted_position": shape.integrate(shape.s * deposition) / total,
+        "fusion_weighted_position_over_arc_length": (
+            shape.integrate(shape.s * deposition) / total / shape.arc_length
+        ),
+        "fixed_point_residual": solution.changes[-1],
+        "iterations": solution.iterations,
+        "deposition_mismatch": deposition_mismatch(solution),
+        "fusion_faces_over_dome": float(
+            delivery.face_flux.sum() * delivery.model.params.vesicle_volume / total
+        ),
+        "capillary_length": delivery.capillary_length,
+        "max_volume_fraction": float(
+            delivery.state.data.max() * delivery.model.params.vesicle_volume
+        ),
+        "nu_range": [float(np.min(shape.nu)), float(np.max(shape.nu))],
+    }
+    units = {
+        "radius": "µm (a, held)",
+        "growth_rate_per_min": "µm/min (v_g = ∫R dA / (2π a τ), predicted)",
+        "growth_rate_si_per_min": "µm/min (the SI's pollen tube)",
+        "thickness_times_growth_rate": "µm²/min (τ v_g, independent of τ)",
+        "dome_length_over_radius": "dome length / a",
+        "dome_length_over_radius_si": "dome length / a of the SI's dome ([wall] nu)",
+        "apex_curvature_times_radius": "κ₀ a",
+        "apex_curvature_times_radius_si": "κ₀ a of the SI's dome",
+        "distance_from_si_shape": "largest distance between the meridians / a",
+        "fusion_weighted_position": "µm (∫ s R dA / ∫ R dA)",
+        "fusion_weighted_position_over_arc_length": "of S",
+        "fixed_point_residual": "max |Δr|, |Δz| / a of the last step",
+        "iterations": "transport solves",
+        "deposition_mismatch": "max_s |∫ r R ds − τ v_g r sin φ| / (τ v_g a)",
+        "fusion_faces_over_dome": "fusion through the grid's faces / ∫ R dA of the dome",
+        "capillary_length": f"µm (L_c, at most {CAPILLARY_FRACTION} × the front's half-width)",
+        "max_volume_fraction": "largest ρ V_ves in the tube",
+        "nu_range": "min, max of ν = (1 − κs/κθ)/2 the wall must have",
+    }
+    return values, units

@@ -1,0 +1,143 @@
+"""The self-consistent tip (part 5): the fixed point dome → transport → R(s) → dome."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from pollenpde import (
+    VesicleParameters,
+    VesicleTransportPDE,
+    WallParameters,
+    build_vesicle_model,
+    solve_wall_shape,
+)
+from pollenpde.physics.tip import (
+    TipNotConverged,
+    TipParameters,
+    deliver,
+    dome_of_angles,
+    grown_dome,
+    meridian_distance,
+    shape_change,
+    solve_tip,
+    tip_summary,
+    tip_transport,
+)
+from pollenpde.physics.vesicles import FusionZone, balance
+from pollenpde.physics.wall import NoTipError
+
+COARSE = VesicleParameters(spacing=0.4)
+
+
+@pytest.fixture(scope="module")
+def dome_tip():
+    """The tip of the default (dome) fusion zone on the 0.4 µm grid."""
+    wall = WallParameters()
+    return solve_tip(wall, COARSE, TipParameters()), wall
+
+
+def test_the_fixed_point_is_reached_and_builds_itself(dome_tip):
+    solution, wall = dome_tip
+    assert solution.converged and solution.changes[-1] < 1e-6
+    assert solution.iterations <= 15  # Anderson, memory 2 (damped Picard: 23)
+    a = wall.radius
+    assert solution.shape.radius == pytest.approx(a, rel=1e-12)
+    # one more turn of the loop leaves the dome where it is
+    again = grown_dome(solution.delivery, a)
+    assert shape_change(solution.shape, again) < 1e-5
+    values, _ = tip_summary(solution, wall)
+    # the deposition the transport delivers is the one the dome needs (mass balance
+    # across every parallel circle)
+    assert values["deposition_mismatch"] < 1e-4
+    assert values["max_volume_fraction"] < 0.64
+    assert 0 < values["growth_rate_per_min"] < 7.0  # below the SI's tube: τ = 0.2 µm
+    assert values["apex_curvature_times_radius"] > 0  # a convex apex
+    # a uniform fusion zone builds a flatter dome than the SI's sine ν
+    assert values["dome_length_over_radius"] < values["dome_length_over_radius_si"]
+    assert values["apex_curvature_times_radius"] < values["apex_curvature_times_radius_si"]
+    assert values["distance_from_si_shape"] == pytest.approx(
+        meridian_distance(solution.reference, solution.shape)
+    )
+
+
+def test_growth_rate_is_the_delivered_volume_over_the_shank_section(dome_tip):
+    """v_g = V_ves ∫ k ρ_w dA / (2π a τ), and the grid's faces deliver that flux to 2 %."""
+    solution, wall = dome_tip
+    delivery, shape = solution.delivery, solution.shape
+    volume = delivery.model.params.vesicle_volume
+    flux = delivery.fusion_velocity(shape.s) * delivery.density(shape.s)
+    expected = volume * shape.integrate(flux) / (2 * math.pi * shape.radius * wall.thickness)
+    assert solution.growth_rate == pytest.approx(expected, rel=1e-12)
+    budget = balance(delivery.model, delivery.state)
+    assert budget["secretion"] == pytest.approx(delivery.face_flux.sum(), rel=1e-12)
+    assert budget["secretion"] == pytest.approx(shape.integrate(flux), rel=0.02)
+    assert abs(budget["residual"]) < 1e-8 * budget["inflow"]
+
+
+def test_fusion_law_with_the_first_order_rate_is_the_first_order_law():
+    """k(s) ρ with k = R/(V_ves ρ_s) is the first-order law: for a uniform R, a dome zone
+    of the first-order law's k gives its operator and steady state to round-off."""
+    params = VesicleParameters(spacing=0.4, geometry="axisymmetric", secretion="first-order")
+    built = build_vesicle_model(params)
+    uniform = np.full_like(built.wall.s, 4e-4)  # R in µm/s
+    first = VesicleTransportPDE(built.params, built.geometry, built.raster, built.orientation,
+                                uniform)  # fmt: skip
+    on_dome = first.raster.on_dome
+    area = first.raster.wall_projection * first.raster.wall.area
+    k = first.operator.wall_rate.sum(axis=1).A.ravel()[on_dome] / area[on_dome]
+    assert np.ptp(k) < 1e-12 * k.mean()  # uniform: R/(V_ves ρ_s), scaled to the staircase (0.4 %)
+    assert k.mean() == pytest.approx(4e-4 / (params.vesicle_volume * built.params.supply),
+                                     rel=1e-2)  # fmt: skip
+    zone = FusionZone(fusion_zone="dome", fusion_rate=float(k.mean()))
+    fusion = VesicleTransportPDE(dataclasses.replace(built.params, secretion="fusion"),
+                                 built.geometry, built.raster, built.orientation, uniform,
+                                 zone)  # fmt: skip
+    np.testing.assert_allclose(fusion.operator.wall_rate.toarray(),
+                               first.operator.wall_rate.toarray(), rtol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(fusion.steady_state().data, first.steady_state().data,
+                               rtol=1e-9, atol=1e-12)  # fmt: skip
+
+
+def test_tips_that_do_not_exist_are_told_apart_from_a_solver_that_failed():
+    wall = WallParameters()
+    far = TipParameters(fusion_zone="annulus", fusion_position=12.0, fusion_width=0.5)
+    with pytest.raises(NoTipError, match="no convex apex"):
+        solve_tip(wall, COARSE, far)
+    with pytest.raises(TipNotConverged, match="did not converge in 2 transport solves"):
+        solve_tip(wall, COARSE, TipParameters(max_iterations=2))
+    with pytest.raises(ValueError, match="needs the crowded transport"):
+        tip_transport(VesicleParameters(max_volume_fraction=None))
+    long_dome = solve_wall_shape("sine", 1.5)  # S ≈ 2.5 a: 3.3 µm long, too short to fail
+    stretched = dome_of_angles(long_dome.phi, 5.65)  # 12 µm long at a = 5.65 µm
+    short_tube = tip_transport(VesicleParameters(spacing=0.4, shank_length=15.0,
+                                                 band_width=3.0))  # fmt: skip
+    with pytest.raises(NoTipError, match="no closure"):
+        deliver(stretched, short_tube, TipParameters())
+
+
+def test_dome_of_angles_is_the_solved_dome():
+    shape = solve_wall_shape("sine", num_points=801)
+    again = dome_of_angles(shape.phi, shape.radius)
+    assert shape_change(shape, again) < 1e-8
+    np.testing.assert_allclose(again.kappa_s[1:-1], shape.kappa_s[1:-1], rtol=1e-3, atol=1e-4)
+
+
+@pytest.mark.slow
+def test_the_shape_converges_under_refinement_where_the_transport_does():
+    """0.4 → 0.2 → 0.1 µm at D = 1 µm²/s (where upwind's numerical diffusion v h/2 stays
+    below D): κ₀a and L/a change by < 0.1 % between the two finest grids (measured 0.06 %
+    and 0.05 %); v_g converges at first order only (3.5 %, docs/model.md, part 5)."""
+    wall, tip = WallParameters(), TipParameters()
+    found = []
+    for spacing in (0.4, 0.2, 0.1):
+        solution = solve_tip(wall, VesicleParameters(spacing=spacing, diffusivity=1.0), tip)
+        values, _ = tip_summary(solution, wall)
+        found.append([values[key] for key in
+                      ("apex_curvature_times_radius", "dome_length_over_radius",
+                       "growth_rate_per_min")])  # fmt: skip
+    (k4, l4, v4), (k2, l2, v2), (k1, l1, v1) = found
+    assert abs(k1 / k2 - 1) < 1e-3 and abs(l1 / l2 - 1) < 1e-3
+    assert abs(k2 / k4 - 1) < 2e-3 and abs(l2 / l4 - 1) < 2e-3
+    assert v4 > v2 > v1 and abs(v1 / v2 - 1) < 0.05  # first order, from above
