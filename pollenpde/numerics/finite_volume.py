@@ -170,6 +170,10 @@ class TransportOperator:
         """dρ/dt in the domain cells (vesicles µm⁻³ s⁻¹)."""
         return self.matrix @ values + self.source
 
+    def jacobian(self, values: np.ndarray) -> sparse.csr_matrix:
+        """∂(dρ/dt)/∂ρ (1/s): the matrix, whatever ρ."""
+        return self.matrix
+
     def face_flux(self, values: np.ndarray) -> np.ndarray:
         """Interior face fluxes low → high (vesicles/s)."""
         return self.interior_flux @ values

@@ -1,4 +1,5 @@
-"""Time runs with py-pde: explicit Euler on the numba backend, checked and interruptible.
+"""Time runs with py-pde: explicit Euler on the numba backend (or backward Euler),
+checked and interruptible.
 
 :func:`solve_euler` runs any py-pde PDE with its trackers and an
 :class:`InterruptTracker` last: Ctrl-C (SIGINT) ends the run at its next frame,
@@ -15,6 +16,8 @@ import threading
 
 from pde.trackers.base import TrackerBase
 from pde.trackers.interrupts import ConstantInterrupts
+
+from .backward_euler import BackwardEulerSolver
 
 #: Most time steps a run may take (1e8 steps of a small grid take about an hour).
 MAX_STEPS = 10**8
@@ -82,15 +85,21 @@ class InterruptTracker(TrackerBase):
             raise StopIteration("interrupted by SIGINT")
 
 
-def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress):
-    """eq.solve with the interrupt tracker last and SIGINT handled; (final, diagnostics)."""
+def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, implicit=False):
+    """eq.solve with the interrupt tracker last and SIGINT handled; (final, diagnostics).
+
+    Explicit Euler with the fixed step `dt` on the numba backend, or, if `implicit`,
+    backward Euler with adaptive steps starting at `dt`
+    (:class:`~pollenpde.numerics.backward_euler.BackwardEulerSolver`, numpy).
+    """
     stop = InterruptTracker(frame_interrupts(interval, start))
     trackers = [*trackers, stop] + (["progress"] if progress else [])
+    if implicit:
+        method: dict = dict(solver=BackwardEulerSolver, backend="numpy", interval=interval)
+    else:
+        method = dict(solver="euler", adaptive=False, backend="numba")
     with handle_sigint(stop):
-        final = eq.solve(
-            state, t_range=t_range, dt=dt, solver="euler", adaptive=False, backend="numba",
-            tracker=trackers,
-        )  # fmt: skip
+        final = eq.solve(state, t_range=t_range, dt=dt, tracker=trackers, **method)
     if stop.stopped_at is not None:
         raise RunInterrupted(stop.stopped_at)
     controller = eq.diagnostics["controller"]

@@ -1,4 +1,5 @@
-"""The models' time runs: explicit Euler with py-pde, health-checked and interruptible.
+"""The models' time runs with py-pde (explicit or backward Euler), health-checked and
+interruptible.
 
 Every run gets a :class:`~pollenpde.numerics.health.HealthTracker` (NaN, Inf or a
 negative density stop it with a message that names the likely cause) and the
@@ -60,8 +61,11 @@ OVERDRAWN = (
 def simulate_vesicles(model, trackers=(), *, tolerance=1e-9, progress=True, start=None, dt=None):
     """Step the vesicle density towards the steady state with py-pde.
 
-    Explicit Euler with ``time_step_fraction`` × the stability limit (or `dt`)
-    from a tube filled at ρ_s (or from `start` = (t, state) of a resumed run),
+    Backward Euler with adaptive steps (``time_stepping = "implicit"``, the
+    default, :class:`~pollenpde.numerics.backward_euler.BackwardEulerSolver`;
+    the first step ``time_step_fraction`` × the stability limit or `dt`), or
+    explicit Euler with that step (``"explicit"``), from a tube filled at ρ_s
+    (or from `start` = (t, state) of a resumed run),
     until the parameters' ``t_end`` or until py-pde's SteadyStateTracker finds
     the state steady: ∣dρ/dt∣ ≤ tolerance (1 + ρ) everywhere (per second),
     evaluated with the model's right-hand side at every frame, so that a
@@ -89,5 +93,5 @@ def simulate_vesicles(model, trackers=(), *, tolerance=1e-9, progress=True, star
                            otherwise=OVERDRAWN)  # fmt: skip
     return solve_euler(
         model, state, (t_start, params.t_end), dt, [health, *trackers, steady],
-        params.interval, start, progress,
+        params.interval, start, progress, implicit=params.time_stepping == "implicit",
     )  # fmt: skip

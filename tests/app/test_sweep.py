@@ -204,9 +204,11 @@ def test_explicit_points(tmp_path):
 def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
     """SIGINT to the process group: exit 130, no traceback, the finished points in the table."""
     spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+    # explicit time runs of about 2 s each, so that the sweep is still running at Ctrl-C
     spec.write_text(
         'job = "vesicles"\n[base.vesicles]\nspacing = 0.8\ninflow_density = 20.0\n'
-        "t_end = 3000.0\n[product.vesicles]\ndiffusivity = [0.3, 0.35, 0.4, 0.45, 0.5, 0.55]\n"
+        't_end = 3000.0\ntime_stepping = "explicit"\n[product.vesicles]\n'
+        "diffusivity = [0.3, 0.33, 0.36, 0.39, 0.42, 0.45, 0.48, 0.51, 0.54, 0.57]\n"
     )
     command = [sys.executable, "-m", "pollenpde", "sweep", str(spec), "--workers", "2"]
     process = subprocess.Popen(
@@ -226,7 +228,7 @@ def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
     with (out / "results.csv").open() as stream:
         rows = list(csv.DictReader(stream))
     finished = [row for row in rows if row["status"] == "done"]
-    assert len(finished) >= 2 and len(rows) == 6
+    assert len(finished) >= 2 and len(rows) == 10
     assert {row["status"] for row in rows} <= {"done", "interrupted"}
     for row in finished:
         summary = json.loads((out / f"point-{int(row['point']):03d}" / "summary.json").read_text())

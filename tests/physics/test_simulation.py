@@ -31,9 +31,15 @@ SMALL_VESICLES = "[vesicles]\nspacing = 0.5\ninterval = 100.0\n"
 
 
 def test_unstable_time_step_stops_the_run():
-    model = build_vesicle_model(VesicleParameters(spacing=0.5))
+    """Explicit Euler above its stability limit is stopped; backward Euler started with
+    the same step is stable (its steps adapt) and reaches the steady state."""
+    explicit = build_vesicle_model(VesicleParameters(spacing=0.5, time_stepping="explicit"))
     with pytest.raises(UnstableRunError, match="above the stability limit"):
-        simulate_vesicles(model, dt=3 * model.stable_time_step(), progress=False)
+        simulate_vesicles(explicit, dt=3 * explicit.stable_time_step(), progress=False)
+    implicit = build_vesicle_model(VesicleParameters(spacing=0.5))
+    final, _ = simulate_vesicles(implicit, dt=3 * implicit.stable_time_step(), progress=False)
+    direct = implicit.steady_state()
+    assert np.abs(final.data - direct.data).max() < 1e-4 * direct.data.max()
 
 
 def test_stiff_reactions_are_named():
@@ -131,3 +137,30 @@ def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop
     assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 2, ..., 3000 once each
     np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)
     np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)
+
+
+def test_implicit_and_explicit_time_runs_agree():
+    """Backward Euler and explicit Euler give the same frames to the implicit run's 1 %
+    step tolerance and the same steady state as the direct solve to 1e-4; the implicit
+    frames do not depend on how py-pde's trackers cut the run (a progress bar fires on
+    wall-clock time)."""
+    frames = {}
+    for stepping in ("implicit", "explicit"):
+        model = build_vesicle_model(
+            VesicleParameters(spacing=0.5, interval=100.0, t_end=1500.0, time_stepping=stepping)
+        )
+        storage = pde.MemoryStorage()
+        simulate_vesicles(model, [storage.tracker(100.0)], progress=False)
+        frames[stepping] = np.array(storage.data)
+    implicit, explicit = frames["implicit"], frames["explicit"]
+    assert implicit.shape == explicit.shape
+    assert np.abs(implicit - explicit).max() < 0.01 * explicit.max()
+    model = build_vesicle_model(VesicleParameters(spacing=0.5, interval=100.0, t_end=1500.0))
+    cut = pde.MemoryStorage()
+    every_second = pde.trackers.CallbackTracker(lambda state, t: None, interrupts=1.0)
+    simulate_vesicles(model, [cut.tracker(100.0), every_second], progress=False)
+    np.testing.assert_array_equal(np.array(cut.data), implicit)
+    model = build_vesicle_model(VesicleParameters(spacing=0.5))
+    final, _ = simulate_vesicles(model, progress=False)
+    direct = model.steady_state()
+    assert np.abs(final.data - direct.data).max() < 1e-4 * direct.data.max()

@@ -20,6 +20,10 @@ SCENARIOS = ("normal", "arrest", "no-secretion")
 SECRETION_LAWS = ("prescribed", "first-order", "fusion")
 
 
+#: Time stepping of the vesicle time run.
+TIME_STEPPING = ("implicit", "explicit")
+
+
 #: Where the dome secretes: as the wall needs (R(s) of part 1), or mirrored to the shoulder.
 SECRETION_PROFILES = ("wall", "shoulder")
 
@@ -201,8 +205,17 @@ class VesicleParameters:
         "Step the density in time too (the job's check against the steady solve)",
         source="choice; sweeps of steady states can turn it off",
     )
+    time_stepping: str = parameter(
+        "implicit",
+        "Time stepping of the time run: backward Euler with adaptive steps (the sparse "
+        "Jacobian), or explicit Euler at time_step_fraction × the stability limit",
+        source="choice: at 0.2 µm implicit reaches the steady state in 1.8 s (2-D) and 3.4 s "
+        "(3-D), explicit in about 20 s",
+        choices=TIME_STEPPING,
+    )
     time_step_fraction: float = parameter(
-        0.9, "Time step as a fraction of the explicit-Euler stability limit", source="choice",
+        0.9, "Time step (implicit: the first) as a fraction of the explicit-Euler stability "
+        "limit", source="choice",
         low=0.0, low_open=True, high=1.0,
     )  # fmt: skip
 
