@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -370,13 +371,28 @@ def deposition_mismatch(solution: TipSolution) -> float:
     )
 
 
+class WallLawWarning(UserWarning):
+    """A tip whose flow coupling ν = (1 − κs/κθ)/2 leaves [0, ½]: no Lockhart wall of SI
+    eq. 3 builds it, and its extensibility Φ is undefined where it does."""
+
+
 def tip_summary(solution: TipSolution, wall: WallParameters) -> tuple[dict, dict]:
     """The numbers of the self-consistent tip beside the SI's dome, with units.
+
+    Warns (:class:`WallLawWarning`) when the ν the tip needs leaves [0, ½].
 
     Returns:
         (values, units)
     """
     shape, reference, delivery = solution.shape, solution.reference, solution.delivery
+    low, high = float(np.min(shape.nu)), float(np.max(shape.nu))
+    if low < -1e-6 or high > 0.5 + 1e-6:
+        warnings.warn(
+            f"the flow coupling this tip needs, ν = (1 − κs/κθ)/2, reaches [{low:.3g}, "
+            f"{high:.3g}], outside [0, 1/2] (where R(s) ends steeply, κs diverges): no "
+            f"Lockhart wall (SI eq. 3) builds this dome, and Φ(s) is undefined there",
+            WallLawWarning, stacklevel=2,
+        )  # fmt: skip
     radius = shape.radius
     deposition = delivery.deposition(shape.s)
     total = shape.integrate(deposition)
@@ -404,7 +420,7 @@ def tip_summary(solution: TipSolution, wall: WallParameters) -> tuple[dict, dict
         "max_volume_fraction": float(
             delivery.state.data.max() * delivery.model.params.vesicle_volume
         ),
-        "nu_range": [float(np.min(shape.nu)), float(np.max(shape.nu))],
+        "nu_range": [low, high],
     }
     units = {
         "radius": "µm (a, held)",

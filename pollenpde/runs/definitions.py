@@ -228,7 +228,7 @@ class TipRun(RunDefinition):
 
 @dataclasses.dataclass(frozen=True)
 class ReproduceRun(RunDefinition):
-    """The whole model: wall → actin → fringe → vesicles."""
+    """The whole model: wall → actin → fringe → vesicles, then the self-consistent tip."""
 
     job: ClassVar[str] = "reproduce"
     wall: WallParameters = WallParameters()

@@ -204,16 +204,19 @@ def test_explicit_points(tmp_path):
 def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
     """SIGINT to the process group: exit 130, no traceback, the finished points in the table."""
     spec, out = tmp_path / "sweep.toml", tmp_path / "out"
-    # explicit time runs of about 2 s each, so that the sweep is still running at Ctrl-C
+    # explicit time runs of about 6 s each, so that the sweep is still running at Ctrl-C
     spec.write_text(
-        'job = "vesicles"\n[base.vesicles]\nspacing = 0.8\ninflow_density = 20.0\n'
+        'job = "vesicles"\n[base.vesicles]\nspacing = 0.5\ninflow_density = 20.0\n'
         't_end = 3000.0\ntime_stepping = "explicit"\n[product.vesicles]\n'
         "diffusivity = [0.3, 0.33, 0.36, 0.39, 0.42, 0.45, 0.48, 0.51, 0.54, 0.57]\n"
     )
     command = [sys.executable, "-m", "pollenpde", "sweep", str(spec), "--workers", "2"]
+    # the child starts with SIGINT at its default, so that Python installs its handler
+    # whatever disposition the test process inherited or was left with
     process = subprocess.Popen(
         [*command, "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         text=True, start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )  # fmt: skip
     reported = 0
     for line in process.stdout:  # type: ignore[union-attr]

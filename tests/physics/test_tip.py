@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from pollenpde import (
 from pollenpde.physics.tip import (
     TipNotConverged,
     TipParameters,
+    WallLawWarning,
     deliver,
     dome_of_angles,
     grown_dome,
@@ -47,7 +49,9 @@ def test_the_fixed_point_is_reached_and_builds_itself(dome_tip):
     # one more turn of the loop leaves the dome where it is
     again = grown_dome(solution.delivery, a)
     assert shape_change(solution.shape, again) < 1e-5
-    values, _ = tip_summary(solution, wall)
+    with pytest.warns(WallLawWarning, match="outside"):  # ν → −14 at the equator
+        values, _ = tip_summary(solution, wall)
+    assert values["nu_range"][0] < 0 and values["nu_range"][1] == pytest.approx(0, abs=1e-6)
     # the deposition the transport delivers is the one the dome needs (mass balance
     # across every parallel circle)
     assert values["deposition_mismatch"] < 1e-4
@@ -133,7 +137,9 @@ def test_the_shape_converges_under_refinement_where_the_transport_does():
     found = []
     for spacing in (0.4, 0.2, 0.1):
         solution = solve_tip(wall, VesicleParameters(spacing=spacing, diffusivity=1.0), tip)
-        values, _ = tip_summary(solution, wall)
+        with warnings.catch_warnings():  # (ν leaves [0, ½] here too: tested above)
+            warnings.simplefilter("ignore", WallLawWarning)
+            values, _ = tip_summary(solution, wall)
         found.append([values[key] for key in
                       ("apex_curvature_times_radius", "dome_length_over_radius",
                        "growth_rate_per_min")])  # fmt: skip
