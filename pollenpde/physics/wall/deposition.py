@@ -114,7 +114,7 @@ def shape_from_deposition(
         A :class:`GrownShape` with r(S) = a = ∫R dA / (2π τ v_g).
 
     Raises:
-        NoTipError: if R(0) ≤ 0 (κ₀ = R(0)/(2 τ v_g) ≤ 0: no convex apex), if
+        NoTipError: if R(0) ≤ FLAT_APEX × max R (κ₀ = R(0)/(2 τ v_g) ≈ 0: no convex apex), if
             the total is too small to turn the wall parallel to the axis by S,
             or so large that sin φ would exceed 1 before S.
         ValueError: for a profile that is not finite and ≥ 0, or bad arguments.
