@@ -9,13 +9,22 @@ parameters is computed here, and a time step or a solve is a sparse product.
 Face flux from the low cell to the high cell (vesicles/s):
 
 .. math::
-    F = \frac{D A}{h}\left[B(-\mathrm{Pe})\,\rho_{low} - B(\mathrm{Pe})\,\rho_{high}\right]
-    \quad\text{(exponential fitting)}, \qquad
-    F = \frac{D A}{h}(\rho_{low} - \rho_{high}) + A(u^+\rho_{low} - u^-\rho_{high})
-    \quad\text{(upwind)}
+    F = \frac{D A}{h}(\rho_{low} - \rho_{high}) + a^+\rho_{low} - a^-\rho_{high}
 
-with Pe = u h / D, B(x) = x/(eˣ − 1), u the velocity along the face normal,
-A the face area and h the distance between the cell centres. Boundaries: an
+with u the velocity along the face normal, A the face area, h the distance
+between the cell centres, Pe = u h / D the cell Péclet number and the
+advective coefficients a± (µm³/s) of the scheme:
+
+- ``"upwind"``: a± = A u^±. First order: it adds a numerical diffusion ∣u∣h/2.
+- ``"hybrid"``: a± = A u^± − θ A∣u∣/2 with θ = min(1, 2/∣Pe∣): the central
+  flux A u (ρ_low + ρ_high)/2 wherever ∣Pe∣ ≤ 2 (second order, no numerical
+  diffusion), and above that just enough upwinding to stay monotone
+  (∂F/∂ρ_high ≤ 0), a diffusion ∣u∣h/2 in all, not D + ∣u∣h/2.
+- ``"exponential"`` (Scharfetter–Gummel): a± = (D A/h)[B(∓Pe) − 1] with
+  B(x) = x/(eˣ − 1), exact for steady 1-D transport at constant u; its
+  numerical diffusion is D[(Pe/2) coth(Pe/2) − 1] ≈ D Pe²/12.
+
+All three have D A/h + a± ≥ 0, so the matrix is monotone and ρ ≥ 0 is kept. Boundaries: an
 inflow of density ρ_s through the cut faces where u > 0 (into the domain), free
 advective outflow where u < 0, and secretion through the wall faces, either
 prescribed (vesicles/s per face) or first order (a rate per face times ρ).
@@ -36,8 +45,8 @@ from scipy.sparse import linalg as sparse_linalg
 
 from .raster import Raster
 
-#: Advection schemes of the face fluxes.
-ADVECTION_SCHEMES = ("upwind", "exponential")
+#: Advection schemes of the face fluxes (module docstring).
+ADVECTION_SCHEMES = ("upwind", "hybrid", "exponential")
 
 
 def bernoulli(x):
@@ -60,6 +69,28 @@ def gather(cells, count: int) -> sparse.csr_matrix:
     return face_matrix(cells, faces, np.ones(len(cells)), (count, len(cells)))
 
 
+def advective_coefficients(advection: str, flow, conductance, peclet):
+    """The advective coefficients (a⁺, a⁻) of a scheme (module docstring), in µm³/s.
+
+    Args:
+        advection: ``"upwind"``, ``"hybrid"`` or ``"exponential"``.
+        flow: A u of each face (µm³/s).
+        conductance: D A / h of each face (µm³/s).
+        peclet: u h / D of each face.
+    """
+    forward, backward = np.maximum(flow, 0), np.maximum(-flow, 0)
+    if advection == "upwind":
+        return forward, backward
+    if advection == "hybrid":
+        with np.errstate(divide="ignore"):
+            central = np.minimum(1.0, 2 / np.abs(peclet))
+        shift = central * np.abs(flow) / 2
+        return forward - shift, backward - shift
+    if advection == "exponential":
+        return conductance * (bernoulli(-peclet) - 1), conductance * (bernoulli(peclet) - 1)
+    raise ValueError(f"advection must be one of {ADVECTION_SCHEMES}, got {advection!r}")
+
+
 @dataclass(frozen=True)
 class TransportOperator:
     """The linear transport dρ/dt = matrix ρ + source over the domain cells.
@@ -69,6 +100,8 @@ class TransportOperator:
         velocity: Velocity along +axis at the interior faces (µm/s).
         cut_velocity: Velocity along +axis (into the domain) at the cut faces (µm/s).
         conductance: D A / h of each interior face (µm³/s).
+        forward, backward: The advective coefficients a⁺, a⁻ of each interior face
+            (µm³/s; module docstring).
         divergence: (cells × interior faces) matrix, −(gain − loss)/volume of a
             face flux vector: ``divergence @ F`` is dρ/dt from the interior faces.
         matrix, source: The assembled linear system (1/s and vesicles µm⁻³ s⁻¹).
@@ -83,6 +116,8 @@ class TransportOperator:
     velocity: np.ndarray
     cut_velocity: np.ndarray
     conductance: np.ndarray
+    forward: np.ndarray
+    backward: np.ndarray
     divergence: sparse.csr_matrix
     matrix: sparse.csr_matrix
     source: np.ndarray
@@ -112,7 +147,7 @@ class TransportOperator:
             velocity: Velocity along +axis at ``raster.interior`` (µm/s).
             cut_velocity: Velocity along +axis at ``raster.cut`` (µm/s).
             diffusivity: D in µm²/s.
-            advection: ``"upwind"`` or ``"exponential"``.
+            advection: ``"upwind"``, ``"hybrid"`` or ``"exponential"`` (module docstring).
             inflow_density: ρ_s at the cut where the flow enters (vesicles/µm³).
             wall_secretion: Prescribed vesicles/s through each wall face.
             wall_uptake: k A through each wall face (µm³/s), whose secretion is
@@ -122,12 +157,10 @@ class TransportOperator:
         count = len(raster.cell_volume)
         faces = raster.interior
         conductance = diffusivity * faces.area / faces.distance
-        if advection == "upwind":
-            out_low = conductance + faces.area * np.maximum(velocity, 0)
-            out_high = conductance + faces.area * np.maximum(-velocity, 0)
-        else:  # exponential fitting, Pe = u h / D
-            peclet = velocity * faces.distance / diffusivity
-            out_low, out_high = conductance * bernoulli(-peclet), conductance * bernoulli(peclet)
+        forward, backward = advective_coefficients(
+            advection, faces.area * velocity, conductance, velocity * faces.distance / diffusivity
+        )
+        out_low, out_high = conductance + forward, conductance + backward
         rows = np.arange(len(faces))
         interior_flux = face_matrix(
             np.concatenate([rows, rows]), np.concatenate([faces.cell, faces.neighbor]),
@@ -156,6 +189,8 @@ class TransportOperator:
             velocity=velocity,
             cut_velocity=cut_velocity,
             conductance=conductance,
+            forward=forward,
+            backward=backward,
             divergence=(scale @ net).tocsr(),
             matrix=(scale @ matrix).tocsr(),
             source=source / raster.cell_volume,
@@ -195,25 +230,31 @@ class TransportOperator:
 class CrowdedTransport:
     r"""Transport with mean-field exclusion: J = −D∇ρ + ρ(1 − ρ/ρ_max) v.
 
-    On the faces of a :class:`TransportOperator` (its upwind form), the
-    advective flux from the low cell i to the high cell j is that of an
-    exclusion process,
+    On the faces of a :class:`TransportOperator`, with its advective
+    coefficients a± (module docstring), the advective flux from the low cell i
+    to the high cell j is that of an exclusion process,
 
     .. math::
-        F^{adv} = A\left[u^+\rho_i\left(1 - \frac{\rho_j}{\rho_{max}}\right)
-                  - u^-\rho_j\left(1 - \frac{\rho_i}{\rho_{max}}\right)\right],
+        F^{adv} = a^+\rho_i\left(1 - \frac{\rho_j}{\rho_{max}}\right)
+                  - a^-\rho_j\left(1 - \frac{\rho_i}{\rho_{max}}\right):
 
-    a vesicle moves only into free room, so 0 ≤ ρ ≤ ρ_max is kept. Diffusion
-    stays linear. The cut inflow obeys the same exclusion,
-    A u⁺ ρ_s (1 − ρ/ρ_max); outflow and secretion are those of the operator.
+    a vesicle moves only into free room. Upwind (a± = A u±) is the one-sided
+    exclusion process; the hybrid scheme's central flux is the mean of the two
+    one-sided ones, A u [ρ_i(1 − ρ_j/ρ_max) + ρ_j(1 − ρ_i/ρ_max)]/2, which
+    differs from the continuum's A u ρ̄(1 − ρ̄/ρ_max) at the face by O(h²).
+    Since D A/h + a± ≥ 0 for every scheme, ∂F/∂ρ_i ≥ 0 ≥ ∂F/∂ρ_j on
+    0 ≤ ρ ≤ ρ_max, and F vanishes at ρ = 0 and at ρ = ρ_max on both sides: the
+    scheme is monotone and keeps 0 ≤ ρ ≤ ρ_max. Diffusion stays linear. The cut
+    inflow obeys the same exclusion, A u⁺ ρ_s (1 − ρ/ρ_max); outflow and secretion
+    are those of the operator.
     As ρ_max → ∞ this is the operator itself.
 
     Attributes:
-        operator: The linear (upwind) operator whose faces this uses.
+        operator: The linear operator whose faces and scheme this uses.
         capacity: ρ_max in vesicles/µm³.
         boundary: The linear boundary part of the operator (cut outflow,
             first-order secretion), 1/s.
-        forward, backward: A u⁺ and A u⁻ of each interior face (µm³/s).
+        forward, backward: a⁺ and a⁻ of each interior face (µm³/s).
     """
 
     operator: TransportOperator
@@ -226,13 +267,12 @@ class CrowdedTransport:
     def build(cls, operator: TransportOperator, capacity: float) -> CrowdedTransport:
         """The crowded transport on the faces of `operator` with ρ_max = `capacity`."""
         interior = operator.divergence @ operator.interior_flux
-        area = operator.raster.interior.area
         return cls(
             operator,
             float(capacity),
             (operator.matrix - interior).tocsr(),
-            area * np.maximum(operator.velocity, 0),
-            area * np.maximum(-operator.velocity, 0),
+            operator.forward,
+            operator.backward,
         )
 
     def _faces(self):

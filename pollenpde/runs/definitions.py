@@ -38,7 +38,12 @@ from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters, fringe_front
 from ..physics.geometry import TubeGeometry, grid_shape
 from ..physics.tip import TipParameters, tip_transport
-from ..physics.vesicles import VesicleParameters, build_vesicle_model, tube_geometry
+from ..physics.vesicles import (
+    CALIBRATIONS,
+    VesicleParameters,
+    build_vesicle_model,
+    tube_geometry,
+)
 from ..physics.wall import WallParameters
 from .config import SECTIONS, ReproduceParameters
 from .measured import MeasuredContour, MeasuredOrientation, measured_orientation
@@ -87,9 +92,14 @@ class RunDefinition:
         return cls(**values)
 
     def fingerprint(self) -> str:
-        """A stable hash of :meth:`to_dict` and the package version (16 hex digits)."""
-
-        text = json.dumps([VERSION, self.to_dict()], sort_keys=True, ensure_ascii=True)
+        """A stable hash of :meth:`to_dict`, the package version and the calibration
+        table (16 hex digits): a value left "none" is the geometry's calibrated one
+        (:data:`~pollenpde.physics.vesicles.CALIBRATIONS`), so a changed table must not
+        match a run stored under the old one."""
+        calibrations = {name: dataclasses.asdict(value) for name, value in CALIBRATIONS.items()}
+        text = json.dumps(
+            [VERSION, self.to_dict(), calibrations], sort_keys=True, ensure_ascii=True
+        )
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def differences(self, other: RunDefinition) -> list[str]:

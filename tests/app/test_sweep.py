@@ -22,7 +22,7 @@ spacing = 0.8
 inflow_density = 20.0
 
 [product.vesicles]
-diffusivity = [0.1, 0.3, 0.4, 0.5]
+diffusivity = [0.3, 0.5, 0.7, 1.0]
 """
 
 
@@ -31,14 +31,14 @@ def test_sweep_on_a_local_cluster(tmp_path):
     spec, out = tmp_path / "sweep.toml", tmp_path / "out"
     spec.write_text(SPEC)
     command = ["sweep", str(spec), "--workers", "2", "--out", str(out)]
-    assert cli.main(command) == 1  # one point fails: D = 0.1 cannot supply the secretion
+    assert cli.main(command) == 1  # one point fails: D = 0.3 cannot supply the secretion
     with (out / "results.csv").open() as stream:
         rows = list(csv.DictReader(stream))
     assert [row["status"] for row in rows] == ["failed", "done", "done", "done"]
     assert "prescribed secretion takes more vesicles" in rows[0]["error"]
     assert (out / "point-000" / "error.txt").is_file()
     diffusivities = [float(row["vesicles.diffusivity"]) for row in rows]
-    assert diffusivities == [0.1, 0.3, 0.4, 0.5]
+    assert diffusivities == [0.3, 0.5, 0.7, 1.0]
     for row in rows[1:]:
         summary = json.loads((out / f"point-{int(row['point']):03d}" / "summary.json").read_text())
         assert float(row["delivered"]) == pytest.approx(summary["delivered"])
@@ -208,7 +208,7 @@ def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
     spec.write_text(
         'job = "vesicles"\n[base.vesicles]\nspacing = 0.5\ninflow_density = 20.0\n'
         't_end = 3000.0\ntime_stepping = "explicit"\n[product.vesicles]\n'
-        "diffusivity = [0.3, 0.33, 0.36, 0.39, 0.42, 0.45, 0.48, 0.51, 0.54, 0.57]\n"
+        "diffusivity = [0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]\n"
     )
     command = [sys.executable, "-m", "pollenpde", "sweep", str(spec), "--workers", "2"]
     # the child starts with SIGINT at its default, so that Python installs its handler

@@ -8,21 +8,32 @@ import pytest
 from scipy.sparse import linalg as sparse_linalg
 
 from pollenpde import VesicleParameters, balance, build_vesicle_model, simulate_vesicles
-from pollenpde.numerics.finite_volume import CrowdedTransport, solve_crowded
+from pollenpde.numerics.finite_volume import (
+    ADVECTION_SCHEMES,
+    CrowdedTransport,
+    advective_coefficients,
+    solve_crowded,
+)
 from pollenpde.physics.constants import APEX_AREA, VESICLES_PER_MIN
 from pollenpde.physics.vesicles import model as vesicle_model
 from pollenpde.physics.vesicles.model import PackingWarning
 
-CASES = [("cartesian", 0.25), ("cartesian", 1.0), ("axisymmetric", 0.25), ("axisymmetric", 1.0)]
+CASES = [
+    ("cartesian", None, "hybrid"), ("cartesian", 1.0, "upwind"), ("cartesian", None, "exponential"),
+    ("axisymmetric", None, "hybrid"), ("axisymmetric", 1.0, "upwind"),
+    ("axisymmetric", None, "exponential"),
+]  # fmt: skip
 
 
-@pytest.fixture(scope="module", params=CASES, ids=lambda case: f"{case[0]}-D{case[1]}")
+@pytest.fixture(scope="module", params=CASES, ids=lambda case: "-".join(map(str, case)))
 def crowded(request):
-    """A coarse crowded model and its steady state, in both geometries and at D = 1 µm²/s."""
-    geometry, diffusivity = request.param
-    model = build_vesicle_model(
-        VesicleParameters(geometry=geometry, spacing=0.4, diffusivity=diffusivity)
+    """A coarse crowded model and its steady state: both geometries, every advection
+    scheme, at the geometry's D and at D = 1 µm²/s."""
+    geometry, diffusivity, advection = request.param
+    params = VesicleParameters(
+        geometry=geometry, spacing=0.4, diffusivity=diffusivity, advection=advection
     )
+    model = build_vesicle_model(params)
     return model, model.steady_state()
 
 
@@ -65,8 +76,10 @@ def test_compiled_rate_matches_numpy(rng):
     np.testing.assert_allclose(compiled, model.evolution_rate(state).data, rtol=1e-11, atol=1e-9)
 
 
-def test_jacobian_matches_finite_differences(rng):
-    model = build_vesicle_model(VesicleParameters(geometry="axisymmetric", spacing=0.5))
+@pytest.mark.parametrize("advection", ADVECTION_SCHEMES)
+def test_jacobian_matches_finite_differences(rng, advection):
+    params = VesicleParameters(geometry="axisymmetric", spacing=0.5, advection=advection)
+    model = build_vesicle_model(params)
     crowding = model.crowding
     values = rng.uniform(0.1, 0.9, len(model.raster.cell_volume)) * crowding.capacity
     jacobian = crowding.jacobian(values)
@@ -135,12 +148,23 @@ def test_supply_below_the_secretion_is_a_clear_error():
         model.steady_state()
 
 
-def test_crowding_needs_upwind_faces():
-    with pytest.raises(ValueError, match="needs advection = 'upwind'"):
-        build_vesicle_model(VesicleParameters(spacing=0.4, advection="exponential"))
-    build_vesicle_model(
-        VesicleParameters(spacing=0.4, advection="exponential", max_volume_fraction=None)
-    )
+def test_every_scheme_is_consistent_and_monotone(rng):
+    """a⁺ − a⁻ = A u (consistency) and D A/h + a± ≥ 0 (monotone) for every scheme; the
+    hybrid one is central (a⁺ + a⁻ = 0) where ∣Pe∣ ≤ 2 and just monotone above."""
+    flow = rng.normal(0, 3, 2000)  # A u in µm³/s
+    conductance = rng.uniform(0.05, 2.0, 2000)  # D A / h
+    peclet = flow / conductance
+    for advection in ADVECTION_SCHEMES:
+        forward, backward = advective_coefficients(advection, flow, conductance, peclet)
+        np.testing.assert_allclose(forward - backward, flow, rtol=1e-9, atol=1e-12)
+        assert (conductance + forward >= -1e-12).all() and (conductance + backward >= -1e-12).all()
+    forward, backward = advective_coefficients("hybrid", flow, conductance, peclet)
+    central = np.abs(peclet) <= 2
+    np.testing.assert_allclose((forward + backward)[central], 0, atol=1e-12)
+    smaller = np.minimum(forward, backward)[~central]
+    np.testing.assert_allclose(conductance[~central] + smaller, 0, atol=1e-12)
+    with pytest.raises(ValueError, match="advection must be one of"):
+        advective_coefficients("central", flow, conductance, peclet)
 
 
 @pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])

@@ -129,21 +129,21 @@ def test_dome_of_angles_is_the_solved_dome():
 
 
 @pytest.mark.slow
-def test_the_shape_converges_under_refinement_where_the_transport_does():
-    """0.4 → 0.2 → 0.1 µm at D = 1 µm²/s (where upwind's numerical diffusion v h/2 stays
-    below D): κ₀a and L/a change by < 0.1 % between the two finest grids (measured 0.06 %
-    and 0.05 %); v_g converges at first order only (3.5 %, docs/model.md, part 5)."""
+def test_the_fixed_point_converges_under_refinement():
+    """0.4 → 0.2 → 0.1 µm at the defaults: v_g and κ₀a change by < 1 % between the two
+    finest grids (measured 0.58 % and 0.02 %; 0.1 → 0.05 µm: 0.04 % and 0.003 %). With
+    upwind fluxes v_g changes by 1.9 % (first order, docs/model.md, part 5)."""
     wall, tip = WallParameters(), TipParameters()
     found = []
     for spacing in (0.4, 0.2, 0.1):
-        solution = solve_tip(wall, VesicleParameters(spacing=spacing, diffusivity=1.0), tip)
+        solution = solve_tip(wall, VesicleParameters(spacing=spacing), tip)
         with warnings.catch_warnings():  # (ν leaves [0, ½] here too: tested above)
             warnings.simplefilter("ignore", WallLawWarning)
             values, _ = tip_summary(solution, wall)
         found.append([values[key] for key in
                       ("apex_curvature_times_radius", "dome_length_over_radius",
                        "growth_rate_per_min")])  # fmt: skip
-    (k4, l4, v4), (k2, l2, v2), (k1, l1, v1) = found
-    assert abs(k1 / k2 - 1) < 1e-3 and abs(l1 / l2 - 1) < 1e-3
-    assert abs(k2 / k4 - 1) < 2e-3 and abs(l2 / l4 - 1) < 2e-3
-    assert v4 > v2 > v1 and abs(v1 / v2 - 1) < 0.05  # first order, from above
+    (_, _, v4), (k2, l2, v2), (k1, l1, v1) = found
+    assert abs(k1 / k2 - 1) < 1e-2 and abs(v1 / v2 - 1) < 1e-2
+    assert abs(l1 / l2 - 1) < 1e-2
+    assert abs(v1 / v2 - 1) < abs(v2 / v4 - 1)  # converging

@@ -1,7 +1,5 @@
 """Tests of the tube geometry and the vesicle transport (docs/model.md, part 4)."""
 
-import math
-
 import numpy as np
 import pde
 import pytest
@@ -129,16 +127,41 @@ def test_flux_of_a_uniform_density_is_advective():
 
 @pytest.mark.slow
 def test_grid_refinement_converges():
-    """Content and clear-zone content converge with about first order (upwind)."""
-    contents = []
-    for spacing in (0.4, 0.2, 0.1):
-        model = build_vesicle_model(VesicleParameters(spacing=spacing))
-        contents.append(balance(model, model.steady_state())["content"])
-    steps = np.abs(np.diff(contents))
-    assert steps[1] < steps[0]
-    order = math.log2(steps[0] / steps[1])
-    assert 0.5 < order < 3
-    assert steps[1] / contents[-1] < 5e-3
+    """The content converges under refinement, and the hybrid fluxes' grid error is
+    well below upwind's (measured from 0.2 to 0.1 µm: 1.2e-3 against 3.1e-3; the
+    staircase wall keeps both from a clean order)."""
+    change = {}
+    for advection in ("upwind", "hybrid"):
+        contents = []
+        for spacing in (0.4, 0.2, 0.1):
+            model = build_vesicle_model(VesicleParameters(spacing=spacing, advection=advection))
+            contents.append(balance(model, model.steady_state())["content"])
+        steps = np.abs(np.diff(contents)) / contents[-1]
+        assert steps[1] < 5e-3
+        change[advection] = steps[1]
+    assert change["hybrid"] < change["upwind"] / 2
+
+
+@pytest.mark.slow
+def test_the_default_tube_is_open_and_converged_under_refinement():
+    """The 3-D tube at its defaults delivers about 10 × its secretion, stays below packing
+    and changes by < 5 % from 0.2 to 0.1 µm (measured 10.00 and 9.69, φ_max 0.52 and 0.52).
+    With upwind fluxes and D = 0.25 µm²/s (the calibration before) the tube delivered
+    10 × at 0.2 µm only by upwind's numerical diffusion and jammed at 0.1 µm (1.27 ×)."""
+    found = []
+    for spacing in (0.2, 0.1):
+        model = build_vesicle_model(VesicleParameters(geometry="axisymmetric", spacing=spacing))
+        steady = model.steady_state()
+        budget = balance(model, steady)
+        found.append(budget["delivered"] / budget["secretion"])
+        assert steady.data.max() * model.params.vesicle_volume < 0.6
+    assert found[0] == pytest.approx(10, rel=1e-3)
+    assert abs(found[1] / found[0] - 1) < 0.05
+    old = VesicleParameters(geometry="axisymmetric", spacing=0.1, advection="upwind",
+                            diffusivity=0.25, inflow_density=36.15)  # fmt: skip
+    model = build_vesicle_model(old)
+    budget = balance(model, model.steady_state())
+    assert budget["delivered"] / budget["secretion"] < 2
 
 
 def test_arrest_is_compared_with_normal_growth(coarse):

@@ -46,8 +46,9 @@ def test_every_parameter_has_metadata():
         for item in described:
             assert item.spec.doc and item.spec.source and item.spec.unit
     assert (
-        "# Vesicle diffusivity D (Stokes–Einstein in water: about 3 for r = 85 nm) [µm²/s] "
-        "(a finite number in (0, 10])" in text
+        "# Vesicle diffusivity D (none: the geometry's value, 0.25 in 2-D, 0.5 in 3-D; "
+        "Stokes–Einstein in water: about 3 for r = 85 nm) [µm²/s] (a finite number in (0, 10])"
+        in text
     )
     assert (
         "ρ = v_p / v_MF, tube speed over polymerisation speed [–] (a finite number in (0, 1])"

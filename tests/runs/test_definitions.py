@@ -21,6 +21,7 @@ from pollenpde.app.jobs import JOBS, chain_parts
 from pollenpde.physics.actin import fit_orientation_line
 from pollenpde.physics.fringe import cone_branch
 from pollenpde.physics.tip import tip_transport
+from pollenpde.physics.vesicles import parameters as vesicle_parameters
 from pollenpde.runs.config import ReproduceParameters, config_from_tables, dump_config
 from pollenpde.runs.definitions import DEFINITIONS, definition_from_dict
 
@@ -79,6 +80,15 @@ def test_fingerprint_is_stable_across_processes():
     printed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                              check=True).stdout.strip()  # fmt: skip
     assert printed == ReproduceRun().fingerprint()
+
+
+def test_fingerprint_follows_the_calibration_table(monkeypatch):
+    """A value left "none" resolves to CALIBRATIONS: a changed table is another run."""
+    before = VesicleRun().fingerprint()
+    table = vesicle_parameters.CALIBRATIONS
+    changed = dataclasses.replace(table["cartesian"], inflow_density=50.0)
+    monkeypatch.setitem(table, "cartesian", changed)
+    assert VesicleRun().fingerprint() != before
 
 
 def test_definitions_refuse_bad_grids_before_computing():

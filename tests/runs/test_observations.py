@@ -37,6 +37,7 @@ def test_documented_calibrations_are_reproduced(geometry):
     params = VesicleParameters(geometry=geometry, spacing=recorded.spacing)
     assert params.calibrated().inflow_density == recorded.inflow_density
     assert params.calibrated().backward_speed == recorded.backward_speed
+    assert params.calibrated().diffusivity == recorded.diffusivity
     calibration = calibrate_vesicles(VesicleRun(vesicles=params))
     assert calibration.parameters["inflow_density"] == pytest.approx(
         recorded.inflow_density, rel=1e-3
@@ -48,12 +49,17 @@ def test_each_geometry_runs_at_its_calibrated_values_unless_set():
     tube = VesicleParameters(geometry="axisymmetric")
     assert tube.inflow_density is None  # the definition records "calibrated"
     model = VesicleRun(vesicles=dataclasses.replace(tube, spacing=0.5)).make_model()
-    assert model.params.inflow_density == CALIBRATIONS["axisymmetric"].inflow_density == 36.15
+    assert model.params.inflow_density == CALIBRATIONS["axisymmetric"].inflow_density == 27.59
     assert model.params.backward_speed == CALIBRATIONS["axisymmetric"].backward_speed == 3.0
+    assert model.params.diffusivity == CALIBRATIONS["axisymmetric"].diffusivity == 0.5
     section = VesicleParameters(spacing=0.5).calibrated()
-    assert (section.inflow_density, section.backward_speed) == (59.94, 0.8)
-    chosen = VesicleParameters(geometry="axisymmetric", inflow_density=20.0).calibrated()
-    assert (chosen.inflow_density, chosen.backward_speed) == (20.0, 3.0)
+    assert (section.inflow_density, section.backward_speed, section.diffusivity) == (
+        59.50, 0.8, 0.25,
+    )  # fmt: skip
+    chosen = VesicleParameters(
+        geometry="axisymmetric", inflow_density=20.0, diffusivity=0.25
+    ).calibrated()
+    assert (chosen.inflow_density, chosen.backward_speed, chosen.diffusivity) == (20.0, 3.0, 0.25)
 
 
 def test_scorecard_rows_are_computed():

@@ -30,7 +30,7 @@ from .parameters import CALIBRATIONS
 #: The fusion zones (module docstring).
 FUSION_ZONES = ("dome", "apex", "annulus")
 
-#: k₀ = R̄ / (V_ves ρ_s) in µm/s with the 3-D tube's calibrated ρ_s (4.38e-3 µm/s).
+#: k₀ = R̄ / (V_ves ρ_s) in µm/s with the 3-D tube's calibrated ρ_s (5.73e-3 µm/s).
 DEFAULT_FUSION_RATE = (
     MEAN_FUSION_RATE / 60 / (VESICLE_VOLUME * CALIBRATIONS["axisymmetric"].inflow_density)
 )

@@ -428,7 +428,7 @@ def _transport_rate(
     """dρ/dt on grid indices: a linear CSR part, exclusion face fluxes, blocked inflow.
 
     The CSR matrix works on domain indices; `cells` maps them to the grid.
-    Face k carries F = c (ρ_i − ρ_j) + A u⁺ ρ_i (1 − ρ_j/ρ_max) − A u⁻ ρ_j (1 − ρ_i/ρ_max)
+    Face k carries F = c (ρ_i − ρ_j) + a⁺ ρ_i (1 − ρ_j/ρ_max) − a⁻ ρ_j (1 − ρ_i/ρ_max)
     from cell i = low[k] to j = high[k]; the cut inflow is reduced by ρ/ρ_max.
     """
     count = len(indptr) - 1

@@ -30,34 +30,39 @@ SECRETION_PROFILES = ("wall", "shoulder")
 
 @dataclass(frozen=True)
 class GeometryCalibration:
-    """The supply and the backward speed of one geometry, and how they were found.
+    """The supply, backward speed and diffusivity of one geometry, and how they were found.
 
     Attributes:
         inflow_density: ρ_s in vesicles/µm³.
         backward_speed: v_b in µm/s.
+        diffusivity: D in µm²/s.
         spacing: The grid spacing (µm) of the calibration.
         how: What was chosen and what was calibrated, to which target.
     """
 
     inflow_density: float
     backward_speed: float
+    diffusivity: float
     spacing: float
     how: str
 
 
-#: The calibrated ρ_s and v_b of each geometry: ρ_s from
+#: The calibrated ρ_s, v_b and D of each geometry: ρ_s from
 #: :func:`pollenpde.runs.observations.calibrate_vesicles` (delivered = 10 × secretion)
 #: with the other parameters at their defaults (docs/model.md, part 4; a slow test
 #: recalibrates both).
 CALIBRATIONS = {
     "cartesian": GeometryCalibration(
-        59.94, 0.8, 0.2,
-        "v_b = v_f (a choice); ρ_s calibrated to delivered = 10 × secretion (φ_s = 0.156)",
+        59.50, 0.8, 0.25, 0.2,
+        "v_b = v_f and D = 0.25 µm²/s (choices); ρ_s calibrated to delivered = 10 × "
+        "secretion (φ_s = 0.155)",
     ),
     "axisymmetric": GeometryCalibration(
-        36.15, 3.0, 0.2,
+        27.59, 3.0, 0.5, 0.2,
         "v_b = 3 µm/s, the backward speed of volumetric STICS (at 0.8 µm/s the tube jams "
-        "at every supply); ρ_s calibrated to delivered = 10 × secretion",
+        "at every supply); D = 0.5 µm²/s, the top of the SI's range (at 0.25 the resolved "
+        "tube reaches 10 × only 3 % below packing and jams 20 % above that supply); ρ_s "
+        "calibrated to delivered = 10 × secretion",
     ),
 }  # fmt: skip
 
@@ -70,11 +75,12 @@ class VesicleParameters:
     (docs/model.md, part 4).
     """
 
-    diffusivity: float = parameter(
-        0.25,
-        "Vesicle diffusivity D (Stokes–Einstein in water: about 3 for r = 85 nm)",
+    diffusivity: float | None = parameter(
+        None,
+        "Vesicle diffusivity D (none: the geometry's value, 0.25 in 2-D, 0.5 in 3-D; "
+        "Stokes–Einstein in water: about 3 for r = 85 nm)",
         unit="µm²/s",
-        source="[R] choice (range 0.1–0.5)",
+        source="[R] per geometry, CALIBRATIONS (range 0.1–0.5)",
         low=0.0,
         low_open=True,
         high=10.0,
@@ -98,7 +104,7 @@ class VesicleParameters:
     inflow_density: float | None = parameter(
         None,
         "Density ρ_s of vesicles arriving at the shank cut (none: the geometry's "
-        "calibrated value, 59.94 in 2-D, 36.15 in 3-D)",
+        "calibrated value, 59.50 in 2-D, 27.59 in 3-D)",
         unit="vesicles/µm³",
         source="calibrated per geometry: delivered = 10 × secretion (CALIBRATIONS)",
         low=0.0,
@@ -176,9 +182,11 @@ class VesicleParameters:
         choices=SECRETION_LAWS,
     )
     advection: str = parameter(
-        "upwind",
-        "Advective face fluxes",
-        source="choice (exponential: Scharfetter–Gummel)",
+        "hybrid",
+        "Advective face fluxes: central where the cell Péclet number is at most 2, "
+        "upwinded just enough to stay monotone above (pollenpde.numerics.finite_volume)",
+        source="choice: upwind's numerical diffusion ∣v∣h/2 exceeds D in the 3-D tube at "
+        "0.2 µm (docs/model.md, part 4); exponential: Scharfetter–Gummel",
         choices=ADVECTION_SCHEMES,
     )
     geometry: str = parameter(
@@ -225,11 +233,6 @@ class VesicleParameters:
             raise ValueError(
                 f"interval must not exceed t_end = {self.t_end} s, got {self.interval} s"
             )
-        if self.max_volume_fraction is not None and self.advection != "upwind":
-            raise ValueError(
-                "max_volume_fraction (crowding) needs advection = 'upwind', the exclusion "
-                f"process's face flux; got advection = {self.advection!r}"
-            )
         if self.inflow_volume_fraction >= (self.max_volume_fraction or math.inf):
             raise ValueError(
                 f"inflow_density = {self.supply} vesicles/µm³ is a volume fraction "
@@ -238,12 +241,15 @@ class VesicleParameters:
             )
 
     def calibrated(self) -> VesicleParameters:
-        """These parameters with the geometry's calibrated ρ_s and v_b (:data:`CALIBRATIONS`)
-        wherever they are None; a model is built from these."""
-        backward = self.backward_speed
-        if backward is None:
-            backward = CALIBRATIONS[self.geometry].backward_speed
-        return replace(self, inflow_density=self.supply, backward_speed=backward)
+        """These parameters with the geometry's calibrated ρ_s, v_b and D
+        (:data:`CALIBRATIONS`) wherever they are None; a model is built from these."""
+        calibration = CALIBRATIONS[self.geometry]
+        return replace(
+            self,
+            inflow_density=self.supply,
+            backward_speed=_given(self.backward_speed, calibration.backward_speed),
+            diffusivity=_given(self.diffusivity, calibration.diffusivity),
+        )
 
     @property
     def supply(self) -> float:
@@ -268,3 +274,8 @@ class VesicleParameters:
     def mean_fusion_rate(self) -> float:
         """R̄ in µm/s."""
         return self.mean_fusion_rate_per_min / 60
+
+
+def _given(value, calibrated):
+    """`value`, or the `calibrated` one if it is None."""
+    return calibrated if value is None else value
