@@ -205,13 +205,24 @@ def observation_rows(run: VesicleRun) -> dict:
 
 
 def _check_time_run(model) -> None:
-    """Refuse time settings that the stable time step cannot meet, before the solve.
+    """Refuse time settings that would not run, before the solve.
 
     Raises:
-        ConfigError: if a frame interval is shorter than one time step, or the
-            run would take more than :data:`~pollenpde.numerics.time_run.MAX_STEPS`.
+        ConfigError: if the run would store more than
+            :data:`~pollenpde.numerics.time_run.MAX_STEPS` frames (implicit runs take
+            at least one step per frame and choose their own steps), or, explicitly,
+            if a frame interval is shorter than one time step or the run would take
+            more than that many steps.
     """
     params, dt = model.params, model.time_step()
+    frames = params.t_end / params.interval
+    if params.time_stepping == "implicit":
+        if frames > MAX_STEPS:
+            raise ConfigError(
+                f"[vesicles] interval = {params.interval} s gives {frames:.3g} frames to "
+                f"t_end = {params.t_end} s, more than {MAX_STEPS:.0e}; raise interval"
+            )
+        return
     if params.interval < dt:
         raise ConfigError(
             f"[vesicles] interval = {params.interval} s is shorter than one time step, "

@@ -1,5 +1,5 @@
-"""Time runs with py-pde: explicit Euler on the numba backend (or backward Euler),
-checked and interruptible.
+"""Time runs with py-pde: explicit Euler with a cached compiled kernel (or backward
+Euler), checked and interruptible.
 
 :func:`solve_euler` runs any py-pde PDE with its trackers and an
 :class:`InterruptTracker` last: Ctrl-C (SIGINT) ends the run at its next frame,
@@ -18,6 +18,7 @@ from pde.trackers.base import TrackerBase
 from pde.trackers.interrupts import ConstantInterrupts
 
 from .backward_euler import BackwardEulerSolver
+from .compiled_euler import CompiledEulerSolver
 
 #: Most time steps a run may take (1e8 steps of a small grid take about an hour).
 MAX_STEPS = 10**8
@@ -88,16 +89,19 @@ class InterruptTracker(TrackerBase):
 def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, implicit=False):
     """eq.solve with the interrupt tracker last and SIGINT handled; (final, diagnostics).
 
-    Explicit Euler with the fixed step `dt` on the numba backend, or, if `implicit`,
-    backward Euler with adaptive steps starting at `dt`
+    Explicit Euler with the fixed step `dt` and the PDE's cached kernel
+    (:class:`~pollenpde.numerics.compiled_euler.CompiledEulerSolver`), or, if
+    `implicit`, backward Euler with adaptive steps
     (:class:`~pollenpde.numerics.backward_euler.BackwardEulerSolver`, numpy).
+    Diagnostics: ``compilation`` (s: building the stepper, the kernel loaded from
+    numba's cache or compiled), ``stepping`` (s), ``steps`` and ``t_final``.
     """
     stop = InterruptTracker(frame_interrupts(interval, start))
     trackers = [*trackers, stop] + (["progress"] if progress else [])
     if implicit:
         method: dict = dict(solver=BackwardEulerSolver, backend="numpy", interval=interval)
     else:
-        method = dict(solver="euler", adaptive=False, backend="numba")
+        method = dict(solver=CompiledEulerSolver, backend="numpy")
     with handle_sigint(stop):
         final = eq.solve(state, t_range=t_range, dt=dt, tracker=trackers, **method)
     if stop.stopped_at is not None:

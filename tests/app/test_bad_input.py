@@ -16,16 +16,19 @@ from pollenpde.physics.vesicles import JAMMED
 from pollenpde.runs import storage
 
 VESICLES = "[vesicles]\nspacing = 0.8\ntime_run = false\n"
+EXPLICIT = "[vesicles]\nspacing = 0.8\ntime_stepping = 'explicit'\n"
 
 
 @pytest.mark.parametrize(
     "job, text, message",
     [
         ("actin", "[actin]\ndt = 1e-300\n", r"[actin] dt = 1e-300 needs 6e+302 steps"),
-        ("vesicles", "[vesicles]\nspacing = 0.8\ntime_step_fraction = 1e-300\n",
+        ("vesicles", EXPLICIT + "time_step_fraction = 1e-300\n",
          "[vesicles] time_step_fraction = 1e-300 gives a time step of"),
-        ("vesicles", "[vesicles]\nspacing = 0.8\nt_end = 1e-6\ninterval = 1e-6\n",
+        ("vesicles", EXPLICIT + "t_end = 1e-6\ninterval = 1e-6\n",
          "[vesicles] interval = 1e-06 s is shorter than one time step"),
+        ("vesicles", "[vesicles]\nspacing = 0.8\ninterval = 1e-6\n",
+         "[vesicles] interval = 1e-06 s gives 3e+10 frames to t_end = 30000.0 s, more than"),
         ("vesicles", VESICLES + "diffusivity = 1e9\n",
          "[vesicles] diffusivity must be a finite number in (0, 10]"),
         ("vesicles", VESICLES + "core_radius = 100.0\n",

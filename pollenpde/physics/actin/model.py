@@ -277,6 +277,20 @@ def _actin_rate(state, factors, ranges, weight, rates, inv_dx2, inv_dtheta2, per
         _cell(rows, num - 1, num - 2, 0, rates, inv_dx2, inv_dtheta2, out[0, i], out[1, i])
 
 
+@numba.njit(cache=True, fastmath=True)
+def _actin_euler(
+    state, steps, dt, factors, ranges, weight, rates, inv_dx2, inv_dtheta2, periodic_x
+):
+    """`steps` explicit-Euler steps N, F ← N, F + dt ∂ₜ(N, F) of SI eq. 18 on `state` (in
+    place); the other arguments are those of :func:`_actin_rate`."""
+    rate = np.empty_like(state)
+    flat_state, flat_rate = state.reshape(-1), rate.reshape(-1)
+    for _ in range(steps):
+        _actin_rate(state, factors, ranges, weight, rates, inv_dx2, inv_dtheta2, periodic_x, rate)
+        for index in range(flat_state.size):
+            flat_state[index] += dt * flat_rate[index]
+
+
 @numba.njit(cache=True, fastmath=True, inline="always")
 def _cell(rows, j, j_low, j_high, rates, inv_dx2, inv_dtheta2, out_network, out_free):
     """Eq. 18 at one cell j of a row; `rows` = (N, F, F below, F above, K∗N, K∗F)."""
@@ -404,26 +418,30 @@ class ActinNetworkPDE(PDEBase):
         products call BLAS; run it with one BLAS thread, as
         :func:`~pollenpde.physics.simulation.simulate_actin` does.
         """
-        self._check_state(state)
-        kernel = self.kernel(state.grid)
-        factors, ranges, weight = (
-            kernel.spatial_factors,
-            kernel.offset_ranges,
-            kernel.angular_weight,
-        )
-        rates = np.array(self.rates)
-        dx, dtheta = state.grid.discretization
-        inv_dx2, inv_dtheta2 = 1 / dx**2, 1 / dtheta**2
-        periodic_x = self.boundary_x == "periodic"
+        arguments = self._kernel_arguments(state)
 
         def evolution_rate(state_data, t=0):
             out = np.empty_like(state_data)
-            _actin_rate(
-                state_data, factors, ranges, weight, rates, inv_dx2, inv_dtheta2, periodic_x, out
-            )
+            _actin_rate(state_data, *arguments, out)
             return out
 
         return evolution_rate
+
+    def euler_kernel(self, state: FieldCollection):
+        """The cached explicit-Euler kernel of SI eq. 18 and its arguments, for
+        :class:`~pollenpde.numerics.compiled_euler.CompiledEulerSolver`: compiled once per
+        machine, whatever the grid and the parameters."""
+        return _actin_euler, self._kernel_arguments(state)
+
+    def _kernel_arguments(self, state: FieldCollection) -> tuple:
+        """(factors, ranges, weight, rates, 1/Δx², 1/ΔΘ², periodic x) of the kernels."""
+        self._check_state(state)
+        kernel = self.kernel(state.grid)
+        factors = kernel.spatial_factors
+        dx, dtheta = state.grid.discretization
+        periodic_x = self.boundary_x == "periodic"
+        return (factors, kernel.offset_ranges, kernel.angular_weight, np.array(self.rates),
+                1 / dx**2, 1 / dtheta**2, periodic_x)  # fmt: skip
 
 
 def initial_actin_state(

@@ -256,9 +256,27 @@ class VesicleTransportPDE(PDEBase):
         boundary part) is a CSR product; the exclusion fluxes are a loop over
         the interior faces.
         """
+        arguments = self._kernel_arguments()
+        shape = self.grid.shape
+
+        def evolution_rate(state_data, t=0):
+            out = np.zeros(shape)
+            _transport_rate(*arguments, state_data.ravel(), out.ravel())
+            return out
+
+        return evolution_rate
+
+    def euler_kernel(self, state: ScalarField):
+        """The cached explicit-Euler kernel of the transport and its arguments, for
+        :class:`~pollenpde.numerics.compiled_euler.CompiledEulerSolver`."""
+        if state.grid != self.grid:
+            raise ValueError("the state must live on the model's grid")
+        return _transport_euler, self._kernel_arguments()
+
+    def _kernel_arguments(self) -> tuple:
+        """The arguments of :func:`_transport_rate` before the state and the output."""
         op = self.operator
         cells = np.flatnonzero(self.domain_mask.ravel())  # grid index of each domain cell
-        shape = self.grid.shape
         linear = op.matrix if self.crowding is None else self.crowding.boundary
         indptr, columns, values = linear.indptr, linear.indices, linear.data
         faces, cut = self.raster.interior, self.raster.cut
@@ -272,15 +290,8 @@ class VesicleTransportPDE(PDEBase):
             forward, backward = self.crowding.forward, self.crowding.backward
             cut_cells, cut_inflow = cut.cell, op.cut_inflow
             inv_capacity = 1 / self.crowding.capacity
-
-        def evolution_rate(state_data, t=0):
-            out = np.zeros(shape)
-            _transport_rate(indptr, columns, values, source, low, high, conductance, forward,
-                            backward, cut_cells, cut_inflow, inv_capacity, inv_volume, cells,
-                            state_data.ravel(), out.ravel())  # fmt: skip
-            return out
-
-        return evolution_rate
+        return (indptr, columns, values, source, low, high, conductance, forward, backward,
+                cut_cells, cut_inflow, inv_capacity, inv_volume, cells)  # fmt: skip
 
     def stable_time_step(self) -> float:
         """The explicit-Euler stability limit in s: 1 / (2D Σ 1/h² + Σ ∣v∣max / h)."""
@@ -455,6 +466,23 @@ def _transport_rate(
         rate[cell] -= cut_inflow[k] * rho[cell] * inv_capacity * inv_volume[cell]
     for row in range(count):
         out[cells[row]] = rate[row]
+
+
+@numba.njit(cache=True)
+def _transport_euler(
+    state, steps, dt, indptr, columns, values, source, low, high, conductance, forward,
+    backward, cut_cells, cut_inflow, inv_capacity, inv_volume, cells,
+):  # fmt: skip
+    """`steps` explicit-Euler steps ρ ← ρ + dt dρ/dt on the grid-shaped `state` (in place);
+    the other arguments are those of :func:`_transport_rate`."""
+    flat = state.reshape(-1)
+    rate = np.zeros(flat.size)  # (zero outside the domain)
+    for _ in range(steps):
+        _transport_rate(indptr, columns, values, source, low, high, conductance, forward,
+                        backward, cut_cells, cut_inflow, inv_capacity, inv_volume, cells,
+                        flat, rate)  # fmt: skip
+        for index in cells:
+            flat[index] += dt * rate[index]
 
 
 def tube_geometry(

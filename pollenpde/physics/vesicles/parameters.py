@@ -222,8 +222,8 @@ class VesicleParameters:
         choices=TIME_STEPPING,
     )
     time_step_fraction: float = parameter(
-        0.9, "Time step (implicit: the first) as a fraction of the explicit-Euler stability "
-        "limit", source="choice",
+        0.9, "Time step of the explicit time run as a fraction of the explicit-Euler "
+        "stability limit (the implicit run chooses its own steps)", source="choice",
         low=0.0, low_open=True, high=1.0,
     )  # fmt: skip
 
