@@ -1,78 +1,151 @@
-"""Time to result: what a user waits for, command by command (issue 21's table).
+"""Time to result: what a user waits for, against issue 21's goals.
 
-Run as ``python benchmarks/time_to_result.py [--quick]``. Each command runs in a
-fresh process into a temporary folder, after one warm-up run of the same command
-(so numba's disk cache is warm and the times are those of a second run). It
-prints, for each command, its wall time, the baseline it is held against where
-there is one (measured in the same run), and the ratio:
+Run as ``python benchmarks/time_to_result.py [--quick] [--sweep] [--tests]``. Each
+command runs in a fresh process into a temporary folder, after one warm-up run of the
+same command (so numba's disk cache is warm and the times are those of a second
+run); the physics' own times are read from the run's ``summary.json``. It prints
+one row per goal of the issue, with the measured value, its baseline where there
+is one (measured in the same run) and the goal:
 
-- ``pollenpde vesicles`` (implicit time run, the default) against
-  ``--config time_stepping = "explicit"`` (the explicit path);
-- the same in the 3-D tube;
-- ``pollenpde tip``; ``pollenpde actin``; ``pollenpde reproduce`` (skipped with --quick);
+- ``pollenpde actin``: wall time over stepping time;
+- the compile time of a second actin run with other parameters (another grid);
+- the vesicle time run at 0.2 µm (2-D and 3-D, implicit), its distance from the
+  direct steady state, against the explicit run's stepping time;
+- ``pollenpde reproduce``, warm (skipped with --quick);
+- the 96-run actin claims sweep on 2 workers (only with --sweep: minutes);
+- ``python -m pytest`` (only with --tests: minutes);
+- one compiled explicit vesicle step per domain cell against a bare numpy
+  five-point stencil per grid cell, on the same 0.2 µm grid;
 - the default vesicle job while two busy processes run, against idle.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 from load import busy
 
-EXPLICIT = '[vesicles]\ntime_stepping = "explicit"\n'
-TUBE = '[vesicles]\ngeometry = "axisymmetric"\n'
+from pollenpde import VesicleParameters, build_vesicle_model
+
+ROOT = Path(__file__).parents[1]
+EXPLICIT = 'time_stepping = "explicit"\n'
+TUBE = 'geometry = "axisymmetric"\n'
 
 
-def wall_time(job: str, config: str = "") -> float:
-    """Seconds of ``pollenpde JOB`` in a fresh process (the second of two runs)."""
+def run(command: list[str], config: str = "") -> tuple[float, dict]:
+    """(seconds, summary.json or {}) of the second of two runs of a ``pollenpde``
+    command in fresh processes."""
     with tempfile.TemporaryDirectory() as where:
         folder = Path(where)
-        command = [sys.executable, "-m", "pollenpde", job, "--out", str(folder / "out")]
+        full = [sys.executable, "-m", "pollenpde", *command, "--out", str(folder / "out")]
         if config:
             (folder / "config.toml").write_text(config)
-            command += ["--config", str(folder / "config.toml")]
+            full += ["--config", str(folder / "config.toml")]
         elapsed = 0.0
         for _ in range(2):
             start = time.perf_counter()
-            subprocess.run(command, check=True, capture_output=True)
+            subprocess.run(full, check=True, capture_output=True)
             elapsed = time.perf_counter() - start
-        return elapsed
+        summary = folder / "out" / "summary.json"
+        return elapsed, json.loads(summary.read_text()) if summary.is_file() else {}
+
+
+def seconds_of(command: list[str], cwd: Path = ROOT) -> float:
+    """Wall time of one run of `command` (s)."""
+    start = time.perf_counter()
+    subprocess.run(command, check=True, capture_output=True, cwd=cwd)
+    return time.perf_counter() - start
+
+
+def step_against_stencil() -> tuple[float, float]:
+    """(ns per domain cell of one compiled explicit vesicle step, ns per grid cell of a
+    bare numpy five-point stencil) on the default 0.2 µm grid."""
+    model = build_vesicle_model(VesicleParameters(time_run=False))
+    state = model.initial_state()
+    kernel, arguments = model.euler_kernel(state)
+    data, dt, steps = np.ascontiguousarray(state.data), model.time_step(), 200
+    kernel(data, 1, dt, *arguments)
+    start = time.perf_counter()
+    kernel(data, steps, dt, *arguments)
+    compiled = (time.perf_counter() - start) / steps / model.domain_mask.sum() * 1e9
+
+    def stencil(c):  # bare diffusion on the whole grid: no advection, masks or boundaries
+        out = np.empty_like(c)
+        centre = c[1:-1, 1:-1]
+        out[1:-1, 1:-1] = c[2:, 1:-1] + c[:-2, 1:-1] + c[1:-1, 2:] + c[1:-1, :-2] - 4 * centre
+        return c + dt * out
+
+    stencil(data)
+    start = time.perf_counter()
+    for _ in range(steps):
+        data = stencil(data)
+    return compiled, (time.perf_counter() - start) / steps / data.size * 1e9
+
+
+def rows(args) -> list[tuple]:
+    """(what, value, unit, baseline label, baseline, goal) of each measurement."""
+    found = []
+    wall, actin = run(["actin"])
+    stepping = actin["time_stepping"]
+    found.append(("actin: wall time / stepping time", wall / stepping, "", f"{wall:.2f} s wall",
+                  None, "≤ 3"))  # fmt: skip
+    _, other = run(["actin"], "[actin]\nnum_x = 48\nnum_theta = 72\n")
+    found.append(("actin: compile time, other parameters", other["time_compilation"], "s", "",
+                  None, "≤ 0.3 s"))  # fmt: skip
+    for name, geometry in (("2-D", ""), ("3-D", TUBE)):
+        _, implicit = run(["vesicles"], "[vesicles]\n" + geometry)
+        _, explicit = run(["vesicles"], "[vesicles]\n" + geometry + EXPLICIT)
+        found.append((f"vesicle time run, {name}, 0.2 µm", implicit["time_stepping"], "s",
+                      "explicit", explicit["time_stepping"], "≤ 2 s"))  # fmt: skip
+        found.append(("  its distance from the direct state", implicit["time_run_difference"],
+                      "", "", None, "≤ 1e-4"))  # fmt: skip
+    if not args.quick:
+        found.append(("reproduce, warm", run(["reproduce"])[0], "s", "", None, "≤ 12 s"))
+    if args.sweep:
+        with tempfile.TemporaryDirectory() as where:
+            command = [sys.executable, "-m", "pollenpde", "sweep", "examples/actin_claims.toml",
+                       "--workers", "2", "--out", str(Path(where) / "sweep")]  # fmt: skip
+            found.append(("actin claims sweep, 96 runs, 2 workers", seconds_of(command), "s",
+                          "", None, "≤ 100 s"))  # fmt: skip
+    if args.tests:
+        tests = seconds_of([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"])
+        found.append(("python -m pytest", tests, "s", "", None, "≤ 180 s"))
+    compiled, bare = step_against_stencil()
+    found.append(("compiled vesicle step (ns/cell)", compiled, "ns", "numpy stencil", bare,
+                  "ratio ≤ 1"))  # fmt: skip
+    idle = run(["vesicles"])[0]
+    load = [busy(600.0) for _ in range(2)]
+    try:
+        loaded = run(["vesicles"])[0]
+    finally:
+        for process in load:
+            process.terminate()
+    found.append(("vesicles job, 2 busy processes", loaded, "s", "idle", idle, ""))
+    return found
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="skip reproduce")
+    parser.add_argument("--sweep", action="store_true", help="time the 96-run claims sweep")
+    parser.add_argument("--tests", action="store_true", help="time python -m pytest")
     args = parser.parse_args()
-    rows = [
-        ("vesicles, 2-D (implicit)", wall_time("vesicles"), "explicit",
-         wall_time("vesicles", EXPLICIT)),
-        ("vesicles, 3-D (implicit)", wall_time("vesicles", TUBE), "explicit",
-         wall_time("vesicles", TUBE + 'time_stepping = "explicit"\n')),
-        ("tip", wall_time("tip"), "", None),
-        ("actin", wall_time("actin"), "", None),
-    ]  # fmt: skip
-    if not args.quick:
-        rows.append(("reproduce", wall_time("reproduce"), "", None))
-    idle = rows[0][1]
-    load = [busy(600.0) for _ in range(2)]
-    try:
-        loaded = wall_time("vesicles")
-    finally:
-        for process in load:
-            process.terminate()
-    rows.append(("vesicles, 2-D, 2 busy processes", loaded, "idle", idle))
-    print(f"{'command':<34} {'time (s)':>9} {'baseline':>10} {'(s)':>8} {'ratio':>6}")
-    for name, seconds, label, baseline in rows:
+    print(f"| {'what':<40} | {'value':>9} | {'baseline':>22} | {'ratio':>6} | goal |")
+    print(f"|{'-' * 42}|{'-' * 11}|{'-' * 24}|{'-' * 8}|------|")
+    for what, value, unit, label, baseline, goal in rows(args):
+        shown = f"{value:.3g} {unit}".strip()
         if baseline is None:
-            print(f"{name:<34} {seconds:9.2f}")
+            print(f"| {what:<40} | {shown:>9} | {label:>22} | {'':>6} | {goal} |")
         else:
-            print(f"{name:<34} {seconds:9.2f} {label:>10} {baseline:8.2f} "
-                  f"{seconds / baseline:6.2f}")  # fmt: skip
+            base = f"{label} {baseline:.3g} {unit}".strip()
+            print(f"| {what:<40} | {shown:>9} | {base:>22} | {value / baseline:6.2f} | {goal} |")
 
 
 if __name__ == "__main__":
