@@ -16,129 +16,71 @@ the ones users import. Lengths are in µm and times in s unless a name or
 docstring says otherwise.
 """
 
+from typing import TYPE_CHECKING
+
+from .core.lazy import lazy_exports
 from .core.version import VERSION
-from .numerics.health import UnstableRunError
-from .numerics.time_run import RunInterrupted
-from .physics.actin import (
-    ActinNetworkPDE,
-    ActinParameters,
-    actin_grid,
-    fit_orientation_line,
-    initial_actin_state,
-    mean_orientation,
-)
-from .physics.fringe import (
-    FringeFront,
-    FringeParameters,
-    fringe_front,
-    linear_orientation,
-    sigmoid_orientation,
-    surface_tension,
-)
-from .physics.simulation import simulate_actin, simulate_vesicles
-from .physics.tip import TipNotConverged, TipParameters, TipSolution, solve_tip
-from .physics.trackers import NetworkTracker, TubeTracker
-from .physics.vesicles import (
-    FusionZone,
-    VesicleParameters,
-    VesicleTransportPDE,
-    balance,
-    build_vesicle_model,
-    flux,
-    pattern_difference,
-)
-from .physics.wall import (
-    GrownShape,
-    MeasuredShape,
-    NoTipError,
-    WallParameters,
-    WallShape,
-    mean_fusion_rate,
-    shape_from_contour,
-    shape_from_deposition,
-    solve_wall_shape,
-    synthetic_contour,
-)
-from .presentation.figures import (
-    plot_deposition,
-    plot_fringe_front,
-    plot_measured_nu,
-    plot_measured_outline,
-    plot_vesicles,
-    plot_wall_shape,
-    plot_wall_stresses,
-)
-from .presentation.tip_figures import plot_tip_deposition, plot_tip_outline
-from .presentation.views import NetworkPlotTracker, TubePlotTracker
-from .runs.config import Config, ConfigError, load_config
-from .runs.definitions import ActinRun, FringeRun, ReproduceRun, TipRun, VesicleRun, WallRun
-from .runs.measured import MeasuredContour, MeasuredOrientation
-from .runs.storage import read_run
 
 #: The installed version (from the package metadata, written once in pyproject.toml).
 __version__ = VERSION
 
-__all__ = [
-    "ActinNetworkPDE",
-    "ActinParameters",
-    "ActinRun",
-    "Config",
-    "ConfigError",
-    "FringeFront",
-    "FringeParameters",
-    "FringeRun",
-    "FusionZone",
-    "GrownShape",
-    "MeasuredContour",
-    "MeasuredOrientation",
-    "MeasuredShape",
-    "NetworkPlotTracker",
-    "NetworkTracker",
-    "NoTipError",
-    "ReproduceRun",
-    "RunInterrupted",
-    "TipNotConverged",
-    "TipParameters",
-    "TipRun",
-    "TipSolution",
-    "TubePlotTracker",
-    "TubeTracker",
-    "UnstableRunError",
-    "VesicleParameters",
-    "VesicleRun",
-    "VesicleTransportPDE",
-    "WallParameters",
-    "WallRun",
-    "WallShape",
-    "actin_grid",
-    "balance",
-    "build_vesicle_model",
-    "fit_orientation_line",
-    "flux",
-    "fringe_front",
-    "initial_actin_state",
-    "linear_orientation",
-    "load_config",
-    "mean_fusion_rate",
-    "mean_orientation",
-    "pattern_difference",
-    "plot_deposition",
-    "plot_fringe_front",
-    "plot_measured_nu",
-    "plot_measured_outline",
-    "plot_tip_deposition",
-    "plot_tip_outline",
-    "plot_vesicles",
-    "plot_wall_shape",
-    "plot_wall_stresses",
-    "read_run",
-    "shape_from_contour",
-    "shape_from_deposition",
-    "sigmoid_orientation",
-    "simulate_actin",
-    "simulate_vesicles",
-    "solve_tip",
-    "solve_wall_shape",
-    "surface_tension",
-    "synthetic_contour",
-]
+if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
+    from .numerics.health import UnstableRunError
+    from .numerics.time_run import RunInterrupted
+    from .physics.actin import (
+        ActinNetworkPDE,
+        ActinParameters,
+        actin_grid,
+        fit_orientation_line,
+        initial_actin_state,
+        mean_orientation,
+    )
+    from .physics.fringe import (
+        FringeFront,
+        FringeParameters,
+        fringe_front,
+        linear_orientation,
+        sigmoid_orientation,
+        surface_tension,
+    )
+    from .physics.simulation import simulate_actin, simulate_vesicles
+    from .physics.tip import TipNotConverged, TipParameters, TipSolution, solve_tip
+    from .physics.trackers import NetworkTracker, TubeTracker
+    from .physics.vesicles import (
+        FusionZone,
+        VesicleParameters,
+        VesicleTransportPDE,
+        balance,
+        build_vesicle_model,
+        flux,
+        pattern_difference,
+    )
+    from .physics.wall import (
+        GrownShape,
+        MeasuredShape,
+        NoTipError,
+        WallParameters,
+        WallShape,
+        mean_fusion_rate,
+        shape_from_contour,
+        shape_from_deposition,
+        solve_wall_shape,
+        synthetic_contour,
+    )
+    from .presentation.figures import (
+        plot_deposition,
+        plot_fringe_front,
+        plot_measured_nu,
+        plot_measured_outline,
+        plot_vesicles,
+        plot_wall_shape,
+        plot_wall_stresses,
+    )
+    from .presentation.tip_figures import plot_tip_deposition, plot_tip_outline
+    from .presentation.views import NetworkPlotTracker, TubePlotTracker
+    from .runs.config import Config, ConfigError, load_config
+    from .runs.definitions import ActinRun, FringeRun, ReproduceRun, TipRun, VesicleRun, WallRun
+    from .runs.measured import MeasuredContour, MeasuredOrientation
+    from .runs.storage import read_run
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

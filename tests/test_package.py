@@ -3,6 +3,8 @@
 import ast
 import importlib
 import importlib.metadata
+import subprocess
+import sys
 import types
 from pathlib import Path
 
@@ -26,8 +28,9 @@ def test_module_is_short(path):
     assert len(path.read_text(encoding="utf-8").splitlines()) <= MAX_LINES
 
 
-def _deferred_internal_imports(tree):
-    """(line, module) of every pollenpde import made inside a function."""
+def _deferred_internal_imports(tree, lines=()):
+    """(line, module) of every pollenpde import made inside a function, except those
+    whose line says why they are lazy (``# lazy: ...``)."""
     found = []
     for function in ast.walk(tree):
         if not isinstance(function, ast.FunctionDef | ast.AsyncFunctionDef):
@@ -40,20 +43,25 @@ def _deferred_internal_imports(tree):
                 isinstance(node, ast.Import)
                 and any(alias.name.startswith("pollenpde") for alias in node.names)
             )
-            if internal:
+            if internal and "# lazy:" not in (lines[node.lineno - 1] if lines else ""):
                 found.append((node.lineno, ast.unparse(node)))
     return found
 
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda path: str(path.relative_to(PACKAGE)))
 def test_internal_imports_are_at_module_top(path):
-    """Deferred imports are only for optional heavy dependencies, never pollenpde's own."""
-    assert _deferred_internal_imports(ast.parse(path.read_text(encoding="utf-8"))) == []
+    """Deferred imports are for heavy dependencies; one of pollenpde's own says why it is
+    lazy (the command's --help and config --dump import no model). import-linter and
+    the cycle check below see deferred imports too."""
+    text = path.read_text(encoding="utf-8")
+    assert _deferred_internal_imports(ast.parse(text), text.splitlines()) == []
 
 
 def test_the_detector_finds_a_deferred_import():
     tree = ast.parse("def f():\n    from .wall import WallShape\n    import numpy\n")
     assert _deferred_internal_imports(tree) == [(2, "from .wall import WallShape")]
+    marked = "def f():\n    from .wall import WallShape  # lazy: heavy\n"
+    assert _deferred_internal_imports(ast.parse(marked), marked.splitlines()) == []
 
 
 def _cycle(graph) -> list[str]:
@@ -114,3 +122,34 @@ def test_readme_is_a_short_door_with_a_two_command_quick_start():
         'pip install ".[dev]" && pollenpde reproduce',
         "python -m pytest",
     ]
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["vesicles", "--help"], ["config", "--dump"]])
+def test_help_and_config_import_no_model(argv):
+    """`pollenpde --help` and `pollenpde config --dump` import no numba, dask or matplotlib
+    (issue 21); the facade loads its names on first use."""
+    code = (
+        "import contextlib, io, sys\n"
+        "from pollenpde.app import cli\n"
+        "with contextlib.suppress(SystemExit), contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    cli.main({argv!r})\n"
+        "print(sorted(m for m in ('numba', 'dask', 'distributed', 'matplotlib', 'pde')"
+        " if m in sys.modules))\n"
+    )
+    printed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             check=True).stdout.strip()  # fmt: skip
+    assert printed == "[]"
+
+
+def test_the_facade_loads_its_names_on_first_use():
+    code = (
+        "import sys, pollenpde\n"
+        "before = 'numba' in sys.modules\n"
+        "pollenpde.build_vesicle_model\n"
+        "print(before, 'numba' in sys.modules, 'build_vesicle_model' in dir(pollenpde))\n"
+    )
+    printed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             check=True).stdout.split()  # fmt: skip
+    assert printed == ["False", "True", "True"]
+    with pytest.raises(AttributeError, match="has no attribute 'solve_everything'"):
+        pollenpde.solve_everything  # noqa: B018

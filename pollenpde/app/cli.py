@@ -1,4 +1,4 @@
-"""The ``pollenpde`` command: one subcommand per job of :data:`pollenpde.app.jobs.JOBS`.
+"""The ``pollenpde`` command: one subcommand per job of :data:`pollenpde.app.registry.JOBS`.
 
 Each job subcommand reads ``--config FILE`` (TOML, see :mod:`pollenpde.runs.config`)
 and its own options into the job's run definition, claims ``--out`` (default
@@ -10,6 +10,9 @@ and its own options into the job's run definition, claims ``--out`` (default
   in use or not writable, a ``--resume`` of another run definition, a
   scheduler out of reach);
 - 130: interrupted (Ctrl-C); the message says how to continue.
+
+``pollenpde --help`` and ``pollenpde config --dump`` import no model (no numba,
+dask or matplotlib); the jobs import theirs when they run.
 """
 
 from __future__ import annotations
@@ -21,14 +24,8 @@ import sys
 import warnings
 from pathlib import Path
 
-from ..numerics.health import UnstableRunError
-from ..numerics.time_run import RunInterrupted
-from ..physics.tip import TipNotConverged
 from ..runs.config import ConfigError, dump_config, load_config
-from ..runs.storage import RunFileError, claim_output
-from ..runs.sweep_spec import load_spec
-from .jobs import JOBS, run_replay
-from .sweep import SweepInterrupted, run_sweep
+from .registry import JOBS
 
 OUTPUT = Path("pollenpde-output")
 
@@ -122,6 +119,8 @@ def definition_of(args):
 
 
 def _run_job(args) -> int:
+    from ..runs.storage import claim_output  # lazy: --help imports no model
+
     definition = definition_of(args)
     with claim_output(args.out):
         try:
@@ -135,6 +134,8 @@ def _run_job(args) -> int:
 
 def _check_movie(path: Path | None) -> None:
     """Refuse a movie file that cannot be written, before anything is drawn."""
+    from ..runs.storage import RunFileError  # lazy: --help imports no model
+
     if path is None:
         return
     if path.suffix.lower() != ".gif":
@@ -144,6 +145,9 @@ def _check_movie(path: Path | None) -> None:
 
 
 def _run_replay(args) -> int:
+    from ..runs.storage import claim_output  # lazy: --help imports no model
+    from .jobs import run_replay  # lazy: --help imports no model
+
     _check_movie(args.movie)
     with claim_output(args.out):
         run_replay(args.file, args.out, args.movie).write(args.out)
@@ -151,6 +155,10 @@ def _run_replay(args) -> int:
 
 
 def _run_sweep(args) -> int:
+    from ..runs.storage import claim_output  # lazy: --help imports no model
+    from ..runs.sweep_spec import load_spec  # lazy: --help imports no model
+    from .sweep import run_sweep  # lazy: --help imports no model
+
     spec = load_spec(args.spec, base=args.config)  # a bad one stops here (exit status 2)
     if args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
@@ -184,33 +192,48 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
 
 def main(argv=None) -> int:
     """Run the ``pollenpde`` command; returns the exit status."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     args = build_parser().parse_args(argv)
     run = getattr(args, "direct", _run_job)
+    if run is not _run_config:
+        import matplotlib
+
+        matplotlib.use("Agg")
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _show_warning
             return run(args)
-    except (ConfigError, RunFileError) as err:
+    except KeyboardInterrupt:
+        print("pollenpde: interrupted", file=sys.stderr)
+        return 130
+    except Exception as err:
+        return _failure(err, args, argv)
+
+
+def _failure(err: Exception, args, argv) -> int:
+    """Print an error the command knows and return its exit status; re-raise any other
+    (a bug, with its traceback)."""
+    from ..numerics.health import UnstableRunError  # lazy: --help imports no model
+    from ..numerics.time_run import RunInterrupted  # lazy: --help imports no model
+    from ..physics.tip import TipNotConverged  # lazy: --help imports no model
+    from ..runs.storage import RunFileError  # lazy: --help imports no model
+    from .sweep import SweepInterrupted  # lazy: --help imports no model
+
+    if isinstance(err, ConfigError | RunFileError):
         print(f"pollenpde: {err}", file=sys.stderr)
         return 2
-    except RunInterrupted as err:
+    if isinstance(err, RunInterrupted):
         resumable = getattr(args, "job", None) is not None and args.job.resumable
         hint = f"; continue with: {_resume_hint(argv)}" if resumable else ""
         print(f"pollenpde: {err}, every frame up to it is stored in {args.out}{hint}",
               file=sys.stderr)  # fmt: skip
         return 130
-    except SweepInterrupted as err:
+    if isinstance(err, SweepInterrupted):
         print(f"pollenpde: sweep {err}", file=sys.stderr)
         return 130
-    except KeyboardInterrupt:
-        print("pollenpde: interrupted", file=sys.stderr)
-        return 130
-    except (UnstableRunError, TipNotConverged, ValueError) as err:
+    if isinstance(err, UnstableRunError | TipNotConverged | ValueError):
         print(f"pollenpde: {err}", file=sys.stderr)
         return 1
+    raise err
 
 
 if __name__ == "__main__":

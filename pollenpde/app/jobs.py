@@ -1,12 +1,10 @@
-"""The jobs of the ``pollenpde`` command and their one registry, :data:`JOBS`.
+"""The jobs of the ``pollenpde`` command (their registry is :data:`JOBS`, in
+:mod:`pollenpde.app.registry`).
 
 A job takes its run definition (:mod:`pollenpde.runs.definitions`), computes with the
 physics modules, writes its figures (PNG) and a ``summary.json`` of its
 numbers into an output folder, and prints a table of the key numbers with
-their units. The command line (:mod:`pollenpde.app.cli`), sweeps
-(:mod:`pollenpde.app.sweep`), the configuration and ``reproduce`` all read
-:data:`JOBS`, so a job is declared once: its name, help, definition, the
-command-line options that set keys of its configuration, and its run function.
+their units.
 """
 
 from __future__ import annotations
@@ -15,13 +13,12 @@ import dataclasses
 import sys
 import time
 import warnings
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-from ..core.parameters import describe
-from ..numerics.time_run import MAX_STEPS, frame_interrupts
+from ..core.limits import MAX_STEPS
+from ..numerics.time_run import frame_interrupts
 from ..physics.actin import LineFit, orientation_fits, run_summary
 from ..physics.constants import DEFAULT_RADIUS, PACKING_LIMIT
 from ..physics.fringe import front_summary
@@ -34,21 +31,20 @@ from ..presentation import figures as plotting
 from ..presentation import tip_figures
 from ..presentation.report import write_report
 from ..presentation.views import write_actin_movie, write_vesicle_movie
-from ..runs.config import ORIENTATION_SOURCES, SECTIONS, ConfigError
+from ..runs.config import ORIENTATION_SOURCES, ConfigError
 from ..runs.definitions import (
     ActinRun,
     FringeRun,
     ReproduceRun,
-    RunDefinition,
     TipRun,
     VesicleRun,
     WallRun,
     scorecard_runs,
 )
-from ..runs.measured import MeasuredContour
 from ..runs.observations import actin_claims, fringe_time_scales, scorecard, tip_scorecard
 from ..runs.storage import RunFileError, check_resume, read_run, start_time_run
-from .output import JobResult, clear_results, print_table, write_summary
+from .output import JobResult, print_table, write_summary
+from .registry import JOBS
 
 
 def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
@@ -209,7 +205,7 @@ def _check_time_run(model) -> None:
 
     Raises:
         ConfigError: if the run would store more than
-            :data:`~pollenpde.numerics.time_run.MAX_STEPS` frames (implicit runs take
+            :data:`~pollenpde.core.limits.MAX_STEPS` frames (implicit runs take
             at least one step per frame and choose their own steps), or, explicitly,
             if a frame interval is shorter than one time step or the run would take
             more than that many steps.
@@ -403,119 +399,3 @@ def run_tip(run: TipRun, out: Path, resume: bool = False) -> JobResult:
     units["time_solve"] = "s"
     figures = tip_figures.save_tip_figures(out, solution, run.wall.pressure, run.tip.tolerance)
     return JobResult("self-consistent tip (part 5)", values, units, figures)
-
-
-@dataclasses.dataclass(frozen=True)
-class Option:
-    """A command-line option that sets one configuration key (``section.key``).
-
-    Its allowed values are the key's (:mod:`pollenpde.core.parameters`).
-    """
-
-    flag: str
-    key: str
-    help: str
-    #: The value the flag sets when it is given without one (None: a value is required).
-    const: str | None = None
-
-    @property
-    def choices(self) -> tuple | None:
-        """The allowed values of the key, if it is a choice."""
-
-        section, _, name = self.key.partition(".")
-        spec = {item.name: item.spec for item in describe(SECTIONS[section])}[name]
-        return spec.choices
-
-
-@dataclasses.dataclass(frozen=True)
-class DataInput:
-    """A command-line option that reads a file into a field of the run definition.
-
-    Attributes:
-        flag: The option, e.g. ``--contour``.
-        field: The definition's field it sets.
-        read: ``read(path)`` → the field's value; raises ValueError for a bad file.
-        help: One line for ``--help``.
-    """
-
-    flag: str
-    field: str
-    read: Callable
-    help: str
-
-
-@dataclasses.dataclass(frozen=True)
-class Job:
-    """One job of the registry.
-
-    Attributes:
-        name: Subcommand and sweep job name.
-        help: One line for ``--help``.
-        definition: Its run definition class.
-        run: ``run(definition, out, resume) -> JobResult``.
-        resumable: Whether it has time runs that ``--resume`` continues.
-        options: Command-line options that set keys of its configuration.
-        inputs: Command-line options that read data files into its definition.
-        writes_summary: Whether the caller writes ``summary.json`` (reproduce writes its own).
-    """
-
-    name: str
-    help: str
-    definition: type[RunDefinition]
-    run: Callable[..., JobResult]
-    resumable: bool = False
-    options: tuple[Option, ...] = ()
-    inputs: tuple[DataInput, ...] = ()
-    writes_summary: bool = True
-
-    def execute(self, definition: RunDefinition, out: Path, resume: bool = False) -> JobResult:
-        """Run the job into `out` and write its summary. A fresh run first removes an
-        earlier job's results; a resumed one keeps them until it rewrites them, so that a
-        refused resume loses nothing (they belong to the same definition)."""
-        if not resume:
-            clear_results(out)
-        result = self.run(definition, out, resume)
-        if self.writes_summary:
-            result.write(out, definition)
-        return result
-
-
-def _vesicle_options() -> tuple[Option, ...]:
-    return (
-        Option("--scenario", "vesicles.scenario", "SI scenario (overrides [vesicles] scenario)"),
-        Option("--geometry", "vesicles.geometry",
-               "2-D section or 3-D tube (overrides [vesicles] geometry)"),
-    )  # fmt: skip
-
-
-#: ``--contour FILE.csv``: a measured tip outline in place of the solved dome.
-CONTOUR = DataInput(
-    "--contour", "contour", MeasuredContour.read,
-    "the dome of a measured outline instead of the solved one: CSV with columns r,z in µm "
-    "(a header line, # comments)",
-)  # fmt: skip
-
-#: Every job, by name: read by the CLI, sweeps, the configuration and reproduce.
-JOBS: dict[str, Job] = {
-    job.name: job
-    for job in (
-        Job("wall", "cell-wall shape, stresses and deposition rate (part 1)", WallRun, run_wall,
-            inputs=(CONTOUR,)),
-        Job("fringe", "fringe front with its capillary tail (part 3)", FringeRun, run_fringe),
-        Job("actin", "actin network and free filaments over (x, Θ) (part 2, SI Fig. 1)",
-            ActinRun, run_actin, resumable=True),
-        Job("vesicles", "vesicle density and flux in the tube (part 4, main Fig. 4, SI Fig. 2)",
-            VesicleRun, run_vesicles, resumable=True, options=_vesicle_options(),
-            inputs=(CONTOUR,)),
-        Job("reproduce", "the whole model: every figure, summary.json and report.md",
-            ReproduceRun, run_reproduce, resumable=True, writes_summary=False,
-            options=(Option("--actin-orientation", "reproduce.actin_orientation",
-                            "feed the actin run's Θ̄(x) into the fringe front and the vesicle "
-                            "flow: the line fitted to it (the default, as the SI did) or "
-                            "Θ̄(x) itself (overrides [reproduce] actin_orientation)",
-                            const="fitted"),),
-            inputs=(CONTOUR,)),
-        Job("tip", "the self-consistent tip: the wall grows where the vesicles fuse (part 5)",
-            TipRun, run_tip),
-    )
-}  # fmt: skip

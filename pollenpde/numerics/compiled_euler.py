@@ -18,6 +18,7 @@ Ctrl-C handling and resumed runs behave as with py-pde's own Euler solver.
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 from pde.solvers.base import SolverBase
@@ -46,7 +47,8 @@ class CompiledEulerSolver(SolverBase):
         if dt is None:
             raise ValueError("the compiled Euler solver needs a time step dt")
         dt = float(dt)
-        kernel, arguments = self.pde.euler_kernel(state)
+        model: Any = self.pde  # a PDE with euler_kernel (module docstring)
+        kernel, arguments = model.euler_kernel(state)
         self.info.update(dt=dt, steps=0, dt_adaptive=False, stochastic=False)
         start = time.perf_counter()
         kernel(np.ascontiguousarray(state.data), 0, dt, *arguments)

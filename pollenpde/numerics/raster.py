@@ -11,11 +11,14 @@ axial one. Lengths in µm.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from pde.grids.base import GridBase
 from scipy import ndimage
 from scipy.interpolate import RegularGridInterpolator
+
+if TYPE_CHECKING:
+    from pde.grids.base import GridBase
 
 
 @dataclass(frozen=True)

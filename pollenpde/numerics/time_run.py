@@ -20,9 +20,6 @@ from pde.trackers.interrupts import ConstantInterrupts
 from .backward_euler import BackwardEulerSolver
 from .compiled_euler import CompiledEulerSolver
 
-#: Most time steps a run may take (1e8 steps of a small grid take about an hour).
-MAX_STEPS = 10**8
-
 
 class RunInterrupted(Exception):
     """A time run ended early by SIGINT; `time` is the last frame's time."""

@@ -58,3 +58,10 @@ SI_SURFACE_TENSION = 4e-5
 PACKING_LIMIT = 0.64
 #: Myosin XI speed limit in µm/s (single molecule, pollen-tube myosin in vitro).
 MYOSIN_XI_SPEED = 7.0
+
+#: Default mean ξ̄ of the initial noise: with L = 40 it meets 5 of the SI's 8
+#: statements, the most any setting of examples/actin_claims.toml meets
+#: (docs/model.md, part 2).
+NOISE_MEAN = 0.02
+#: Boundary conditions along x: the SI's bounded domain, or periodic.
+BOUNDARIES_X = ("no-flux", "periodic")

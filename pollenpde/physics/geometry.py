@@ -28,7 +28,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pde import CartesianGrid, CylindricalSymGrid
 
 from ..core.checks import check_choice, check_positive
 from ..core.memory import check_memory
@@ -150,6 +149,8 @@ class TubeGeometry:
             spacing: Requested cell size in µm; the actual one divides the
                 extents exactly.
         """
+        from pde import CartesianGrid, CylindricalSymGrid  # (py-pde only where grids are made)
+
         a, length = self.radius, self.shank_length
         num_lateral, num_axial = grid_shape(geometry, a, length, spacing)
         if geometry == "cartesian":
@@ -158,6 +159,8 @@ class TubeGeometry:
 
     def rasterize(self, grid) -> Raster:
         """Domain mask, regions, cell volumes and the faces of the domain on `grid`."""
+        from pde import CartesianGrid, CylindricalSymGrid
+
         cylindrical = isinstance(grid, CylindricalSymGrid)
         if not (cylindrical or (isinstance(grid, CartesianGrid) and grid.dim == 2)):
             raise ValueError("grid must be a 2-D CartesianGrid or a CylindricalSymGrid")

@@ -43,12 +43,11 @@ import numpy as np
 from pde import ScalarField
 from scipy import integrate
 
-from ..core.parameters import parameter, validate
 from ..numerics.fixed_point import anderson
 from .geometry import TubeGeometry
+from .tip_parameters import TipParameters
 from .vesicles import (
     JAMMED,
-    FusionZone,
     VesicleParameters,
     VesicleTransportPDE,
     build_vesicle_model,
@@ -62,37 +61,6 @@ from .wall.outline import distances_from_curve
 CAPILLARY_FRACTION = 0.5
 #: Width of the kernel that averages the wall faces' densities into ρ_w(s), in cells.
 KERNEL_CELLS = 1.0
-
-
-@dataclass(frozen=True)
-class TipParameters(FusionZone):
-    """The self-consistent tip (``[tip]``): the fusion zone and the fixed-point solver."""
-
-    tolerance: float = parameter(
-        1e-6, "Largest change of shape max ∣Δr∣, ∣Δz∣ of the last step, in units of a",
-        source="choice", low=0.0, low_open=True, high=0.1,
-    )  # fmt: skip
-    max_iterations: int = parameter(
-        40, "Most transport solves of the fixed point", unit="solves", source="choice",
-        low=1, high=1000,
-    )  # fmt: skip
-    memory: int = parameter(
-        2, "Past steps in Anderson's least squares (0: damped Picard)", unit="steps",
-        source="choice: measured in benchmarks/tip.py", low=0, high=20,
-    )  # fmt: skip
-    mixing: float = parameter(
-        0.5, "β, the weight of the new image in each step", source="choice (Picard at 1 "
-        "oscillates with period 2)", low=0.0, low_open=True, high=1.0,
-    )  # fmt: skip
-
-    def __post_init__(self):
-        validate(self)
-
-    @property
-    def zone(self) -> FusionZone:
-        """The fusion zone of these parameters."""
-        names = [field.name for field in dataclasses.fields(FusionZone)]
-        return FusionZone(**{name: getattr(self, name) for name in names})
 
 
 class TipNotConverged(RuntimeError):

@@ -24,10 +24,10 @@ from pathlib import Path
 from ..core.parameters import NONE, describe, parameter, validate
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters
-from ..physics.tip import TipParameters
+from ..physics.tip_parameters import TipParameters
 from ..physics.vesicles import VesicleParameters
 from ..physics.wall import WallParameters
-from .observations import ActinClaimTargets
+from .claim_targets import ActinClaimTargets
 
 
 class ConfigError(ValueError):

@@ -37,7 +37,8 @@ from ..core.version import VERSION
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters, fringe_front
 from ..physics.geometry import TubeGeometry, grid_shape
-from ..physics.tip import TipParameters, tip_transport
+from ..physics.tip import tip_transport
+from ..physics.tip_parameters import TipParameters
 from ..physics.vesicles import (
     CALIBRATIONS,
     VesicleParameters,
@@ -45,9 +46,9 @@ from ..physics.vesicles import (
     tube_geometry,
 )
 from ..physics.wall import WallParameters
+from .claim_targets import ActinClaimTargets
 from .config import SECTIONS, ReproduceParameters
 from .measured import MeasuredContour, MeasuredOrientation, measured_orientation
-from .observations import ActinClaimTargets
 
 
 class RunDefinition:

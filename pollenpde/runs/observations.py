@@ -34,7 +34,6 @@ import math
 import numpy as np
 from scipy import optimize
 
-from ..core.parameters import parameter, positive, validate
 from ..physics.actin import wrap_angle
 from ..physics.constants import MYOSIN_XI_SPEED, PACKING_LIMIT, SI_FRINGE_STEPS
 from ..physics.vesicles import (
@@ -44,6 +43,7 @@ from ..physics.vesicles import (
     region_density,
     streaming,
 )
+from .claim_targets import ActinClaimTargets
 
 #: Largest relative L2 difference and flux angle (rad) that count as "not significantly
 #: different" (the SI gives no number; 0.2 and 0.2 rad ≈ 11° are our choice).
@@ -255,55 +255,6 @@ _OUTPUT_NAMES = ("delivered_over_secretion", "clear_zone_over_shank", "max_volum
 
 
 # --- the actin run against the SI's statements --------------------------------------
-
-
-@dataclasses.dataclass(frozen=True)
-class ActinClaimTargets:
-    """Thresholds with which the SI's statements about the actin run are read.
-
-    The SI states them in words (text and Fig. 1); the numbers are our
-    choices (docs/model.md, part 2). They are part of the actin run
-    definition, so a changed target changes the run's fingerprint.
-    """
-
-    sudden_rise: float = positive(
-        3.0,
-        "Steepest rise of ∫∫N over the slow phase's median rate, at least",
-        unit="ratio",
-        source="choice: a distinct event",
-    )
-    uniform_density: float = positive(
-        0.25,
-        "Largest std/mean of the density ∫N dΘ along x at t_i that is near-uniform",
-        unit="ratio",
-        source="choice",
-    )
-    slope_tolerance: float = positive(
-        0.2,
-        "Largest distance of ∣slope L/π∣ from 1 (eq. 22, either branch)",
-        unit="–",
-        source="choice",
-    )
-    r_squared: float = parameter(
-        0.9,
-        "Smallest R² of the line fit (unweighted and density-weighted)",
-        unit="–",
-        source="choice",
-        low=0.0,
-        high=1.0,
-    )
-    bundle_tolerance: float = positive(
-        0.35,
-        "Largest ∣ΔΘ∣ of the late bundles from −π/2 (axis) and +π/2 (cortex)",
-        unit="rad",
-        source="choice: 20°",
-    )
-    fringe_step_factor: float = parameter(
-        2.0, "t_i within this factor of the SI's 10⁴ Δt", unit="ratio", source="choice", low=1.0,
-    )  # fmt: skip
-
-    def __post_init__(self):
-        validate(self)
 
 
 #: Where the fringe sits behind the tip in µm (Lovy-Wheeler et al. 2005, lily).

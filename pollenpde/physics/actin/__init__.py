@@ -15,52 +15,33 @@
    ~stability.fastest_mode
 """
 
-from .analysis import (
-    FringeTime,
-    LineFit,
-    SigmoidFit,
-    density_profile,
-    detect_fringe_time,
-    fit_orientation_line,
-    fit_orientation_sigmoid,
-    mean_orientation,
-    nematic_order,
-    network_fraction,
-    orientation_fits,
-    run_summary,
-)
-from .model import ActinNetworkPDE, BindingKernel, actin_grid, initial_actin_state, wrap_angle
-from .parameters import ActinParameters
-from .stability import (
-    fastest_mode,
-    growth_rate,
-    homogeneous_state,
-    kernel_transform,
-    stability_matrix,
-)
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "ActinNetworkPDE",
-    "ActinParameters",
-    "BindingKernel",
-    "FringeTime",
-    "LineFit",
-    "SigmoidFit",
-    "actin_grid",
-    "density_profile",
-    "detect_fringe_time",
-    "fastest_mode",
-    "fit_orientation_line",
-    "fit_orientation_sigmoid",
-    "growth_rate",
-    "homogeneous_state",
-    "initial_actin_state",
-    "kernel_transform",
-    "mean_orientation",
-    "nematic_order",
-    "network_fraction",
-    "orientation_fits",
-    "run_summary",
-    "stability_matrix",
-    "wrap_angle",
-]
+from ...core.lazy import lazy_exports
+
+if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
+    from .analysis import (
+        FringeTime,
+        LineFit,
+        SigmoidFit,
+        density_profile,
+        detect_fringe_time,
+        fit_orientation_line,
+        fit_orientation_sigmoid,
+        mean_orientation,
+        nematic_order,
+        network_fraction,
+        orientation_fits,
+        run_summary,
+    )
+    from .model import ActinNetworkPDE, BindingKernel, actin_grid, initial_actin_state, wrap_angle
+    from .parameters import ActinParameters
+    from .stability import (
+        fastest_mode,
+        growth_rate,
+        homogeneous_state,
+        kernel_transform,
+        stability_matrix,
+    )
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -53,15 +53,7 @@ import numpy as np
 from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
 
 from ...core.checks import check_choice, check_count, check_non_negative, check_positive
-from ..constants import KERNEL_STRENGTH, KERNEL_WIDTH, SI_RATES
-
-#: Default mean ξ̄ of the initial noise: with L = 40 it meets 5 of the SI's 8
-#: statements, the most any setting of examples/actin_claims.toml meets
-#: (docs/model.md, part 2).
-NOISE_MEAN = 0.02
-#: Boundary conditions along x: the SI's bounded domain, or periodic.
-BOUNDARIES_X = ("no-flux", "periodic")
-
+from ..constants import BOUNDARIES_X, KERNEL_STRENGTH, KERNEL_WIDTH, NOISE_MEAN, SI_RATES
 
 #: Eigenvalues of the K1 matrix below this fraction of the largest are
 #: dropped from its factorisation (a few ulp: round-off level).
@@ -422,7 +414,7 @@ class ActinNetworkPDE(PDEBase):
 
         def evolution_rate(state_data, t=0):
             out = np.empty_like(state_data)
-            _actin_rate(state_data, *arguments, out)
+            _actin_rate(state_data, *arguments, out)  # type: ignore[call-arg]  # (numba stub)
             return out
 
         return evolution_rate

@@ -4,15 +4,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from pde import CartesianGrid, FieldCollection
 
+from ...core.limits import MAX_STEPS
 from ...core.memory import check_memory
 from ...core.parameters import parameter, positive, validate
-from ...numerics.time_run import MAX_STEPS
-from ..constants import KERNEL_STRENGTH, KERNEL_WIDTH, SI_RATES
-from .model import BOUNDARIES_X, NOISE_MEAN, ActinNetworkPDE, actin_grid, initial_actin_state
+from ..constants import BOUNDARIES_X, KERNEL_STRENGTH, KERNEL_WIDTH, NOISE_MEAN, SI_RATES
+
+if TYPE_CHECKING:
+    from pde import CartesianGrid, FieldCollection
+
+    from . import model
 
 
 @dataclass(frozen=True)
@@ -152,8 +156,10 @@ class ActinParameters:
         """Bytes the run needs: the K1 matrix, the state, its copies and the buffers."""
         return 8.0 * (self.num_x**2 + 12 * self.num_x * self.num_theta)
 
-    def make_pde(self) -> ActinNetworkPDE:
-        """The :class:`ActinNetworkPDE` with these parameters."""
+    def make_pde(self) -> model.ActinNetworkPDE:
+        """The :class:`~pollenpde.physics.actin.model.ActinNetworkPDE` with these parameters."""
+        from .model import ActinNetworkPDE  # lazy: [actin] imports no numba
+
         return ActinNetworkPDE(
             self.beta1, self.beta2, self.gamma, self.mu1, self.mu2,
             kernel_width=self.kernel_width,
@@ -164,9 +170,13 @@ class ActinParameters:
 
     def make_grid(self) -> CartesianGrid:
         """The grid of this simulation."""
+        from .model import actin_grid  # lazy: [actin] imports no numba
+
         return actin_grid(self.length, self.num_x, self.num_theta)
 
     def make_initial_state(self) -> FieldCollection:
         """The SI's initial state on this grid, with the seeded noise."""
+        from .model import initial_actin_state  # lazy: [actin] imports no numba
+
         rng = np.random.default_rng(self.seed)
         return initial_actin_state(self.make_grid(), self.noise_mean, rng=rng)

@@ -12,46 +12,30 @@
    ~analysis.transport_summary
 """
 
-from .analysis import (
-    JAMMED,
-    JammedTubeWarning,
-    apex_profile,
-    balance,
-    flux,
-    pattern_difference,
-    region_density,
-    streaming,
-    transport_summary,
-)
-from .fusion import FUSION_ZONES, FusionZone
-from .model import (
-    PackingWarning,
-    VesicleTransportPDE,
-    build_vesicle_model,
-    dome_total,
-    tube_geometry,
-)
-from .parameters import CALIBRATIONS, SCENARIOS, GeometryCalibration, VesicleParameters
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "CALIBRATIONS",
-    "FUSION_ZONES",
-    "JAMMED",
-    "SCENARIOS",
-    "FusionZone",
-    "GeometryCalibration",
-    "JammedTubeWarning",
-    "PackingWarning",
-    "VesicleParameters",
-    "VesicleTransportPDE",
-    "apex_profile",
-    "balance",
-    "build_vesicle_model",
-    "dome_total",
-    "flux",
-    "pattern_difference",
-    "region_density",
-    "streaming",
-    "transport_summary",
-    "tube_geometry",
-]
+from ...core.lazy import lazy_exports
+
+if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
+    from .analysis import (
+        JAMMED,
+        JammedTubeWarning,
+        apex_profile,
+        balance,
+        flux,
+        pattern_difference,
+        region_density,
+        streaming,
+        transport_summary,
+    )
+    from .fusion import FUSION_ZONES, FusionZone
+    from .model import (
+        PackingWarning,
+        VesicleTransportPDE,
+        build_vesicle_model,
+        dome_total,
+        tube_geometry,
+    )
+    from .parameters import CALIBRATIONS, SCENARIOS, GeometryCalibration, VesicleParameters
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -261,7 +261,7 @@ class VesicleTransportPDE(PDEBase):
 
         def evolution_rate(state_data, t=0):
             out = np.zeros(shape)
-            _transport_rate(*arguments, state_data.ravel(), out.ravel())
+            _transport_rate(*arguments, state_data.ravel(), out.ravel())  # type: ignore[call-arg]
             return out
 
         return evolution_rate

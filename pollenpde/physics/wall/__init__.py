@@ -16,48 +16,32 @@
    ~summary.shape_summary
 """
 
-from .deposition import GrownShape, NoTipError, shape_from_deposition
-from .equator import fit_equator
-from .outline import (
-    MeasuredShape,
-    OutlineFit,
-    OutlineWarning,
-    UnresolvedEquatorWarning,
-    check_contour,
-    shape_from_contour,
-    synthetic_contour,
-)
-from .parameters import WallParameters
-from .shape import (
-    NU_PROFILES,
-    SHAPE_METHODS,
-    WallShape,
-    mean_fusion_rate,
-    nu_profile,
-    read_only,
-    solve_wall_shape,
-)
-from .summary import shape_summary
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "NU_PROFILES",
-    "SHAPE_METHODS",
-    "GrownShape",
-    "MeasuredShape",
-    "NoTipError",
-    "OutlineFit",
-    "OutlineWarning",
-    "UnresolvedEquatorWarning",
-    "WallParameters",
-    "WallShape",
-    "check_contour",
-    "fit_equator",
-    "mean_fusion_rate",
-    "nu_profile",
-    "read_only",
-    "shape_from_contour",
-    "shape_from_deposition",
-    "shape_summary",
-    "solve_wall_shape",
-    "synthetic_contour",
-]
+from ...core.lazy import lazy_exports
+
+if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
+    from .deposition import GrownShape, NoTipError, shape_from_deposition
+    from .equator import fit_equator
+    from .outline import (
+        MeasuredShape,
+        OutlineFit,
+        OutlineWarning,
+        UnresolvedEquatorWarning,
+        check_contour,
+        shape_from_contour,
+        synthetic_contour,
+    )
+    from .parameters import WallParameters
+    from .shape import (
+        NU_PROFILES,
+        SHAPE_METHODS,
+        WallShape,
+        mean_fusion_rate,
+        nu_profile,
+        read_only,
+        solve_wall_shape,
+    )
+    from .summary import shape_summary
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)
