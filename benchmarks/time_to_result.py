@@ -96,7 +96,7 @@ def rows(args) -> list[tuple]:
     stepping = actin["time_stepping"]
     found.append(("actin: wall time / stepping time", wall / stepping, "", f"{wall:.2f} s wall",
                   None, "≤ 3"))  # fmt: skip
-    _, other = run(["actin"], "[actin]\nnum_x = 48\nnum_theta = 72\n")
+    _, other = run(["actin"], "[actin]\nnum_x = 48\nnoise_mean = 0.05\n")
     found.append(("actin: compile time, other parameters", other["time_compilation"], "s", "",
                   None, "≤ 0.3 s"))  # fmt: skip
     for name, geometry in (("2-D", ""), ("3-D", TUBE)):

@@ -47,9 +47,9 @@ from .output import JobResult, print_table, write_summary
 from .registry import JOBS
 
 
-def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
+def run_wall(run: WallRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
     """Solve the wall shape (or fit a measured one), check it, draw main Figs. 2A
-    and 2B and summarise."""
+    and 2B (unless not `draw`) and summarise."""
     params = run.wall
     try:
         shape = run.make_shape(progress=True)
@@ -67,9 +67,10 @@ def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
         save(out / "wall_stresses.png", plotting.plot_wall_stresses, shape, params.pressure,
              params.thickness),
         save(out / "wall_deposition.png", plotting.plot_deposition, shape, calibrated, mean_rate),
-    ]  # fmt: skip
+    ] if draw else []  # fmt: skip
     if run.contour is not None:
         values["contour"] = run.contour.source
+    if run.contour is not None and draw:
         figures += [
             save(out / "wall_outline.png", plotting.plot_measured_outline, shape, size=(6, 6)),
             save(out / "wall_nu.png", plotting.plot_measured_nu, shape),
@@ -77,8 +78,9 @@ def run_wall(run: WallRun, out: Path, resume: bool = False) -> JobResult:
     return JobResult("cell wall (part 1)", values, units, figures)
 
 
-def run_fringe(run: FringeRun, out: Path, resume: bool = False) -> JobResult:
-    """Compute the fringe front and its tail, draw main Fig. 2C and summarise."""
+def run_fringe(run: FringeRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
+    """Compute the fringe front and its tail, draw main Fig. 2C (unless not `draw`) and
+    summarise."""
     main = run.make_front()
     other_name = "sigmoid" if run.fringe.orientation == "linear" else "linear"
     other = run.make_front(other_name)
@@ -91,7 +93,7 @@ def run_fringe(run: FringeRun, out: Path, resume: bool = False) -> JobResult:
             out / "fringe_front.png", plotting.plot_fringe_front, main,
             others=[(f"{other_name} Θ(x)", other)], size=(6, 5),
         )
-    ]  # fmt: skip
+    ] if draw else []  # fmt: skip
     return JobResult("fringe front (part 3)", values, units, figures)
 
 
@@ -121,9 +123,12 @@ def _history(tracker, storage):
     return tracker
 
 
-def actin_report(run: ActinRun, history, storage, out: Path) -> tuple[dict, dict, list[str]]:
+def actin_report(
+    run: ActinRun, history, storage, out: Path, draw: bool = True
+) -> tuple[dict, dict, list[str]]:
     """The summary of a recorded actin run, with the SI's statements as computed claims
-    and the time scales of its t_i, and its SI Fig. 1: (values, units, figures)."""
+    and the time scales of its t_i, and its SI Fig. 1 (unless not `draw`): (values,
+    units, figures)."""
     fits = orientation_fits(history, storage)
     values, units = run_summary(run.actin, history, storage, fits)
     scales, scale_units = fringe_time_scales(values, WallParameters().growth_rate, DEFAULT_RADIUS)
@@ -132,11 +137,12 @@ def actin_report(run: ActinRun, history, storage, out: Path) -> tuple[dict, dict
     values["claims"] = {
         name: row.to_dict() for name, row in actin_claims(values, run.actin_claims).items()
     }
-    return values, units, actin_figures(history, storage, fits, out)
+    return values, units, actin_figures(history, storage, fits, out) if draw else []
 
 
-def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
-    """Run the actin model into ``actin.h5`` (or continue it, `resume`) and report it."""
+def run_actin(run: ActinRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
+    """Run the actin model into ``actin.h5`` (or continue it, `resume`) and report it
+    (with its figures unless not `draw`)."""
 
     params, path = run.actin, out / "actin.h5"
     storage, start = start_time_run(path, run, resume)
@@ -146,7 +152,7 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
         _, timing = simulate_actin(params, trackers, start=start)
     _, stored = read_run(path)
     history = _history(NetworkTracker(), stored)
-    values, units, figures = actin_report(run, history, stored, out)
+    values, units, figures = actin_report(run, history, stored, out, draw)
     values.update({f"time_{key}": value for key, value in timing.items()}, storage=path.name)
     units.update(
         time_compilation="s", time_stepping="s", time_steps="Δt", time_t_final="model time"
@@ -157,9 +163,10 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False) -> JobResult:
     return JobResult("actin network (part 2)", values, units, figures, {"orientation": profile})
 
 
-def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
+def run_vesicles(run: VesicleRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
     """Steady state, the SI's comparison scenario and, unless ``time_run`` is off, a time
-    run into ``vesicles.h5`` (continued, `resume`) checked against the steady state."""
+    run into ``vesicles.h5`` (continued, `resume`) checked against the steady state; the
+    figures unless not `draw`."""
     model = run.make_model()
     if run.vesicles.time_run:
         _check_time_run(model)
@@ -188,9 +195,10 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False) -> JobResult:
         panels(out / "vesicles_density.png", [(model, steady, f"{model.scenario}, steady")]),
         panels(out / "vesicles_arrest.png",
                [(*normal, "normal growth"), (*arrest, f"{arrest[0].scenario} (SI Fig. 2)")]),
-    ]  # fmt: skip
+    ] if draw else []  # fmt: skip
     if run.vesicles.time_run:
-        figures.append(_vesicle_time_run(run, model, steady, out, resume, values, units))
+        budget = _vesicle_time_run(run, model, steady, out, resume, values, units, draw)
+        figures += [budget] if draw else []
     title = f"vesicles (part 4), {run.vesicles.geometry}, {model.scenario}"
     return JobResult(title, values, units, figures)
 
@@ -232,8 +240,9 @@ def _check_time_run(model) -> None:
         )
 
 
-def _vesicle_time_run(run, model, steady, out: Path, resume: bool, values, units) -> str:
-    """Step the density into ``vesicles.h5``, add its numbers, draw its budget."""
+def _vesicle_time_run(run, model, steady, out: Path, resume: bool, values, units, draw=True):
+    """Step the density into ``vesicles.h5``, add its numbers, draw its budget (its file
+    name; None if not `draw`)."""
 
     path = out / "vesicles.h5"
     storage, start = start_time_run(path, run, resume)
@@ -251,6 +260,8 @@ def _vesicle_time_run(run, model, steady, out: Path, resume: bool, values, units
     )
     units.update(time_run_difference="relative L2, time run vs direct",
                  time_compilation="s", time_stepping="s", time_t_final="s (model)")  # fmt: skip
+    if not draw:
+        return None
     return plotting.save_figure(
         out / "vesicles_budget.png", plotting.plot_budget, history.times, history.data
     )
@@ -324,19 +335,21 @@ def chain_parts(run: ReproduceRun, profile) -> dict:
         raise
 
 
-def _tip_part(run: ReproduceRun, out: Path) -> tuple[JobResult | None, str | None]:
+def _tip_part(run: ReproduceRun, out: Path, draw: bool) -> tuple[JobResult | None, str | None]:
     """Part 5 of reproduce: the tip's result, or None and why there is no tip (the other
     parts stand without it, and the scorecard says so)."""
     try:
-        return run_tip(run.tip_run(), out), None
+        return run_tip(run.tip_run(), out, draw=draw), None
     except (NoTipError, TipNotConverged) as err:
         print(f"pollenpde: part 5: {err}", file=sys.stderr)
         return None, f"{type(err).__name__}: {err}"
 
 
-def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResult:
+def run_reproduce(
+    run: ReproduceRun, out: Path, resume: bool = False, draw: bool = True
+) -> JobResult:
     """The whole model: wall → actin → fringe → vesicles, then the self-consistent tip;
-    writes summary.json and report.md."""
+    writes summary.json and report.md (and the parts' figures unless not `draw`)."""
 
     source = run.reproduce.actin_orientation
     first = run.parts()
@@ -346,13 +359,13 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
             if (out / f"{name}.h5").is_file():
                 check_resume(out / f"{name}.h5", first[name])
     results = {
-        "wall": JOBS["wall"].run(first["wall"], out, resume),
-        "actin": JOBS["actin"].run(first["actin"], out, resume),
+        "wall": JOBS["wall"].run(first["wall"], out, resume, draw),
+        "actin": JOBS["actin"].run(first["actin"], out, resume, draw),
     }
     later = chain_parts(run, results["actin"].data["orientation"])
     for name in ("fringe", "vesicles"):
-        results[name] = JOBS[name].run(later[name], out, resume)
-    tip, tip_error = _tip_part(run, out)
+        results[name] = JOBS[name].run(later[name], out, resume, draw)
+    tip, tip_error = _tip_part(run, out, draw)
     if tip is not None:
         results["tip"] = tip
     values: dict = {name: dict(part.values, units=part.units) for name, part in results.items()}
@@ -381,9 +394,10 @@ def run_reproduce(run: ReproduceRun, out: Path, resume: bool = False) -> JobResu
     return JobResult("pollenpde reproduce", values, {}, [*figures, "report.md"])
 
 
-def run_tip(run: TipRun, out: Path, resume: bool = False) -> JobResult:
+def run_tip(run: TipRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
     """Solve the self-consistent tip (part 5) with a progress line per transport solve,
-    draw its outline, deposition, mechanics and convergence, and summarise."""
+    draw its outline, deposition, mechanics and convergence (unless not `draw`), and
+    summarise."""
     started = time.perf_counter()
 
     def report(iteration: int, change: float) -> None:
@@ -397,5 +411,9 @@ def run_tip(run: TipRun, out: Path, resume: bool = False) -> JobResult:
     units["convergence_history"] = "max |Δr|, |Δz| / a of each transport solve"
     values["time_solve"] = time.perf_counter() - started
     units["time_solve"] = "s"
-    figures = tip_figures.save_tip_figures(out, solution, run.wall.pressure, run.tip.tolerance)
+    figures = (
+        tip_figures.save_tip_figures(out, solution, run.wall.pressure, run.tip.tolerance)
+        if draw
+        else []
+    )
     return JobResult("self-consistent tip (part 5)", values, units, figures)

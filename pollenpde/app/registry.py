@@ -99,15 +99,18 @@ class Job:
         """``run(definition, out, resume) -> JobResult`` (:mod:`pollenpde.app.jobs`)."""
         return getattr(importlib.import_module("pollenpde.app.jobs"), self.runner)
 
-    def execute(self, definition: RunDefinition, out: Path, resume: bool = False) -> JobResult:
-        """Run the job into `out` and write its summary. A fresh run first removes an
-        earlier job's results; a resumed one keeps them until it rewrites them, so that a
-        refused resume loses nothing (they belong to the same definition)."""
+    def execute(
+        self, definition: RunDefinition, out: Path, resume: bool = False, draw: bool = True
+    ) -> JobResult:
+        """Run the job into `out` and write its summary (and its figures, unless not
+        `draw`). A fresh run first removes an earlier job's results; a resumed one keeps
+        them until it rewrites them, so that a refused resume loses nothing (they belong to
+        the same definition)."""
         from .output import clear_results  # lazy: --help imports no model
 
         if not resume:
             clear_results(out)
-        result = self.run(definition, out, resume)
+        result = self.run(definition, out, resume, draw)
         if self.writes_summary:
             result.write(out, definition)
         return result

@@ -39,9 +39,9 @@ from ..runs.sweep_spec import SweepSpec
 from .jobs import JOBS
 
 
-def run_point(definition: dict) -> dict:
-    """Run one point of a sweep in a temporary folder (on a Dask worker, one BLAS thread) and
-    bring back what it wrote; never raises.
+def run_point(definition: dict, draw: bool = True) -> dict:
+    """Run one point of a sweep in a temporary folder (on a Dask worker, one BLAS thread),
+    with its figures if `draw`, and bring back what it wrote; never raises.
 
     The worker needs no disk that the client shares: the point's files come
     back in the outcome and the client writes them (:func:`store_point`).
@@ -64,7 +64,7 @@ def run_point(definition: dict) -> dict:
         try:
             # one BLAS thread per worker: the workers already fill the cores
             with threadpool_limits(limits=1, user_api="blas"):
-                JOBS[run.job].execute(run, folder)
+                JOBS[run.job].execute(run, folder, draw=draw)
             outcome["values"] = json.loads((folder / "summary.json").read_text())
         except Exception as err:  # a failing point is recorded, not raised
             (folder / "error.txt").write_text(traceback.format_exc())
@@ -77,8 +77,9 @@ def run_point(definition: dict) -> dict:
     return outcome
 
 
-def finished_point(folder: Path, fingerprint: str) -> dict | None:
-    """The summary in `folder` if it is a finished run of `fingerprint`, else None."""
+def finished_point(folder: Path, fingerprint: str, draw: bool = False) -> dict | None:
+    """The summary in `folder` if it is a finished run of `fingerprint` (with its figures,
+    if `draw`: a point run without them is run again), else None."""
     summary = folder / "summary.json"
     if not summary.is_file() or (folder / "error.txt").is_file():
         return None
@@ -86,7 +87,10 @@ def finished_point(folder: Path, fingerprint: str) -> dict | None:
         values = json.loads(summary.read_text(encoding="utf-8"))
     except ValueError:
         return None
-    return values if values.get("fingerprint") == fingerprint else None
+    if values.get("fingerprint") != fingerprint:
+        return None
+    drawn = values.get("figures") and all((folder / name).is_file() for name in values["figures"])
+    return values if drawn or not draw else None
 
 
 def store_point(folder: Path, files: dict[str, bytes]) -> None:
@@ -159,7 +163,7 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
     ]
     outcomes: list = [None] * len(spec.points)
     for index, (folder, fingerprint) in enumerate(zip(folders, fingerprints)):
-        values = finished_point(folder, fingerprint)  # the client's folder, not a worker's
+        values = finished_point(folder, fingerprint, spec.figures)  # the client's folder
         if values is not None:
             outcomes[index] = {"status": "skipped", "error": "", "fingerprint": fingerprint,
                                "values": values}  # fmt: skip
@@ -170,7 +174,7 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
         client, cluster = _client(workers, scheduler)
         try:
             futures = {
-                client.submit(run_point, spec.definitions[index], pure=False): index
+                client.submit(run_point, spec.definitions[index], spec.figures, pure=False): index
                 for index in pending
             }
             try:

@@ -14,6 +14,8 @@ A specification is a TOML file::
     # [[points]]
     # vesicles.diffusivity = 0.1
 
+    figures = false               # each point's figures (default: on up to 20 points)
+
 Every point is checked when the specification is read: its complete run
 definition is built, so a bad value stops the sweep before anything runs.
 :mod:`pollenpde.app.sweep` runs the points.
@@ -41,12 +43,15 @@ class SweepSpec:
         points: One ``{"section.key": value}`` dict per point, with the values
             as the run definition holds them (an int given for a float is a float).
         definitions: The complete run definition of each point, as dicts.
+        figures: Whether each point draws its figures (the sweep's own maps are
+            always drawn).
     """
 
     job: str
     base: dict
     points: list
     definitions: list
+    figures: bool = True
 
     @property
     def parameters(self) -> list[str]:
@@ -56,6 +61,9 @@ class SweepSpec:
 
 #: Most points a sweep may have; a larger product is refused before any is built.
 MAX_POINTS = 10_000
+#: Sweeps of up to this many points draw each point's figures unless ``figures = false``;
+#: larger ones only if ``figures = true`` (a figure costs about as much as a short run).
+FIGURE_POINTS = 20
 
 
 def _table(value, what: str) -> dict:
@@ -143,11 +151,15 @@ def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
     """
     where = f"{path}: "
     data = read_toml(path, "sweep specification")
-    unknown = set(data) - {"job", "base", "product", "points"}
+    unknown = set(data) - {"job", "base", "product", "points", "figures"}
     if unknown:
         raise ConfigError(
-            f"{where}unknown entries {sorted(unknown)}; allowed: job, base, product, points"
+            f"{where}unknown entries {sorted(unknown)}; allowed: job, base, product, points, "
+            "figures"
         )
+    figures = data.get("figures")
+    if figures is not None and not isinstance(figures, bool):
+        raise ConfigError(f"{where}figures must be true or false, got {shown(figures)}")
     job = data.get("job")
     if job not in DEFINITIONS:
         raise ConfigError(f"{where}job must be one of {', '.join(DEFINITIONS)}, got {shown(job)}")
@@ -172,7 +184,8 @@ def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
         seen[fingerprint] = index
         checked.append({key: _value(point_config, key) for key in point})
         definitions.append(definition.to_dict())
-    return SweepSpec(job, sections, checked, definitions)
+    figures = len(points) <= FIGURE_POINTS if figures is None else figures
+    return SweepSpec(job, sections, checked, definitions, figures)
 
 
 def _value(config: Config, key: str):

@@ -12,7 +12,7 @@ import pytest
 
 from pollenpde import ConfigError, read_run
 from pollenpde.app import cli
-from pollenpde.runs.sweep_spec import load_spec
+from pollenpde.runs.sweep_spec import FIGURE_POINTS, load_spec
 
 SPEC = """
 job = "vesicles"
@@ -289,3 +289,37 @@ def test_sweep_on_a_cluster_without_a_shared_disk(tmp_path):
             process.terminate()
         for process in processes:
             process.wait(timeout=60)
+
+
+def test_point_figures_follow_the_spec(tmp_path):
+    """figures = false draws no point's figures; asking for them later reruns those points
+    (their numbers alone do not make them finished), and a third run skips them."""
+    spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+    text = ('job = "vesicles"\n{figures}[base.vesicles]\nspacing = 0.8\ntime_run = false\n'
+            "[product.vesicles]\ndiffusivity = [0.5, 1.0]\n")  # fmt: skip
+    spec.write_text(text.format(figures="figures = false\n"))
+    command = ["sweep", str(spec), "--workers", "1", "--out", str(out)]
+    assert cli.main(command) == 0
+    assert not list(out.glob("point-*/*.png"))
+    assert (out / "sweep_vesicles_diffusivity.png").is_file()
+    spec.write_text(text.format(figures="figures = true\n"))
+    assert cli.main(command) == 0
+    with (out / "results.csv").open() as stream:
+        assert [row["status"] for row in csv.DictReader(stream)] == ["done", "done"]
+    assert len(list(out.glob("point-000/*.png"))) == 2
+    assert cli.main(command) == 0
+    with (out / "results.csv").open() as stream:
+        assert [row["status"] for row in csv.DictReader(stream)] == ["skipped", "skipped"]
+
+
+def test_point_figures_default_by_the_sweep_size(tmp_path):
+    path = tmp_path / "spec.toml"
+    small = 'job = "wall"\n[product.wall]\nradius = [4.0, 5.0]\n'
+    path.write_text(small)
+    assert load_spec(path).figures
+    values = ", ".join(f"{3 + 0.1 * k:.1f}" for k in range(FIGURE_POINTS + 1))
+    path.write_text(f'job = "wall"\n[product.wall]\nradius = [{values}]\n')
+    assert not load_spec(path).figures
+    path.write_text("figures = 'yes'\n" + small)
+    with pytest.raises(ConfigError, match="figures must be true or false"):
+        load_spec(path)
