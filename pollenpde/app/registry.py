@@ -124,7 +124,6 @@ def _vesicle_options() -> tuple[Option, ...]:
     )  # fmt: skip
 
 
-#: ``--contour FILE.csv``: a measured tip outline in place of the solved dome.
 def _read_contour(path):
     """A measured outline (:meth:`pollenpde.runs.measured.MeasuredContour.read`)."""
     from ..runs.measured import MeasuredContour  # lazy: --help imports no model
@@ -132,6 +131,7 @@ def _read_contour(path):
     return MeasuredContour.read(path)
 
 
+#: ``--contour FILE.csv``: a measured tip outline in place of the solved dome.
 CONTOUR = DataInput(
     "--contour", "contour", _read_contour,
     "the dome of a measured outline instead of the solved one: CSV with columns r,z in µm "

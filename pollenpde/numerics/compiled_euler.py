@@ -56,9 +56,8 @@ class CompiledEulerSolver(SolverBase):
 
         def stepper(state, t_start: float, t_end: float) -> float:
             steps = max(1, round((t_end - t_start) / dt))
-            data = np.ascontiguousarray(
-                state.data
-            )  # (a field's data is a view past its ghost cells)
+            # (a field's data is a view that skips its ghost cells: not contiguous)
+            data = np.ascontiguousarray(state.data)
             kernel(data, steps, dt, *arguments)
             state.data[...] = data
             self.info["steps"] += steps
