@@ -16,20 +16,24 @@ def rng():
     return np.random.default_rng(20091822)
 
 
-def _start_and_wait(command, storage, stderr=subprocess.DEVNULL, grow=20_000):
-    """Start a run and return its process once its storage file has grown by `grow` bytes.
+def _start_and_wait(command, storage, stderr=subprocess.DEVNULL, grow=20_000, settle=0.0):
+    """Start a run and return its process once its storage file has grown by `grow` bytes
+    and then not changed for `settle` seconds (a chunk of frames is written whole).
 
     os.stat does not open the file that the run writes (4.6 kB a frame here).
     """
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=stderr, text=True)
-    deadline, start_size = time.monotonic() + 120, None
+    deadline, start_size, grown = time.monotonic() + 120, None, None
     while time.monotonic() < deadline and process.poll() is None:
-        if not storage.is_file():
+        size = storage.stat().st_size if storage.is_file() else None
+        if size is None:
             start_size = None
         elif start_size is None:
-            start_size = storage.stat().st_size
-        elif storage.stat().st_size > start_size + grow:
+            start_size = size
+        elif grown is not None and size == grown[0] and time.monotonic() - grown[1] >= settle:
             break
+        elif size > start_size + grow and (grown is None or size != grown[0]):
+            grown = (size, time.monotonic())
         time.sleep(0.02)
     return process
 

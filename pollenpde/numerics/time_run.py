@@ -83,6 +83,15 @@ class InterruptTracker(TrackerBase):
             raise StopIteration("interrupted by SIGINT")
 
 
+def _end_storage(trackers) -> None:
+    """Write what the storage trackers among `trackers` hold (a failed run keeps its
+    frames up to the failure)."""
+    for tracker in trackers:
+        storage = getattr(tracker, "storage", None)
+        if storage is not None:
+            storage.end_writing()
+
+
 def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, implicit=False):
     """eq.solve with the interrupt tracker last and SIGINT handled; (final, diagnostics).
 
@@ -100,7 +109,11 @@ def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, imp
     else:
         method = dict(solver=CompiledEulerSolver, backend="numpy")
     with handle_sigint(stop):
-        final = eq.solve(state, t_range=t_range, dt=dt, tracker=trackers, **method)
+        try:
+            final = eq.solve(state, t_range=t_range, dt=dt, tracker=trackers, **method)
+        except Exception:  # py-pde finalizes its trackers only when a run ends or stops
+            _end_storage(trackers)
+            raise
     if stop.stopped_at is not None:
         raise RunInterrupted(stop.stopped_at)
     controller = eq.diagnostics["controller"]

@@ -8,8 +8,12 @@ file, and :func:`start_time_run` resumes a run only with the same definition.
 
 Consistency on disk:
 
-- The file is closed after every frame, so a killed run keeps every frame it
-  stored. The frame count is taken from the datasets, never from a stale
+- Frames are written in chunks: kept in memory and written together, in one
+  opening of the file that is closed again, at most :data:`WRITE_SECONDS` after
+  the first of them, and at the end of the run, at Ctrl-C and when the run fails
+  (:meth:`RunStorage.flush`). A killed run keeps every frame written until then,
+  at most that many seconds of work before it; the file always holds whole
+  frames. The frame count is taken from the datasets, never from a stale
   attribute.
 - Every write takes an exclusive lock on the sidecar ``<file>.lock``;
   :func:`read_run` takes a shared one while it copies the file, so a replay
@@ -27,8 +31,10 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from time import monotonic
 from typing import Literal
 
+import numpy as np
 from pde import FileStorage, MemoryStorage
 
 from .definitions import RunDefinition, definition_from_dict
@@ -50,8 +56,15 @@ def frame_lock(path: str | Path, exclusive: bool):
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
+#: Most seconds (wall clock) a frame waits in memory before the frames are written: a
+#: killed run loses at most this much work (opening the HDF5 file for every frame cost
+#: 0.9 s of a 4 s actin run).
+WRITE_SECONDS = 1.0
+
+
 class RunStorage(FileStorage):
-    """A py-pde FileStorage that closes its file after every frame, under a lock.
+    """A py-pde FileStorage that writes its frames in chunks, each in one opening of its
+    file, under a lock (module docstring).
 
     A fresh run (``"truncate"``) replaces an existing file whole, and the
     file's attributes name `definition` from the first frame on: py-pde's
@@ -73,6 +86,8 @@ class RunStorage(FileStorage):
             str(path), info=run_info(definition), write_mode=write_mode, keep_opened=False
         )
         self.info.update(run_info(definition))  # not the info read from an existing file
+        self._pending: list[tuple[np.ndarray, float]] = []
+        self._first_pending = 0.0
 
     def _open(self, mode="reading", info=None) -> None:
         super()._open(mode, info)
@@ -87,13 +102,34 @@ class RunStorage(FileStorage):
             self.close()
 
     def _append_data(self, data, time: float) -> None:
+        """Keep the frame, and write the kept ones once the first has waited WRITE_SECONDS."""
+        now = monotonic()
+        if not self._pending:
+            self._first_pending = now
+        self._pending.append((np.array(data, copy=True), time))
+        if now - self._first_pending >= WRITE_SECONDS:
+            self.flush()
+
+    def flush(self) -> None:
+        """Write the kept frames in one opening of the file, under the lock."""
+        if not self._pending:
+            return
         with frame_lock(self.filename, exclusive=True):
-            super()._append_data(data, time)
+            self._open("appending")
+            self.keep_opened = True  # (py-pde's append then leaves the file open)
+            try:
+                for data, moment in self._pending:
+                    super()._append_data(data, moment)
+            finally:
+                self.keep_opened = False
+                self.close()
+        self._pending.clear()
 
     def end_writing(self) -> None:
-        """Write the final attributes, reopening the closed file first."""
+        """Write the kept frames and the final attributes, reopening the closed file."""
         if not self._is_writing:
             return
+        self.flush()
         with frame_lock(self.filename, exclusive=True):
             if self._file is None:
                 self._open("appending")

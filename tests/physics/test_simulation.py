@@ -113,15 +113,18 @@ def test_sigint_stops_at_a_frame_and_the_printed_command_resumes(
 @pytest.mark.slow
 @pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["sigint", "kill"])
 def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop):
-    """A real Ctrl-C (exit 130, with the resume command) or kill -9, then --resume."""
+    """A real Ctrl-C (exit 130, with the resume command) or kill -9, then --resume. The
+    run steps for about 6 s, so that it is stopped after its first chunk of frames is
+    written (RunStorage writes them at most WRITE_SECONDS apart)."""
     config = tmp_path / "long.toml"
-    config.write_text(SMALL_ACTIN.format(t_end=3000.0))
+    config.write_text(SMALL_ACTIN.format(t_end=30000.0) + "interval = 20.0\n")
     out, whole = tmp_path / "cut", tmp_path / "whole"
     command = ["actin", "--config", str(config)]
     storage = out / "actin.h5"
     process = start_and_wait(
-        [sys.executable, "-m", "pollenpde", *command, "--out", str(out)], storage, subprocess.PIPE
-    )
+        [sys.executable, "-m", "pollenpde", *command, "--out", str(out)], storage, subprocess.PIPE,
+        grow=200_000, settle=0.2,  # a whole chunk of frames (4.6 kB each) is written
+    )  # fmt: skip
     process.send_signal(stop)
     _, err = process.communicate(timeout=60)
     if stop == signal.SIGINT:
@@ -134,7 +137,7 @@ def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop
     assert cli.main([*command, "--out", str(out), "--resume"]) == 0
     assert cli.main([*command, "--out", str(whole)]) == 0
     resumed, reference = _frames(storage), _frames(whole / "actin.h5")
-    assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 2, ..., 3000 once each
+    assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 20, ..., 30000 once each
     np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)
     np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)
 

@@ -137,3 +137,48 @@ def test_one_writer_per_folder_and_replay_of_a_running_run(tmp_path, capsys, sta
     assert len(frames) == 751 and np.allclose(np.diff(frames.times), 2.0)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["t_end"] == pytest.approx(1500.0)
+
+
+def _stored_times(path):
+    import h5py
+
+    with h5py.File(path, "r") as file:
+        return list(file["times"][:])
+
+
+def test_frames_are_written_in_chunks(tmp_path, monkeypatch):
+    """Frames wait in memory until the first has waited WRITE_SECONDS, then are written
+    together; the end of the run writes the rest. The file always holds whole frames."""
+    from pollenpde.runs import storage as run_storage
+
+    model = VesicleRun(vesicles=VesicleParameters(spacing=0.8))
+    path = tmp_path / "frames.h5"
+    stored = run_storage.RunStorage(path, model, "truncate")
+    field = pde.ScalarField(pde.CartesianGrid([(0, 1)], 4), 1.0)
+    clock = iter([0.0, 0.5, 0.9, 1.2, 1.3])  # the seconds at each frame
+    monkeypatch.setattr(run_storage, "monotonic", lambda: next(clock))
+    stored.start_writing(field)
+    stored.append(field, 0.0)
+    stored.append(field, 1.0)
+    assert _stored_times(path) == []  # kept: 0.5 s since the first
+    stored.append(field, 2.0)
+    assert _stored_times(path) == []  # 0.9 s
+    stored.append(field, 3.0)  # 1.2 s ≥ WRITE_SECONDS: all four are written
+    assert _stored_times(path) == [0.0, 1.0, 2.0, 3.0]
+    stored.append(field, 4.0)
+    stored.end_writing()
+    assert _stored_times(path) == [0.0, 1.0, 2.0, 3.0, 4.0]
+
+
+def test_a_failed_run_keeps_its_frames(tmp_path):
+    """An unstable run stops with an error; its frames up to the failure are on disk."""
+    from pollenpde import UnstableRunError, simulate_vesicles
+    from pollenpde.runs.storage import RunStorage
+
+    run = VesicleRun(vesicles=VesicleParameters(spacing=0.8, time_stepping="explicit"))
+    model = run.make_model()
+    stored = RunStorage(tmp_path / "failed.h5", run, "truncate")
+    dt = 3 * model.stable_time_step()
+    with pytest.raises(UnstableRunError):
+        simulate_vesicles(model, [stored.tracker(50 * dt)], progress=False, dt=dt)
+    assert len(_stored_times(tmp_path / "failed.h5")) >= 1
