@@ -150,7 +150,7 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False, draw: bool = True)
     if start is None or start[0] < params.t_end - params.dt / 2:
         trackers = [storage.tracker(frame_interrupts(params.interval, start))]
         _, timing = simulate_actin(params, trackers, start=start)
-    _, stored = read_run(path)
+    _, stored = read_run(path, probe=False)  # (written by this job)
     history = _history(NetworkTracker(), stored)
     values, units, figures = actin_report(run, history, stored, out, draw)
     values.update({f"time_{key}": value for key, value in timing.items()}, storage=path.name)
@@ -248,7 +248,7 @@ def _vesicle_time_run(run, model, steady, out: Path, resume: bool, values, units
     storage, start = start_time_run(path, run, resume)
     frames = frame_interrupts(run.vesicles.interval, start)
     final, timing = simulate_vesicles(model, [storage.tracker(frames)], start=start)
-    _, stored = read_run(path)
+    _, stored = read_run(path, probe=False)  # (written by this job)
     history = _history(TubeTracker(model), stored)
     mask = model.domain_mask
     values.update(

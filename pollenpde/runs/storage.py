@@ -191,13 +191,15 @@ def _probe(copy: Path, path: Path) -> None:
         )
 
 
-def read_run(path: str | Path) -> tuple[RunDefinition, MemoryStorage]:
+def read_run(path: str | Path, probe: bool = True) -> tuple[RunDefinition, MemoryStorage]:
     """The run definition and the frames of a storage file, read into memory.
 
     The file is copied under a shared lock, so a run that is still writing it
     is not disturbed and no half-written frame is read. The copy is read
     first in a child process (:func:`_probe`), so that a damaged file is
-    reported, not hung on.
+    reported, not hung on, unless not `probe`: for the file a job has just
+    written itself (a resumed one was probed when it was checked), where the
+    child process cost 0.3–0.5 s of each actin run.
 
     Raises:
         RunFileError: if there is no such file, it is damaged, it holds no
@@ -210,7 +212,8 @@ def read_run(path: str | Path) -> tuple[RunDefinition, MemoryStorage]:
         copy = Path(folder) / path.name
         with frame_lock(path, exclusive=False):
             shutil.copyfile(path, copy)
-        _probe(copy, path)
+        if probe:
+            _probe(copy, path)
         stored = FileStorage(str(copy), write_mode="readonly")
         info = dict(stored.info)
         first = stored[0] if len(stored) else None

@@ -182,3 +182,19 @@ def test_a_failed_run_keeps_its_frames(tmp_path):
     with pytest.raises(UnstableRunError):
         simulate_vesicles(model, [stored.tracker(50 * dt)], progress=False, dt=dt)
     assert len(_stored_times(tmp_path / "failed.h5")) >= 1
+
+
+def test_a_job_reads_its_own_file_without_the_probe(quadratic_run, monkeypatch):
+    """read_run probes a file in a child process unless told that the caller wrote it."""
+    from pollenpde.runs import storage as run_storage
+
+    _, out = quadratic_run
+
+    def refuse(copy, path):
+        raise run_storage.RunFileError("probed")
+
+    monkeypatch.setattr(run_storage, "_probe", refuse)
+    with pytest.raises(run_storage.RunFileError, match="probed"):
+        read_run(out / "vesicles.h5")
+    definition, frames = read_run(out / "vesicles.h5", probe=False)
+    assert definition.vesicles.spacing == 0.8 and len(frames) > 1
