@@ -29,8 +29,8 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
 from load import busy
+from vesicles import step_cost_per_cell
 
 from pollenpde import VesicleParameters, build_vesicle_model
 
@@ -64,31 +64,6 @@ def seconds_of(command: list[str], cwd: Path = ROOT) -> float:
     return time.perf_counter() - start
 
 
-def step_against_stencil() -> tuple[float, float]:
-    """(ns per domain cell of one compiled explicit vesicle step, ns per grid cell of a
-    bare numpy five-point stencil) on the default 0.2 µm grid."""
-    model = build_vesicle_model(VesicleParameters(time_run=False))
-    state = model.initial_state()
-    kernel, arguments = model.euler_kernel(state)
-    data, dt, steps = np.ascontiguousarray(state.data), model.time_step(), 200
-    kernel(data, 1, dt, *arguments)
-    start = time.perf_counter()
-    kernel(data, steps, dt, *arguments)
-    compiled = (time.perf_counter() - start) / steps / model.domain_mask.sum() * 1e9
-
-    def stencil(c):  # bare diffusion on the whole grid: no advection, masks or boundaries
-        out = np.empty_like(c)
-        centre = c[1:-1, 1:-1]
-        out[1:-1, 1:-1] = c[2:, 1:-1] + c[:-2, 1:-1] + c[1:-1, 2:] + c[1:-1, :-2] - 4 * centre
-        return c + dt * out
-
-    stencil(data)
-    start = time.perf_counter()
-    for _ in range(steps):
-        data = stencil(data)
-    return compiled, (time.perf_counter() - start) / steps / data.size * 1e9
-
-
 def rows(args) -> list[tuple]:
     """(what, value, unit, baseline label, baseline, goal) of each measurement."""
     found = []
@@ -117,7 +92,7 @@ def rows(args) -> list[tuple]:
     if args.tests:
         tests = seconds_of([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"])
         found.append(("python -m pytest", tests, "s", "", None, "≤ 180 s"))
-    compiled, bare = step_against_stencil()
+    compiled, bare = step_cost_per_cell(build_vesicle_model(VesicleParameters(time_run=False)))
     found.append(("compiled vesicle step (ns/cell)", compiled, "ns", "numpy stencil", bare,
                   "ratio ≤ 1"))  # fmt: skip
     idle = run(["vesicles"])[0]

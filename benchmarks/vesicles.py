@@ -9,26 +9,28 @@ spacings 0.2, 0.1 and 0.05 µm it prints two tables:
   of more than NESTED_CELLS cells, with the finest grid's Newton iterations
   and LU factorisations (the time includes the coarser grids);
 
-each against the time py-pde's explicit stepping (with a SteadyStateTracker)
+each against the time explicit py-pde stepping (with a SteadyStateTracker)
 takes to reach the same steady state, and their ratio. Where stepping fully
 would take minutes, its time is the measured cost of 2000 steps times the
 number of steps to the model time at which the 0.2 µm run became steady,
 marked "extrapolated". Then a row under load (the 0.2 µm crowded solve while
 two busy processes run, as a ratio to the idle time measured in the same
-run), and the cost of one time step per cell against a bare numpy
-five-point stencil on the same grid. --quick extrapolates the linear model's
+run), and the cost of one compiled explicit time step per cell against a step
+of a bare numpy five-point stencil on the same grid. --quick extrapolates the linear model's
 stepping at 0.1 µm instead of measuring it (minutes).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import numpy as np
 from load import busy
 
 from pollenpde import VesicleParameters, build_vesicle_model, simulate_vesicles
+from pollenpde.numerics.compiled_euler import CompiledEulerSolver
 
 LINEAR = dict(max_volume_fraction=None, inflow_density=20.0)
 
@@ -43,13 +45,14 @@ def direct_solve_time(model, repeat=3):
 
 
 def stepping_time(model, steady, full: bool, model_time: float):
-    """Seconds of py-pde stepping to the steady state (measured or extrapolated).
+    """Seconds of explicit py-pde stepping to the steady state (measured or extrapolated).
 
     Returns:
         (seconds, how, model time to steady)
     """
     if full:
-        final, info = simulate_vesicles(model, progress=False)
+        explicit = dataclasses.replace(model.params, time_stepping="explicit")
+        final, info = simulate_vesicles(build_vesicle_model(explicit), progress=False)
         mask = model.domain_mask
         error = np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(
             steady.data[mask]
@@ -57,39 +60,36 @@ def stepping_time(model, steady, full: bool, model_time: float):
         return info["stepping"], f"measured, L2 error {error:.0e}", info["t_final"]
     dt = model.params.time_step_fraction * model.stable_time_step()
     steps = 2000
-    model.solve(model.initial_state(), t_range=steps * dt, dt=dt, solver="euler",
-                adaptive=False, backend="numba", tracker=None)  # fmt: skip
+    model.solve(model.initial_state(), t_range=steps * dt, dt=dt, solver=CompiledEulerSolver,
+                tracker=None)  # fmt: skip
     per_step = model.diagnostics["controller"]["profiler"]["solver"] / steps
     needed = model_time / dt
     return per_step * needed, f"extrapolated ({needed:.2g} steps)", model_time
 
 
-def step_cost_per_cell(model):
-    """ns per cell of one compiled right-hand side, and of a bare numpy stencil."""
+def step_cost_per_cell(model, steps=200):
+    """(ns per domain cell of one compiled explicit step, the kernel of explicit time
+    runs; ns per grid cell of one step of a bare numpy five-point stencil) on the
+    model's grid, from its steady state."""
     state = model.steady_state()
-    rhs = model.make_pde_rhs(state, backend="numba")
-    data = state.data
-    rhs(data, 0.0)
-    cells = model.domain_mask.sum()
-    calls = 200
+    kernel, arguments = model.euler_kernel(state)
+    data, dt = np.ascontiguousarray(state.data), model.time_step()
+    kernel(data, 1, dt, *arguments)  # (loaded from numba's cache outside the timing)
     start = time.perf_counter()
-    for _ in range(calls):
-        rhs(data, 0.0)
-    compiled = (time.perf_counter() - start) / calls / cells * 1e9
+    kernel(data, steps, dt, *arguments)
+    compiled = (time.perf_counter() - start) / steps / model.domain_mask.sum() * 1e9
 
-    def stencil(c):  # bare diffusion on the whole grid, no advection, masks or boundaries
+    def stencil(c):  # bare diffusion on the whole grid: no advection, masks or boundaries
         out = np.empty_like(c)
-        out[1:-1, 1:-1] = (
-            c[2:, 1:-1] + c[:-2, 1:-1] + c[1:-1, 2:] + c[1:-1, :-2] - 4 * c[1:-1, 1:-1]
-        )
-        return out
+        centre = c[1:-1, 1:-1]
+        out[1:-1, 1:-1] = c[2:, 1:-1] + c[:-2, 1:-1] + c[1:-1, 2:] + c[1:-1, :-2] - 4 * centre
+        return c + dt * out
 
     stencil(data)
     start = time.perf_counter()
-    for _ in range(calls):
-        stencil(data)
-    bare = (time.perf_counter() - start) / calls / data.size * 1e9
-    return compiled, bare
+    for _ in range(steps):
+        data = stencil(data)
+    return compiled, (time.perf_counter() - start) / steps / data.size * 1e9
 
 
 def table(title, spacings, make, quick_full):

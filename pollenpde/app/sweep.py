@@ -89,8 +89,10 @@ def finished_point(folder: Path, fingerprint: str, draw: bool = False) -> dict |
         return None
     if values.get("fingerprint") != fingerprint:
         return None
-    drawn = values.get("figures") and all((folder / name).is_file() for name in values["figures"])
-    return values if drawn or not draw else None
+    if not draw:
+        return values
+    figures = values.get("figures")
+    return values if figures and all((folder / name).is_file() for name in figures) else None
 
 
 def store_point(folder: Path, files: dict[str, bytes]) -> None:

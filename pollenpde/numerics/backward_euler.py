@@ -28,8 +28,8 @@ from typing import Any
 
 import numpy as np
 from pde.solvers.base import SolverBase
-from scipy import sparse
-from scipy.sparse import linalg as sparse_linalg
+
+from .finite_volume import implicit_factors
 
 #: Most halvings of the frame interval (2⁻⁴⁰ of it: far below any stable explicit step).
 MAX_LEVEL = 40
@@ -149,10 +149,7 @@ class BackwardEulerSolver(SolverBase):
 
     def _factorize(self, transport, values, h):
         self.info["factorizations"] += 1
-        identity = sparse.identity(len(values), format="csc")
-        return sparse_linalg.splu(
-            (identity - h * transport.jacobian(values)).tocsc(), permc_spec="MMD_AT_PLUS_A"
-        )  # (the ordering of the steady solve)
+        return implicit_factors(transport, values, h)  # (as the steady solve's steps)
 
 
 def _aligned(elapsed: float, step: float) -> bool:

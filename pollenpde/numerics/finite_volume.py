@@ -453,7 +453,6 @@ def _implicit_step(transport, start, pseudo_step, max_factorizations=8, contract
     when it does not. The step has converged when a full Newton step
     changes ρ by less than 10⁻⁹ relative.
     """
-    identity = sparse.identity(len(start), format="csc")
     values, lowest, factors, previous = start.copy(), np.inf, None, np.inf
     solves = factorizations = 0
     while True:
@@ -462,8 +461,7 @@ def _implicit_step(transport, start, pseudo_step, max_factorizations=8, contract
         if factors is None or size > contraction * previous:
             if factorizations == max_factorizations:
                 return _Step(None, solves, factorizations, lowest)
-            matrix = (identity - pseudo_step * transport.jacobian(values)).tocsc()
-            factors = sparse_linalg.splu(matrix, permc_spec="MMD_AT_PLUS_A")
+            factors = implicit_factors(transport, values, pseudo_step)
             factorizations += 1
         change = factors.solve(-mismatch)
         solves, previous = solves + 1, size
@@ -472,6 +470,14 @@ def _implicit_step(transport, start, pseudo_step, max_factorizations=8, contract
         values = values + length * change
         if length == 1 and np.linalg.norm(change) <= 1e-9 * np.linalg.norm(values):
             return _Step(values, solves, factorizations, lowest)
+
+
+def implicit_factors(transport, values: np.ndarray, step: float):
+    """The sparse LU of I − step ∂G/∂ρ at `values`, the Newton matrix of an implicit Euler
+    step of `step` (s) of `transport` (SuperLU, the ordering MMD_AT_PLUS_A)."""
+    identity = sparse.identity(len(values), format="csc")
+    matrix = (identity - step * transport.jacobian(values)).tocsc()
+    return sparse_linalg.splu(matrix, permc_spec="MMD_AT_PLUS_A")
 
 
 def _fraction_to_boundary(values, step, lower, upper, keep) -> float:

@@ -62,9 +62,10 @@ def simulate_vesicles(model, trackers=(), *, tolerance=1e-9, progress=True, star
     """Step the vesicle density towards the steady state with py-pde.
 
     Backward Euler with adaptive steps (``time_stepping = "implicit"``, the
-    default, :class:`~pollenpde.numerics.backward_euler.BackwardEulerSolver`;
-    the first step ``time_step_fraction`` × the stability limit or `dt`), or
-    explicit Euler with that step (``"explicit"``), from a tube filled at ρ_s
+    default, :class:`~pollenpde.numerics.backward_euler.BackwardEulerSolver`,
+    which chooses its steps from each frame's state), or explicit Euler with
+    the step ``time_step_fraction`` × the stability limit or `dt`
+    (``"explicit"``), from a tube filled at ρ_s
     (or from `start` = (t, state) of a resumed run),
     until the parameters' ``t_end`` or until py-pde's SteadyStateTracker finds
     the state steady: ∣dρ/dt∣ ≤ tolerance (1 + ρ) everywhere (per second),

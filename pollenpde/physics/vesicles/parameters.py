@@ -254,9 +254,7 @@ class VesicleParameters:
     @property
     def supply(self) -> float:
         """ρ_s in vesicles/µm³: ``inflow_density``, or the geometry's calibrated value."""
-        if self.inflow_density is None:
-            return CALIBRATIONS[self.geometry].inflow_density
-        return self.inflow_density
+        return _given(self.inflow_density, CALIBRATIONS[self.geometry].inflow_density)
 
     @property
     def inflow_volume_fraction(self) -> float:
