@@ -205,6 +205,11 @@ class TransportOperator:
         """dρ/dt in the domain cells (vesicles µm⁻³ s⁻¹)."""
         return self.matrix @ values + self.source
 
+    def boundary(self) -> sparse.csr_matrix:
+        """The matrix without its interior faces: cut outflow and first-order secretion
+        (1/s; diagonal)."""
+        return (self.matrix - self.divergence @ self.interior_flux).tocsr()
+
     def jacobian(self, values: np.ndarray) -> sparse.csr_matrix:
         """∂(dρ/dt)/∂ρ (1/s): the matrix, whatever ρ."""
         return self.matrix
@@ -266,13 +271,8 @@ class CrowdedTransport:
     @classmethod
     def build(cls, operator: TransportOperator, capacity: float) -> CrowdedTransport:
         """The crowded transport on the faces of `operator` with ρ_max = `capacity`."""
-        interior = operator.divergence @ operator.interior_flux
         return cls(
-            operator,
-            float(capacity),
-            (operator.matrix - interior).tocsr(),
-            operator.forward,
-            operator.backward,
+            operator, float(capacity), operator.boundary(), operator.forward, operator.backward
         )
 
     def _faces(self):

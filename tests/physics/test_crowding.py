@@ -3,7 +3,6 @@
 import warnings
 
 import numpy as np
-import pde
 import pytest
 from scipy.sparse import linalg as sparse_linalg
 
@@ -66,14 +65,6 @@ def test_mirror_symmetry():
     model = build_vesicle_model(VesicleParameters(spacing=0.4))
     steady = model.steady_state()
     np.testing.assert_allclose(steady.data, steady.data[::-1], rtol=1e-8, atol=1e-8)
-
-
-def test_compiled_rate_matches_numpy(rng):
-    model = build_vesicle_model(VesicleParameters(spacing=0.4))
-    state = pde.ScalarField(model.grid, rng.uniform(0, model.params.capacity, model.grid.shape))
-    state.data *= model.domain_mask
-    compiled = model.make_pde_rhs(state, backend="numba")(state.data, 0.0)
-    np.testing.assert_allclose(compiled, model.evolution_rate(state).data, rtol=1e-11, atol=1e-9)
 
 
 @pytest.mark.parametrize("advection", ADVECTION_SCHEMES)

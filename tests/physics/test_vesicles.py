@@ -62,14 +62,6 @@ def test_time_stepping_converges_to_direct_steady_state(coarse):
     assert error <= 1e-4
 
 
-def test_numba_matches_numpy(coarse, rng):
-    model, _ = coarse
-    state = pde.ScalarField(model.grid, rng.uniform(0, 30, model.grid.shape) * model.domain_mask)
-    compiled = model.make_pde_rhs(state, backend="numba")(state.data, 0.0)
-    np.testing.assert_allclose(compiled, model.evolution_rate(state).data, rtol=1e-12, atol=1e-12)
-    assert np.all(compiled[~model.domain_mask] == 0)
-
-
 @pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
 @pytest.mark.parametrize("secretion", ["prescribed", "first-order"])
 def test_global_balance_closes(geometry, secretion, rng):

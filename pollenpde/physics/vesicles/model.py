@@ -40,8 +40,8 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from dataclasses import replace
+from functools import cached_property
 
-import numba
 import numpy as np
 from pde import CartesianGrid, PDEBase, ScalarField
 from scipy import integrate
@@ -58,6 +58,7 @@ from ...numerics.finite_volume import (
     relative_residual,
     solve_crowded,
 )
+from ...numerics.grid_stencil import GridStencil, stencil_euler, stencil_rate
 from ...numerics.raster import Raster
 from ..constants import PACKING_LIMIT
 from ..fringe import fringe_front, orientation_profile
@@ -250,18 +251,14 @@ class VesicleTransportPDE(PDEBase):
         return ScalarField(self.grid, self.raster.to_grid(rate), label="evolution rate")
 
     def make_evolution_rate(self, state: ScalarField, backend):
-        """Compiled dρ/dt for py-pde's numba backend.
-
-        The linear part (the whole operator without crowding, else its
-        boundary part) is a CSR product; the exclusion fluxes are a loop over
-        the interior faces.
-        """
-        arguments = self._kernel_arguments()
+        """Compiled dρ/dt for py-pde's numba backend: the transport as a
+        :class:`~pollenpde.numerics.grid_stencil.GridStencil` on the grid's cells."""
+        arguments = self.stencil.arguments()
         shape = self.grid.shape
 
         def evolution_rate(state_data, t=0):
-            out = np.zeros(shape)
-            _transport_rate(*arguments, state_data.ravel(), out.ravel())  # type: ignore[call-arg]
+            out = np.empty(shape)
+            stencil_rate(state_data, *arguments, out)  # type: ignore[call-arg]
             return out
 
         return evolution_rate
@@ -271,27 +268,13 @@ class VesicleTransportPDE(PDEBase):
         :class:`~pollenpde.numerics.compiled_euler.CompiledEulerSolver`."""
         if state.grid != self.grid:
             raise ValueError("the state must live on the model's grid")
-        return _transport_euler, self._kernel_arguments()
+        return stencil_euler, self.stencil.arguments()
 
-    def _kernel_arguments(self) -> tuple:
-        """The arguments of :func:`_transport_rate` before the state and the output."""
-        op = self.operator
+    @cached_property
+    def stencil(self) -> GridStencil:
+        """The transport on the grid's whole cell array, for the compiled kernels."""
         cells = np.flatnonzero(self.domain_mask.ravel())  # grid index of each domain cell
-        linear = op.matrix if self.crowding is None else self.crowding.boundary
-        indptr, columns, values = linear.indptr, linear.indices, linear.data
-        faces, cut = self.raster.interior, self.raster.cut
-        source, inv_volume = op.source, 1 / self.raster.cell_volume
-        if self.crowding is None:  # no exclusion fluxes: everything is in the matrix
-            low = high = cut_cells = np.zeros(0, dtype=np.int64)
-            conductance = forward = backward = cut_inflow = np.zeros(0)
-            inv_capacity = 0.0
-        else:
-            low, high, conductance = faces.cell, faces.neighbor, op.conductance
-            forward, backward = self.crowding.forward, self.crowding.backward
-            cut_cells, cut_inflow = cut.cell, op.cut_inflow
-            inv_capacity = 1 / self.crowding.capacity
-        return (indptr, columns, values, source, low, high, conductance, forward, backward,
-                cut_cells, cut_inflow, inv_capacity, inv_volume, cells)  # fmt: skip
+        return GridStencil.build(self.transport, cells, self.grid.shape)
 
     def stable_time_step(self) -> float:
         """The explicit-Euler stability limit in s: 1 / (2D Σ 1/h² + Σ ∣v∣max / h)."""
@@ -429,60 +412,6 @@ def dome_total(wall: WallShape, values, cartesian: bool) -> float:
 
 class PackingWarning(UserWarning):
     """A density whose vesicle volume fraction exceeds random close packing."""
-
-
-@numba.njit(cache=True)
-def _transport_rate(
-    indptr, columns, values, source, low, high, conductance, forward, backward,
-    cut_cells, cut_inflow, inv_capacity, inv_volume, cells, state, out,
-):  # fmt: skip
-    """dρ/dt on grid indices: a linear CSR part, exclusion face fluxes, blocked inflow.
-
-    The CSR matrix works on domain indices; `cells` maps them to the grid.
-    Face k carries F = c (ρ_i − ρ_j) + a⁺ ρ_i (1 − ρ_j/ρ_max) − a⁻ ρ_j (1 − ρ_i/ρ_max)
-    from cell i = low[k] to j = high[k]; the cut inflow is reduced by ρ/ρ_max.
-    """
-    count = len(indptr) - 1
-    rho = np.empty(count)
-    for row in range(count):
-        rho[row] = state[cells[row]]
-    rate = np.empty(count)
-    for row in range(count):
-        total = source[row]
-        for pos in range(indptr[row], indptr[row + 1]):
-            total += values[pos] * rho[columns[pos]]
-        rate[row] = total
-    for k in range(len(low)):
-        i, j = low[k], high[k]
-        flux = (
-            conductance[k] * (rho[i] - rho[j])
-            + forward[k] * rho[i] * (1 - rho[j] * inv_capacity)
-            - backward[k] * rho[j] * (1 - rho[i] * inv_capacity)
-        )
-        rate[i] -= flux * inv_volume[i]
-        rate[j] += flux * inv_volume[j]
-    for k in range(len(cut_cells)):
-        cell = cut_cells[k]
-        rate[cell] -= cut_inflow[k] * rho[cell] * inv_capacity * inv_volume[cell]
-    for row in range(count):
-        out[cells[row]] = rate[row]
-
-
-@numba.njit(cache=True)
-def _transport_euler(
-    state, steps, dt, indptr, columns, values, source, low, high, conductance, forward,
-    backward, cut_cells, cut_inflow, inv_capacity, inv_volume, cells,
-):  # fmt: skip
-    """`steps` explicit-Euler steps ρ ← ρ + dt dρ/dt on the grid-shaped `state` (in place);
-    the other arguments are those of :func:`_transport_rate`."""
-    flat = state.reshape(-1)
-    rate = np.zeros(flat.size)  # (zero outside the domain)
-    for _ in range(steps):
-        _transport_rate(indptr, columns, values, source, low, high, conductance, forward,
-                        backward, cut_cells, cut_inflow, inv_capacity, inv_volume, cells,
-                        flat, rate)  # fmt: skip
-        for index in cells:
-            flat[index] += dt * rate[index]
 
 
 def tube_geometry(
