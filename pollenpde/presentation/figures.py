@@ -241,8 +241,7 @@ def plot_orientation(grid, theta, fits=(), ax=None, title=None):
     ax = _axes(ax)
     x = grid.axes_coords[0]
     length = grid.axes_bounds[0][1]
-    # draw Θ̄ on the branch of eq. 22 (start near −π/2)
-    shift = 2 * np.pi * np.round((theta[0] + np.pi / 2) / (2 * np.pi))
+    shift = theta[0] - on_branch(theta)[0]
     ax.plot(x, theta - shift, "o", ms=3, label="Θ̄(x) simulated")
     for label, fit in fits:
         ax.plot(x, fit(x) - shift, "-", label=label)
@@ -254,6 +253,11 @@ def plot_orientation(grid, theta, fits=(), ax=None, title=None):
     if title:
         ax.set_title(title)
     return ax
+
+
+def on_branch(theta):
+    """Θ̄(x) shifted by a multiple of 2π onto the branch of eq. 22 (Θ̄(0) near −π/2)."""
+    return theta - 2 * np.pi * np.round((theta[0] + np.pi / 2) / (2 * np.pi))
 
 
 def plot_network_total(times, network_total, fringe=None, ax=None):
@@ -297,25 +301,40 @@ def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None):
         vmax: Upper end of the colour scale (default: the maximum).
     """
     ax = _axes(ax)
-    grid, geometry = model.grid, model.geometry
-    (x0, x1), (y0, y1) = grid.axes_bounds
-    density = np.where(model.domain_mask, state.data, np.nan)
-    mirrored = x0 >= 0  # axisymmetric: draw r ≥ 0 mirrored to both sides
-    if mirrored:
-        density = np.concatenate([density[::-1], density])
-        x0 = -x1
-    image = ax.imshow(
-        density.T, origin="lower", extent=(x0, x1, y0, y1), cmap="viridis", vmin=0, vmax=vmax
-    )
+    geometry = model.geometry
+    density, extent = density_image(model, state)
+    image = ax.imshow(density.T, origin="lower", extent=extent, cmap="viridis", vmin=0, vmax=vmax)
     ax.figure.colorbar(image, ax=ax, label="vesicles / µm³")
     wall = model.wall
-    y_wall = np.concatenate([wall.z, [y0]])
+    y_wall = np.concatenate([wall.z, [extent[2]]])
     r_wall = np.concatenate([wall.r, [wall.radius]])
     front_x = np.linspace(0, geometry.front.length, 200)
     for side in (-1, 1):
         ax.plot(side * r_wall, y_wall, color="w", lw=1.5)
         ax.plot(side * front_x, geometry.front_position(front_x), color="orange", lw=1.2)
+    ax.quiver(*flux_arrows(model, state, arrows), color="w", alpha=0.8, width=0.004)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("y (µm)")
+    if title:
+        ax.set_title(title)
+    return ax
 
+
+def density_image(model, state):
+    """(ρ on the grid, NaN outside the tube, mirrored to both sides on the axisymmetric
+    grid; its extent (x0, x1, y0, y1) in µm) for ``imshow``."""
+    (x0, x1), (y0, y1) = model.grid.axes_bounds
+    density = np.where(model.domain_mask, state.data, np.nan)
+    if x0 >= 0:  # axisymmetric: draw r ≥ 0 mirrored to both sides
+        density, x0 = np.concatenate([density[::-1], density]), -x1
+    return density, (x0, x1, y0, y1)
+
+
+def flux_arrows(model, state, arrows=14):
+    """(x, y, u, v) of about `arrows` flux arrows across the tube (µm), of length ∝ ∣J∣^½
+    (no arrow where J = 0)."""
+    grid = model.grid
     flux = vesicle_flux(model, state).data
     step = max(1, grid.shape[0] // arrows)
     lateral, axial = np.meshgrid(*grid.axes_coords, indexing="ij")
@@ -323,18 +342,11 @@ def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None):
     inside = model.domain_mask[pick]
     jx, jy = flux[0][pick][inside], flux[1][pick][inside]
     px, py = lateral[pick][inside], axial[pick][inside]
-    if mirrored:
+    if grid.axes_bounds[0][0] >= 0:  # axisymmetric: mirrored
         px, py, jx, jy = np.r_[px, -px], np.r_[py, py], np.r_[jx, -jx], np.r_[jy, jy]
     norm = np.hypot(jx, jy)
-    # shorten long arrows: length ∝ |J|^½ (and no arrow where J = 0)
     scale = np.divide(1, np.sqrt(norm), out=np.zeros_like(norm), where=norm > 0)
-    ax.quiver(px, py, jx * scale, jy * scale, color="w", alpha=0.8, width=0.004)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (µm)")
-    ax.set_ylabel("y (µm)")
-    if title:
-        ax.set_title(title)
-    return ax
+    return px, py, jx * scale, jy * scale
 
 
 def plot_budget(times, data, ax=None):

@@ -16,12 +16,21 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from pde.tools.plotting import plot_on_figure
 from pde.trackers.trackers import PlotTracker
 
 from ..physics.actin import mean_orientation
 from ..physics.trackers import NetworkTracker
-from .figures import plot_network_state, plot_network_total, plot_orientation, plot_vesicles
+from .figures import (
+    density_image,
+    flux_arrows,
+    on_branch,
+    plot_network_state,
+    plot_network_total,
+    plot_orientation,
+    plot_vesicles,
+)
 
 
 class NetworkView:
@@ -31,16 +40,34 @@ class NetworkView:
         self.state, self.time = state, t
         self.times, self.network_total = times, network_total
 
-    @plot_on_figure
+    @plot_on_figure(update_method="_update_plot")
     def plot(self, fig, **kwargs):
-        """Draw N(x, Θ), Θ̄(x) with the line of SI eq. 22, and ∫∫N(t)."""
+        """Draw N(x, Θ), Θ̄(x) with the line of SI eq. 22, and ∫∫N(t); returns the
+        artists that :meth:`_update_plot` changes."""
 
         fig.set_size_inches(14, 4)
         fig.set_layout_engine("constrained")
         left, middle, right = fig.subplots(1, 3)
-        plot_network_state(self.state, ax=left, title=f"N(x, Θ) at t = {self.time:g}")
+        plot_network_state(self.state, ax=left, title=self._title())
         plot_orientation(self.state.grid, mean_orientation(self.state), ax=middle)
         plot_network_total(self.times, self.network_total, ax=right)
+        return left.images[0], middle.lines[0], right.lines[0]  # (the data, drawn first)
+
+    def _update_plot(self, reference):
+        """Show this frame in the artists of an earlier frame's plot, without redrawing
+        the axes (py-pde's update protocol)."""
+        image, orientation, total = reference
+        density = self.state[0].data.T
+        image.set_data(density)
+        image.set_clim(density.min(), density.max())
+        image.axes.set_title(self._title())
+        orientation.set_ydata(on_branch(mean_orientation(self.state)))
+        total.set_data(self.times, self.network_total)
+        total.axes.relim()
+        total.axes.autoscale_view()
+
+    def _title(self) -> str:
+        return f"N(x, Θ) at t = {self.time:g}"
 
 
 class NetworkPlotTracker(PlotTracker):
@@ -76,14 +103,26 @@ class TubeView:
     def __init__(self, model, state, t: float):
         self.model, self.state, self.time = model, state, t
 
-    @plot_on_figure
+    @plot_on_figure(update_method="_update_plot")
     def plot(self, fig, **kwargs):
-        """Draw the vesicle density with the wall, the fringe front and flux arrows."""
+        """Draw the vesicle density with the wall, the fringe front and flux arrows;
+        returns the artists that :meth:`_update_plot` changes."""
 
         fig.set_size_inches(5, 8)
         fig.set_layout_engine("constrained")
         ax = fig.subplots()
         plot_vesicles(self.model, self.state, ax=ax, title=f"t = {self.time:g} s")
+        return ax.images[0], ax.collections[-1]  # (the density, and the arrows drawn last)
+
+    def _update_plot(self, reference):
+        """Show this frame in the artists of an earlier frame's plot (py-pde's update
+        protocol)."""
+        image, arrows = reference
+        density, _ = density_image(self.model, self.state)
+        image.set_data(density.T)
+        image.set_clim(0, np.nanmax(density))
+        arrows.set_UVC(*flux_arrows(self.model, self.state)[2:])
+        image.axes.set_title(f"t = {self.time:g} s")
 
 
 class TubePlotTracker(PlotTracker):
@@ -106,7 +145,12 @@ class TubePlotTracker(PlotTracker):
 
 
 def write_movie(views, path, size, fps: int = 10):
-    """Draw each view (an object with ``plot(fig=...)``) on one figure, as an animated GIF."""
+    """Draw the views on one figure, as an animated GIF.
+
+    The first view is drawn (``plot(fig=...)``) and laid out; each later one puts its
+    data into the same artists (``_update_plot``), which takes about a tenth of
+    the time of drawing and laying out a figure anew.
+    """
     import matplotlib.pyplot as plt
     from matplotlib.animation import PillowWriter
 
@@ -115,11 +159,15 @@ def write_movie(views, path, size, fps: int = 10):
         raise ValueError(f"movie must be a .gif file (no ffmpeg needed), got {path.name}")
     fig = plt.figure(figsize=size, layout="constrained")
     writer = PillowWriter(fps=fps)
+    reference = None
     with writer.saving(fig, str(path), dpi=80):
         for view in views:
-            fig.clear()
-            view.plot(fig=fig, action="none")
+            if reference is None:
+                reference = view.plot(fig=fig, action="none")
+            else:
+                view._update_plot(reference)
             writer.grab_frame()
+            fig.set_layout_engine(None)  # (keep the first frame's layout, draw once)
     plt.close(fig)
     return path
 
