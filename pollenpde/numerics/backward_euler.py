@@ -41,7 +41,8 @@ NEWTON_TOLERANCE = 1e-12
 
 class BackwardEulerSolver(SolverBase):
     """Backward Euler with adaptive steps on a transport with a sparse Jacobian (module
-    docstring); use it as ``eq.solve(..., solver=BackwardEulerSolver, backend="numpy")``."""
+    docstring); use it as ``eq.solve(..., solver=BackwardEulerSolver, backend="numpy")``,
+    with no ``dt`` (py-pde fires the trackers within half of a given dt of their times)."""
 
     name = "pollenpde_backward_euler"
 

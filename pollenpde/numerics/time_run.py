@@ -98,14 +98,18 @@ def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, imp
     Explicit Euler with the fixed step `dt` and the PDE's cached kernel
     (:class:`~pollenpde.numerics.compiled_euler.CompiledEulerSolver`), or, if
     `implicit`, backward Euler with adaptive steps
-    (:class:`~pollenpde.numerics.backward_euler.BackwardEulerSolver`, numpy).
+    (:class:`~pollenpde.numerics.backward_euler.BackwardEulerSolver`, numpy), which
+    is given no `dt`: py-pde fires a tracker within half the solver's dt of its time,
+    and with the explicit step there a progress bar's interrupt (on wall-clock time)
+    just before a frame stored the frame at that earlier time.
     Diagnostics: ``compilation`` (s: building the stepper, the kernel loaded from
     numba's cache or compiled), ``stepping`` (s), ``steps`` and ``t_final``.
     """
     stop = InterruptTracker(frame_interrupts(interval, start))
     trackers = [*trackers, stop] + (["progress"] if progress else [])
-    if implicit:
+    if implicit:  # (no dt: py-pde would fire trackers within dt/2 of their times)
         method: dict = dict(solver=BackwardEulerSolver, backend="numpy", interval=interval)
+        dt = None
     else:
         method = dict(solver=CompiledEulerSolver, backend="numpy")
     with handle_sigint(stop):
