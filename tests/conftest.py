@@ -42,3 +42,15 @@ def _start_and_wait(command, storage, stderr=subprocess.DEVNULL, grow=20_000, se
 def start_and_wait():
     """Start a command-line run; returns once its storage file has grown (see _start_and_wait)."""
     return _start_and_wait
+
+
+@pytest.fixture(scope="session")
+def dask_scheduler():
+    """The address of a local Dask cluster of two worker processes, shared by the sweep
+    tests that do not test starting one (that takes several seconds)."""
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        yield cluster.scheduler_address

@@ -123,13 +123,17 @@ def _sigint_ignored():
         signal.signal(signal.SIGINT, previous)
 
 
+#: Seconds to wait for a --scheduler to answer (Dask retries until then).
+CONNECT_SECONDS = 10
+
+
 def _client(workers: int, scheduler: str | None):
     """(client, cluster or None): a local cluster of `workers`, or the scheduler's."""
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
         try:
-            return Client(scheduler, timeout="10s"), None
+            return Client(scheduler, timeout=f"{CONNECT_SECONDS}s"), None
         except (OSError, TimeoutError) as err:
             raise ConfigError(f"--scheduler {scheduler} cannot be reached: {err}") from err
     with _sigint_ignored():

@@ -156,8 +156,9 @@ def test_a_storage_file_that_hangs_its_reader_is_refused(stored_run, monkeypatch
 
 def test_no_corruption_of_the_file_header_hangs_or_passes(stored_run, tmp_path, monkeypatch):
     """5 kB zeroed anywhere in the first 20 kB (h5py hung on some such files): each is
-    reported as damaged, in time, or read as the run it is."""
-    monkeypatch.setattr(storage, "PROBE_SECONDS", (5.0, 0.0))
+    reported as damaged, in time, or read as the run it is. (A hung read is refused after
+    the probe's time, 1 s here; the others fail or pass in 0.1-0.2 s.)"""
+    monkeypatch.setattr(storage, "PROBE_SECONDS", (1.0, 0.0))
     data = stored_run.read_bytes()
     definition, frames = storage.read_run(stored_run)
     for offset in range(0, 20_000, 1000):

@@ -11,11 +11,12 @@ import sys
 import pytest
 
 from pollenpde import ConfigError, read_run
-from pollenpde.app import cli
+from pollenpde.app import cli, sweep
 from pollenpde.runs.sweep_spec import FIGURE_POINTS, load_spec
 
 SPEC = """
 job = "vesicles"
+figures = false  # (the points' figures are tested below; they are most of a point's time)
 
 [base.vesicles]
 spacing = 0.8
@@ -27,11 +28,13 @@ diffusivity = [0.3, 0.5, 0.7, 1.0]
 
 
 @pytest.mark.slow
-def test_sweep_on_a_local_cluster(tmp_path):
+def test_sweep_on_a_local_cluster(tmp_path, dask_scheduler):
+    """A sweep on a local cluster of its own; its reruns (skipping finished points,
+    recomputing changed ones) on the tests' shared cluster, which starts faster."""
     spec, out = tmp_path / "sweep.toml", tmp_path / "out"
     spec.write_text(SPEC)
-    command = ["sweep", str(spec), "--workers", "2", "--out", str(out)]
-    assert cli.main(command) == 1  # one point fails: D = 0.3 cannot supply the secretion
+    local = ["sweep", str(spec), "--workers", "2", "--out", str(out)]
+    assert cli.main(local) == 1  # one point fails: D = 0.3 cannot supply the secretion
     with (out / "results.csv").open() as stream:
         rows = list(csv.DictReader(stream))
     assert [row["status"] for row in rows] == ["failed", "done", "done", "done"]
@@ -50,6 +53,7 @@ def test_sweep_on_a_local_cluster(tmp_path):
     assert table[1]["delivered"] == pytest.approx(float(rows[1]["delivered"]))
     finished = [(out / f"point-00{k}" / "summary.json").stat().st_mtime_ns for k in (1, 2, 3)]
 
+    command = ["sweep", str(spec), "--scheduler", dask_scheduler, "--out", str(out)]
     assert cli.main(command) == 1  # the rerun skips the finished points, reruns the failed one
     with (out / "results.csv").open() as stream:
         again = list(csv.DictReader(stream))
@@ -83,15 +87,11 @@ def test_sweep_on_a_local_cluster(tmp_path):
         assert stored.vesicles.smoothing == 0.6
 
 
-@pytest.mark.slow
-def test_sweep_on_an_existing_cluster(tmp_path):
-    from distributed import LocalCluster
-
+def test_sweep_on_an_existing_cluster(tmp_path, dask_scheduler):
     spec, out = tmp_path / "sweep.toml", tmp_path / "out"
     spec.write_text('job = "wall"\n[product.wall]\nradius = [4.0, 6.0]\nnu = ["sine", "linear"]\n')
-    with LocalCluster(n_workers=1, processes=True, dashboard_address=None) as cluster:
-        command = ["sweep", str(spec), "--scheduler", cluster.scheduler_address, "--out", str(out)]
-        assert cli.main(command) == 0
+    command = ["sweep", str(spec), "--scheduler", dask_scheduler, "--out", str(out)]
+    assert cli.main(command) == 0
     with (out / "results.csv").open() as stream:
         rows = list(csv.DictReader(stream))
     assert len(rows) == 4 and {row["status"] for row in rows} == {"done"}
@@ -163,7 +163,8 @@ def test_points_are_checked_and_converted_when_loaded(tmp_path):
     ]
 
 
-def test_unreachable_scheduler_exits_2(tmp_path, capsys):
+def test_unreachable_scheduler_exits_2(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(sweep, "CONNECT_SECONDS", 1)  # (Dask retries the refused port until then)
     path = tmp_path / "spec.toml"
     path.write_text('job = "wall"\n[product.wall]\nradius = [4.0]\n')
     command = ["sweep", str(path), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "o")]
@@ -291,14 +292,14 @@ def test_sweep_on_a_cluster_without_a_shared_disk(tmp_path):
             process.wait(timeout=60)
 
 
-def test_point_figures_follow_the_spec(tmp_path):
+def test_point_figures_follow_the_spec(tmp_path, dask_scheduler):
     """figures = false draws no point's figures; asking for them later reruns those points
     (their numbers alone do not make them finished), and a third run skips them."""
     spec, out = tmp_path / "sweep.toml", tmp_path / "out"
     text = ('job = "vesicles"\n{figures}[base.vesicles]\nspacing = 0.8\ntime_run = false\n'
             "[product.vesicles]\ndiffusivity = [0.5, 1.0]\n")  # fmt: skip
     spec.write_text(text.format(figures="figures = false\n"))
-    command = ["sweep", str(spec), "--workers", "1", "--out", str(out)]
+    command = ["sweep", str(spec), "--scheduler", dask_scheduler, "--out", str(out)]
     assert cli.main(command) == 0
     assert not list(out.glob("point-*/*.png"))
     assert (out / "sweep_vesicles_diffusivity.png").is_file()

@@ -14,6 +14,7 @@ from pollenpde import (
     initial_actin_state,
     mean_orientation,
 )
+from pollenpde.numerics.compiled_euler import CompiledEulerSolver
 from pollenpde.physics import actin
 from pollenpde.physics.actin import model as actin_model
 from pollenpde.physics.actin.analysis import detect_fringe_time, fit_orientation_sigmoid
@@ -113,9 +114,8 @@ def test_noise_free_rate_is_mirror_symmetric(rng):
 
 def _total_after(eq, state, steps):
     result = eq.solve(
-        state, t_range=steps * 0.01, dt=0.01, solver="euler", adaptive=False,
-        backend="numba", tracker=None,
-    )  # fmt: skip
+        state, t_range=steps * 0.01, dt=0.01, solver=CompiledEulerSolver, tracker=None
+    )
     return sum(field.integral for field in result)
 
 
@@ -222,8 +222,8 @@ def mode_growth(params, mass, k, m, eps=1e-6, start=20.0, end=60.0):
     ])  # fmt: skip
     amplitudes, now = [], 0.0
     for later in (start, end):
-        state = eq.solve(state, t_range=(now, later), dt=params.dt, solver="euler",
-                         adaptive=False, backend="numba", tracker=None)  # fmt: skip
+        state = eq.solve(state, t_range=(now, later), dt=params.dt, solver=CompiledEulerSolver,
+                         tracker=None)  # fmt: skip
         now = later
         amplitudes.append(abs(np.sum((state[0].data - state[0].data.mean()) * phase)))
     return math.log(amplitudes[1] / amplitudes[0]) / (end - start), q

@@ -10,6 +10,7 @@ import sys
 import numpy as np
 import pde
 import pytest
+from pde.trackers.interrupts import ConstantInterrupts
 
 from pollenpde import (
     ActinParameters,
@@ -110,15 +111,28 @@ def test_sigint_stops_at_a_frame_and_the_printed_command_resumes(
     np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)  # ... equal
 
 
+LONG_ACTIN = SMALL_ACTIN.format(t_end=30000.0) + "interval = 20.0\n"
+
+
+@pytest.fixture(scope="module")
+def long_run_frames(tmp_path_factory):
+    """(times, data) of the frames of an unbroken LONG_ACTIN run."""
+    folder = tmp_path_factory.mktemp("long")
+    (folder / "long.toml").write_text(LONG_ACTIN)
+    command = ["actin", "--config", str(folder / "long.toml"), "--out", str(folder / "whole")]
+    assert cli.main(command) == 0
+    return _frames(folder / "whole" / "actin.h5")
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["sigint", "kill"])
-def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop):
+def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop, long_run_frames):
     """A real Ctrl-C (exit 130, with the resume command) or kill -9, then --resume. The
     run steps for about 6 s, so that it is stopped after its first chunk of frames is
     written (RunStorage writes them at most WRITE_SECONDS apart)."""
     config = tmp_path / "long.toml"
-    config.write_text(SMALL_ACTIN.format(t_end=30000.0) + "interval = 20.0\n")
-    out, whole = tmp_path / "cut", tmp_path / "whole"
+    config.write_text(LONG_ACTIN)
+    out = tmp_path / "cut"
     command = ["actin", "--config", str(config)]
     storage = out / "actin.h5"
     process = start_and_wait(
@@ -135,11 +149,24 @@ def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop
     if stop == signal.SIGINT:
         assert len(stopped) > 1  # the frame at the stop is stored too
     assert cli.main([*command, "--out", str(out), "--resume"]) == 0
-    assert cli.main([*command, "--out", str(whole)]) == 0
-    resumed, reference = _frames(storage), _frames(whole / "actin.h5")
+    resumed, reference = _frames(storage), long_run_frames
     assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 20, ..., 30000 once each
     np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)
     np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)
+
+
+def test_implicit_frames_keep_their_times_whatever_else_interrupts_the_run():
+    """A tracker that fires just before every frame (as a progress bar may, on wall-clock
+    time) leaves the frames at the multiples of the interval (it moved them by up to half
+    an explicit step before)."""
+    model = build_vesicle_model(VesicleParameters(spacing=0.5, interval=100.0, t_end=400.0))
+    storage = pde.MemoryStorage()
+    early = pde.trackers.CallbackTracker(
+        lambda state, t: None, interrupts=ConstantInterrupts(100.0, t_start=99.99)
+    )
+    assert model.time_step() / 2 > 0.01  # (within py-pde's tolerance of the old runs)
+    simulate_vesicles(model, [storage.tracker(100.0), early], progress=False)
+    np.testing.assert_allclose(storage.times, [0.0, 100.0, 200.0, 300.0, 400.0], atol=1e-9)
 
 
 def test_implicit_and_explicit_time_runs_agree():
