@@ -211,7 +211,7 @@ def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
         't_end = 3000.0\ntime_stepping = "explicit"\n[product.vesicles]\n'
         "diffusivity = [0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]\n"
     )
-    command = [sys.executable, "-m", "pollenpde", "sweep", str(spec), "--workers", "2"]
+    command = [sys.executable, "-m", "pollenpde", "sweep", str(spec), "--workers", "1"]
     # the child starts with SIGINT at its default, so that Python installs its handler
     # whatever disposition the test process inherited or was left with
     process = subprocess.Popen(

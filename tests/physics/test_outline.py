@@ -1,6 +1,7 @@
 """Tests of the wall from a measured outline: ν(s), a and S from a contour (issue 11)."""
 
 import dataclasses
+import functools
 import json
 import warnings
 
@@ -14,6 +15,24 @@ from pollenpde.physics.wall.outline import OutlineWarning, UnresolvedEquatorWarn
 SMOOTH_PROFILES = ["linear", "quadratic", "sine"]
 #: q of a − r ∝ (z − z_e)^q: ν′(1) ≠ 0 for the linear and quadratic profiles, 0 for the sine
 EXPONENTS = {"linear": 3, "quadratic": 3, "sine": 4}
+
+
+@functools.cache
+def fitted(nu, num_points, noise=0.0, seed=0):
+    """(measured shape, true shape, the (category, message) of each warning) of a synthetic
+    outline, fitted once per test process (several tests read the same fits)."""
+    rng = np.random.default_rng(seed) if noise else None
+    r, z, true = synthetic_contour(nu, num_points=num_points, noise=noise, rng=rng)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        measured = shape_from_contour(r, z)
+    return measured, true, tuple((item.category, str(item.message)) for item in caught)
+
+
+def warned(fit, category=None, match=""):
+    """Whether the fit warned with `category` (any UnresolvedEquatorWarning by default)."""
+    category = category or UnresolvedEquatorWarning
+    return any(issubclass(kind, category) and match in message for kind, message in fit[2])
 
 
 def nu_rms(measured, true):
@@ -37,11 +56,7 @@ def test_round_trip_gives_back_nu_radius_and_arc_length(nu, num_points):
 @pytest.mark.parametrize("nu", SMOOTH_PROFILES)
 def test_equator_window_widens_with_noise_and_coarser_points(nu):
     def window(num_points, noise=0.0, seed=0):
-        rng = np.random.default_rng(seed)
-        r, z, _ = synthetic_contour(nu, num_points=num_points, noise=noise, rng=rng)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UnresolvedEquatorWarning)
-            return shape_from_contour(r, z).outline.equator_window
+        return fitted(nu, num_points, noise, seed)[0].outline.equator_window
 
     dense = window(200)
     assert dense <= 0.025  # clean and dense: the narrowest windows, with the least bias
@@ -52,9 +67,9 @@ def test_equator_window_widens_with_noise_and_coarser_points(nu):
 @pytest.mark.parametrize("seed", [0, 1])
 @pytest.mark.parametrize("nu", SMOOTH_PROFILES)
 def test_noise_of_one_percent_keeps_nu_within_five_hundredths(nu, seed):
-    r, z, true = synthetic_contour(nu, num_points=100, noise=0.01, rng=np.random.default_rng(seed))
-    with pytest.warns(UnresolvedEquatorWarning, match="within 2× its scatter"):
-        measured = shape_from_contour(r, z)
+    fit = fitted(nu, 100, 0.01, seed)
+    measured, true, _ = fit
+    assert warned(fit, match="within 2× its scatter")
     assert nu_rms(measured, true) <= 0.05
     assert measured.radius == pytest.approx(true.radius, rel=0.01)
     assert 0 < measured.nu_band.max() < 0.05  # the band is there, and of the error's size
@@ -63,27 +78,25 @@ def test_noise_of_one_percent_keeps_nu_within_five_hundredths(nu, seed):
 @pytest.mark.parametrize("nu", SMOOTH_PROFILES)
 def test_scatter_is_the_noise(nu):
     for seed in range(3):
-        rng = np.random.default_rng(seed)
-        r, z, true = synthetic_contour(nu, num_points=200, noise=0.01, rng=rng)
-        with pytest.warns(UnresolvedEquatorWarning):
-            measured = shape_from_contour(r, z)
+        fit = fitted(nu, 200, 0.01, seed)
+        measured, true, _ = fit
+        assert warned(fit)
         assert measured.outline.scatter == pytest.approx(0.01 * true.radius, rel=0.1)
-    clean = shape_from_contour(*synthetic_contour(nu, num_points=200)[:2])
+    clean = fitted(nu, 200)[0]
     assert clean.outline.scatter < 1e-5 * true.radius
 
 
 @pytest.mark.parametrize("nu", SMOOTH_PROFILES)
 def test_unresolved_end_of_the_dome_bounds_the_error_of_s(nu):
-    r, z, true = synthetic_contour(nu, num_points=100)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", UnresolvedEquatorWarning)
-        clean = shape_from_contour(r, z)
+    clean_fit = fitted(nu, 100)
+    clean, true, _ = clean_fit
+    assert not warned(clean_fit)
     assert 0 < clean.outline.unresolved < 0.1 * clean.arc_length
     covered = 0
     for seed in range(4):
-        r, z, _ = synthetic_contour(nu, num_points=100, noise=0.01, rng=np.random.default_rng(seed))
-        with pytest.warns(UnresolvedEquatorWarning):
-            noisy = shape_from_contour(r, z)
+        fit = fitted(nu, 100, 0.01, seed)
+        noisy = fit[0]
+        assert warned(fit)
         assert noisy.outline.unresolved > clean.outline.unresolved
         covered += abs(noisy.arc_length - true.arc_length) <= noisy.outline.unresolved
     assert covered >= 3  # measured: 12 of these 12 (docs/model.md)

@@ -12,6 +12,7 @@ from pollenpde import (
     solve_wall_shape,
 )
 from pollenpde import flux as vesicle_flux
+from pollenpde.numerics.compiled_euler import CompiledEulerSolver
 from pollenpde.physics.geometry import TubeGeometry
 
 
@@ -52,8 +53,8 @@ def test_time_stepping_converges_to_direct_steady_state(coarse):
     h = min(model.grid.discretization)
     dt = 0.9 / (4 * model.params.diffusivity / h**2 + 2 * np.abs(model.velocity).max() / h)
     result = model.solve(
-        model.initial_state(), t_range=6000, dt=dt, solver="euler", adaptive=False,
-        backend="numba", tracker=[pde.SteadyStateTracker(interrupts=10, atol=1e-9, rtol=1e-9)],
+        model.initial_state(), t_range=6000, dt=dt, solver=CompiledEulerSolver,
+        tracker=[pde.SteadyStateTracker(interrupts=10, atol=1e-9, rtol=1e-9)],
     )  # fmt: skip
     mask = model.domain_mask
     error = np.linalg.norm(result.data[mask] - steady.data[mask]) / np.linalg.norm(
