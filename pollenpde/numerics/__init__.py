@@ -8,6 +8,9 @@ fixed points.
    ~finite_volume.TransportOperator
    ~finite_volume.CrowdedTransport
    ~finite_volume.solve_crowded
+   ~grid_stencil.GridStencil
+   ~compiled_euler.CompiledEulerSolver
+   ~backward_euler.BackwardEulerSolver
    ~time_run.solve_euler
    ~time_run.InterruptTracker
    ~health.HealthTracker

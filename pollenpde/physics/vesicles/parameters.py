@@ -217,8 +217,8 @@ class VesicleParameters:
         "implicit",
         "Time stepping of the time run: backward Euler with adaptive steps (the sparse "
         "Jacobian), or explicit Euler at time_step_fraction × the stability limit",
-        source="choice: at 0.2 µm implicit reaches the steady state in 1.8 s (2-D) and 3.4 s "
-        "(3-D), explicit in about 20 s",
+        source="choice: at 0.2 µm implicit reaches the steady state in 1.7 s (2-D) and 1.1 s "
+        "(3-D), explicit in 2.8–3.2 s and 1.9–2.1 s",
         choices=TIME_STEPPING,
     )
     time_step_fraction: float = parameter(
