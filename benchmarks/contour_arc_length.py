@@ -9,7 +9,7 @@ and, as the baseline of the same outlines, of the spline's w/κs extrapolation
 that starts its fit; the unresolved end of the dome as a fraction of S; how
 often the error is within it; and how often it warned. The table in
 docs/model.md ("Scatter and the unresolved end of the dome") is its output
-with 20 seeds (about 6.5 min).
+with 20 seeds (about 4 times as long as the default 5).
 """
 
 from __future__ import annotations

@@ -380,14 +380,14 @@ def _smoothing_from_scatter(t, coordinates, tick, folds=5) -> float:
     span = t.max() - t.min()
     grid = span**3 * 10.0 ** np.linspace(-13, 1, SMOOTHING_GRID)  # half-decade steps
     index = np.arange(len(t))
+    values = np.stack(coordinates, axis=1)  # (one fit for all coordinates: scipy ≥ 1.16)
 
     def cross_validated(lam):
         error = 0.0
         for fold in range(folds):
             test = index % folds == fold
-            for values in coordinates:
-                spline = interpolate.make_smoothing_spline(t[~test], values[~test], lam=lam)
-                error += float(np.sum((spline(t[test]) - values[test]) ** 2))
+            spline = interpolate.make_smoothing_spline(t[~test], values[~test], lam=lam)
+            error += float(np.sum((spline(t[test]) - values[test]) ** 2))
         return error
 
     errors = []
@@ -398,10 +398,8 @@ def _smoothing_from_scatter(t, coordinates, tick, folds=5) -> float:
     allowed = errors[best]  # ≈ the scatter summed over the points and coordinates
     chosen = grid[best]
     for lam in grid[best + 1 :]:
-        residual = sum(
-            float(np.sum((interpolate.make_smoothing_spline(t, v, lam=lam)(t) - v) ** 2))
-            for v in coordinates
-        )
+        fit = interpolate.make_smoothing_spline(t, values, lam=lam)
+        residual = float(np.sum((fit(t) - values) ** 2))
         if residual > allowed:
             break
         chosen = lam
