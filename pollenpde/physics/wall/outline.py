@@ -421,15 +421,15 @@ def _symmetric_fit(t, r, z, smoothing, count=4001) -> dict:
     radial = np.concatenate([-r[::-1], r])[index]
     axial = np.concatenate([z[::-1], z])[index]
     # each point counts twice, so twice the penalty keeps λ's balance with the data
-    spline_r = interpolate.make_smoothing_spline(mirrored[index], radial, lam=2 * smoothing)
-    spline_z = interpolate.make_smoothing_spline(mirrored[index], axial, lam=2 * smoothing)
+    points = np.stack([radial, axial], axis=1)
+    spline = interpolate.make_smoothing_spline(mirrored[index], points, lam=2 * smoothing)
     tt = np.linspace(0.0, np.abs(t).max(), count)
+    sign = np.array([-1.0, 1.0])  # r odd, z even in t
 
-    def parity(spline, der, sign):
-        return 0.5 * (spline(tt, der) + sign * (-1) ** der * spline(-tt, der))
+    def parity(der):
+        return (0.5 * (spline(tt, der) + sign * (-1) ** der * spline(-tt, der))).T
 
-    x, x1, x2 = (parity(spline_r, der, -1) for der in (0, 1, 2))
-    y, y1, y2 = (parity(spline_z, der, 1) for der in (0, 1, 2))
+    (x, y), (x1, y1), (x2, y2) = (parity(der) for der in (0, 1, 2))
     speed = np.hypot(x1, y1)
     s = integrate.cumulative_trapezoid(speed, tt, initial=0.0)
     phi = np.arctan2(-y1, x1)
