@@ -38,6 +38,7 @@ Cartesian grid).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy import sparse
@@ -205,6 +206,7 @@ class TransportOperator:
         """dρ/dt in the domain cells (vesicles µm⁻³ s⁻¹)."""
         return self.matrix @ values + self.source
 
+    @cached_property
     def boundary(self) -> sparse.csr_matrix:
         """The matrix without its interior faces: cut outflow and first-order secretion
         (1/s; diagonal)."""
@@ -255,29 +257,22 @@ class CrowdedTransport:
     As ρ_max → ∞ this is the operator itself.
 
     Attributes:
-        operator: The linear operator whose faces and scheme this uses.
+        operator: The linear operator whose faces, advective coefficients a± and
+            boundary part (cut outflow, first-order secretion) this uses.
         capacity: ρ_max in vesicles/µm³.
-        boundary: The linear boundary part of the operator (cut outflow,
-            first-order secretion), 1/s.
-        forward, backward: a⁺ and a⁻ of each interior face (µm³/s).
     """
 
     operator: TransportOperator
     capacity: float
-    boundary: sparse.csr_matrix
-    forward: np.ndarray
-    backward: np.ndarray
 
     @classmethod
     def build(cls, operator: TransportOperator, capacity: float) -> CrowdedTransport:
         """The crowded transport on the faces of `operator` with ρ_max = `capacity`."""
-        return cls(
-            operator, float(capacity), operator.boundary(), operator.forward, operator.backward
-        )
+        return cls(operator, float(capacity))
 
     def _faces(self):
-        faces = self.operator.raster.interior
-        return faces.cell, faces.neighbor, self.forward, self.backward
+        op, faces = self.operator, self.operator.raster.interior
+        return faces.cell, faces.neighbor, op.forward, op.backward
 
     def face_flux(self, values: np.ndarray) -> np.ndarray:
         """Interior face fluxes low → high (vesicles/s)."""
@@ -298,7 +293,7 @@ class CrowdedTransport:
         blocked = np.bincount(cut.cell, op.cut_inflow - self.inflow(values), len(values))
         return (
             op.divergence @ self.face_flux(values)
-            + self.boundary @ values
+            + op.boundary @ values
             + op.source
             - blocked / op.raster.cell_volume
         )
@@ -318,7 +313,7 @@ class CrowdedTransport:
         )  # fmt: skip
         cut = op.raster.cut
         inflow = np.bincount(cut.cell, op.cut_inflow / m, count) / op.raster.cell_volume
-        return (op.divergence @ face + self.boundary - sparse.diags(inflow)).tocsr()
+        return (op.divergence @ face + op.boundary - sparse.diags(inflow)).tocsr()
 
     def gross_rate(self, values: np.ndarray) -> np.ndarray:
         """Σ ∣face flux∣ / volume of each cell: the scale of its budget (vesicles µm⁻³ s⁻¹)."""

@@ -77,7 +77,7 @@ class GridStencil:
             return grid.reshape(shape)
 
         blocked = np.bincount(cut.cell, op.cut_inflow / capacity, count)
-        loss = -op.boundary().diagonal() * volume + blocked
+        loss = -op.boundary.diagonal() * volume + blocked
         c, forward, backward = op.conductance, op.forward, op.backward
         coefficients = (c + forward, c + backward, (backward - forward) / capacity)
         faces0, faces1 = (

@@ -107,7 +107,7 @@ def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, imp
     """
     stop = InterruptTracker(frame_interrupts(interval, start))
     trackers = [*trackers, stop] + (["progress"] if progress else [])
-    if implicit:  # (no dt: py-pde would fire trackers within dt/2 of their times)
+    if implicit:
         method: dict = dict(solver=BackwardEulerSolver, backend="numpy", interval=interval)
         dt = None
     else:
