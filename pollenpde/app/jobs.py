@@ -70,11 +70,10 @@ def run_wall(run: WallRun, out: Path, resume: bool = False, draw: bool = True) -
     ] if draw else []  # fmt: skip
     if run.contour is not None:
         values["contour"] = run.contour.source
-    if run.contour is not None and draw:
         figures += [
             save(out / "wall_outline.png", plotting.plot_measured_outline, shape, size=(6, 6)),
             save(out / "wall_nu.png", plotting.plot_measured_nu, shape),
-        ]
+        ] if draw else []  # fmt: skip
     return JobResult("cell wall (part 1)", values, units, figures)
 
 
@@ -198,7 +197,7 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False, draw: bool = 
     ] if draw else []  # fmt: skip
     if run.vesicles.time_run:
         budget = _vesicle_time_run(run, model, steady, out, resume, values, units, draw)
-        figures += [budget] if draw else []
+        figures += [budget] if budget is not None else []
     title = f"vesicles (part 4), {run.vesicles.geometry}, {model.scenario}"
     return JobResult(title, values, units, figures)
 
