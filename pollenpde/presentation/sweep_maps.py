@@ -12,6 +12,15 @@ from ..physics.vesicles import JAMMED
 from ..runs.observations import SI_CLAIMS, si_claims
 from ..runs.results import FINISHED, claim_settings, value_label, value_order
 
+#: Small type for a sweep's grid of panels, in force while the axes are made and
+#: labelled (restyling each axis afterwards makes its ticks anew: a third of the time).
+PANEL_STYLE = {
+    "axes.titlesize": "small",
+    "axes.labelsize": "small",
+    "xtick.labelsize": "x-small",
+    "ytick.labelsize": "x-small",
+}
+
 
 def plot_sweep(out: Path, parameters: list[str], rows: list[dict]) -> list[Path]:
     """One figure per swept parameter: every numeric output against it (finished points)."""
@@ -23,27 +32,38 @@ def plot_sweep(out: Path, parameters: list[str], rows: list[dict]) -> list[Path]
     paths = []
     for parameter in parameters:
         numeric = [row for row in finished if isinstance(row.get(parameter), (int, float))]
-        if not numeric or not outputs:
-            continue
-        columns = min(5, len(outputs))
-        lines = math.ceil(len(outputs) / columns)
-        fig, axes = plt.subplots(
-            lines, columns, figsize=(3 * columns, 2.4 * lines), layout="constrained", squeeze=False
-        )
-        order = sorted(numeric, key=lambda row: row[parameter])
-        for ax, output in zip(axes.flat, outputs):
-            pairs = [(row[parameter], row[output]) for row in order if output in row]
-            ax.plot(*zip(*pairs), "o-", ms=4)
-            ax.set_xlabel(parameter, fontsize="small")
-            ax.set_title(output, fontsize="small")
-            ax.tick_params(labelsize="x-small")
-        for ax in list(axes.flat)[len(outputs) :]:
-            ax.axis("off")
-        path = out / f"sweep_{parameter.replace('.', '_')}.png"
-        fig.savefig(path, dpi=90)
-        plt.close(fig)
-        paths.append(path)
+        if numeric and outputs:
+            path = out / f"sweep_{parameter.replace('.', '_')}.png"
+            with plt.rc_context(PANEL_STYLE):
+                fig = _panels(parameter, sorted(numeric, key=lambda row: row[parameter]), outputs)
+            fig.savefig(path, dpi=90)
+            plt.close(fig)
+            paths.append(path)
     return paths
+
+
+def _panels(parameter: str, rows: list[dict], outputs: list[str]):
+    """A grid of panels, each output against `parameter`, at most five ticks an axis.
+
+    The margins are fixed in inches: constrained layout measured every tick label
+    twice, 1.9–2.6 s of a vesicle sweep's 30 panels (now 0.8–1.1 s with the drawing).
+    """
+    import matplotlib.pyplot as plt
+
+    columns = min(5, len(outputs))
+    lines = math.ceil(len(outputs) / columns)
+    width, height = 3 * columns, 2.4 * lines
+    fig, axes = plt.subplots(lines, columns, figsize=(width, height), squeeze=False)
+    fig.subplots_adjust(left=0.6 / width, right=1 - 0.15 / width, bottom=0.45 / height,
+                        top=1 - 0.3 / height, wspace=0.4, hspace=0.55)  # fmt: skip
+    for ax, output in zip(axes.flat, outputs):
+        ax.plot(*zip(*[(row[parameter], row[output]) for row in rows if output in row]), "o-", ms=4)
+        ax.locator_params(nbins=4)
+        ax.set_xlabel(parameter)
+        ax.set_title(output)
+    for ax in list(axes.flat)[len(outputs) :]:
+        ax.axis("off")
+    return fig
 
 
 def save_regime_map(path, rows) -> str:

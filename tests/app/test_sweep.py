@@ -205,7 +205,7 @@ def test_explicit_points(tmp_path):
 def test_ctrl_c_of_a_sweep_keeps_the_finished_points(tmp_path):
     """SIGINT to the process group: exit 130, no traceback, the finished points in the table."""
     spec, out = tmp_path / "sweep.toml", tmp_path / "out"
-    # explicit time runs of about 6 s each, so that the sweep is still running at Ctrl-C
+    # points of about 1 s each on one worker (mostly figures), so the sweep still runs at Ctrl-C
     spec.write_text(
         'job = "vesicles"\n[base.vesicles]\nspacing = 0.5\ninflow_density = 20.0\n'
         't_end = 3000.0\ntime_stepping = "explicit"\n[product.vesicles]\n'

@@ -29,7 +29,8 @@ def time_run(tmp_path_factory):
     model = run.make_model()
     storage = RunStorage(out / "run.h5", run, "truncate")
     history = TubeTracker(model, 100.0)
-    live = TubePlotTracker(model, 100.0, output_file=str(out / "live.png"), show=False)
+    # (a live frame costs 0.14 s: four of them, the first drawn and three updates)
+    live = TubePlotTracker(model, 10_000.0, output_file=str(out / "live.png"), show=False)
     trackers = [history, live, storage.tracker(100.0)]
     final, info = simulate_vesicles(model, trackers, progress=False)
     storage.close()

@@ -111,7 +111,7 @@ def test_sigint_stops_at_a_frame_and_the_printed_command_resumes(
     np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)  # ... equal
 
 
-LONG_ACTIN = SMALL_ACTIN.format(t_end=30000.0) + "interval = 20.0\n"
+LONG_ACTIN = SMALL_ACTIN.format(t_end=15000.0) + "interval = 10.0\n"
 
 
 @pytest.fixture(scope="module")
@@ -128,7 +128,7 @@ def long_run_frames(tmp_path_factory):
 @pytest.mark.parametrize("stop", [signal.SIGINT, signal.SIGKILL], ids=["sigint", "kill"])
 def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop, long_run_frames):
     """A real Ctrl-C (exit 130, with the resume command) or kill -9, then --resume. The
-    run steps for about 6 s, so that it is stopped after its first chunk of frames is
+    run steps for about 3 s, so that it is stopped after its first chunk of frames is
     written (RunStorage writes them at most WRITE_SECONDS apart)."""
     config = tmp_path / "long.toml"
     config.write_text(LONG_ACTIN)
@@ -150,7 +150,7 @@ def test_a_stopped_run_resumes_to_the_same_frames(tmp_path, start_and_wait, stop
         assert len(stopped) > 1  # the frame at the stop is stored too
     assert cli.main([*command, "--out", str(out), "--resume"]) == 0
     resumed, reference = _frames(storage), long_run_frames
-    assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 20, ..., 30000 once each
+    assert len(resumed[0]) == len(reference[0]) == 1501  # t = 0, 10, ..., 15000 once each
     np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)
     np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)
 
