@@ -76,16 +76,29 @@ def test_storage_round_trip_and_replay(small_run, tmp_path):
     np.testing.assert_allclose(replayed.network_total, history.network_total, rtol=1e-14)
     np.testing.assert_allclose(storage[-1].data, final.data, rtol=1e-14)
     assert replayed.fringe == history.fringe
-    values = (
-        jobs.run_replay(out / "run.h5", tmp_path, movie=tmp_path / "run.gif").write(tmp_path).values
-    )
+    values = jobs.run_replay(out / "run.h5", tmp_path).write(tmp_path).values
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["fringe_time"] == history.fringe.time == values["fringe_time"]
     for name in summary["figures"]:
         assert (tmp_path / name).stat().st_size > 10_000
-    assert (tmp_path / "run.gif").stat().st_size > 10_000
     with pytest.raises(ValueError, match=r"\.gif"):
         write_actin_movie(storage, replayed, tmp_path / "run.mp4")
+
+
+def test_the_replayed_movie_has_every_stored_frame(tmp_path):
+    """(A run of 7 frames: a movie frame costs 0.12 s.)"""
+    from PIL import Image, ImageChops
+
+    params = ActinParameters(**{**SMALL, "interval": 40.0})
+    storage = RunStorage(tmp_path / "run.h5", ActinRun(params), "truncate")
+    simulate_actin(params, [storage.tracker(params.interval)], progress=False)
+    storage.close()
+    jobs.run_replay(tmp_path / "run.h5", tmp_path, movie=tmp_path / "run.gif")
+    with Image.open(tmp_path / "run.gif") as movie:
+        assert movie.n_frames == 7
+        first = movie.convert("RGB")
+        movie.seek(6)
+        assert ImageChops.difference(first, movie.convert("RGB")).getbbox() is not None
 
 
 def test_replay_rejects_other_files(tmp_path):
