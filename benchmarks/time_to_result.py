@@ -7,7 +7,10 @@ run); the physics' own times are read from the run's ``summary.json``. It prints
 one row per goal of the issue, with the measured value, its baseline where there
 is one (measured in the same run) and the goal:
 
-- ``pollenpde actin``: wall time over stepping time;
+- ``pollenpde actin``: wall time over stepping time; beside it the import floor
+  (``import pde, matplotlib.pyplot, h5py`` in a fresh process, best of three) with
+  the wall time less that floor over the stepping, and the second of two actin jobs
+  run in this process (no imports, kernels loaded) over its stepping;
 - the compile time of a second actin run with other parameters (another grid);
 - the vesicle time run at 0.2 µm (2-D and 3-D, implicit), its distance from the
   direct steady state, against the explicit run's stepping time;
@@ -22,6 +25,8 @@ is one (measured in the same run) and the goal:
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import subprocess
 import sys
@@ -32,7 +37,8 @@ from pathlib import Path
 from load import busy
 from vesicles import step_cost_per_cell
 
-from pollenpde import VesicleParameters, build_vesicle_model
+from pollenpde import ActinRun, VesicleParameters, build_vesicle_model
+from pollenpde.app.jobs import JOBS
 
 ROOT = Path(__file__).parents[1]
 EXPLICIT = 'time_stepping = "explicit"\n'
@@ -57,6 +63,19 @@ def run(command: list[str], config: str = "") -> tuple[float, dict]:
         return elapsed, json.loads(summary.read_text()) if summary.is_file() else {}
 
 
+def in_process(definition) -> tuple[float, dict]:
+    """(seconds, summary.json) of the second of two runs of a job in this process."""
+    elapsed, summary = 0.0, {}
+    for _ in range(2):
+        with tempfile.TemporaryDirectory() as where:
+            start = time.perf_counter()
+            with contextlib.redirect_stdout(io.StringIO()):  # (the table is stdout)
+                JOBS[definition.job].execute(definition, Path(where))
+            elapsed = time.perf_counter() - start
+            summary = json.loads((Path(where) / "summary.json").read_text())
+    return elapsed, summary
+
+
 def seconds_of(command: list[str], cwd: Path = ROOT) -> float:
     """Wall time of one run of `command` (s)."""
     start = time.perf_counter()
@@ -71,6 +90,13 @@ def rows(args) -> list[tuple]:
     stepping = actin["time_stepping"]
     found.append(("actin: wall time / stepping time", wall / stepping, "", f"{wall:.2f} s wall",
                   None, "≤ 3"))  # fmt: skip
+    floor = min(seconds_of([sys.executable, "-c", "import pde, matplotlib.pyplot, h5py"])
+                for _ in range(3))  # fmt: skip
+    found.append(("  (wall − import floor) / stepping", (wall - floor) / stepping, "",
+                  f"floor {floor:.2f} s", None, ""))  # fmt: skip
+    inside, summary = in_process(ActinRun())
+    found.append(("  in-process second run / stepping", inside / summary["time_stepping"], "",
+                  f"{inside:.2f} s wall", None, ""))  # fmt: skip
     _, other = run(["actin"], "[actin]\nnum_x = 48\nnoise_mean = 0.05\n")
     found.append(("actin: compile time, other parameters", other["time_compilation"], "s", "",
                   None, "≤ 0.3 s"))  # fmt: skip

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -14,7 +15,7 @@ from ..runs.results import FINISHED, claim_settings, value_label, value_order
 
 #: Small type for a sweep's grid of panels, in force while the axes are made and
 #: labelled (restyling each axis afterwards makes its ticks anew: a third of the time).
-PANEL_STYLE = {
+PANEL_STYLE: dict[Any, str] = {  # (Any: the keys are matplotlib's rc names)
     "axes.titlesize": "small",
     "axes.labelsize": "small",
     "xtick.labelsize": "x-small",
