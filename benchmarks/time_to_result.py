@@ -19,6 +19,9 @@ is one (measured in the same run) and the goal:
 - ``python -m pytest`` (only with --tests: minutes);
 - one compiled explicit vesicle step per domain cell against a bare numpy
   five-point stencil per grid cell, on the same 0.2 µm grid;
+- one frame of the default actin run's movie, drawing only what changes
+  (blitting), against drawing each frame whole in the same reused artists (the
+  movies before);
 - the default vesicle job while two busy processes run, against idle.
 """
 
@@ -34,11 +37,15 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 from load import busy
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 from vesicles import step_cost_per_cell
 
-from pollenpde import ActinRun, VesicleParameters, build_vesicle_model
+from pollenpde import ActinRun, NetworkTracker, VesicleParameters, build_vesicle_model, read_run
 from pollenpde.app.jobs import JOBS
+from pollenpde.presentation.views import actin_movie_views, movie_frames
 
 ROOT = Path(__file__).parents[1]
 EXPLICIT = 'time_stepping = "explicit"\n'
@@ -74,6 +81,37 @@ def in_process(definition) -> tuple[float, dict]:
             elapsed = time.perf_counter() - start
             summary = json.loads((Path(where) / "summary.json").read_text())
     return elapsed, summary
+
+
+def movie_frame_costs() -> tuple[float, float]:
+    """(s, s) a frame of the default actin run's movie: drawing only what changes, and
+    drawing each frame whole in the same reused artists."""
+    with tempfile.TemporaryDirectory() as where:
+        with contextlib.redirect_stdout(io.StringIO()):
+            JOBS["actin"].execute(ActinRun(), Path(where), draw=False)
+        _, storage = read_run(Path(where) / "actin.h5")
+        history = NetworkTracker()
+        for t, field in storage.items():
+            history.handle(field, t)
+        views = actin_movie_views(storage, history)
+        start = time.perf_counter()
+        frames = sum(1 for _ in movie_frames(views, (14, 4)))
+        blitted = (time.perf_counter() - start) / frames
+        start = time.perf_counter()
+        drawn_whole(views, (14, 4))
+        return blitted, (time.perf_counter() - start) / frames
+
+
+def drawn_whole(views, size) -> None:
+    """Each view put into the first one's artists and the whole figure drawn."""
+    fig = Figure(figsize=size, dpi=80, layout="constrained")
+    canvas = FigureCanvasAgg(fig)
+    reference = views[0].plot(fig=fig, action="none")
+    for view in views:
+        view._update_plot(reference)
+        canvas.draw()
+        np.array(canvas.buffer_rgba())
+        fig.set_layout_engine(None)
 
 
 def seconds_of(command: list[str], cwd: Path = ROOT) -> float:
@@ -121,6 +159,8 @@ def rows(args) -> list[tuple]:
     compiled, bare = step_cost_per_cell(build_vesicle_model(VesicleParameters(time_run=False)))
     found.append(("compiled vesicle step (ns/cell)", compiled, "ns", "numpy stencil", bare,
                   "ratio ≤ 1"))  # fmt: skip
+    blitted, whole = movie_frame_costs()
+    found.append(("actin movie, one frame", blitted, "s", "drawn whole", whole, "ratio ≤ 1"))
     idle = run(["vesicles"])[0]
     load = [busy(600.0) for _ in range(2)]
     try:

@@ -289,7 +289,7 @@ def plot_network_total(times, network_total, fringe=None, ax=None):
     return ax
 
 
-def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None):
+def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None, longest_arrow=None):
     """Vesicle density with the wall, the fringe front and flux arrows (main Fig. 4).
 
     Args:
@@ -299,6 +299,9 @@ def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None):
         title: Title of the panel.
         arrows: Number of flux arrows across the tube.
         vmax: Upper end of the colour scale (default: the maximum).
+        longest_arrow: The ∣J∣^½ (vesicles^½ µm⁻¹ s^-½) drawn one arrow spacing long,
+            e.g. a movie's largest over its frames (default: matplotlib scales this
+            frame's arrows).
     """
     ax = _axes(ax)
     geometry = model.geometry
@@ -312,7 +315,11 @@ def plot_vesicles(model, state, ax=None, title=None, arrows=14, vmax=None):
     for side in (-1, 1):
         ax.plot(side * r_wall, y_wall, color="w", lw=1.5)
         ax.plot(side * front_x, geometry.front_position(front_x), color="orange", lw=1.2)
-    ax.quiver(*flux_arrows(model, state, arrows), color="w", alpha=0.8, width=0.004)
+    length = {}
+    if longest_arrow is not None:
+        spacing = _arrow_step(model.grid, arrows) * model.grid.discretization[0]
+        length = dict(angles="xy", scale_units="xy", scale=longest_arrow / spacing)
+    ax.quiver(*flux_arrows(model, state, arrows), color="w", alpha=0.8, width=0.004, **length)
     ax.set_aspect("equal")
     ax.set_xlabel("x (µm)")
     ax.set_ylabel("y (µm)")
@@ -336,7 +343,7 @@ def flux_arrows(model, state, arrows=14):
     (no arrow where J = 0)."""
     grid = model.grid
     flux = vesicle_flux(model, state).data
-    step = max(1, grid.shape[0] // arrows)
+    step = _arrow_step(grid, arrows)
     lateral, axial = np.meshgrid(*grid.axes_coords, indexing="ij")
     pick = (slice(step // 2, None, step), slice(step // 2, None, step))
     inside = model.domain_mask[pick]
@@ -347,6 +354,11 @@ def flux_arrows(model, state, arrows=14):
     norm = np.hypot(jx, jy)
     scale = np.divide(1, np.sqrt(norm), out=np.zeros_like(norm), where=norm > 0)
     return px, py, jx * scale, jy * scale
+
+
+def _arrow_step(grid, arrows: int) -> int:
+    """Cells between two flux arrows, for about `arrows` of them across the tube."""
+    return max(1, grid.shape[0] // arrows)
 
 
 def plot_budget(times, data, ax=None):

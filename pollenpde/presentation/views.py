@@ -6,7 +6,8 @@
 - :class:`TubePlotTracker` draws the vesicle density with the wall, the front
   and flux arrows the same way.
 - :func:`write_actin_movie` and :func:`write_vesicle_movie` turn stored frames
-  into GIFs.
+  into GIFs, on the scales of the whole run (:class:`MovieScales`), so that the
+  frames compare.
 
 Each is a tracker in the tracker list, beside the recording trackers of
 :mod:`pollenpde.physics.trackers`.
@@ -14,6 +15,8 @@ Each is a tracker in the tracker list, beside the recording trackers of
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -33,12 +36,31 @@ from .figures import (
 )
 
 
-class NetworkView:
-    """One frame of an actin run for drawing: the state and ∫∫N(t) so far."""
+@dataclasses.dataclass(frozen=True)
+class MovieScales:
+    """What every frame of a movie keeps, so that the frames compare: the colour range
+    of the density; for actin, the ranges of Θ̄(x) (rad) and of ∫∫N(t) (time, and its
+    range); for vesicles, the ∣J∣^½ of the longest flux arrow
+    (:func:`~pollenpde.presentation.figures.plot_vesicles`)."""
 
-    def __init__(self, state, t: float, times, network_total):
+    density: tuple[float, float]
+    longest_arrow: float | None = None
+    orientations: tuple[float, float] | None = None
+    times: tuple[float, float] | None = None
+    totals: tuple[float, float] | None = None
+
+
+class NetworkView:
+    """One frame of an actin run for drawing: the state and ∫∫N(t) so far.
+
+    With `scales` (a movie's), every frame keeps them; without, each frame's
+    colour scale and ∫∫N axes fit its own data (a live plot).
+    """
+
+    def __init__(self, state, t: float, times, network_total, scales: MovieScales | None = None):
         self.state, self.time = state, t
         self.times, self.network_total = times, network_total
+        self.scales = scales
 
     @plot_on_figure(update_method="_update_plot")
     def plot(self, fig, **kwargs):
@@ -51,6 +73,11 @@ class NetworkView:
         plot_network_state(self.state, ax=left, title=self._title())
         plot_orientation(self.state.grid, mean_orientation(self.state), ax=middle)
         plot_network_total(self.times, self.network_total, ax=right)
+        if self.scales is not None:
+            left.images[0].set_clim(*self.scales.density)
+            middle.set_ylim(self.scales.orientations)
+            right.set_xlim(self.scales.times)
+            right.set_ylim(self.scales.totals)
         return left.images[0], middle.lines[0], right.lines[0]  # (the data, drawn first)
 
     def _update_plot(self, reference):
@@ -59,12 +86,13 @@ class NetworkView:
         image, orientation, total = reference
         density = self.state[0].data.T
         image.set_data(density)
-        image.set_clim(density.min(), density.max())
         image.axes.set_title(self._title())
         orientation.set_ydata(on_branch(mean_orientation(self.state)))
         total.set_data(self.times, self.network_total)
-        total.axes.relim()
-        total.axes.autoscale_view()
+        if self.scales is None:
+            image.set_clim(density.min(), density.max())
+            total.axes.relim()
+            total.axes.autoscale_view()
 
     def _title(self) -> str:
         return f"N(x, Θ) at t = {self.time:g}"
@@ -98,10 +126,12 @@ class NetworkPlotTracker(PlotTracker):
 
 
 class TubeView:
-    """One frame of a vesicle run for drawing."""
+    """One frame of a vesicle run for drawing; with `scales` (a movie's), every frame
+    keeps its colour range, without it each frame's own is 0 to its maximum."""
 
-    def __init__(self, model, state, t: float):
+    def __init__(self, model, state, t: float, scales: MovieScales | None = None):
         self.model, self.state, self.time = model, state, t
+        self.scales = scales
 
     @plot_on_figure(update_method="_update_plot")
     def plot(self, fig, **kwargs):
@@ -111,7 +141,11 @@ class TubeView:
         fig.set_size_inches(5, 8)
         fig.set_layout_engine("constrained")
         ax = fig.subplots()
-        plot_vesicles(self.model, self.state, ax=ax, title=f"t = {self.time:g} s")
+        top = longest = None
+        if self.scales is not None:
+            top, longest = self.scales.density[1], self.scales.longest_arrow
+        plot_vesicles(self.model, self.state, ax=ax, title=f"t = {self.time:g} s", vmax=top,
+                      longest_arrow=longest)  # fmt: skip
         return ax.images[0], ax.collections[-1]  # (the density, and the arrows drawn last)
 
     def _update_plot(self, reference):
@@ -120,7 +154,8 @@ class TubeView:
         image, arrows = reference
         density, _ = density_image(self.model, self.state)
         image.set_data(density.T)
-        image.set_clim(0, np.nanmax(density))
+        if self.scales is None:
+            image.set_clim(0, np.nanmax(density))
         arrows.set_UVC(*flux_arrows(self.model, self.state)[2:])
         image.axes.set_title(f"t = {self.time:g} s")
 
@@ -144,36 +179,81 @@ class TubePlotTracker(PlotTracker):
         return TubeView(self.model, field, t)
 
 
-def write_movie(views, path, size, fps: int = 10):
-    """Draw the views on one figure, as an animated GIF.
+def movie_frames(views: Iterable, size: tuple[float, float], dpi: int = 80) -> Iterator:
+    """The views drawn on one figure, as RGBA arrays (height × width × 4, uint8).
 
-    The first view is drawn (``plot(fig=...)``) and laid out; each later one puts its
-    data into the same artists (``_update_plot``) and is drawn once: 0.13 s a frame
-    of an actin movie against 0.27 s for drawing and laying out each anew.
+    The first view is drawn and laid out once. Only the artists that change, the
+    data and whatever its axes draw above them (:func:`_moving_artists`), are
+    drawn for each frame, onto a copy of the rest (blitting); the views must keep
+    their scales (:class:`MovieScales`), since ticks and colour bars stay as drawn.
+    0.03 s a frame of an actin movie, against 0.12 s for drawing each whole.
     """
-    import matplotlib.pyplot as plt
-    from matplotlib.animation import PillowWriter
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    views = iter(views)
+    first = next(views, None)
+    if first is None:
+        raise ValueError("a movie needs at least one frame")
+    if first.scales is None:  # (its ticks and colour bar would stay those of frame 1)
+        raise ValueError("a movie's views need the scales of the whole run (MovieScales)")
+    fig = Figure(figsize=size, dpi=dpi, layout="constrained")  # (off pyplot, any backend)
+    canvas = FigureCanvasAgg(fig)
+    reference = first.plot(fig=fig, action="none")
+    moving = _moving_artists(reference)
+    for artist in moving:
+        artist.set_animated(True)
+    canvas.draw()  # (everything else, laid out)
+    fig.set_layout_engine(None)
+    background = canvas.copy_from_bbox(fig.bbox)
+    yield _blit(canvas, background, moving)
+    for view in views:
+        view._update_plot(reference)
+        yield _blit(canvas, background, moving)
+
+
+def _moving_artists(reference) -> list:
+    """The artists a movie draws for each frame: those of `reference` and, in their axes,
+    every artist drawn above the lowest of them (lines, arrows, spines, legend, title),
+    in drawing order; the axes' background, ticks and labels are drawn once."""
+    from matplotlib.axis import Axis
+
+    moving = []
+    for ax in dict.fromkeys(artist.axes for artist in reference):
+        lowest = min(artist.get_zorder() for artist in reference if artist.axes is ax)
+        above = [artist for artist in ax.get_children()
+                 if artist.get_zorder() >= lowest and artist is not ax.patch
+                 and not isinstance(artist, Axis)]  # fmt: skip
+        moving += sorted(above, key=lambda artist: artist.get_zorder())
+    return moving
+
+
+def _blit(canvas, background, moving):
+    """The figure with `moving` drawn onto `background`, as an RGBA array (a copy)."""
+    canvas.restore_region(background)
+    for artist in moving:
+        canvas.figure.draw_artist(artist)
+    return np.array(canvas.buffer_rgba())
+
+
+def write_movie(views: Iterable, path, size: tuple[float, float], fps: int = 10) -> Path:
+    """The views as an animated GIF (:func:`movie_frames`; each frame quantised to its
+    own palette of 256 colours, as matplotlib's PillowWriter does)."""
+    from PIL import Image
 
     path = Path(path)
     if path.suffix.lower() != ".gif":
         raise ValueError(f"movie must be a .gif file (no ffmpeg needed), got {path.name}")
-    fig = plt.figure(figsize=size, layout="constrained")
-    writer = PillowWriter(fps=fps)
-    reference = None
-    with writer.saving(fig, str(path), dpi=80):
-        for view in views:
-            if reference is None:
-                reference = view.plot(fig=fig, action="none")
-            else:
-                view._update_plot(reference)
-            writer.grab_frame()
-            fig.set_layout_engine(None)  # (keep the first frame's layout, draw once)
-    plt.close(fig)
+    frames = [
+        Image.fromarray(rgba[..., :3]).quantize(method=Image.Quantize.FASTOCTREE)
+        for rgba in movie_frames(views, size)
+    ]
+    frames[0].save(path, save_all=True, append_images=frames[1:], duration=1000 // fps, loop=0)
     return path
 
 
 def write_actin_movie(storage, history, path, fps: int = 10):
-    """The stored frames of an actin run as a GIF (N(x, Θ), Θ̄(x), ∫∫N(t)).
+    """The stored frames of an actin run as a GIF (:func:`actin_movie_views`).
 
     Args:
         storage: The run's frames.
@@ -181,16 +261,40 @@ def write_actin_movie(storage, history, path, fps: int = 10):
         path: Output file; must end in ``.gif``.
         fps: Frames per second.
     """
+    return write_movie(actin_movie_views(storage, history), path, (14, 4), fps)
 
-    views = (
-        NetworkView(field, t, history.times[: k + 1], history.network_total[: k + 1])
-        for k, (t, field) in enumerate(storage.items())
+
+def actin_movie_views(storage, history) -> list[NetworkView]:
+    """The frames of an actin movie (N(x, Θ), Θ̄(x), ∫∫N(t)) on the run's scales: N
+    from its least to its largest value over all frames, Θ̄ over its range in all
+    frames, ∫∫N(t) over the whole run."""
+    network = np.array([field[0].data for field in storage])
+    theta = np.array([on_branch(mean_orientation(field)) for field in storage])
+    scales = MovieScales(
+        density=(network.min(), network.max()),
+        orientations=_padded(theta),
+        times=(history.times[0], history.times[-1]),
+        totals=_padded(np.asarray(history.network_total)),
     )
-    return write_movie(views, path, (14, 4), fps)
+    return [
+        NetworkView(field, t, history.times[: k + 1], history.network_total[: k + 1], scales)
+        for k, (t, field) in enumerate(storage.items())
+    ]
+
+
+def _padded(values) -> tuple[float, float]:
+    """The range of `values`, widened by 5 % of it on each side (of 1 if it is 0)."""
+    low, high = float(np.min(values)), float(np.max(values))
+    margin = 0.05 * (high - low) or 1.0
+    return low - margin, high + margin
 
 
 def write_vesicle_movie(model, storage, path, fps: int = 10):
-    """The stored frames of a vesicle run as a GIF."""
-
-    views = (TubeView(model, field, t) for t, field in storage.items())
+    """The stored frames of a vesicle run as a GIF, on the run's scales: colours from 0
+    to the largest density in the tube over all frames, the longest flux arrow of all
+    frames one arrow spacing long."""
+    largest = max(np.max(field.data[model.domain_mask]) for field in storage)
+    longest = max(np.max(np.hypot(*flux_arrows(model, field)[2:])) for field in storage)
+    scales = MovieScales(density=(0.0, largest), longest_arrow=longest)
+    views = (TubeView(model, field, t, scales) for t, field in storage.items())
     return write_movie(views, path, (5, 8), fps)
