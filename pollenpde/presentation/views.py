@@ -127,7 +127,8 @@ class NetworkPlotTracker(PlotTracker):
 
 class TubeView:
     """One frame of a vesicle run for drawing; with `scales` (a movie's), every frame
-    keeps its colour range, without it each frame's own is 0 to its maximum."""
+    keeps its colour range and arrow length, without it each frame's colours go
+    from 0 to its own maximum and matplotlib scales its arrows."""
 
     def __init__(self, model, state, t: float, scales: MovieScales | None = None):
         self.model, self.state, self.time = model, state, t
@@ -186,7 +187,8 @@ def movie_frames(views: Iterable, size: tuple[float, float], dpi: int = 80) -> I
     data and whatever its axes draw above them (:func:`_moving_artists`), are
     drawn for each frame, onto a copy of the rest (blitting); the views must keep
     their scales (:class:`MovieScales`), since ticks and colour bars stay as drawn.
-    0.03 s a frame of an actin movie, against 0.12 s for drawing each whole.
+    0.015 s a frame of the default actin movie, against 0.072–0.080 s drawing each
+    whole in the same artists (``benchmarks/time_to_result.py``).
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -295,6 +297,6 @@ def write_vesicle_movie(model, storage, path, fps: int = 10):
     frames one arrow spacing long."""
     largest = max(np.max(field.data[model.domain_mask]) for field in storage)
     longest = max(np.max(np.hypot(*flux_arrows(model, field)[2:])) for field in storage)
-    scales = MovieScales(density=(0.0, largest), longest_arrow=longest)
+    scales = MovieScales(density=(0.0, largest), longest_arrow=longest or None)  # (no flux: 0)
     views = (TubeView(model, field, t, scales) for t, field in storage.items())
     return write_movie(views, path, (5, 8), fps)
