@@ -292,11 +292,15 @@ def _padded(values) -> tuple[float, float]:
 
 
 def write_vesicle_movie(model, storage, path, fps: int = 10):
-    """The stored frames of a vesicle run as a GIF, on the run's scales: colours from 0
-    to the largest density in the tube over all frames, the longest flux arrow of all
-    frames one arrow spacing long."""
+    """The stored frames of a vesicle run as a GIF (:func:`vesicle_movie_views`)."""
+    return write_movie(vesicle_movie_views(model, storage), path, (5, 8), fps)
+
+
+def vesicle_movie_views(model, storage) -> list[TubeView]:
+    """The frames of a vesicle movie on the run's scales: colours from 0 to the largest
+    density in the tube over all frames, the longest flux arrow of all frames one
+    arrow spacing long."""
     largest = max(np.max(field.data[model.domain_mask]) for field in storage)
     longest = max(np.max(np.hypot(*flux_arrows(model, field)[2:])) for field in storage)
     scales = MovieScales(density=(0.0, largest), longest_arrow=longest or None)  # (no flux: 0)
-    views = (TubeView(model, field, t, scales) for t, field in storage.items())
-    return write_movie(views, path, (5, 8), fps)
+    return [TubeView(model, field, t, scales) for t, field in storage.items()]

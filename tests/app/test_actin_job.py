@@ -15,7 +15,9 @@ from pollenpde import (
     simulate_actin,
 )
 from pollenpde.app import cli, jobs
-from pollenpde.presentation.views import write_actin_movie
+from pollenpde.physics.actin import mean_orientation
+from pollenpde.presentation.figures import on_branch
+from pollenpde.presentation.views import actin_movie_views, write_actin_movie
 from pollenpde.runs.storage import RunFileError, RunStorage
 
 SMALL = dict(length=40.0, num_x=16, num_theta=18, t_end=240.0, interval=4.0, dt=0.02)
@@ -85,13 +87,14 @@ def test_storage_round_trip_and_replay(small_run, tmp_path):
         write_actin_movie(storage, replayed, tmp_path / "run.mp4")
 
 
-def test_the_replayed_movie_has_every_stored_frame(tmp_path):
-    """(A run of 7 frames: a movie frame costs 0.12 s.)"""
+def test_the_replayed_movie_has_every_stored_frame_on_the_run_s_scales(tmp_path):
+    """A run of 7 frames: the GIF has 7 that change, on scales that hold every frame."""
     from PIL import Image, ImageChops
 
     params = ActinParameters(**{**SMALL, "interval": 40.0})
     storage = RunStorage(tmp_path / "run.h5", ActinRun(params), "truncate")
-    simulate_actin(params, [storage.tracker(params.interval)], progress=False)
+    history = NetworkTracker(params.interval)
+    simulate_actin(params, [history, storage.tracker(params.interval)], progress=False)
     storage.close()
     jobs.run_replay(tmp_path / "run.h5", tmp_path, movie=tmp_path / "run.gif")
     with Image.open(tmp_path / "run.gif") as movie:
@@ -99,6 +102,16 @@ def test_the_replayed_movie_has_every_stored_frame(tmp_path):
         first = movie.convert("RGB")
         movie.seek(6)
         assert ImageChops.difference(first, movie.convert("RGB")).getbbox() is not None
+    _, stored = read_run(tmp_path / "run.h5")
+    scales = actin_movie_views(stored, history)[0].scales
+    network = np.array([field[0].data for field in stored])
+    assert scales.density == (network.min(), network.max())
+    for field in stored:
+        theta = on_branch(mean_orientation(field))
+        assert scales.orientations[0] < theta.min() and theta.max() < scales.orientations[1]
+    assert scales.times == pytest.approx((0.0, 240.0))
+    totals = history.network_total
+    assert scales.totals[0] < min(totals) < max(totals) < scales.totals[1]
 
 
 def test_replay_rejects_other_files(tmp_path):

@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from pollenpde import (
     MeasuredContour,
@@ -18,6 +19,8 @@ from pollenpde import (
     synthetic_contour,
 )
 from pollenpde.app import cli, jobs
+from pollenpde.presentation.figures import flux_arrows
+from pollenpde.presentation.views import vesicle_movie_views
 from pollenpde.runs.storage import RunStorage
 
 
@@ -82,7 +85,12 @@ def test_storage_round_trip_and_replay(time_run, tmp_path):
     values = result.write(tmp_path).values
     assert values["inflow"] == pytest.approx(history.data["inflow"][-1])
     assert (tmp_path / "vesicles_final.png").stat().st_size > 10_000
-    assert (tmp_path / "run.gif").stat().st_size > 10_000
+    with Image.open(tmp_path / "run.gif") as movie:
+        assert movie.n_frames == len(storage)
+    scales = vesicle_movie_views(model, storage)[0].scales  # those of the whole run
+    assert scales.density == (0.0, max(f.data[model.domain_mask].max() for f in storage))
+    longest = max(np.hypot(*flux_arrows(model, field)[2:]).max() for field in storage)
+    assert scales.longest_arrow == longest > 0
 
 
 @pytest.mark.slow
