@@ -285,10 +285,9 @@ def test_sweep_on_a_cluster_without_a_shared_disk(tmp_path):
         assert cli.main(command) == 0  # a rerun reads the client's folders: every point skipped
         with (out / "results.csv").open() as stream:
             assert {row["status"] for row in csv.DictReader(stream)} == {"skipped"}
-    finally:
-        for process in processes:
+    finally:  # the workers first: a worker whose scheduler has gone retries for 8 s
+        for process in reversed(processes):
             process.terminate()
-        for process in processes:
             process.wait(timeout=60)
 
 
