@@ -285,7 +285,7 @@ def actin_movie_views(storage, history) -> list[NetworkView]:
 
 
 def _padded(values) -> tuple[float, float]:
-    """The range of `values`, widened by 5 % of it on each side (of 1 if it is 0)."""
+    """The range of `values`, widened on each side by 5 % of it (by 1 if all are equal)."""
     low, high = float(np.min(values)), float(np.max(values))
     margin = 0.05 * (high - low) or 1.0
     return low - margin, high + margin
