@@ -333,7 +333,7 @@ def density_image(model, state):
     grid; its extent (x0, x1, y0, y1) in µm) for ``imshow``."""
     (x0, x1), (y0, y1) = model.grid.axes_bounds
     density = np.where(model.domain_mask, state.data, np.nan)
-    if x0 >= 0:  # axisymmetric: draw r ≥ 0 mirrored to both sides
+    if _mirrored(model.grid):
         density, x0 = np.concatenate([density[::-1], density]), -x1
     return density, (x0, x1, y0, y1)
 
@@ -349,11 +349,16 @@ def flux_arrows(model, state, arrows=14):
     inside = model.domain_mask[pick]
     jx, jy = flux[0][pick][inside], flux[1][pick][inside]
     px, py = lateral[pick][inside], axial[pick][inside]
-    if grid.axes_bounds[0][0] >= 0:  # axisymmetric: mirrored
+    if _mirrored(grid):
         px, py, jx, jy = np.r_[px, -px], np.r_[py, py], np.r_[jx, -jx], np.r_[jy, jy]
     norm = np.hypot(jx, jy)
     scale = np.divide(1, np.sqrt(norm), out=np.zeros_like(norm), where=norm > 0)
     return px, py, jx * scale, jy * scale
+
+
+def _mirrored(grid) -> bool:
+    """Whether the tube is drawn mirrored: the axisymmetric grid holds r ≥ 0 only."""
+    return grid.axes_bounds[0][0] >= 0
 
 
 def _arrow_step(grid, arrows: int) -> int:

@@ -270,8 +270,9 @@ def actin_movie_views(storage, history) -> list[NetworkView]:
     """The frames of an actin movie (N(x, Θ), Θ̄(x), ∫∫N(t)) on the run's scales: N
     from its least to its largest value over all frames, Θ̄ over its range in all
     frames, ∫∫N(t) over the whole run."""
-    network = np.array([field[0].data for field in storage])
-    theta = np.array([on_branch(mean_orientation(field)) for field in storage])
+    frames = list(storage.items())  # (read once)
+    network = np.array([field[0].data for _, field in frames])
+    theta = np.array([on_branch(mean_orientation(field)) for _, field in frames])
     scales = MovieScales(
         density=(network.min(), network.max()),
         orientations=_padded(theta),
@@ -280,7 +281,7 @@ def actin_movie_views(storage, history) -> list[NetworkView]:
     )
     return [
         NetworkView(field, t, history.times[: k + 1], history.network_total[: k + 1], scales)
-        for k, (t, field) in enumerate(storage.items())
+        for k, (t, field) in enumerate(frames)
     ]
 
 
@@ -300,7 +301,8 @@ def vesicle_movie_views(model, storage) -> list[TubeView]:
     """The frames of a vesicle movie on the run's scales: colours from 0 to the largest
     density in the tube over all frames, the longest flux arrow of all frames one
     arrow spacing long."""
-    largest = max(np.max(field.data[model.domain_mask]) for field in storage)
-    longest = max(np.max(np.hypot(*flux_arrows(model, field)[2:])) for field in storage)
+    frames = list(storage.items())  # (read once)
+    largest = max(np.max(field.data[model.domain_mask]) for _, field in frames)
+    longest = max(np.max(np.hypot(*flux_arrows(model, field)[2:])) for _, field in frames)
     scales = MovieScales(density=(0.0, largest), longest_arrow=longest or None)  # (no flux: 0)
-    return [TubeView(model, field, t, scales) for t, field in storage.items()]
+    return [TubeView(model, field, t, scales) for t, field in frames]
