@@ -8,8 +8,18 @@ import warnings
 import numpy as np
 import pytest
 
-from pollenpde import MeasuredContour, WallRun, shape_from_contour, synthetic_contour
+from pollenpde import (
+    MeasuredContour,
+    VesicleParameters,
+    WallRun,
+    balance,
+    build_vesicle_model,
+    shape_from_contour,
+    solve_wall_shape,
+    synthetic_contour,
+)
 from pollenpde.app import cli
+from pollenpde.physics.wall import outline as fit_module
 from pollenpde.physics.wall.outline import OutlineWarning, UnresolvedEquatorWarning
 
 SMOOTH_PROFILES = ["linear", "quadratic", "sine"]
@@ -112,9 +122,73 @@ def test_pole_on_a_point_of_the_outline():
         assert measured.arc_length == pytest.approx(true.arc_length, rel=0.005)
 
 
+def polygon_contour(num_points):
+    """The default dome's outline as a resampled segmentation gives it: equidistant points
+    on the chords between the solved shape's 401 points (10⁻⁵ a off the curve), with a
+    shank of one radius on both flanks (the outline of issue 28's probe)."""
+    shape = solve_wall_shape()
+    a, arc_length = shape.radius, shape.arc_length
+    arc = np.linspace(-(arc_length + a), arc_length + a, num_points)
+    along = np.minimum(np.abs(arc), arc_length)
+    r = np.sign(arc) * np.interp(along, shape.s, shape.r)
+    z = np.interp(along, shape.s, shape.z) - np.maximum(np.abs(arc) - arc_length, 0.0)
+    return r, z
+
+
+def pole_numbers(shape):
+    """(κ₀ a, the pole stress σs(0) in MPa, the 2-D section's secretion in vesicles/s on a
+    0.4 µm grid) of a dome at the default turgor and thickness."""
+    stress = shape.stresses(0.2, 0.2)[0][0]
+    model = build_vesicle_model(VesicleParameters(spacing=0.4), wall=shape)
+    secretion = balance(model, model.steady_state())["secretion"]
+    return np.array([shape.kappa_s[0] * shape.radius, stress, secretion])
+
+
+@pytest.mark.parametrize("kind", ["smooth", "polygon"])
+def test_dense_outlines_fit_as_sparse_ones(kind):
+    """Issue 28: 5000 noise-free points of the default dome (the most allowed) gave κ₀ 43 %
+    high and the pole stress 30 % low, with no warning. Now 200–5000 points give the pole's
+    numbers within 2 % of the solved dome (measured: 0.07 % smooth, 0.7 % polygon)."""
+    expected = pole_numbers(solve_wall_shape())
+    for num_points in (200, 1000, 3000, 5000):
+        if kind == "smooth":
+            r, z, _ = synthetic_contour(num_points=num_points)
+        else:
+            r, z = polygon_contour(num_points)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no warning: the fit is as good as a sparse one
+            measured = shape_from_contour(r, z)
+        np.testing.assert_allclose(pole_numbers(measured), expected, rtol=0.02)
+
+
+@pytest.mark.parametrize(
+    "lowest, noise, end", [(1e-3, 0.0, "smallest"), (1e-12, 0.003, "largest")]
+)  # fmt: skip
+def test_smoothing_at_an_end_of_its_grid_warns(monkeypatch, lowest, noise, end):
+    """A grid of λ that lies wholly above what a noise-free outline needs, or wholly
+    below what a noisy one needs, ends at its end, and the fit says so."""
+    monkeypatch.setattr(fit_module, "SMOOTHING_RANGE", (lowest, lowest * 10))
+    monkeypatch.setattr(fit_module, "SMOOTHING_GRID", 3)
+    r, z, _ = synthetic_contour(num_points=100, noise=noise, rng=np.random.default_rng(5))
+    with pytest.warns(OutlineWarning, match=f"is the {end} that the fit tries"):
+        shape_from_contour(r, z)
+
+
+def test_a_two_flank_outline_with_one_short_shank_is_one_tip():
+    """One flank reaching 1.4 µm into the shank (or ending on the dome) was refused with
+    "no pole", while that flank alone was accepted."""
+    r, z, true = synthetic_contour("sine", num_points=400, shank=2.0)
+    for reach in (1.4, -3.0):  # µm below the equator; −3: the flank ends 3 µm above it
+        keep = (r > 0) | (z > true.z[-1] - reach)
+        measured = shape_from_contour(r[keep], z[keep])
+        assert measured.radius == pytest.approx(true.radius, rel=1e-4)
+        assert measured.kappa_s[0] == pytest.approx(true.kappa_s[0], rel=1e-3)
+
+
 def test_hemisphere_on_a_cylinder():
     r, z, true = synthetic_contour("hemisphere", num_points=200)
-    measured = shape_from_contour(r, z)
+    with pytest.warns(OutlineWarning, match="misses its points by up to"):
+        measured = shape_from_contour(r, z)  # κs jumps at S: the fit smooths the jump
     outline, a = measured.outline, true.radius
     dome = outline.s < 0.8 * true.arc_length
     shank = (outline.s > true.arc_length + 0.3 * a) & (outline.s < 0.9 * outline.s[-1])

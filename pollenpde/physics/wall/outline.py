@@ -25,8 +25,8 @@ from .shape import WallShape, solve_wall_shape
 
 #: Fewest points a measured outline may have.
 MIN_CONTOUR_POINTS = 20
-#: Most points a measured outline may have (10 000 take about 30 s to fit; a few
-#: hundred fix the shape as well).
+#: Most points a measured outline may have (a few hundred fix the shape as well; the fit
+#: averages a denser one in groups of neighbours, :data:`FIT_POINTS`).
 MAX_CONTOUR_POINTS = 5000
 #: A step between neighbouring points longer than this part of the outline's diagonal
 #: is a jump; points with jumps at more than a tenth of their steps are out of order
@@ -47,8 +47,23 @@ UNRESOLVED_SCATTER = 2.0
 UNRESOLVED_WARNING = 0.1
 
 
-#: Smoothing penalties λ the cross-validation tries (half-decade steps).
+#: Smoothing penalties λ the cross-validation tries: this many in half-decade steps over
+#: :data:`SMOOTHING_RANGE` × the outline's chord length cubed.
 SMOOTHING_GRID = 29
+#: Smallest and largest λ / (chord length)³ that the cross-validation tries.
+SMOOTHING_RANGE = (1e-13, 10.0)
+#: Most points the smoothing splines see: a denser outline is averaged in this many bins
+#: of equal chord length first (:func:`_binned`), so that its fit does not depend on its
+#: point count. Cross-validation takes the structure of a dense polygon (a resampled
+#: segmentation) between its neighbouring points for signal: 5000 noise-free points of
+#: the default dome gave a κ₀ 43 % high before (docs/model.md, part 1).
+FIT_POINTS = 500
+#: The re-solved outline may miss the points by this many times the fit's largest miss
+#: (and by :data:`RESOLVED_FLOOR` of a) before :func:`shape_from_contour` warns.
+RESOLVED_SCATTER = 3.0
+#: Misses of the re-solved outline below this part of a never warn: the forward solve's
+#: own error on a noise-free outline (0.001–0.09 % of a measured).
+RESOLVED_FLOOR = 2e-3
 #: Resampled fits that give the uncertainty band of ν.
 NU_BAND_SAMPLES = 20
 
@@ -169,7 +184,9 @@ def shape_from_contour(
     The outline is smoothed by a pair of cubic smoothing splines r(t), z(t)
     in its chord length t (scipy's ``make_smoothing_spline``), fitted to the
     points and their mirror images so that r is odd and z even in t: the
-    flanks are symmetrised about the fitted axis. From the fit,
+    flanks are symmetrised about the fitted axis. An outline of more than
+    :data:`FIT_POINTS` points is averaged in groups of neighbours first, so
+    that its fit does not depend on how densely it was sampled. From the fit,
 
     .. math::
         \varphi = \operatorname{atan2}(-z', r'), \quad
@@ -197,8 +214,8 @@ def shape_from_contour(
             error of the fit, and λ the largest one whose residual stays
             within it (the discrepancy principle; cross-validation alone
             under-smooths the curvatures).
-        progress: Whether to show a progress bar over the fits (about 10 s
-            for the largest outline, :data:`MAX_CONTOUR_POINTS` points).
+        progress: Whether to show a progress bar over the fits (about 2–3 s
+            for :data:`FIT_POINTS` points or more).
 
     Returns:
         The :class:`MeasuredShape` from the pole to the equator (:data:`NUM_POINTS`
@@ -213,8 +230,11 @@ def shape_from_contour(
         UnresolvedEquatorWarning: if more than :data:`UNRESOLVED_WARNING` of
             S is unresolved from the shank.
         OutlineWarning: if the pole lies more than :data:`ASYMMETRY_WARNING` of
-            the radius off the midline between the flanks, or the radius lies outside
-            :data:`~pollenpde.physics.constants.TIP_RADIUS` (wrong units?).
+            the radius off the midline between the flanks, the radius lies outside
+            :data:`~pollenpde.physics.constants.TIP_RADIUS` (wrong units?), λ is an
+            end of its grid, or the forward shape of the fitted ν misses the points
+            by more than :data:`RESOLVED_SCATTER` times the fit does (and more than
+            :data:`RESOLVED_FLOOR` of a).
     """
     r, z, asymmetry = _checked_outline(r, z)
     if asymmetry > ASYMMETRY_WARNING:
@@ -224,22 +244,26 @@ def shape_from_contour(
             f"may not be",
             OutlineWarning, stacklevel=2,
         )  # fmt: skip
-    t, r, z = _chord_parameter(r, z)
+    t_points, r_points, z_points = _chord_parameter(r, z)
+    t, r, z, weights = _binned(t_points, r_points, z_points)
     fits = NU_BAND_SAMPLES + (SMOOTHING_GRID if smoothing is None else 0)
     with tqdm(total=fits, desc="fitting the outline", unit="fit", disable=not progress,
               leave=False) as bar:  # fmt: skip
+        grid_end = None
         if smoothing is None:
-            smoothing = _smoothing_from_scatter(t, (r, z), bar.update)
+            smoothing, grid_end = _smoothing_from_scatter(t, (r, z), weights, bar.update)
         else:
             smoothing = check_positive("smoothing", smoothing)
-        fit = _symmetric_fit(t, r, z, smoothing)
-        points = np.stack([np.abs(r), z - fit["z0"]])
+        fit = _symmetric_fit(t, r, z, smoothing, weights, reach=np.abs(t_points).max())
+        points = np.stack([np.abs(r_points), z_points - fit["z0"]])
         equator, exponent, window = fit_equator(fit, points)
         scatter = _scatter(points, fit)
         unresolved = _unresolved(fit, equator, scatter)
         _warn_unresolved_or_scaled(fit, equator, scatter, unresolved)
+        if grid_end is not None:
+            _warn_grid_end(grid_end, smoothing)
         s = np.linspace(0.0, equator, NUM_POINTS)
-        band = _nu_band(t, r, z, fit, smoothing, s, bar.update)
+        band = _nu_band(t, r, z, weights, fit, smoothing, s, bar.update)
     dome = {
         name: np.interp(s, fit["s"], fit[name])
         for name in ("phi", "r", "z", "kappa_s", "kappa_theta", "nu")
@@ -248,11 +272,43 @@ def shape_from_contour(
         fit["s"], fit["r"], fit["z"], fit["phi"], fit["kappa_s"], fit["kappa_theta"],
         fit["nu"], points, float(smoothing), scatter, unresolved, exponent, window,
     )  # fmt: skip
-    return MeasuredShape(
+    shape = MeasuredShape(
         s=s, phi=dome["phi"], r=dome["r"], z=dome["z"], kappa_s=dome["kappa_s"],
         kappa_theta=dome["kappa_theta"], nu=dome["nu"], iterations=0,
         solver_residual=0.0, outline=outline, nu_band=band,
     )  # fmt: skip
+    _warn_missed(shape, fit)
+    return shape
+
+
+def _warn_grid_end(end: str, smoothing: float) -> None:
+    """Warn that λ sits at the `end` ("smallest" or "largest") of its grid."""
+    meaning = {
+        "smallest": "the fit may follow the points' noise, and its curvatures with it",
+        "largest": "the fit may flatten the outline's shape",
+    }[end]
+    warnings.warn(
+        f"the outline's smoothing λ = {smoothing:.3g} µm³ is the {end} that the fit tries: "
+        f"{meaning}; check the outline (units, order, duplicated points) or set the "
+        f"smoothing yourself",
+        OutlineWarning, stacklevel=3,
+    )  # fmt: skip
+
+
+def _warn_missed(shape: MeasuredShape, fit) -> None:
+    """Warn when the re-solved outline misses the points by more than the fit does
+    (:data:`RESOLVED_SCATTER` times its largest miss, and :data:`RESOLVED_FLOOR` of a)."""
+    points = shape.outline.points.T
+    fitted = distances_from_curve(points, np.stack([fit["r"], fit["z"]], 1)).max()
+    missed, relative = shape.residual()
+    if missed > RESOLVED_SCATTER * fitted and relative > RESOLVED_FLOOR:
+        warnings.warn(
+            f"the forward shape of the outline's ν (clipped to [0, 1/2]) misses its points by "
+            f"up to {missed:.3g} µm ({relative:.2%} of a), {missed / fitted:.3g}× the fit's "
+            f"largest miss: the fit smooths a sharp change of ν, or no wall of part 1 builds "
+            f"this outline; its ν, stresses and deposition describe the fit, not such a wall",
+            OutlineWarning, stacklevel=3,
+        )  # fmt: skip
 
 
 def _warn_unresolved_or_scaled(fit, equator: float, scatter: float, unresolved: float) -> None:
@@ -315,7 +371,9 @@ def _checked_outline(r, z):
     _check_order(r, z)
     asymmetry = 0.0
     if r.min() < -0.25 * np.abs(r).max():  # a whole outline: centre it between its flanks
-        low = z < z.min() + 0.2 * (z.max() - z.min())
+        # compared at equal heights, down to the shorter flank's end
+        bottom = max(z[r > 0].min(), z[r < 0].min())
+        low = (z >= bottom) & (z < bottom + 0.2 * (z.max() - bottom))
         if not (np.any(low & (r > 0)) and np.any(low & (r < 0))):
             raise ValueError("the outline has no pole: its two flanks do not both reach the shank")
         right, left = r[low & (r > 0)].mean(), -r[low & (r < 0)].mean()
@@ -374,20 +432,46 @@ def _chord_parameter(r, z):
     return t[order], r[order], z[order]
 
 
-def _smoothing_from_scatter(t, coordinates, tick, folds=5) -> float:
-    """λ by the discrepancy principle, with the scatter from cross-validation; `tick()`
-    after each λ of the grid."""
+def _binned(t, r, z, most=FIT_POINTS):
+    """(t, r, z, weights): the points averaged in groups of m = ⌈n / `most`⌉ neighbours
+    along the outline (weights: the points in each group), or the points themselves
+    (weights 1) if there are no more than `most`.
+
+    Every group holds m points (the last one may hold fewer), so the averages sit off a
+    smooth curve by the same κ var/2 everywhere (var the variance of the points' positions
+    along it within a group; 10⁻⁴ µm for pairs 0.06 µm apart on the default dome), which
+    changes its curvatures by a relative κ² var/2 (2·10⁻⁵). Bins of equal length would
+    hold one point here and two there, and that uneven offset looks like noise.
+    """
+    size = -(-len(t) // most)
+    if size == 1:
+        return t, r, z, np.ones_like(t)
+    starts = np.arange(0, len(t), size)
+    counts = np.diff(np.append(starts, len(t))).astype(float)
+
+    def mean(values):
+        return np.add.reduceat(values, starts) / counts
+
+    return mean(t), mean(r), mean(z), counts
+
+
+def _smoothing_from_scatter(t, coordinates, weights, tick, folds=5) -> tuple[float, str | None]:
+    """λ by the discrepancy principle, with the scatter from cross-validation (each point
+    weighted by `weights`), and "smallest" or "largest" if λ is that end of the grid
+    (else None); `tick()` after each λ of the grid."""
     span = t.max() - t.min()
-    grid = span**3 * 10.0 ** np.linspace(-13, 1, SMOOTHING_GRID)  # half-decade steps
+    grid = span**3 * np.geomspace(*SMOOTHING_RANGE, SMOOTHING_GRID)
     index = np.arange(len(t))
     values = np.stack(coordinates, axis=1)  # (one fit for all coordinates: scipy ≥ 1.16)
 
     def cross_validated(lam):
         error = 0.0
         for fold in range(folds):
-            test = index % folds == fold
-            spline = interpolate.make_smoothing_spline(t[~test], values[~test], lam=lam)
-            error += float(np.sum((spline(t[test]) - values[test]) ** 2))
+            test, train = index % folds == fold, index % folds != fold
+            spline = interpolate.make_smoothing_spline(
+                t[train], values[train], w=weights[train], lam=lam
+            )
+            error += float(weights[test] @ np.sum((spline(t[test]) - values[test]) ** 2, 1))
         return error
 
     errors = []
@@ -396,24 +480,27 @@ def _smoothing_from_scatter(t, coordinates, tick, folds=5) -> float:
         tick()
     best = int(np.argmin(errors))
     allowed = errors[best]  # ≈ the scatter summed over the points and coordinates
-    chosen = grid[best]
-    for lam in grid[best + 1 :]:
-        fit = interpolate.make_smoothing_spline(t, values, lam=lam)
-        residual = float(np.sum((fit(t) - values) ** 2))
+    chosen = best
+    for index_lam in range(best + 1, len(grid)):
+        fit = interpolate.make_smoothing_spline(t, values, w=weights, lam=grid[index_lam])
+        residual = float(weights @ np.sum((fit(t) - values) ** 2, 1))
         if residual > allowed:
             break
-        chosen = lam
-    return float(chosen)
+        chosen = index_lam
+    end = {0: "smallest", len(grid) - 1: "largest"}.get(chosen)
+    return float(grid[chosen]), end
 
 
-def _symmetric_fit(t, r, z, smoothing, count=4001) -> dict:
-    """Smoothing splines of the points and their mirror images, r odd and z even in t.
+def _symmetric_fit(t, r, z, smoothing, weights=None, reach=None, count=4001) -> dict:
+    """Smoothing splines of the points and their mirror images, r odd and z even in t,
+    evaluated from the pole to `reach` (default: the last point's ∣t∣).
 
     Returns:
         Arrays t (the chord parameter), s, r, z, phi, kappa_s, kappa_theta, nu
         from the pole (t = 0) to the end of the outline, and z0, the pole's
         height in the data.
     """
+    weights = np.ones_like(t) if weights is None else weights
     mirrored = np.concatenate([-t[::-1], t])
     order = np.argsort(mirrored, kind="stable")
     keep = np.concatenate([[True], np.diff(mirrored[order]) > 1e-9 * np.ptp(t)])
@@ -422,8 +509,11 @@ def _symmetric_fit(t, r, z, smoothing, count=4001) -> dict:
     axial = np.concatenate([z[::-1], z])[index]
     # each point counts twice, so twice the penalty keeps λ's balance with the data
     points = np.stack([radial, axial], axis=1)
-    spline = interpolate.make_smoothing_spline(mirrored[index], points, lam=2 * smoothing)
-    tt = np.linspace(0.0, np.abs(t).max(), count)
+    spline = interpolate.make_smoothing_spline(
+        mirrored[index], points, w=np.concatenate([weights[::-1], weights])[index],
+        lam=2 * smoothing,
+    )  # fmt: skip
+    tt = np.linspace(0.0, np.abs(t).max() if reach is None else reach, count)
     sign = np.array([-1.0, 1.0])  # r odd, z even in t
 
     def parity(der):
@@ -478,9 +568,9 @@ def distances_from_curve(points, curve) -> np.ndarray:
     return best
 
 
-def _nu_band(t, r, z, fit, smoothing, s, tick, samples=NU_BAND_SAMPLES) -> np.ndarray:
-    """Standard deviation of ν(s) over fits to the fit plus resampled residuals; `tick()`
-    after each fit."""
+def _nu_band(t, r, z, weights, fit, smoothing, s, tick, samples=NU_BAND_SAMPLES) -> np.ndarray:
+    """Standard deviation of ν(s) over fits to the fit plus resampled residuals (of the
+    fitted, binned points with their `weights`); `tick()` after each fit."""
     rng = np.random.default_rng(0)  # the band is part of the result: reproducible
     smooth_r, smooth_z = _fitted_points(t, fit)
     residual_r, residual_z = r - smooth_r, z - smooth_z
@@ -488,7 +578,7 @@ def _nu_band(t, r, z, fit, smoothing, s, tick, samples=NU_BAND_SAMPLES) -> np.nd
     for _ in range(samples):
         pick = rng.integers(0, len(t), (2, len(t)))
         sample = _symmetric_fit(
-            t, smooth_r + residual_r[pick[0]], smooth_z + residual_z[pick[1]], smoothing
+            t, smooth_r + residual_r[pick[0]], smooth_z + residual_z[pick[1]], smoothing, weights
         )
         values.append(np.interp(s, sample["s"], sample["nu"]))
         tick()
@@ -502,7 +592,9 @@ def synthetic_contour(nu="sine", radius: float | None = None, *, num_points: int
     The meridian of :func:`solve_wall_shape` continued by `shank` × a of
     straight shank, on both flanks (r < 0 on one), sampled at `num_points`
     points equidistant in arc length, with Gaussian noise of `noise` × a (µm)
-    on each coordinate.
+    on each coordinate. Between the solved shape's points the meridian is
+    interpolated by cubic splines (10⁻⁹ a from the curve), not by chords (a
+    polygon 10⁻⁵ a off it, which a dense outline resolves).
 
     Returns:
         (r, z, the solved :class:`WallShape`)
@@ -512,8 +604,8 @@ def synthetic_contour(nu="sine", radius: float | None = None, *, num_points: int
     arc = np.linspace(-(shape.arc_length + shank * a), shape.arc_length + shank * a, num_points)
     beyond = np.maximum(np.abs(arc) - shape.arc_length, 0.0)
     along = np.minimum(np.abs(arc), shape.arc_length)
-    r = np.sign(arc) * np.interp(along, shape.s, shape.r)
-    z = np.interp(along, shape.s, shape.z) - beyond
+    r = np.sign(arc) * interpolate.CubicSpline(shape.s, shape.r)(along)
+    z = interpolate.CubicSpline(shape.s, shape.z)(along) - beyond
     if noise:
         rng = np.random.default_rng() if rng is None else rng
         r = r + rng.normal(0.0, noise * a, num_points)
