@@ -3,12 +3,12 @@
 Run as ``python benchmarks/tip.py [--quick]``. For the default (dome) fusion zone at
 the spacings 0.4, 0.2 and 0.1 µm (--quick: 0.4 and 0.2) it prints the time of the
 fixed point, its transport solves, the time of one transport solve on the SI's dome
-(the first step's work) and their ratio, with Anderson acceleration (memory 2, the
-default) and with damped Picard iteration (memory 0), and the predicted growth rate
-and κ₀a, so that the table also shows the convergence under refinement. Then a row
-under load: the 0.2 µm fixed point while two busy processes run, as a ratio to the
-idle time measured in the same run. Goal (issue): ≤ 10 s and ≤ 15 transport solves
-at 0.2 µm.
+(the first step's work) and their ratio, for the default (Anderson acceleration,
+memory 2, undamped: β = 1), plain Picard (memory 0, β = 1) and the damped forms of both
+(β = ½, the default before issue 28), and the predicted growth rate and κ₀a, so that
+the table also shows the convergence under refinement. Then a row under load: the
+0.2 µm fixed point while two busy processes run, as a ratio to the idle time measured
+in the same run. Goal (issue 18): ≤ 10 s and ≤ 15 transport solves at 0.2 µm.
 """
 
 from __future__ import annotations
@@ -22,13 +22,19 @@ from pollenpde import VesicleParameters, WallParameters
 from pollenpde.physics.tip import TipParameters, deliver, solve_tip, tip_summary, tip_transport
 
 
-def fixed_point(spacing: float, memory: int):
+#: (name, memory, mixing β) of the fixed-point methods compared.
+METHODS = (
+    ("Anderson", 2, 1.0), ("Picard", 0, 1.0), ("Anderson ½", 2, 0.5), ("Picard ½", 0, 0.5),
+)  # fmt: skip
+
+
+def fixed_point(spacing: float, memory: int = 2, mixing: float = 1.0):
     wall, vesicles = WallParameters(), VesicleParameters(spacing=spacing)
-    tip = TipParameters(memory=memory, max_iterations=100)
+    tip = TipParameters(memory=memory, mixing=mixing, max_iterations=100)
     start = time.perf_counter()
     solution = solve_tip(wall, vesicles, tip)
     elapsed = time.perf_counter() - start
-    values, _ = tip_summary(solution, wall)
+    values, _ = tip_summary(solution)
     return elapsed, solution.iterations, values
 
 
@@ -45,28 +51,28 @@ def main():
     parser.add_argument("--quick", action="store_true", help="skip the 0.1 µm grid")
     args = parser.parse_args()
     spacings = (0.4, 0.2) if args.quick else (0.4, 0.2, 0.1)
-    fixed_point(0.4, 2)  # compile the kernels outside the timings
-    print(f"{'spacing':>8} {'method':>9} {'time (s)':>9} {'solves':>7} {'1 solve (s)':>11} "
+    fixed_point(0.4)  # compile the kernels outside the timings
+    print(f"{'spacing':>8} {'method':>10} {'time (s)':>9} {'solves':>7} {'1 solve (s)':>11} "
           f"{'ratio':>6} {'v_g (µm/min)':>13} {'κ₀a':>8} {'L/a':>8}")  # fmt: skip
     idle = {}
     for spacing in spacings:
         single = one_solve(spacing)
-        for memory, name in ((2, "Anderson"), (0, "Picard")):
-            elapsed, solves, values = fixed_point(spacing, memory)
-            idle[spacing, memory] = elapsed
-            print(f"{spacing:8.2f} {name:>9} {elapsed:9.2f} {solves:7d} {single:11.3f} "
+        for name, memory, mixing in METHODS:
+            elapsed, solves, values = fixed_point(spacing, memory, mixing)
+            idle[spacing, name] = elapsed
+            print(f"{spacing:8.2f} {name:>10} {elapsed:9.2f} {solves:7d} {single:11.3f} "
                   f"{elapsed / single:6.1f} {values['growth_rate_per_min']:13.5f} "
                   f"{values['apex_curvature_times_radius']:8.5f} "
                   f"{values['dome_length_over_radius']:8.5f}")  # fmt: skip
     load = [busy(120.0) for _ in range(2)]
     try:
-        loaded, solves, _ = fixed_point(0.2, 2)
+        loaded, solves, _ = fixed_point(0.2)
     finally:
         for process in load:
             process.terminate()
     print(
         f"under load (2 busy processes), 0.2 µm Anderson: {loaded:.2f} s, "
-        f"{loaded / idle[0.2, 2]:.2f} × idle, {solves} solves"
+        f"{loaded / idle[0.2, 'Anderson']:.2f} × idle, {solves} solves"
     )
 
 

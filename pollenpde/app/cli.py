@@ -132,15 +132,16 @@ def _run_job(args) -> int:
     return 0
 
 
-def _check_movie(path: Path | None) -> None:
-    """Refuse a movie file that cannot be written, before anything is drawn."""
+def _check_movie(path: Path | None, out: Path) -> None:
+    """Refuse a movie file that cannot be written, before anything is drawn (its folder
+    may be --out, which the replay creates)."""
     from ..runs.storage import RunFileError  # lazy: --help imports no model
 
     if path is None:
         return
     if path.suffix.lower() != ".gif":
         raise RunFileError(f"--movie {path} must be a .gif file (no ffmpeg needed)")
-    if not path.parent.is_dir():
+    if not path.parent.is_dir() and path.parent.resolve() != out.resolve():
         raise RunFileError(f"--movie {path}: the folder {path.parent} does not exist")
 
 
@@ -148,7 +149,7 @@ def _run_replay(args) -> int:
     from ..runs.storage import claim_output  # lazy: --help imports no model
     from .jobs import run_replay  # lazy: --help imports no model
 
-    _check_movie(args.movie)
+    _check_movie(args.movie, args.out)
     with claim_output(args.out):
         run_replay(args.file, args.out, args.movie).write(args.out)
     return 0
@@ -177,12 +178,17 @@ def _run_config(args) -> int:
     return 0
 
 
-def _resume_hint(argv) -> str:
-    """The command that continues an interrupted run."""
+def _continue_hint(args, argv) -> str:
+    """How to continue an interrupted command: its --resume for a job with time runs, the
+    same command for a sweep (its finished points are skipped), nothing otherwise."""
+    if getattr(args, "direct", None) is _run_sweep:
+        return "; the same command continues the sweep (finished points are skipped)"
+    if getattr(args, "job", None) is None or not args.job.resumable:
+        return ""
     words = list(sys.argv[1:] if argv is None else argv)
     if "--resume" not in words:
         words.append("--resume")
-    return "pollenpde " + shlex.join(words)
+    return "; continue with: pollenpde " + shlex.join(words)
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
@@ -202,8 +208,8 @@ def main(argv=None) -> int:
         with warnings.catch_warnings():
             warnings.showwarning = _show_warning
             return run(args)
-    except KeyboardInterrupt:
-        print("pollenpde: interrupted", file=sys.stderr)
+    except KeyboardInterrupt:  # outside a time run, which stops at its next frame
+        print(f"pollenpde: interrupted{_continue_hint(args, argv)}", file=sys.stderr)
         return 130
     except Exception as err:
         return _failure(err, args, argv)
@@ -222,10 +228,8 @@ def _failure(err: Exception, args, argv) -> int:
         print(f"pollenpde: {err}", file=sys.stderr)
         return 2
     if isinstance(err, RunInterrupted):
-        resumable = getattr(args, "job", None) is not None and args.job.resumable
-        hint = f"; continue with: {_resume_hint(argv)}" if resumable else ""
-        print(f"pollenpde: {err}, every frame up to it is stored in {args.out}{hint}",
-              file=sys.stderr)  # fmt: skip
+        print(f"pollenpde: {err}, every frame up to it is stored in {args.out}"
+              f"{_continue_hint(args, argv)}", file=sys.stderr)  # fmt: skip
         return 130
     if isinstance(err, SweepInterrupted):
         print(f"pollenpde: sweep {err}", file=sys.stderr)

@@ -42,7 +42,13 @@ from ..runs.definitions import (
     scorecard_runs,
 )
 from ..runs.observations import actin_claims, fringe_time_scales, scorecard, tip_scorecard
-from ..runs.storage import RunFileError, check_resume, read_run, start_time_run
+from ..runs.storage import (
+    RunFileError,
+    UnfinishedRunWarning,
+    check_resume,
+    read_run,
+    start_time_run,
+)
 from .output import JobResult, print_table, write_summary
 from .registry import JOBS
 
@@ -148,7 +154,9 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False, draw: bool = True)
     timing = {"compilation": 0.0, "stepping": 0.0, "steps": 0}
     if start is None or start[0] < params.t_end - params.dt / 2:
         trackers = [storage.tracker(frame_interrupts(params.interval, start))]
-        _, timing = simulate_actin(params, trackers, start=start)
+        _, timing = simulate_actin(params, trackers, start=start)  # (marks it finished)
+    else:  # resumed at its end
+        storage.mark_finished()
     _, stored = read_run(path, probe=False)  # (written by this job)
     history = _history(NetworkTracker(), stored)
     values, units, figures = actin_report(run, history, stored, out, draw)
@@ -273,6 +281,7 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
     """
 
     definition, storage = read_run(path)
+    _warn_unfinished(path, definition, storage)
     if isinstance(definition, ActinRun):
         history = _history(NetworkTracker(), storage)
         values, units, figures = actin_report(definition, history, storage, out)
@@ -298,8 +307,25 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
         )
     if movie is not None:
         print(f"movie written to {movie}")
-    result.values["fingerprint"] = definition.fingerprint()
+    result.values.update(
+        finished=storage.info.get("finished"), fingerprint=definition.fingerprint()
+    )
+    result.units["finished"] = "whether the stored run reached its end (none: not recorded)"
     return result
+
+
+def _warn_unfinished(path: Path, definition, storage) -> None:
+    """Warn when the stored run has not reached its end (its file says so)."""
+    if storage.info.get("finished") is not False or not len(storage):
+        return
+    params = definition.actin if isinstance(definition, ActinRun) else definition.vesicles
+    warnings.warn(
+        f"{path} holds a run that has not finished: its last frame is at t = "
+        f"{storage.times[-1]:g} of t_end = {params.t_end:g}; it is still being written, or "
+        f"was interrupted or killed (its job's --resume in its --out continues it). The "
+        f"replay shows it up to that frame",
+        UnfinishedRunWarning, stacklevel=2,
+    )  # fmt: skip
 
 
 def _steady_parts(run: ReproduceRun, profile, source: str) -> dict:
@@ -403,15 +429,22 @@ def run_tip(run: TipRun, out: Path, resume: bool = False, draw: bool = True) -> 
         print(f"tip: transport solve {iteration}: change of shape {change:.3g} a "
               f"({time.perf_counter() - started:.1f} s)", flush=True)  # fmt: skip
 
-    solution = solve_tip(run.wall, run.vesicles, run.tip, on_step=report)
-    values, units = tip_summary(solution, run.wall)
+    solution = solve_tip(run.wall, run.vesicles, run.tip, on_step=report,
+                         reference=run.make_start())  # fmt: skip
+    measured = run.contour is not None
+    reference = (
+        f"the measured outline ({run.contour.source})" if measured  # type: ignore[union-attr]
+        else f"the SI's dome ([wall] nu = {run.wall.nu!r})"
+    )  # fmt: skip
+    values, units = tip_summary(solution, reference)
     values["fusion_zone"] = run.tip.fusion_zone
     values["convergence_history"] = solution.changes
     units["convergence_history"] = "max |Δr|, |Δz| / a of each transport solve"
     values["time_solve"] = time.perf_counter() - started
     units["time_solve"] = "s"
+    label = f"measured: {run.contour.source}" if measured else f"SI: {run.wall.nu} ν"  # type: ignore[union-attr]
     figures = (
-        tip_figures.save_tip_figures(out, solution, run.wall.pressure, run.tip.tolerance)
+        tip_figures.save_tip_figures(out, solution, run.wall.pressure, run.tip.tolerance, label)
         if draw
         else []
     )

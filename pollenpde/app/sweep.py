@@ -8,7 +8,8 @@ before anything runs. The points run on a ``dask.distributed`` cluster: a
 its scheduler address, whose workers need not share a disk with the client.
 Each point runs in a temporary folder of its worker, and its files (summary,
 figures, storage) come back to the client, which writes them into the
-point's folder ``point-NNN/`` of the output folder. A point is skipped only
+point's folder ``point-NNN/`` of the output folder (the folders of an earlier,
+larger sweep beyond this one's points are removed). A point is skipped only
 when that folder, on the client, holds a finished summary with the same job
 and run-definition fingerprint, so a rerun continues a sweep, and a change of
 ``[base]``, ``--config`` or ``job`` recomputes every point it touches. A
@@ -70,9 +71,7 @@ def run_point(definition: dict, draw: bool = True) -> dict:
             (folder / "error.txt").write_text(traceback.format_exc())
             outcome.update(status="failed", error=f"{type(err).__name__}: {err}")
         outcome["files"] = {
-            path.name: path.read_bytes()
-            for path in sorted(folder.iterdir())
-            if path.is_file() and not path.name.endswith(".lock")
+            path.name: path.read_bytes() for path in sorted(folder.iterdir()) if path.is_file()
         }
     return outcome
 
@@ -164,6 +163,7 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
 
     out.mkdir(parents=True, exist_ok=True)
     folders = [out / f"point-{index:03d}" for index in range(len(spec.points))]
+    _remove_stale_points(out, len(folders))
     fingerprints = [
         definition_from_dict(definition).fingerprint() for definition in spec.definitions
     ]
@@ -218,6 +218,20 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
             f"points are skipped)"
         )
     return rows
+
+
+def _remove_stale_points(out: Path, count: int) -> None:
+    """Remove the folders ``point-NNN`` of an earlier, larger sweep into `out` (NNN ≥
+    `count`): their summaries belong to no point of this sweep."""
+    stale = sorted(
+        folder for folder in out.glob("point-*")
+        if folder.is_dir() and folder.name[6:].isdigit() and int(folder.name[6:]) >= count
+    )  # fmt: skip
+    for folder in stale:
+        shutil.rmtree(folder)
+    if stale:
+        names = ", ".join(f"{folder.name}/" for folder in stale)
+        print(f"removed {names}: points of an earlier sweep beyond this one's {count}")
 
 
 def _interrupted(fingerprint: str) -> dict:

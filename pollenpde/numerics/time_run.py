@@ -83,13 +83,24 @@ class InterruptTracker(TrackerBase):
             raise StopIteration("interrupted by SIGINT")
 
 
+def _storages(trackers) -> list:
+    """The storages of the storage trackers among `trackers`."""
+    storages = (getattr(tracker, "storage", None) for tracker in trackers)
+    return [storage for storage in storages if storage is not None]
+
+
 def _end_storage(trackers) -> None:
     """Write what the storage trackers among `trackers` hold (a failed run keeps its
     frames up to the failure)."""
-    for tracker in trackers:
-        storage = getattr(tracker, "storage", None)
-        if storage is not None:
-            storage.end_writing()
+    for storage in _storages(trackers):
+        storage.end_writing()
+
+
+def _finish_storage(trackers) -> None:
+    """Record in each storage that can say so that its run reached its end."""
+    for storage in _storages(trackers):
+        if hasattr(storage, "mark_finished"):
+            storage.mark_finished()
 
 
 def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, implicit=False):
@@ -120,6 +131,7 @@ def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, imp
             raise
     if stop.stopped_at is not None:
         raise RunInterrupted(stop.stopped_at)
+    _finish_storage(trackers)
     controller = eq.diagnostics["controller"]
     return final, {
         "compilation": float(controller["profiler"].get("compilation", 0.0)),

@@ -44,6 +44,7 @@ from pde import ScalarField
 from scipy import integrate
 
 from ..numerics.fixed_point import anderson
+from .constants import GROWTH_RATE_PER_MIN
 from .geometry import TubeGeometry
 from .tip_parameters import TipParameters
 from .vesicles import (
@@ -61,6 +62,9 @@ from .wall.outline import distances_from_curve
 CAPILLARY_FRACTION = 0.5
 #: Width of the kernel that averages the wall faces' densities into ρ_w(s), in cells.
 KERNEL_CELLS = 1.0
+#: Least k(s)/k₀ a fusion zone must reach somewhere on the starting dome
+#: (:func:`check_zone_on_dome`): a Gaussian 5.3 widths off the dome.
+ZONE_REACH = 1e-6
 
 
 class TipNotConverged(RuntimeError):
@@ -118,15 +122,30 @@ def dome_of_angles(phi: np.ndarray, radius: float) -> WallShape:
     kappa_theta = np.empty_like(u)
     kappa_theta[1:] = np.sin(phi[1:]) / (r[1:] * length)
     kappa_theta[0] = kappa_s[0]
+    with np.errstate(divide="ignore", invalid="ignore"):  # ν is undefined where κθ = 0
+        nu = 0.5 * (1 - kappa_s / kappa_theta)
     return WallShape(
         s=u * length, phi=np.asarray(phi, dtype=float), r=r * length, z=z * length,
-        kappa_s=kappa_s, kappa_theta=kappa_theta, nu=0.5 * (1 - kappa_s / kappa_theta),
-        iterations=0, solver_residual=0.0,
+        kappa_s=kappa_s, kappa_theta=kappa_theta, nu=nu, iterations=0, solver_residual=0.0,
     )  # fmt: skip
 
 
+#: The ``[vesicles]`` keys the tip does not read: it runs the steady 3-D tube with the
+#: fusion law (geometry, secretion, scenario and time_run are set, these take their
+#: defaults), so that its run definition holds only what it reads.
+UNREAD_VESICLE_KEYS = (
+    "secretion_profile", "mean_fusion_rate_per_min", "t_end", "interval", "time_stepping",
+    "time_step_fraction",
+)  # fmt: skip
+#: The ``[wall]`` keys the tip does not read: its growth rate is a prediction; with a
+#: measured start the dome's radius, ν and solver are the outline's too.
+UNREAD_WALL_KEYS = ("growth_rate_per_min",)
+MEASURED_WALL_KEYS = ("radius", "nu", "method", "num_points")
+
+
 def tip_transport(vesicles: VesicleParameters) -> VesicleParameters:
-    """The transport of the tip: `vesicles` in the 3-D tube with the fusion law.
+    """The transport of the tip: `vesicles` in the 3-D tube with the fusion law, steady, the
+    keys it does not read (:data:`UNREAD_VESICLE_KEYS`) at their defaults.
 
     Raises:
         ValueError: for the linear model (the tip needs crowding).
@@ -134,8 +153,28 @@ def tip_transport(vesicles: VesicleParameters) -> VesicleParameters:
     if vesicles.max_volume_fraction is None:
         raise ValueError("the tip needs the crowded transport: set [vesicles] max_volume_fraction")
     return dataclasses.replace(
-        vesicles, geometry="axisymmetric", secretion="fusion", scenario="normal", time_run=False
-    )
+        vesicles, geometry="axisymmetric", secretion="fusion", scenario="normal",
+        time_run=False, **_defaults(VesicleParameters(), UNREAD_VESICLE_KEYS),
+    )  # fmt: skip
+
+
+def tip_wall(wall: WallParameters, measured: bool) -> WallParameters:
+    """`wall` with the keys the tip does not read at their defaults (:data:`UNREAD_WALL_KEYS`,
+    and :data:`MEASURED_WALL_KEYS` if the start is a `measured` dome)."""
+    unread = UNREAD_WALL_KEYS + (MEASURED_WALL_KEYS if measured else ())
+    return dataclasses.replace(wall, **_defaults(WallParameters(), unread))
+
+
+def _defaults(defaults, keys) -> dict:
+    return {key: getattr(defaults, key) for key in keys}
+
+
+def transport_on(wall: WallShape, vesicles: VesicleParameters) -> VesicleParameters:
+    """The tip's transport on `wall`: its capillary length at most
+    :data:`CAPILLARY_FRACTION` of the front's half-width there."""
+    half_width = TubeGeometry.fringe_half_width(wall, vesicles.fringe_distance)
+    capillary = min(vesicles.capillary_length, CAPILLARY_FRACTION * half_width)
+    return dataclasses.replace(vesicles, capillary_length=capillary)
 
 
 def deliver(wall: WallShape, vesicles: VesicleParameters, tip: TipParameters) -> WallDelivery:
@@ -145,16 +184,17 @@ def deliver(wall: WallShape, vesicles: VesicleParameters, tip: TipParameters) ->
         ~pollenpde.physics.wall.deposition.NoTipError: if the dome outgrows the modelled
             tube, or the tube jams (a volume fraction ≥ JAMMED × packing).
     """
-    if wall.length >= vesicles.shank_length - vesicles.band_width:
+    room = vesicles.shank_length - vesicles.band_width
+    if wall.length >= room:
         raise NoTipError(
-            f"no closure: the iteration lengthened the dome to {wall.length:.3g} µm, beyond "
-            f"the modelled tube (shank_length = {vesicles.shank_length} µm); no tip of radius "
-            f"{wall.radius:.3g} µm closes with this fusion zone (it is too narrow or too far "
-            f"from the pole for the radius)"
+            f"no closure: the iteration lengthened the dome to {wall.length:.3g} µm, and the "
+            f"fringe band (band_width = {vesicles.band_width} µm) behind it no longer fits in "
+            f"the modelled tube (shank_length = {vesicles.shank_length} µm leaves {room:.3g} µm "
+            f"for the dome); no tip of radius {wall.radius:.3g} µm closes with this fusion "
+            f"zone (it is too narrow or too far from the pole for the radius)"
         )
-    half_width = TubeGeometry.fringe_half_width(wall, vesicles.fringe_distance)
-    capillary = min(vesicles.capillary_length, CAPILLARY_FRACTION * half_width)
-    params = dataclasses.replace(vesicles, capillary_length=capillary)
+    params = transport_on(wall, vesicles)
+    capillary = params.capillary_length
     model = build_vesicle_model(params, wall=wall, fusion=tip.zone)
     state = model.steady_state()
     values = model.raster.to_domain(state.data)
@@ -255,19 +295,40 @@ class TipSolution:
         return len(self.changes)
 
 
+def check_zone_on_dome(tip: TipParameters, dome: WallShape) -> None:
+    """Refuse a fusion zone whose k(s) nowhere on `dome` reaches :data:`ZONE_REACH` of
+    its peak k₀: no vesicle would fuse, and no wall would grow.
+
+    Raises:
+        ValueError: naming the zone's position and width.
+    """
+    zone = tip.zone
+    if zone.velocity(dome.s, dome.arc_length).max() < ZONE_REACH * zone.fusion_rate:
+        raise ValueError(
+            f"fusion_position = {zone.fusion_position:g} µm with fusion_width = "
+            f"{zone.fusion_width:g} µm puts the {zone.fusion_zone} off the dome (its arc "
+            f"length S = {dome.arc_length:.3g} µm): no vesicle fuses on it; put the zone on "
+            f"the dome (fusion_position < S) or widen it"
+        )
+
+
 def solve_tip(
     wall: WallParameters,
     vesicles: VesicleParameters,
     tip: TipParameters,
     on_step: Callable[[int, float], None] | None = None,
+    reference: WallShape | None = None,
 ) -> TipSolution:
-    """The fixed point dome → transport → R(s) → dome at the radius of `wall` (module docstring).
+    """The fixed point dome → transport → R(s) → dome at the radius of the start
+    (module docstring).
 
     Args:
         wall: The SI's dome (its radius a, its ν for the start) and τ.
         vesicles: The transport (run in the 3-D tube with the fusion law, crowded).
         tip: The fusion zone and the solver.
         on_step: Called with (iteration, change) after each transport solve.
+        reference: The start and the dome the tip is compared with (default: the SI's
+            dome of `wall`; e.g. a measured outline's, whose radius is then held).
 
     Raises:
         ~pollenpde.physics.wall.deposition.NoTipError: if a dome on the way has no
@@ -275,7 +336,7 @@ def solve_tip(
         TipNotConverged: if `tip.max_iterations` run out (a solver failure).
     """
     transport = tip_transport(vesicles)
-    reference = wall.make_shape()
+    reference = wall.make_shape() if reference is None else reference
     radius = reference.radius
     start = np.interp(
         np.linspace(0, 1, len(reference.s)), reference.s / reference.arc_length, reference.phi
@@ -296,8 +357,8 @@ def solve_tip(
     if not result.converged:
         raise TipNotConverged(
             f"the tip's fixed point did not converge in {result.iterations} transport solves "
-            f"(last change {result.changes[-1]:.3g} a); raise [tip] max_iterations or lower "
-            f"mixing"
+            f"(last change {result.changes[-1]:.3g} a, [tip] tolerance = {tip.tolerance:g}): "
+            f"{convergence_advice(result.changes, tip)}"
         )
     shape = dome_of_angles(result.x, radius)
     delivery = deliver(shape, transport, tip)
@@ -306,6 +367,34 @@ def solve_tip(
         thickness=wall.thickness, reference=reference, changes=result.changes,
         converged=True,
     )  # fmt: skip
+
+
+#: A change of shape (/ a) below which a loop that no longer shrinks it has reached the
+#: round-off of its transport solve and dome closure (about 1e-11 a measured at 0.4 µm).
+ROUND_OFF = 1e-9
+#: Solves over which :func:`convergence_advice` measures how the change shrinks.
+TREND_SOLVES = 5
+
+
+def convergence_advice(changes: list, tip: TipParameters) -> str:
+    """What would let a loop that ran out of solves converge, from its changes of shape:
+    a higher tolerance if they stalled at round-off, more solves (or more mixing) if they
+    were still shrinking, less mixing (or more memory) if they oscillate or grow."""
+    recent = changes[-TREND_SOLVES:]
+    factor = (recent[-1] / recent[0]) ** (1 / max(len(recent) - 1, 1)) if recent[0] else 1.0
+    if factor < 0.9:
+        advice = f"it was still shrinking, by {factor:.2g}× a solve: raise [tip] max_iterations"
+        if tip.mixing < 0.5:
+            advice += f", or raise mixing (β = {tip.mixing:g} moves each step little)"
+        return advice
+    if recent[-1] < ROUND_OFF:
+        return (
+            f"it stalled at {recent[-1]:.2g} a, the round-off of the transport and the "
+            f"dome's closure: raise [tip] tolerance above it"
+        )
+    if tip.mixing > 0.1:
+        return "it does not shrink (it oscillates or grows): lower [tip] mixing or raise memory"
+    return "it does not shrink (it oscillates or grows): raise [tip] memory"
 
 
 def meridian_distance(a: WallShape, b: WallShape) -> float:
@@ -344,13 +433,14 @@ class WallLawWarning(UserWarning):
     eq. 3 builds it, and its extensibility Φ is undefined where it does."""
 
 
-def tip_summary(solution: TipSolution, wall: WallParameters) -> tuple[dict, dict]:
-    """The numbers of the self-consistent tip beside the SI's dome, with units.
+def tip_summary(solution: TipSolution, reference_name: str = "the SI's dome") -> tuple[dict, dict]:
+    """The numbers of the self-consistent tip beside its reference dome (the start, whose
+    radius it holds; `reference_name` names it), with units.
 
     Warns (:class:`WallLawWarning`) when the ν the tip needs leaves [0, ½].
 
     Returns:
-        (values, units)
+        (values, units); the keys ending in ``_si`` are the reference dome's.
     """
     shape, reference, delivery = solution.shape, solution.reference, solution.delivery
     low, high = float(np.min(shape.nu)), float(np.max(shape.nu))
@@ -367,7 +457,7 @@ def tip_summary(solution: TipSolution, wall: WallParameters) -> tuple[dict, dict
     values = {
         "radius": radius,
         "growth_rate_per_min": solution.growth_rate * 60,
-        "growth_rate_si_per_min": wall.growth_rate_per_min,
+        "growth_rate_si_per_min": GROWTH_RATE_PER_MIN,
         "thickness_times_growth_rate": solution.thickness * solution.growth_rate * 60,
         "dome_length_over_radius": shape.length / radius,
         "dome_length_over_radius_si": reference.length / radius,
@@ -389,17 +479,18 @@ def tip_summary(solution: TipSolution, wall: WallParameters) -> tuple[dict, dict
             delivery.state.data.max() * delivery.model.params.vesicle_volume
         ),
         "nu_range": [low, high],
+        "reference_dome": reference_name,
     }
     units = {
-        "radius": "µm (a, held)",
+        "radius": "µm (a, held: the reference dome's)",
         "growth_rate_per_min": "µm/min (v_g = ∫R dA / (2π a τ), predicted)",
         "growth_rate_si_per_min": "µm/min (the SI's pollen tube)",
         "thickness_times_growth_rate": "µm²/min (τ v_g, independent of τ)",
         "dome_length_over_radius": "dome length / a",
-        "dome_length_over_radius_si": "dome length / a of the SI's dome ([wall] nu)",
+        "dome_length_over_radius_si": "dome length / a of the reference dome",
         "apex_curvature_times_radius": "κ₀ a",
-        "apex_curvature_times_radius_si": "κ₀ a of the SI's dome",
-        "distance_from_si_shape": "largest distance between the meridians / a",
+        "apex_curvature_times_radius_si": "κ₀ a of the reference dome",
+        "distance_from_si_shape": "largest distance from the reference dome's meridian / a",
         "fusion_weighted_position": "µm (∫ s R dA / ∫ R dA)",
         "fusion_weighted_position_over_arc_length": "of S",
         "fixed_point_residual": "max |Δr|, |Δz| / a of the last step",
@@ -409,5 +500,6 @@ def tip_summary(solution: TipSolution, wall: WallParameters) -> tuple[dict, dict
         "capillary_length": f"µm (L_c, at most {CAPILLARY_FRACTION} × the front's half-width)",
         "max_volume_fraction": "largest ρ V_ves in the tube",
         "nu_range": "min, max of ν = (1 − κs/κθ)/2 the wall must have",
+        "reference_dome": "the start, whose radius is held and beside which the tip is set",
     }
     return values, units

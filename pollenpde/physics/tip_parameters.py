@@ -16,7 +16,8 @@ class TipParameters(FusionZone):
 
     tolerance: float = parameter(
         1e-6, "Largest change of shape max ∣Δr∣, ∣Δz∣ of the last step, in units of a",
-        source="choice", low=0.0, low_open=True, high=0.1,
+        source="choice; at least 1e-10: the loop's round-off is about 1e-11 a",
+        low=1e-10, high=0.1,
     )  # fmt: skip
     max_iterations: int = parameter(
         40, "Most transport solves of the fixed point", unit="solves", source="choice",
@@ -27,8 +28,9 @@ class TipParameters(FusionZone):
         source="choice: measured in benchmarks/tip.py", low=0, high=20,
     )  # fmt: skip
     mixing: float = parameter(
-        0.5, "β, the weight of the new image in each step", source="choice (Picard at 1 "
-        "oscillates with period 2)", low=0.0, low_open=True, high=1.0,
+        1.0, "β, the weight of the new image in each step", source="choice: measured in "
+        "seven zones, β = 1 takes 7–12 solves, β = 0.5 12–23 (docs/model.md, part 5)",
+        low=0.0, low_open=True, high=1.0,
     )  # fmt: skip
 
     def __post_init__(self):
@@ -39,3 +41,11 @@ class TipParameters(FusionZone):
         """The fusion zone of these parameters."""
         names = [field.name for field in dataclasses.fields(FusionZone)]
         return FusionZone(**{name: getattr(self, name) for name in names})
+
+    def read(self) -> TipParameters:
+        """These parameters with the zone keys that the zone does not read at their
+        defaults: the position of the dome and the apex, the width of the dome."""
+        unread = {"dome": ("fusion_position", "fusion_width"), "apex": ("fusion_position",)}
+        defaults = TipParameters()
+        keys = unread.get(self.fusion_zone, ())
+        return dataclasses.replace(self, **{key: getattr(defaults, key) for key in keys})

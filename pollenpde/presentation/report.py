@@ -40,8 +40,7 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
          relative(wall["mean_fusion_rate"], PRINTED_FUSION_RATE),
          "N_V V_ves / S_A with the SI's own numbers; the SI prints a value 1 % lower."),
         ("dome area (µm²)", wall["dome_area"], f"{APEX_AREA:g}",
-         relative(wall["dome_area"], APEX_AREA),
-         "The default ν profile and tube radius are chosen to give the SI's apex area."),
+         relative(wall["dome_area"], APEX_AREA), _dome_source(wall)),
         ("surface tension (J/m²)", fringe["surface_tension"], f"≈ {SI_SURFACE_TENSION:g}",
          relative(fringe["surface_tension"], SI_SURFACE_TENSION),
          "L_c G k_B T with the SI's numbers; the SI quotes only the order of magnitude."),
@@ -85,6 +84,17 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
     ]  # fmt: skip
 
 
+def _dome_source(wall: dict) -> str:
+    """Where the dome of every part comes from, for the dome area's row."""
+    if "contour" in wall:
+        return (
+            f"The dome of every part, the tip's included, is the measured outline's "
+            f"({wall['contour']}, a = {wall['radius']:.4g} µm); the SI's area is that of "
+            f"its own tube."
+        )
+    return "The default ν profile and tube radius are chosen to give the SI's apex area."
+
+
 def verdict_lines(heading: str, intro: str, rows: dict, label: str) -> list[str]:
     """A table of rows with a value, a target and whether each holds, under a heading;
     `intro` gets the count held."""
@@ -105,8 +115,9 @@ def claims_lines(claims: dict) -> list[str]:
 
 
 def tip_lines(observations: dict) -> list[str]:
-    """Part 5, the self-consistent tip, against the SI's dome (runs.observations)."""
-    return verdict_lines("Part 5: the self-consistent tip against the SI's dome",
+    """Part 5, the self-consistent tip, against the dome it starts from: the SI's, or the
+    measured outline's (runs.observations)."""
+    return verdict_lines("Part 5: the self-consistent tip against its reference dome",
                          "hold (docs/model.md, part 5).", observations, "row")  # fmt: skip
 
 

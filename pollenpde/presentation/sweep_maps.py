@@ -215,12 +215,17 @@ def save_tip_map(path, rows) -> str:
     colours = dict(zip(distances, plt.get_cmap("viridis")(np.linspace(0, 0.9, len(distances)))))
     fig, axes = plt.subplots(len(TIP_OUTPUTS), 1, figsize=(1.3 * len(zones) + 2, 7.5),
                              sharex=True, layout="constrained")  # fmt: skip
+
+    def jitter(row):  # the fringe distances side by side within a zone (none swept: 0)
+        distance = row.get("vesicles.fringe_distance")
+        place = distances.index(distance) if distance in distances else 0
+        return 0.08 * (place - (len(distances) - 1) / 2) if distances else 0.0
+
     for ax, (key, label) in zip(axes, TIP_OUTPUTS.items()):
         for row in finished:
             if key not in row:
                 continue
-            jitter = 0.08 * (distances.index(row.get("vesicles.fringe_distance")) - 1)
-            ax.scatter(zones.index(tip_zone_label(row)) + jitter, row[key], s=40,
+            ax.scatter(zones.index(tip_zone_label(row)) + jitter(row), row[key], s=40,
                        color=colours.get(row.get("vesicles.fringe_distance"), "k"),
                        marker=markers.get(row.get("vesicles.backward_speed"), "o"))  # fmt: skip
         if key in reference:

@@ -10,12 +10,12 @@ import numpy as np
 from .figures import _axes, save_figure
 
 
-def plot_tip_outline(solution, ax=None):
-    """The predicted meridian (both halves, with its shank) over the SI's dome."""
+def plot_tip_outline(solution, ax=None, reference="SI: sine ν"):
+    """The predicted meridian (both halves, with its shank) over its `reference` dome."""
     ax = _axes(ax)
     depth = max(solution.shape.length, solution.reference.length) + solution.shape.radius
     for shape, style, label in (
-        (solution.reference, dict(color="0.6", ls="--"), "SI: sine ν"),
+        (solution.reference, dict(color="0.6", ls="--"), reference),
         (solution.shape, dict(color="C0"), "self-consistent tip"),
     ):
         r = np.append(shape.r, shape.radius)
@@ -53,14 +53,15 @@ def plot_tip_deposition(solution, axes=None):
     return axes
 
 
-def plot_tip_mechanics(solution, pressure, axes=None):
-    """ν(s) and the extensibility Φ(s) (SI eq. 3) the tip needs, over the SI's dome's."""
+def plot_tip_mechanics(solution, pressure, axes=None, reference="SI: sine ν"):
+    """ν(s) and the extensibility Φ(s) (SI eq. 3) the tip needs, over its `reference`
+    dome's."""
     if axes is None:
         import matplotlib.pyplot as plt
 
         _, axes = plt.subplots(2, 1, figsize=(5.5, 6), sharex=True, layout="constrained")
     for shape, style, label in (
-        (solution.reference, dict(color="0.6", ls="--"), "SI: sine ν"),
+        (solution.reference, dict(color="0.6", ls="--"), reference),
         (solution.shape, dict(color="C0"), "self-consistent tip"),
     ):
         axes[0].plot(shape.s, shape.nu, label=label, **style)
@@ -88,18 +89,26 @@ def plot_tip_convergence(changes, tolerance, ax=None):
     return ax
 
 
-def save_tip_figures(out, solution, pressure: float, tolerance: float) -> list[str]:
-    """Write the tip's four figures into the folder `out`; their file names."""
+def save_tip_figures(
+    out, solution, pressure: float, tolerance: float, reference: str = "SI: sine ν"
+) -> list[str]:
+    """Write the tip's four figures into the folder `out`, its `reference` dome labelled;
+    their file names."""
     import matplotlib.pyplot as plt
 
     names = [
-        save_figure(out / "tip_outline.png", plot_tip_outline, solution, size=(5, 6)),
+        save_figure(out / "tip_outline.png", plot_tip_outline, solution, size=(5, 6),
+                    reference=reference),
         save_figure(out / "tip_convergence.png", plot_tip_convergence, solution.changes,
                     tolerance),
     ]  # fmt: skip
     panels = (
         ("tip_deposition.png", 3, lambda axes: plot_tip_deposition(solution, axes=axes)),
-        ("tip_mechanics.png", 2, lambda axes: plot_tip_mechanics(solution, pressure, axes=axes)),
+        (
+            "tip_mechanics.png",
+            2,
+            lambda axes: plot_tip_mechanics(solution, pressure, axes=axes, reference=reference),
+        ),
     )
     for name, rows, draw in panels:
         fig, axes = plt.subplots(rows, 1, figsize=(5.5, 2.4 * rows), sharex=True,

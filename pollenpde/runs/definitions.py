@@ -18,9 +18,10 @@ actin       ``[actin]`` (its time settings included)
 vesicles    ``[wall]``, ``[vesicles]`` (geometry, scenario,  measured Θ(x)
             time settings included)
 reproduce   all sections (part 5 the tip's)
-tip         ``[wall]`` (a, τ, the SI's ν), ``[vesicles]``
+tip         ``[wall]`` (a, τ, the SI's ν), ``[vesicles]``       measured outline
             (transport; always the 3-D tube, fusion law),
-            ``[tip]``
+            ``[tip]`` (keys it does not read at their
+            defaults)
 =========== =============================================== =====================
 """
 
@@ -37,7 +38,7 @@ from ..core.version import VERSION
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters, fringe_front
 from ..physics.geometry import TubeGeometry, grid_shape
-from ..physics.tip import tip_transport
+from ..physics.tip import check_zone_on_dome, tip_transport, tip_wall, transport_on
 from ..physics.tip_parameters import TipParameters
 from ..physics.vesicles import (
     CALIBRATIONS,
@@ -220,21 +221,40 @@ class VesicleRun(RunDefinition):
 @dataclasses.dataclass(frozen=True)
 class TipRun(RunDefinition):
     """The tip job: the self-consistent tip (part 5). The transport is ``[vesicles]`` in
-    the 3-D tube with the fusion law (its geometry, secretion, scenario and time keys are
-    not read); the radius a, the thickness τ and the start (the SI's dome) are ``[wall]``'s."""
+    the 3-D tube with the fusion law; the radius a, the thickness τ and the start (the
+    SI's dome) are ``[wall]``'s, or a measured outline's dome and radius. The definition
+    holds only what the tip reads: every other key takes its default
+    (:func:`~pollenpde.physics.tip.tip_transport`, :func:`~pollenpde.physics.tip.tip_wall`,
+    :meth:`~pollenpde.physics.tip_parameters.TipParameters.read`), so that a key the tip
+    does not read changes neither its fingerprint nor its summary."""
 
     job: ClassVar[str] = "tip"
     wall: WallParameters = WallParameters()
     vesicles: VesicleParameters = VesicleParameters()
     tip: TipParameters = TipParameters()
+    contour: MeasuredContour | None = None
 
     def __post_init__(self):
         try:
             transport = tip_transport(self.vesicles)
-            grid_shape("axisymmetric", self.wall.radius, transport.shank_length,
+            start = self.make_start()
+            tube_geometry(start, transport_on(start, transport))
+            grid_shape("axisymmetric", start.radius, transport.shank_length,
                        transport.spacing)  # fmt: skip
         except ValueError as err:
             raise ValueError(f"[vesicles] {err}") from err
+        try:
+            check_zone_on_dome(self.tip, start)
+        except ValueError as err:
+            raise ValueError(f"[tip] {err}") from err
+        object.__setattr__(self, "vesicles", transport)
+        object.__setattr__(self, "wall", tip_wall(self.wall, self.contour is not None))
+        object.__setattr__(self, "tip", self.tip.read())
+
+    def make_start(self):
+        """The dome the loop starts from and holds the radius of: the measured outline's,
+        or the SI's dome of ``[wall]``."""
+        return dome_shape(self.wall, self.contour)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -257,9 +277,9 @@ class ReproduceRun(RunDefinition):
         self.tip_run()
 
     def tip_run(self) -> TipRun:
-        """Part 5, the self-consistent tip: of ``[wall]``'s radius and dome (also with a
-        measured contour), with the transport of ``[vesicles]``."""
-        return TipRun(self.wall, self.vesicles, self.tip)
+        """Part 5, the self-consistent tip, on the dome of parts 1–4 (the measured
+        outline's, if there is one), with the transport of ``[vesicles]``."""
+        return TipRun(self.wall, self.vesicles, self.tip, self.contour)
 
     def parts(self, actin_profile=None, source: str | None = None) -> dict[str, RunDefinition]:
         """The definitions of the four parts; the actin profile feeds parts 3 and 4.

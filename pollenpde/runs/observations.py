@@ -343,7 +343,7 @@ TIP_SHAPE_TOLERANCE = (0.25, 0.1)
 
 
 def tip_scorecard(values: dict | None, error: str | None = None) -> dict[str, Row]:
-    """The self-consistent tip (part 5) against the SI's dome.
+    """The self-consistent tip (part 5) against its reference dome (the SI's, or a measured one).
 
     Args:
         values: The tip's summary (:func:`~pollenpde.physics.tip.tip_summary`), or None
@@ -354,9 +354,11 @@ def tip_scorecard(values: dict | None, error: str | None = None) -> dict[str, Ro
     if values is None:
         return {"closure: a self-consistent tip exists": Row(None, error or "", False)}
 
+    reference = values.get("reference_dome", "the SI's dome")
+
     def near(key):
         computed, si = values[key], values[f"{key}_si"]
-        return Row(computed, f"{si:.3g} ± {relative:.0%} (SI's dome)",
+        return Row(computed, f"{si:.3g} ± {relative:.0%} ({reference})",
                    abs(computed / si - 1) <= relative)  # fmt: skip
 
     return {
@@ -366,10 +368,10 @@ def tip_scorecard(values: dict | None, error: str | None = None) -> dict[str, Ro
         "convex apex: κ₀a > 0": Row(
             values["apex_curvature_times_radius"], "> 0", values["apex_curvature_times_radius"] > 0
         ),
-        "radius a (held by the shank)": Row(values["radius"], "the SI's dome's a", True),
+        "radius a (held by the shank)": Row(values["radius"], f"the a of {reference}", True),
         "dome length / a": near("dome_length_over_radius"),
         "apex curvature κ₀a": near("apex_curvature_times_radius"),
-        "meridian within the SI's dome": Row(
+        "meridian within the reference dome": Row(
             values["distance_from_si_shape"], f"< {distance} a",
             values["distance_from_si_shape"] < distance,
         ),

@@ -15,9 +15,11 @@ Consistency on disk:
   at most that many seconds of work before it; the file always holds whole
   frames. The frame count is taken from the datasets, never from a stale
   attribute.
-- Every write takes an exclusive lock on the sidecar ``<file>.lock``;
-  :func:`read_run` takes a shared one while it copies the file, so a replay
-  can read a run that is still being written without disturbing it.
+- Every write takes an exclusive lock on the sidecar ``<file>.lock``, which the
+  end of the run removes; :func:`read_run` takes a shared one while it copies the
+  file if the sidecar exists, so a replay can read a run that is still being
+  written without disturbing it, and reads a finished one (also in a read-only
+  folder) without writing anything.
 - :func:`claim_output` gives one process at a time an output folder.
 """
 
@@ -25,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import json
 import os
 import shutil
 import subprocess
@@ -34,6 +37,7 @@ from pathlib import Path
 from time import monotonic
 from typing import Literal
 
+import h5py
 import numpy as np
 from pde import FileStorage, MemoryStorage
 
@@ -44,11 +48,29 @@ class RunFileError(ValueError):
     """A storage file or output folder that cannot be used as asked (exit status 2)."""
 
 
+class UnfinishedRunWarning(UserWarning):
+    """A stored run that has not reached its end: still being written, interrupted or
+    killed (:meth:`RunStorage.mark_finished`)."""
+
+
 @contextlib.contextmanager
 def frame_lock(path: str | Path, exclusive: bool):
-    """Hold a lock on ``<path>.lock``: exclusive to write, shared to read."""
+    """Hold a lock on ``<path>.lock``: exclusive to write, shared to read.
+
+    A writer creates the lock file, and :meth:`RunStorage.end_writing` removes it, so
+    that only a run that is being written (or was killed) has one. A reader creates
+    none: it takes the shared lock where a lock file exists and reads without one where
+    none does, so that a finished run in a read-only folder can be read.
+    """
     lock = Path(f"{path}.lock")
-    with open(lock, "a") as handle:
+    try:
+        handle = open(lock, "a" if exclusive else "r")  # noqa: SIM115 (closed below)
+    except OSError:
+        if exclusive:
+            raise
+        yield  # no writer: a finished run, or one in a folder this process cannot write
+        return
+    with handle:
         fcntl.flock(handle, fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
         try:
             yield
@@ -96,10 +118,19 @@ class RunStorage(FileStorage):
             self.info["data_length"] = self._data_length
 
     def start_writing(self, field, info=None) -> None:
-        """Open the file (truncated or appending) and close it again, under the lock."""
+        """Open the file (truncated or appending) and close it again, under the lock; the
+        file says the run is not finished until :meth:`mark_finished`."""
         with frame_lock(self.filename, exclusive=True):
-            super().start_writing(field, info)
+            super().start_writing(field, {**(info or {}), "finished": False})
             self.close()
+
+    def mark_finished(self) -> None:
+        """Record that the run reached its end (t_end, or a steady state): a file whose
+        ``finished`` is false is still being written, or was interrupted or killed."""
+        with frame_lock(self.filename, exclusive=True):
+            with h5py.File(self.filename, "a") as file:
+                file.attrs["finished"] = json.dumps(True)
+            Path(f"{self.filename}.lock").unlink(missing_ok=True)
 
     def _append_data(self, data, time: float) -> None:
         """Keep the frame, and write the kept ones once the first has waited WRITE_SECONDS."""
@@ -134,6 +165,7 @@ class RunStorage(FileStorage):
             if self._file is None:
                 self._open("appending")
             super().end_writing()
+            Path(f"{self.filename}.lock").unlink(missing_ok=True)  # a finished run has none
 
 
 def run_info(definition: RunDefinition) -> dict:
@@ -266,7 +298,8 @@ def check_resume(path: Path, definition: RunDefinition) -> MemoryStorage:
 
 @contextlib.contextmanager
 def claim_output(folder: Path):
-    """Hold `folder` for this process: create it, check it is writable, lock it.
+    """Hold `folder` for this process: create it, check it is writable, lock it with
+    ``.pollenpde.lock``, which is removed when the block ends.
 
     Raises:
         RunFileError: if `folder` is a file, cannot be created or written, or
@@ -277,22 +310,46 @@ def claim_output(folder: Path):
         raise RunFileError(f"--out {folder} is a file, not a folder")
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        handle = open(folder / ".pollenpde.lock", "a+")  # noqa: SIM115 (held for the block)
     except OSError as err:
         raise RunFileError(f"cannot write into --out {folder}: {err.strerror}") from err
-    with handle:
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError as err:
-            handle.seek(0)
-            owner = handle.read().strip() or "another process"
-            raise RunFileError(
-                f"--out {folder} is in use by a running pollenpde job ({owner}); wait for it "
-                f"to finish or choose another --out"
-            ) from err
+    lock = folder / ".pollenpde.lock"
+    with _locked(lock, folder) as handle:
         if not os.access(folder, os.W_OK):
             raise RunFileError(f"cannot write into --out {folder}: permission denied")
         handle.truncate(0)
         handle.write(f"process {os.getpid()}\n")
         handle.flush()
-        yield folder
+        try:
+            yield folder
+        finally:
+            lock.unlink(missing_ok=True)  # (still held: whoever opened it retries)
+
+
+@contextlib.contextmanager
+def _locked(lock: Path, folder: Path):
+    """The open lock file `lock`, locked without waiting. A job that finishes removes its
+    lock file, so a lock taken on a file that is no longer at `lock` holds nothing: it is
+    taken again on the new one.
+
+    Raises:
+        RunFileError: if `lock` cannot be opened, or another pollenpde process holds it.
+    """
+    for _ in range(3):
+        try:
+            handle = open(lock, "a+")  # noqa: SIM115 (held for the block)
+        except OSError as err:
+            raise RunFileError(f"cannot write into --out {folder}: {err.strerror}") from err
+        with handle:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError as err:
+                handle.seek(0)
+                owner = handle.read().strip() or "another process"
+                raise RunFileError(
+                    f"--out {folder} is in use by a running pollenpde job ({owner}); wait "
+                    f"for it to finish or choose another --out"
+                ) from err
+            if lock.exists() and os.stat(lock).st_ino == os.fstat(handle.fileno()).st_ino:
+                yield handle
+                return
+    raise RunFileError(f"--out {folder}: its lock file keeps changing; try again")

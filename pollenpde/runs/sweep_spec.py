@@ -180,7 +180,17 @@ def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
             raise ConfigError(f"{label}{err}") from err
         fingerprint = definition.fingerprint()
         if fingerprint in seen:
-            raise ConfigError(f"{where}points {seen[fingerprint]} and {index} are the same run")
+            first = points[seen[fingerprint]]
+            unread = [key for key in point if first.get(key) != point[key]]
+            why = (
+                f": job {job!r} does not read {', '.join(unread)} here, so its run "
+                f"definition holds the same value for both"
+                if unread
+                else ""
+            )
+            raise ConfigError(
+                f"{where}points {seen[fingerprint]} and {index} are the same run{why}"
+            )
         seen[fingerprint] = index
         checked.append({key: _value(point_config, key) for key in point})
         definitions.append(definition.to_dict())

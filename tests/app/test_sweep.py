@@ -323,3 +323,74 @@ def test_point_figures_default_by_the_sweep_size(tmp_path):
     path.write_text("figures = 'yes'\n" + small)
     with pytest.raises(ConfigError, match="figures must be true or false"):
         load_spec(path)
+
+
+TIP_WIDTHS = """
+job = "tip"
+figures = false
+[base.vesicles]
+spacing = 0.4
+[base.tip]
+fusion_zone = "annulus"
+fusion_position = 5.0
+[product.tip]
+fusion_width = [4.0, 5.0]
+"""
+
+
+def test_a_tip_sweep_over_the_zone_width_alone_draws_its_map(tmp_path, dask_scheduler):
+    """Issue 28: a tip sweep that did not sweep vesicles.fringe_distance ended with
+    "None is not in list" (exit 1) and no map, and exited 1 instead of 130 when
+    interrupted."""
+    spec, out = tmp_path / "tip.toml", tmp_path / "out"
+    spec.write_text(TIP_WIDTHS)
+    command = ["sweep", str(spec), "--scheduler", dask_scheduler, "--out", str(out)]
+    assert cli.main(command) == 0
+    assert (out / "sweep_tip_map.png").stat().st_size > 10_000
+    with (out / "results.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert [row["status"] for row in rows] == ["done", "done"]
+    assert rows[0]["apex_curvature_times_radius"] != rows[1]["apex_curvature_times_radius"]
+
+
+def test_an_interrupted_tip_sweep_exits_130(tmp_path, dask_scheduler, monkeypatch, capsys):
+    spec, out = tmp_path / "tip.toml", tmp_path / "out"
+    spec.write_text(TIP_WIDTHS)
+    stored = sweep.store_point
+
+    def store_then_stop(folder, files):  # Ctrl-C once the first point is stored
+        stored(folder, files)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep, "store_point", store_then_stop)
+    command = ["sweep", str(spec), "--scheduler", dask_scheduler, "--out", str(out)]
+    assert cli.main(command) == 130
+    err = capsys.readouterr().err
+    assert "the same command continues the sweep" in err and "Traceback" not in err
+    assert (out / "sweep_tip_map.png").is_file()
+
+
+def test_a_smaller_sweep_removes_the_points_beyond_it(tmp_path, dask_scheduler, capsys):
+    spec, out = tmp_path / "wall.toml", tmp_path / "out"
+    command = ["sweep", str(spec), "--scheduler", dask_scheduler, "--out", str(out)]
+    spec.write_text('job = "wall"\nfigures = false\n[product.wall]\nradius = [4.0, 5.0, 6.0]\n')
+    assert cli.main(command) == 0
+    spec.write_text('job = "wall"\nfigures = false\n[product.wall]\nradius = [4.0]\n')
+    assert cli.main(command) == 0
+    assert sorted(path.name for path in out.glob("point-*")) == ["point-000"]
+    assert "removed point-001/, point-002/" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "swept, unread",
+    [("[product.vesicles]\ngeometry = ['cartesian', 'axisymmetric']\n", "vesicles.geometry"),
+     ("[product.vesicles]\nt_end = [1000.0, 2000.0]\n", "vesicles.t_end"),
+     ("[product.tip]\nfusion_width = [1.0, 2.0]\n", "tip.fusion_width")],
+)  # fmt: skip
+def test_a_tip_sweep_over_a_key_the_tip_does_not_read_is_refused(tmp_path, swept, unread):
+    """The tip runs the 3-D tube, steady, with the zone's own keys: a sweep over any other
+    key (or the dome zone's width) would run identical points."""
+    spec = tmp_path / "tip.toml"
+    spec.write_text(f'job = "tip"\n{swept}')
+    with pytest.raises(ConfigError, match=f"are the same run: job 'tip' does not read {unread}"):
+        load_spec(spec)

@@ -1,8 +1,13 @@
 """The ``pollenpde tip`` command: the self-consistent tip's summary, figures and exit status."""
 
+import dataclasses
 import json
 
+import pytest
+
+from pollenpde import TipRun, VesicleParameters, WallParameters
 from pollenpde.app import cli
+from pollenpde.physics.tip import TipParameters, convergence_advice
 
 COARSE = "[vesicles]\nspacing = 0.4\n"
 
@@ -45,3 +50,68 @@ def test_a_tip_that_does_not_exist_exits_1_with_the_reason(tmp_path, capsys):
     config.write_text('[vesicles]\nmax_volume_fraction = "none"\n')
     assert cli.main(["tip", "--config", str(config), "--out", str(out)]) == 2
     assert "needs the crowded transport" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [("band_width = 40.0\n", "[vesicles] band_width = 40.0 µm with fringe_distance"),
+     ("[tip]\ntolerance = 1e-300\n", "[tip] tolerance must be a finite number in [1e-10, 0.1]"),
+     ('[tip]\nfusion_zone = "annulus"\nfusion_position = 1000.0\n',
+      "[tip] fusion_position = 1000 µm with fusion_width = 2 µm puts the annulus off the dome")],
+)  # fmt: skip
+def test_tip_inputs_that_cannot_work_exit_2_naming_the_key(tmp_path, capsys, text, message):
+    """Issue 28: band_width = 40 stopped the loop with "lengthened the dome to 12.4 µm,
+    beyond the modelled tube"; tolerance = 1e-300 ran into round-off; an annulus off the
+    dome printed a numpy warning and "R(0) = 0, nan of the peak"."""
+    config, out = tmp_path / "tip.toml", tmp_path / "out"
+    config.write_text(COARSE + text)
+    assert cli.main(["tip", "--config", str(config), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and "RuntimeWarning" not in err
+
+
+def test_the_tip_definition_holds_only_what_the_tip_reads():
+    """The tip runs the steady 3-D tube with the fusion law; its summary recorded
+    geometry = "cartesian" and fingerprinted keys it never read."""
+    reference = TipRun(vesicles=VesicleParameters(spacing=0.4))
+    other = TipRun(
+        WallParameters(growth_rate_per_min=14.0),
+        VesicleParameters(spacing=0.4, geometry="cartesian", scenario="arrest", t_end=100.0,
+                          interval=10.0, time_stepping="explicit", secretion_profile="shoulder",
+                          mean_fusion_rate_per_min=0.1),
+        TipParameters(fusion_width=7.0, fusion_position=1.0),  # the dome zone reads neither
+    )  # fmt: skip
+    assert other.fingerprint() == reference.fingerprint()
+    stored = other.to_dict()
+    assert stored["vesicles"]["geometry"] == "axisymmetric"
+    assert stored["vesicles"]["secretion"] == "fusion" and not stored["vesicles"]["time_run"]
+    assert TipRun.from_dict(stored) == other
+    apex = TipRun(vesicles=VesicleParameters(spacing=0.4), tip=TipParameters(fusion_zone="apex"))
+    wider = dataclasses.replace(apex, tip=dataclasses.replace(apex.tip, fusion_width=3.0))
+    assert wider.fingerprint() != apex.fingerprint()  # the apex reads its width
+
+
+def test_the_si_growth_rate_is_the_sis(tmp_path):
+    config, out = tmp_path / "tip.toml", tmp_path / "out"
+    config.write_text(COARSE + "[wall]\ngrowth_rate_per_min = 14.0\n")
+    assert cli.main(["tip", "--config", str(config), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["growth_rate_si_per_min"] == 7.0  # not [wall]'s 14, which the tip never reads
+    assert summary["definition"]["wall"]["growth_rate_per_min"] == 7.0
+    assert summary["reference_dome"] == "the SI's dome ([wall] nu = 'sine')"
+
+
+@pytest.mark.parametrize(
+    "changes, mixing, advice",
+    [([1e-2, 5e-3, 2.5e-3, 1.25e-3, 6.25e-4], 1.0, "still shrinking, by 0.5× a solve: raise [tip] "
+      "max_iterations"),
+     ([1e-2, 9e-3, 8e-3, 7e-3, 6e-3], 1e-6, "raise mixing (β = 1e-06"),
+     ([3e-11, 2e-11, 4e-11, 2e-11, 3e-11], 1.0, "stalled at 3e-11 a, the round-off"),
+     ([1e-2, 3e-2, 1e-2, 3e-2, 1e-2], 1.0, "does not shrink (it oscillates or grows): lower"),
+     ([1e-2, 3e-2, 1e-2, 3e-2, 1e-2], 0.05, "does not shrink (it oscillates or grows): raise "
+      "[tip] memory")],
+)  # fmt: skip
+def test_a_loop_that_runs_out_of_solves_is_told_what_helps(changes, mixing, advice):
+    """Issue 28: tolerance = 1e-300 was told to raise max_iterations, mixing = 1e-6 to lower
+    mixing."""
+    assert advice in convergence_advice(changes, TipParameters(mixing=mixing))

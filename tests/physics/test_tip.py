@@ -43,14 +43,14 @@ def dome_tip():
 def test_the_fixed_point_is_reached_and_builds_itself(dome_tip):
     solution, wall = dome_tip
     assert solution.converged and solution.changes[-1] < 1e-6
-    assert solution.iterations <= 15  # Anderson, memory 2 (damped Picard: 23)
+    assert solution.iterations <= 10  # Anderson, memory 2, β = 1: 7 (β = ½: 14)
     a = wall.radius
     assert solution.shape.radius == pytest.approx(a, rel=1e-12)
     # one more turn of the loop leaves the dome where it is
     again = grown_dome(solution.delivery, a)
     assert shape_change(solution.shape, again) < 1e-5
     with pytest.warns(WallLawWarning, match="outside"):  # ν → −14 at the equator
-        values, _ = tip_summary(solution, wall)
+        values, _ = tip_summary(solution)
     assert values["nu_range"][0] < 0 and values["nu_range"][1] == pytest.approx(0, abs=1e-6)
     # the deposition the transport delivers is the one the dome needs (mass balance
     # across every parallel circle)
@@ -139,7 +139,7 @@ def test_the_fixed_point_converges_under_refinement():
         solution = solve_tip(wall, VesicleParameters(spacing=spacing), tip)
         with warnings.catch_warnings():  # (ν leaves [0, ½] here too: tested above)
             warnings.simplefilter("ignore", WallLawWarning)
-            values, _ = tip_summary(solution, wall)
+            values, _ = tip_summary(solution)
         found.append([values[key] for key in
                       ("apex_curvature_times_radius", "dome_length_over_radius",
                        "growth_rate_per_min")])  # fmt: skip

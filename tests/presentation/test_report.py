@@ -54,7 +54,7 @@ def test_reproduce_report_matches_summary(tmp_path):
     assert summary["vesicles"]["max_volume_fraction"] <= 0.64
     assert 0 < summary["vesicles"]["clear_zone_volume_fraction"] < 0.64
     # part 5, the self-consistent tip, with its rows against the SI's dome
-    assert "## Part 5: the self-consistent tip against the SI's dome" in report
+    assert "## Part 5: the self-consistent tip against its reference dome" in report
     tip = summary["tip_observations"]
     assert tip["closure: a self-consistent tip exists"]["holds"]
     assert summary["tip"]["fixed_point_residual"] < 1e-6
@@ -114,3 +114,46 @@ def test_the_computed_chain_runs_at_the_defaults(tmp_path):
     assert "2-D section, fitted | holds | 2-D section, eq. 22 | holds" in report
     eq22 = summary["observations_eq22"]["2-D section"]["delivered / secretion"]["value"]
     assert eq22 == pytest.approx(10.0, rel=1e-3)  # eq. 22's flow is the calibrated one
+
+
+QUICK = "[actin]\nnum_x = 20\nnum_theta = 18\ndt = 0.02\nt_end = 200.0\n[vesicles]\nspacing = 0.5\n"
+
+
+@pytest.mark.slow
+def test_reproduce_with_a_contour_runs_every_part_on_the_measured_tip(tmp_path):
+    """Issue 28: part 5 ran on the [wall] radius (5.65 µm) while parts 1–4 used the
+    measured one, and the report explained the dome area by the default ν and radius."""
+    from pollenpde import synthetic_contour
+
+    r, z, _ = synthetic_contour("sine", radius=6.5, num_points=200)
+    source = tmp_path / "tip.csv"
+    source.write_text("r,z\n" + "".join(f"{a},{b}\n" for a, b in zip(r, z, strict=True)))
+    config, out = tmp_path / "quick.toml", tmp_path / "out"
+    config.write_text(QUICK)
+    command = ["reproduce", "--config", str(config), "--contour", str(source), "--out", str(out)]
+    assert cli.main(command) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["wall"]["radius"] == pytest.approx(6.5, rel=1e-4)
+    assert summary["tip"]["radius"] == pytest.approx(summary["wall"]["radius"], rel=1e-12)
+    assert summary["tip"]["reference_dome"] == "the measured outline (tip.csv)"
+    report = (out / "report.md").read_text()
+    assert "is the measured outline's (tip.csv, a = 6.5 µm)" in report
+    assert "The default ν profile and tube radius" not in report
+
+
+def test_reproduce_interrupted_between_its_parts_says_how_to_continue(tmp_path, monkeypatch,
+                                                                      capsys):  # fmt: skip
+    """A Ctrl-C after the actin part printed "interrupted" without the --resume that works."""
+    from pollenpde.app import jobs
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(jobs, "run_fringe", interrupted)
+    config, out = tmp_path / "quick.toml", tmp_path / "out"
+    config.write_text(QUICK)
+    command = ["reproduce", "--config", str(config), "--out", str(out)]
+    assert cli.main(command) == 130
+    err = capsys.readouterr().err
+    assert f"continue with: pollenpde reproduce --config {config} --out {out} --resume" in err
+    assert (out / "actin.h5").is_file()

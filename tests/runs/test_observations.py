@@ -148,7 +148,7 @@ def test_tip_scorecard_sets_the_tip_beside_the_si_dome():
     assert rows["convex apex: κ₀a > 0"].holds
     assert rows["dome length / a"].holds  # 9 % from the SI's
     assert not rows["apex curvature κ₀a"].holds  # 43 % from it
-    assert not rows["meridian within the SI's dome"].holds
+    assert not rows["meridian within the reference dome"].holds
     missing = tip_scorecard(None, "NoTipError: no convex apex")
     assert list(missing) == ["closure: a self-consistent tip exists"]
     row = missing["closure: a self-consistent tip exists"]

@@ -198,3 +198,77 @@ def test_a_job_reads_its_own_file_without_the_probe(quadratic_run, monkeypatch):
         read_run(out / "vesicles.h5")
     definition, frames = read_run(out / "vesicles.h5", probe=False)
     assert definition.vesicles.spacing == 0.8 and len(frames) > 1
+
+
+def test_a_finished_job_leaves_no_lock_file(quadratic_run):
+    _, out = quadratic_run
+    assert not list(out.glob("*.lock")) and not list(out.glob(".*.lock"))
+    _, frames = read_run(out / "vesicles.h5")
+    assert frames.info["finished"] is True
+
+
+@pytest.fixture
+def immutable():
+    """Make folders and files immutable (chattr +i; root ignores a missing write bit):
+    ``immutable(path, ...)``; undone after the test. Skips where the file system has no
+    such flag."""
+    made = []
+
+    def make(*paths):
+        for path in paths:
+            done = subprocess.run(["chattr", "+i", str(path)], capture_output=True)
+            if done.returncode != 0:
+                pytest.skip(f"chattr +i is not supported here: {done.stderr.decode().strip()}")
+            made.append(path)
+
+    yield make
+    for path in reversed(made):
+        subprocess.run(["chattr", "-i", str(path)], check=True)
+
+
+def test_replay_of_a_read_only_run_writes_nothing_beside_it(quadratic_run, tmp_path, immutable):
+    """Issue 28: replay opened FILE.h5.lock for writing beside the file, an OSError traceback
+    in a read-only folder, and left a .lock beside anything it was given."""
+    import shutil
+
+    _, out = quadratic_run
+    archive = tmp_path / "archive"
+    archive.mkdir()
+    shutil.copy(out / "vesicles.h5", archive / "vesicles.h5")
+    (archive / "notes.txt").write_text("not a run\n")
+    immutable(archive / "vesicles.h5", archive)
+    before = sorted(archive.iterdir())
+    assert cli.main(["replay", str(archive / "vesicles.h5"), "--out", str(tmp_path / "o")]) == 0
+    assert cli.main(["replay", str(archive / "notes.txt"), "--out", str(tmp_path / "p")]) == 2
+    assert sorted(archive.iterdir()) == before
+    assert not list((tmp_path / "o").glob(".*lock"))  # the replay's own --out: released
+
+
+def test_replay_of_an_unfinished_run_says_so(tmp_path, capsys):
+    """A run still being written (or interrupted, or killed) is replayed up to its last
+    frame, with a warning and ``finished: false``."""
+    from pollenpde.runs.storage import RunStorage
+
+    run = VesicleRun(vesicles=VesicleParameters(spacing=0.8))
+    model = run.make_model()
+    storage = RunStorage(tmp_path / "vesicles.h5", run, "truncate")
+    storage.start_writing(model.initial_state())
+    for time in (0.0, 200.0, 400.0):
+        storage.append(model.initial_state(), time)
+    storage.end_writing()  # as a killed or interrupted run leaves it: not marked finished
+    out = tmp_path / "replay"
+    assert cli.main(["replay", str(tmp_path / "vesicles.h5"), "--out", str(out)]) == 0
+    assert "has not finished: its last frame is at t = 400 of t_end = 30000" in (
+        capsys.readouterr().err
+    )
+    assert json.loads((out / "summary.json").read_text())["finished"] is False
+    assert not (tmp_path / "vesicles.h5.lock").exists()
+
+
+def test_a_movie_may_go_into_the_replay_folder_it_creates(quadratic_run, tmp_path):
+    _, out = quadratic_run
+    folder = tmp_path / "o" / "M"
+    movie = folder / "run.gif"
+    status = cli.main(["replay", str(out / "vesicles.h5"), "--out", str(folder), "--movie",
+                       str(movie)])  # fmt: skip
+    assert status == 0 and movie.stat().st_size > 1000

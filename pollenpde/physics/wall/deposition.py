@@ -172,6 +172,8 @@ FLAT_APEX = 1e-9
 
 def check_convex_apex(rate: np.ndarray) -> None:
     """Raise NoTipError unless R(0) = `rate[0]` > FLAT_APEX × max R (a convex apex)."""
+    if not rate.max() > 0:
+        raise NoTipError("no deposition: R(s) is zero on the whole dome, nothing builds a tip")
     if not rate[0] > FLAT_APEX * rate.max():
         raise NoTipError(
             f"no convex apex: R(0) = {rate[0]:.3g} µm/s, {rate[0] / rate.max():.3g} of the "
