@@ -21,7 +21,6 @@ from load import busy
 from pollenpde import VesicleParameters, WallParameters
 from pollenpde.physics.tip import TipParameters, deliver, solve_tip, tip_summary, tip_transport
 
-
 #: (name, memory, mixing β) of the fixed-point methods compared.
 METHODS = (
     ("Anderson", 2, 1.0), ("Picard", 0, 1.0), ("Anderson ½", 2, 0.5), ("Picard ½", 0, 0.5),
