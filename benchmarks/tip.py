@@ -8,7 +8,10 @@ memory 2, undamped: β = 1), plain Picard (memory 0, β = 1) and the damped form
 (β = ½, the default before issue 28), and the predicted growth rate and κ₀a, so that
 the table also shows the convergence under refinement. Then a row under load: the
 0.2 µm fixed point while two busy processes run, as a ratio to the idle time measured
-in the same run. Goal (issue 18): ≤ 10 s and ≤ 15 transport solves at 0.2 µm.
+in the same run. Goal (issue 18): ≤ 10 s and ≤ 15 transport solves at 0.2 µm. Last,
+one shape of the wall's mechanics (part 6, ``shape_from_mechanics``, a Gaussian R under
+the secretion law), the best of five after its kernels are loaded. Goal (issue 29):
+≤ 50 ms.
 """
 
 from __future__ import annotations
@@ -16,9 +19,10 @@ from __future__ import annotations
 import argparse
 import time
 
+import numpy as np
 from load import busy
 
-from pollenpde import VesicleParameters, WallParameters
+from pollenpde import VesicleParameters, WallParameters, shape_from_mechanics
 from pollenpde.physics.tip import TipParameters, deliver, solve_tip, tip_summary, tip_transport
 
 #: (name, memory, mixing β) of the fixed-point methods compared.
@@ -43,6 +47,21 @@ def one_solve(spacing: float) -> float:
     start = time.perf_counter()
     deliver(shape, transport, TipParameters())
     return time.perf_counter() - start
+
+
+def mechanical_shape() -> float:
+    """Seconds of one Gaussian's shape_from_mechanics, the best of five (kernels loaded)."""
+
+    def gaussian(s):
+        return 1e-4 * np.exp(-0.5 * (np.asarray(s) / 2.0) ** 2)
+
+    shape_from_mechanics(gaussian, arc_length=40.0)
+    times = []
+    for _ in range(5):
+        start = time.perf_counter()
+        shape_from_mechanics(gaussian, arc_length=40.0)
+        times.append(time.perf_counter() - start)
+    return min(times)
 
 
 def main():
@@ -73,6 +92,7 @@ def main():
         f"under load (2 busy processes), 0.2 µm Anderson: {loaded:.2f} s, "
         f"{loaded / idle[0.2, 'Anderson']:.2f} × idle, {solves} solves"
     )
+    print(f"one shape of the wall's mechanics (Gaussian R): {mechanical_shape() * 1e3:.0f} ms")
 
 
 if __name__ == "__main__":

@@ -58,12 +58,14 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
     from .physics.wall import (
         GrownShape,
         MeasuredShape,
+        MechanicalShape,
         NoTipError,
         WallParameters,
         WallShape,
         mean_fusion_rate,
         shape_from_contour,
         shape_from_deposition,
+        shape_from_mechanics,
         solve_wall_shape,
         synthetic_contour,
     )

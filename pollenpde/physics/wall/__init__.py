@@ -1,4 +1,5 @@
-"""Part 1: the shape of the growing cell wall, forward and from a measured outline.
+"""Part 1: the shape of the growing cell wall, forward and from a measured outline; part 6:
+the shape its mechanics builds from a deposition profile.
 
 .. autosummary::
    :nosignatures:
@@ -8,6 +9,8 @@
    ~shape.mean_fusion_rate
    ~deposition.shape_from_deposition
    ~deposition.GrownShape
+   ~mechanics.shape_from_mechanics
+   ~mechanics.MechanicalShape
    ~parameters.WallParameters
    ~outline.shape_from_contour
    ~outline.MeasuredShape
@@ -23,6 +26,7 @@ from ...core.lazy import lazy_exports
 if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
     from .deposition import GrownShape, NoTipError, shape_from_deposition
     from .equator import fit_equator
+    from .mechanics import MechanicalShape, MechanicsNotConverged, NoTubeError, shape_from_mechanics
     from .outline import (
         MeasuredShape,
         OutlineFit,
