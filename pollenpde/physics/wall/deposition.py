@@ -139,6 +139,21 @@ def shape_from_deposition(
     return dome.shape(growth_rate=growth_rate, thickness=thickness)
 
 
+def profile_arrays(deposition) -> tuple[np.ndarray, np.ndarray]:
+    """The arrays (s, R) of a deposition profile given as arrays, checked: 1-D, of one
+    length, at least 4 points, s from 0 (the pole) increasing.
+
+    Raises:
+        ValueError: naming what is wrong.
+    """
+    s_given, r_given = (np.asarray(v, dtype=float) for v in deposition)
+    if s_given.ndim != 1 or s_given.shape != r_given.shape or len(s_given) < 4:
+        raise ValueError("deposition arrays (s, R) must be 1-D, of one length, >= 4 points")
+    if s_given[0] != 0 or np.any(np.diff(s_given) <= 0):
+        raise ValueError("the arc lengths s must start at 0 (the pole) and increase")
+    return s_given, r_given
+
+
 def _sampled_profile(deposition, arc_length, num_points):
     """(s, R) on SUBSTEPS × (num_points − 1) + 1 equidistant points of [0, S], checked."""
     if callable(deposition):
@@ -149,11 +164,7 @@ def _sampled_profile(deposition, arc_length, num_points):
     else:
         if arc_length is not None:
             raise ValueError("arc_length goes with a callable; arrays (s, R) end at s[-1]")
-        s_given, r_given = (np.asarray(v, dtype=float) for v in deposition)
-        if s_given.ndim != 1 or s_given.shape != r_given.shape or len(s_given) < 4:
-            raise ValueError("deposition arrays (s, R) must be 1-D, of one length, >= 4 points")
-        if s_given[0] != 0 or np.any(np.diff(s_given) <= 0):
-            raise ValueError("the arc lengths s must start at 0 (the pole) and increase")
+        s_given, r_given = profile_arrays(deposition)
         length = float(s_given[-1])
         func = interpolate.PchipInterpolator(s_given, r_given)
     s = np.linspace(0.0, length, SUBSTEPS * (num_points - 1) + 1)

@@ -61,6 +61,7 @@ from scipy import integrate, interpolate
 
 from ...core.checks import check_positive
 from ..constants import NUM_POINTS
+from .deposition import profile_arrays
 from .shape import WallShape
 
 #: The far end of the shots: where Φ has fallen to this part of Φ₀. The backward shot
@@ -520,11 +521,7 @@ def _profile(deposition, arc_length) -> tuple[Callable, float]:
             return np.where(s <= end, inside, 0.0)
 
     else:
-        s_given, r_given = (np.asarray(v, dtype=float) for v in deposition)
-        if s_given.ndim != 1 or s_given.shape != r_given.shape or len(s_given) < 4:
-            raise ValueError("deposition arrays (s, R) must be 1-D, of one length, >= 4 points")
-        if s_given[0] != 0 or np.any(np.diff(s_given) <= 0):
-            raise ValueError("the arc lengths s must start at 0 (the pole) and increase")
+        s_given, r_given = profile_arrays(deposition)
         end = float(s_given[-1])
 
         def rate(s):
