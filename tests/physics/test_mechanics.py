@@ -117,9 +117,47 @@ def test_a_narrower_fluidity_zone_builds_a_more_tapered_physical_tip():
      ((np.linspace(0, 20, 50), np.linspace(0, 1, 50)), {}, NoTubeError, "no convex apex"),
      (gaussian, {"nu": 0.7}, ValueError, "must lie in"),
      (gaussian, {"fluidity_width": 1.0, "fluidity_profile": np.ones_like}, ValueError,
-      "not both")],
+      "not both"),
+     (gaussian, {"law": "fresh", "fluidity": 1e-3}, ValueError, "needs fluidity"),
+     (gaussian, {"hardening_rate": 1e-3}, ValueError, "belong to the fresh law"),
+     (gaussian, {"law": "chemistry"}, ValueError, "law must be one of")],
 )  # fmt: skip
 def test_profiles_that_build_no_tube_are_refused(deposition, options, error, match):
     extra = {"arc_length": 20 * WIDTH} if callable(deposition) else {}
     with pytest.raises(error, match=match):
         shape_from_mechanics(deposition, **options, **extra)
+
+
+def fresh_tip(group=1.4, hardening_rate=1e-3):
+    """The fresh law on the Gaussian: Φ₁ from Π₁ = p Φ₁ w / R(0) at p = 0.2 MPa."""
+    return shape_from_mechanics(
+        gaussian, arc_length=10 * WIDTH, law="fresh", fluidity=group * PEAK / (0.2 * WIDTH),
+        hardening_rate=hardening_rate,
+    )  # fmt: skip
+
+
+def test_the_fresh_law_s_hardening_rate_sets_the_growth_rate():
+    """(k, W) → (3k, 3W) leaves the shape unchanged: v_g scales with k, to round-off."""
+    slow, fast = fresh_tip(hardening_rate=1e-3), fresh_tip(hardening_rate=3e-3)
+    assert fast.growth_rate == pytest.approx(3 * slow.growth_rate, rel=1e-9)
+    assert fast.shank_thickness == pytest.approx(slow.shank_thickness / 3, rel=1e-9)
+    assert np.abs(fast.r - slow.r).max() < 1e-4 * slow.radius
+    assert np.abs(fast.z - slow.z).max() < 1e-4 * slow.radius
+
+
+def test_the_fresh_law_builds_a_physical_wall_with_a_thick_pole():
+    """Π₁ = 1.4: a physical wall, κ₀a 0.94 (part 6: the fresh law never exceeded 1.07), the
+    pole 24 times as thick as the shank (part 6: it thickened the pole); the pole's fresh
+    fraction 2/(2 + k/ε̇₀) in the pole identity; mass balance along the dome (to 1e-6: the
+    check's own Simpson rule on 401 points of a dome 3 times as long as the Gaussian's)."""
+    tip = fresh_tip()
+    assert tip.physical
+    assert tip.kappa_s[0] * tip.radius == pytest.approx(0.94205, rel=1e-3)
+    assert tip.thickness[0] / tip.shank_thickness == pytest.approx(23.69, rel=1e-3)
+    fraction = 2 / (2 + 1e-3 / tip.eigenvalue)  # ε̇₀ = eigenvalue
+    assert tip.fluidity[0] == pytest.approx(fraction * 1.4 * PEAK / (0.2 * WIDTH), rel=2e-4)
+    identity = (1 - tip.nu[0]) * tip.pressure * tip.fluidity[0] / tip.deposition[0]
+    assert tip.kappa_s[0] == pytest.approx(identity, rel=1e-4)
+    flux = tip.r * tip.thickness * tip.speed
+    deposited = integrate.cumulative_simpson(tip.r * tip.deposition, x=tip.s, initial=0.0)
+    assert np.abs(flux - deposited).max() < 1e-6 * tip.radius * tip.mass_flux

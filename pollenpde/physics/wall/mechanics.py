@@ -24,25 +24,33 @@ With τ = M/(rW) the hoop law loses τ and W, and the shape obeys
 while the meridional law gives the speed,
 dW/ds = W p Φ r (1 − ν(2 − x)) / (2 κθ M), and τ = M/(rW).
 
-The extensibility follows the secretion law (Campàs & Mahadevan 2009): Φ = Φ₀ R(s)/R(0),
-or a fluidity zone of its own, Φ = Φ₀ exp(−s²/(2 w_Φ²)), or any given Φ(s)/Φ₀. The
-amplitude of W is then free: the shape fixes τ∞ v_g = M(∞)/a, and a given shank
-thickness τ∞ gives v_g. (Part 6's fresh-material law is not built yet: its fresh
-fraction relaxes at the rate (2 + k/ε̇₀)/s at the pole, too stiff for these shots.)
+The extensibility Φ(s) follows one of two laws:
 
-At the pole x = 1, which fixes κ₀ = (1 − ν) p Φ₀/R(0). On the far shank the cylinder
+- ``"secretion"`` (Campàs & Mahadevan 2009): Φ = Φ₀ R(s)/R(0), or a fluidity zone of
+  its own, Φ = Φ₀ exp(−s²/(2 w_Φ²)), or any given Φ(s)/Φ₀. The amplitude of W is then
+  free: the shape fixes τ∞ v_g = M(∞)/a, and a given shank thickness τ∞ gives v_g.
+- ``"fresh"`` (a Rojas–Hotton–Dumais-type chemistry): the wall is laid down soft and
+  hardens at the rate k as it flows to the shank, dN/ds = rR − kN/W, Φ = Φ₁ N/M. Then
+  (k, W) → (λk, λW) leaves the shape unchanged, so v_g ∝ k, and τ∞ and v_g come out
+  separately. The pole's fresh fraction is 2/(2 + k/ε̇₀), not 1: its material stays
+  there long.
+
+At the pole x = 1, which fixes κ₀ = (1 − ν) p Φ(0)/R(0). On the far shank the cylinder
 is an unstable manifold of a forward integration: a perturbation of φ grows like
 exp ∫ 2κθ² M sin φ/(pΦr²) ds. So the tube condition is one condition on one free
-number, the eigenvalue Π = p Φ₀ w/R(0) (w a width, :func:`profile_width`, or w_Φ),
-and the radius a is an output. Π is bracketed and bisected on forward shots (too
-small turns the wall outward, κs < 0; too large overturns it, cos φ < 0). Then the
-shape is polished by Newton's method on a shot from each end that meet before the
-forward shot departs: forward from the pole (its series start), and backward from the
-far shank, where Φ has fallen to :data:`FAR_FLUIDITY` of Φ₀ and φ starts on the slow
-manifold x = 0 (Q = 2 − ν), whose error there the backward shot damps. The unknowns
-are Π and the far state (r, M, W); beyond the far end the meridian follows the slow
-manifold to the cylinder. The shots are fixed-step RK4 on one grid (a compiled
-kernel), so the mismatch is smooth in the unknowns.
+number, the eigenvalue: Π = p Φ₀ w/R(0) under the secretion law (w a width,
+:func:`profile_width`, or w_Φ), η = k/ε̇₀ (the pole's strain rate ε̇₀) under the
+fresh law; the radius a is an output. The eigenvalue is bracketed and bisected on
+forward shots (one side turns the wall outward, κs < 0; the other overturns it,
+cos φ < 0). Then the shape is polished by Newton's method on a shot from each end that
+meet before the forward shot departs: forward from the pole (its series start), and
+backward from the far shank, where Φ has fallen to :data:`FAR_FLUIDITY` of Φ₀ (the
+fresh law: where its fresh fraction, hardening at η/W along the shank, has) and φ
+starts on the slow manifold x = 0 (Q = 2 − ν), whose error there the backward shot
+damps. The unknowns are the eigenvalue and the far state (r, M, W[, N]); beyond the
+far end the meridian follows the slow manifold to the cylinder. The shots are
+fixed-step RK4 on one grid (a compiled kernel), so the mismatch is smooth in the
+unknowns.
 
 Units: µm, s, MPa; R in µm/s, Φ in 1/(MPa s).
 """
@@ -64,6 +72,11 @@ from ..constants import NUM_POINTS
 from .deposition import profile_arrays
 from .shape import WallShape
 
+#: The laws of the extensibility (module docstring).
+MECHANICS_LAWS = ("secretion", "fresh")
+#: Arc length of shank (units of w) beyond the deposition profile in which the fresh
+#: law's wall may harden.
+FRESH_SHANK = 40.0
 #: The far end of the shots: where Φ has fallen to this part of Φ₀. The backward shot
 #: starts there on the slow manifold (whose first-order error, x ≈ 2 % there, it damps),
 #: and the meridian follows that manifold beyond it (from 1e-3 to 1e-4 on the Gaussian a
@@ -115,8 +128,10 @@ class MechanicalShape(WallShape):
         meridional_strain_rate, hoop_strain_rate: ε̇s = dW/ds and ε̇θ = W cos φ / r
             in 1/s.
         pressure: The turgor p in MPa.
-        eigenvalue: Π = p Φ₀ w / R(0), w the width of :func:`shape_from_mechanics`.
+        eigenvalue: Π = p Φ₀ w / R(0) (secretion law), w the width of
+            :func:`shape_from_mechanics`, or the pole's strain rate ε̇₀ in 1/s (fresh law).
         width: That w in µm.
+        law: ``"secretion"`` or ``"fresh"``.
         growth_rate: v_g in µm/s.
         shank_thickness: τ∞ in µm.
         mass_flux: τ∞ v_g = M(∞)/a in µm²/s, the wall deposited per unit length of the
@@ -135,6 +150,7 @@ class MechanicalShape(WallShape):
     pressure: float
     eigenvalue: float
     width: float
+    law: str
     growth_rate: float
     shank_thickness: float
     mass_flux: float
@@ -148,10 +164,11 @@ class MechanicalShape(WallShape):
 
     @property
     def physical(self) -> bool:
-        """Whether this is a wall of part 1: ε̇s, ε̇θ ≥ 0, τ > 0 and ν ∈ [0, ½]."""
+        """Whether this is a wall of part 1: ε̇s, ε̇θ ≥ 0 (to 10⁻⁶ of their largest: the
+        shots' round-off where the meridian joins the shank), τ > 0 and ν ∈ [0, ½]."""
         rates = np.concatenate([self.meridional_strain_rate, self.hoop_strain_rate])
         return bool(
-            rates.min() >= -1e-9 * np.abs(rates).max()
+            rates.min() >= -1e-6 * np.abs(rates).max()
             and self.thickness.min() > 0
             and self.nu.min() >= 0
             and self.nu.max() <= 0.5
@@ -166,41 +183,45 @@ def profile_width(rate: Callable, end: float) -> float:
 
 
 @numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
-def _derivative(y, k, eigen, rate, shape, nu):  # pragma: no cover (compiled)
-    """dy/ds of the scaled state y = (φ, r, M, W) at the half-step sample k."""
-    phi, r, mass, speed = y[0], y[1], y[2], y[3]
-    fluidity = eigen * shape[k]
+def _derivative(y, k, eigen, group, fresh, rate, shape, nu):  # pragma: no cover (compiled)
+    """dy/ds of the scaled state y = (φ, r, M, W, N) at the half-step sample k; `eigen` is
+    Π (secretion law) or η = k/ε̇₀ (`fresh`, with Φ/Φ(0)... = `group` N/M)."""
+    phi, r, mass, speed, new = y[0], y[1], y[2], y[3], y[4]
+    fluidity = group * new / mass if fresh else eigen * shape[k]
     kappa_theta = math.sin(phi) / r
     x = 2.0 - nu[k] - 2.0 * kappa_theta * math.cos(phi) * mass / (fluidity * r * r)
-    out = np.empty(4)
+    out = np.empty(5)
     out[0] = kappa_theta * x
     out[1] = math.cos(phi)
     out[2] = r * rate[k]
     out[3] = speed * fluidity * r * (1.0 - nu[k] * (2.0 - x)) / (2.0 * kappa_theta * mass)
+    out[4] = r * rate[k] - eigen * new / speed if fresh else 0.0
     return out
 
 
 @numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
-def _shoot(y0, first, last, step, eigen, rate, shape, nu, record=True):  # pragma: no cover
+def _shoot(
+    y0, first, last, step, eigen, group, fresh, rate, shape, nu, record=True
+):  # pragma: no cover
     """RK4 from grid index `first` to `last` (either way; samples at half steps), stopped
     forwards where the wall overturns (cos φ < 0: +1) or turns outward (x < 0: −1).
 
     Returns:
-        (the trajectory, shape (steps + 1, 4), NaN after a stop, if `record` (else one
+        (the trajectory, shape (steps + 1, 5), NaN after a stop, if `record` (else one
         row); the sign; the index it stopped at)
     """
     direction = 1 if last >= first else -1
     h = direction * step
     steps = abs(last - first)
-    path = np.full((steps + 1 if record else 1, 4), np.nan)
+    path = np.full((steps + 1 if record else 1, 5), np.nan)
     path[0] = y0
     y = y0.copy()
     for n in range(steps):
         k = 2 * (first + direction * n)
-        a = _derivative(y, k, eigen, rate, shape, nu)
-        b = _derivative(y + 0.5 * h * a, k + direction, eigen, rate, shape, nu)
-        c = _derivative(y + 0.5 * h * b, k + direction, eigen, rate, shape, nu)
-        d = _derivative(y + h * c, k + 2 * direction, eigen, rate, shape, nu)
+        a = _derivative(y, k, eigen, group, fresh, rate, shape, nu)
+        b = _derivative(y + 0.5 * h * a, k + direction, eigen, group, fresh, rate, shape, nu)
+        c = _derivative(y + 0.5 * h * b, k + direction, eigen, group, fresh, rate, shape, nu)
+        d = _derivative(y + h * c, k + 2 * direction, eigen, group, fresh, rate, shape, nu)
         y = y + h / 6.0 * (a + 2.0 * b + 2.0 * c + d)
         if not np.all(np.isfinite(y)) or y[1] <= 0.0:
             return path, -1, first + direction * n
@@ -209,40 +230,41 @@ def _shoot(y0, first, last, step, eigen, rate, shape, nu, record=True):  # pragm
         if direction > 0:
             if math.cos(y[0]) < 0.0:
                 return path, 1, first + n + 1
-            if _derivative(y, k + 2, eigen, rate, shape, nu)[0] < 0.0:
+            if _derivative(y, k + 2, eigen, group, fresh, rate, shape, nu)[0] < 0.0:
                 return path, -1, first + n + 1
     return path, 0, last
 
 
 @numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
-def _on_manifold(y, k, eigen, rate, shape, nu):  # pragma: no cover (compiled)
-    """(φ on the slow manifold x = 0 at the sample k, sin 2φ there, d(r, M, W)/ds)."""
-    r, mass, speed = y[1], y[2], y[3]
-    fluidity = eigen * shape[k]
+def _on_manifold(y, k, eigen, group, fresh, rate, shape, nu):  # pragma: no cover (compiled)
+    """(φ on the slow manifold x = 0 at the sample k, sin 2φ there, d(r, M, W, N)/ds)."""
+    r, mass, speed, new = y[1], y[2], y[3], y[4]
+    fluidity = group * new / mass if fresh else eigen * shape[k]
     sine = min((2.0 - nu[k]) * fluidity * r**3 / mass, 1.0)
     phi = 0.5 * (math.pi - math.asin(sine))
-    out = np.zeros(4)
+    out = np.zeros(5)
     out[1] = math.cos(phi)
     out[2] = r * rate[k]
     out[3] = speed * fluidity * r * r * (1.0 - 2.0 * nu[k]) / (2.0 * math.sin(phi) * mass)
+    out[4] = r * rate[k] - eigen * new / speed if fresh else 0.0
     return phi, sine, out
 
 
 @numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
-def _tail(y0, first, last, step, eigen, rate, shape, nu):  # pragma: no cover (compiled)
-    """RK4 of (r, M, W) with φ on the slow manifold x = 0, from grid index `first` on,
+def _tail(y0, first, last, step, eigen, group, fresh, rate, shape, nu):  # pragma: no cover
+    """RK4 of (r, M, W, N) with φ on the slow manifold x = 0, from grid index `first` on,
     until sin 2φ < TAIL_FLUIDITY (the cylinder) or `last`; the trajectory, φ included."""
-    path = np.full((last - first + 1, 4), np.nan)
+    path = np.full((last - first + 1, 5), np.nan)
     path[0] = y0
     y = y0.copy()
     for n in range(last - first):
         k = 2 * (first + n)
-        a = _on_manifold(y, k, eigen, rate, shape, nu)[2]
-        b = _on_manifold(y + 0.5 * step * a, k + 1, eigen, rate, shape, nu)[2]
-        c = _on_manifold(y + 0.5 * step * b, k + 1, eigen, rate, shape, nu)[2]
-        d = _on_manifold(y + step * c, k + 2, eigen, rate, shape, nu)[2]
+        a = _on_manifold(y, k, eigen, group, fresh, rate, shape, nu)[2]
+        b = _on_manifold(y + 0.5 * step * a, k + 1, eigen, group, fresh, rate, shape, nu)[2]
+        c = _on_manifold(y + 0.5 * step * b, k + 1, eigen, group, fresh, rate, shape, nu)[2]
+        d = _on_manifold(y + step * c, k + 2, eigen, group, fresh, rate, shape, nu)[2]
         y = y + step / 6.0 * (a + 2.0 * b + 2.0 * c + d)
-        phi, sine, _ = _on_manifold(y, k + 2, eigen, rate, shape, nu)
+        phi, sine, _ = _on_manifold(y, k + 2, eigen, group, fresh, rate, shape, nu)
         y[0] = phi
         path[n + 1] = y
         if sine < TAIL_FLUIDITY:
@@ -255,21 +277,24 @@ def _tail(y0, first, last, step, eigen, rate, shape, nu):  # pragma: no cover (c
 #: where the uniform steps begin. W′ = W g with g ≈ 1/s: a uniform step from s = h
 #: put W off by 0.9 % for good (RK4's error grows like (h/s)⁵).
 POLE_START, POLE_GROWTH, POLE_GRID = 1e-3, 1.05, 20
+#: Largest k/ε̇₀ of the fresh law that the uniform RK4 steps from POLE_GRID take stably:
+#: its fresh fraction relaxes at (2 + k/ε̇₀)/s, and RK4 is stable to a step × rate of 2.8.
+FRESH_STIFFNESS = 2.5 * POLE_GRID
 
 
 @numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
-def _near_pole(y0, sizes, rate3, shape3, nu3, eigen):  # pragma: no cover (compiled)
+def _near_pole(y0, sizes, rate3, shape3, nu3, eigen, group, fresh):  # pragma: no cover
     """RK4 over the geometric steps `sizes` from the series start; the samples of each step
     at its start, middle and end are the rows of rate3, shape3, nu3. Returns the state at
-    every step's end, shape (steps, 4)."""
+    every step's end, shape (steps, 5)."""
     y = y0.copy()
-    path = np.empty((len(sizes), 4))
+    path = np.empty((len(sizes), 5))
     for n in range(len(sizes)):
         h = sizes[n]
-        a = _derivative(y, 0, eigen, rate3[n], shape3[n], nu3[n])
-        b = _derivative(y + 0.5 * h * a, 1, eigen, rate3[n], shape3[n], nu3[n])
-        c = _derivative(y + 0.5 * h * b, 1, eigen, rate3[n], shape3[n], nu3[n])
-        d = _derivative(y + h * c, 2, eigen, rate3[n], shape3[n], nu3[n])
+        a = _derivative(y, 0, eigen, group, fresh, rate3[n], shape3[n], nu3[n])
+        b = _derivative(y + 0.5 * h * a, 1, eigen, group, fresh, rate3[n], shape3[n], nu3[n])
+        c = _derivative(y + 0.5 * h * b, 1, eigen, group, fresh, rate3[n], shape3[n], nu3[n])
+        d = _derivative(y + h * c, 2, eigen, group, fresh, rate3[n], shape3[n], nu3[n])
         y = y + h / 6.0 * (a + 2.0 * b + 2.0 * c + d)
         path[n] = y
     return path
@@ -278,11 +303,14 @@ def _near_pole(y0, sizes, rate3, shape3, nu3, eigen):  # pragma: no cover (compi
 @dataclass(frozen=True)
 class _Problem:
     """The scaled equations on the shots' grid: lengths in units of w, R in units of R(0),
-    M in R(0) w², W in ε̇₀ w (W = s near the pole), Φ in Φ₀; samples at half steps."""
+    M and N in R(0) w², W in ε̇₀ w (W = s near the pole), pΦw/R(0) as Π Φ/Φ₀ (secretion
+    law) or Π₁ N/M (`fresh`, Π₁ = `group` = pΦ₁w/R(0)); samples at half steps."""
 
     rate: np.ndarray  # R/R(0) at s = k h/2
-    shape: np.ndarray  # Φ/Φ₀
+    shape: np.ndarray  # Φ/Φ₀ (secretion law; unused by the fresh law)
     nu: np.ndarray
+    fresh: bool = False
+    group: float = 0.0
 
     @property
     def steps(self) -> int:
@@ -293,15 +321,23 @@ class _Problem:
         W = s, φ = κ₀ s (κ₀ from x = 1) at POLE_START steps, then RK4."""
         edges, sizes, rate3, shape3, nu3 = self.pole_steps
         s0 = edges[0]
-        kappa0 = (1 - self.nu[0]) * eigen
-        series = np.array([kappa0 * s0, s0, 0.5 * s0**2, s0])
-        return np.vstack([series, _near_pole(series, sizes, rate3, shape3, nu3, eigen)])
+        path = _near_pole(self.series(s0, eigen), sizes, rate3, shape3, nu3, eigen, self.group,
+                          self.fresh)  # fmt: skip
+        return np.vstack([self.series(s0, eigen), path])
+
+    def series(self, s0: float, eigen: float) -> np.ndarray:
+        """The state at s0 ≪ 1: r = s, M = s²/2, W = s, φ = κ₀ s with κ₀ from x = 1, and
+        (fresh law) N = s²/(2 + η): the pole's fresh fraction is 2/(2 + η), not 1."""
+        fraction = 2 / (2 + eigen) if self.fresh else 1.0
+        kappa0 = (1 - self.nu[0]) * (self.group * fraction if self.fresh else eigen)
+        new = 0.5 * fraction * s0**2 if self.fresh else 0.0
+        return np.array([kappa0 * s0, s0, 0.5 * s0**2, s0, new])
 
     def near_pole(self, eigen: float) -> np.ndarray:
         """The states at the grid points 0 … POLE_GRID (cubic interpolation of the
         geometric steps' states; the pole's are 0)."""
         path = self.pole_path(eigen)
-        states = np.zeros((POLE_GRID + 1, 4))
+        states = np.zeros((POLE_GRID + 1, 5))
         grid = STEP * np.arange(1, POLE_GRID + 1)
         states[1:] = interpolate.CubicSpline(self.pole_steps[0], path)(grid)
         states[-1] = path[-1]
@@ -331,25 +367,41 @@ class _Problem:
         """(trajectory (one row unless `record`), sign, stop index) of the shot from the
         pole (from grid index POLE_GRID)."""
         last = self.steps if last is None else last
-        return _shoot(self.pole(eigen), POLE_GRID, last, STEP, eigen, self.rate, self.shape,
-                      self.nu, record)  # fmt: skip
+        return _shoot(self.pole(eigen), POLE_GRID, last, STEP, eigen, self.group, self.fresh,
+                      self.rate, self.shape, self.nu, record)  # fmt: skip
 
     def backward(self, far_state: np.ndarray, eigen: float, far: int, meet: int):
         """The trajectory from grid index `far`, φ on the slow manifold, back to `meet`
         (returned from `meet` on)."""
         start = far_state.copy()
-        start[0] = _on_manifold(far_state, 2 * far, eigen, self.rate, self.shape, self.nu)[0]
-        path = _shoot(start, far, meet, STEP, eigen, self.rate, self.shape, self.nu)[0]
+        start[0] = _on_manifold(
+            far_state, 2 * far, eigen, self.group, self.fresh, self.rate, self.shape, self.nu
+        )[0]
+        path = _shoot(
+            start, far, meet, STEP, eigen, self.group, self.fresh, self.rate, self.shape, self.nu
+        )[0]
         return path[::-1]
 
     def tail(self, state: np.ndarray, far: int, eigen: float) -> np.ndarray:
         """The slow manifold from `far` to the cylinder."""
-        return _tail(state, far, self.steps, STEP, eigen, self.rate, self.shape, self.nu)
+        return _tail(
+            state,
+            far,
+            self.steps,
+            STEP,
+            eigen,
+            self.group,
+            self.fresh,
+            self.rate,
+            self.shape,
+            self.nu,
+        )
 
 
-def _bracket(problem: _Problem, far: int) -> tuple[float, float]:
-    """Eigenvalues (low, high) whose shots (to the grid index `far`) turn outward and
-    overturn, by a scan of factors of 2 about 1.
+def _bracket(problem: _Problem, far: int) -> tuple[float, float, int]:
+    """Eigenvalues (low, high) whose shots (to the grid index `far`) depart the two ways,
+    by a scan of factors of 2 about 1, and the sign of the larger (+1: it overturns, as a
+    larger Π does; −1: it turns outward, as a larger η = k/ε̇₀ does).
 
     Raises:
         NoTubeError: if every shot departs the same way.
@@ -360,18 +412,19 @@ def _bracket(problem: _Problem, far: int) -> tuple[float, float]:
             signs[eigen] = problem.forward(eigen, far, record=False)[1]
         found = sorted((eigen, sign) for eigen, sign in signs.items() if sign)
         for (low, low_sign), (high, high_sign) in itertools.pairwise(found):
-            if (low_sign, high_sign) == (-1, 1):
-                return low, high
+            if low_sign != high_sign:
+                return low, high, high_sign
     raise NoTubeError(
         "no tube: every shot from the pole overturns, or every one turns outward, for "
-        "Π = p Φ₀ w / R(0) from 2⁻³⁹ to 2³⁹; the deposition (or the fluidity) closes into "
-        "no shank"
+        "eigenvalues from 2⁻³⁹ to 2³⁹ (Π = p Φ₀ w / R(0), or k/ε̇₀ of the fresh law); the "
+        "deposition (or the fluidity) closes into no shank"
     )
 
 
 def _bisect(problem: _Problem, far: int) -> tuple[float, int]:
-    """Π bisected on forward shots to the grid index `far`, and the latest departure."""
-    low, high = _bracket(problem, far)
+    """The eigenvalue bisected on forward shots to the grid index `far`, and the latest
+    departure."""
+    low, high, larger = _bracket(problem, far)
     latest = 0
     for _ in range(BISECTIONS):
         middle = 0.5 * (low + high)
@@ -379,7 +432,7 @@ def _bisect(problem: _Problem, far: int) -> tuple[float, int]:
         latest = max(latest, stop)
         if sign == 0:
             return middle, stop
-        if sign > 0:
+        if sign == larger:
             high = middle
         else:
             low = middle
@@ -387,12 +440,15 @@ def _bisect(problem: _Problem, far: int) -> tuple[float, int]:
 
 
 def _far_index(problem: _Problem, limit: int) -> int:
-    """The grid index of the far end, where Φ/Φ₀ has fallen to FAR_FLUIDITY.
+    """The grid index of the far end, where Φ/Φ₀ has fallen to FAR_FLUIDITY (secretion
+    law; the fresh law's far end follows its departure, :func:`_fresh_far_index`).
 
     Raises:
         NoTubeError: if Φ does not fall that far by the grid index `limit` (the end of a
             profile that sets it: a drop to 0 where R ends is no shank).
     """
+    if problem.fresh:
+        return limit
     grid = problem.shape[: 2 * limit + 1 : 2]
     below = np.nonzero(grid < FAR_FLUIDITY)[0]
     if not len(below):
@@ -405,22 +461,47 @@ def _far_index(problem: _Problem, limit: int) -> int:
     return int(below[0])
 
 
+def _fresh_far_index(problem: _Problem, eigen: float, departure: int) -> int:
+    """The fresh law's far end: where the fresh fraction f = N/M, hardening at the rate
+    η/W along the shank, has fallen from its value at the departure to FAR_FLUIDITY.
+
+    Raises:
+        NoTubeError: if that lies beyond the grid.
+    """
+    path = problem.forward(eigen, departure)[0]
+    y = path[~np.isnan(path[:, 0])][-1]
+    fraction, speed = y[4] / y[2], y[3]
+    distance = speed * math.log(max(fraction / FAR_FLUIDITY, 1.0)) / eigen
+    far = departure + math.ceil(distance / STEP)
+    if far >= problem.steps:
+        raise NoTubeError(
+            "no tube: the fresh wall does not harden before the modelled shank ends (raise "
+            "hardening_rate, or give a longer deposition profile)"
+        )
+    return far
+
+
 def _polish(problem: _Problem, eigen: float, departure: int, far: int):
-    """Newton's method on (Π, the far state) so that the forward and the backward shot
-    meet (module docstring). Returns (Π, the meridian's states on the grid from the pole
-    to the far end)."""
+    """Newton's method on (the eigenvalue, the far state) so that the forward and the
+    backward shot meet (module docstring). Returns (the eigenvalue, the meridian's states
+    on the grid from the pole to the far end)."""
     meet = max(int(MEET_FRACTION * departure), POLE_GRID + 1)
     if far <= meet + 1:
         raise NoTubeError("no tube: the fluidity falls away before the wall turns into a shank")
     start = problem.forward(eigen, departure)[0]
-    known = start[~np.isnan(start[:, 0])][-1]
-    unknowns = np.array([eigen, *known[1:]])
-    unknowns[2] += known[1] * STEP * problem.rate[2 * departure : 2 * far + 1 : 2].sum()
+    known = start[~np.isnan(start[:, 0])][-1].copy()
+    known[2] += known[1] * STEP * problem.rate[2 * departure : 2 * far + 1 : 2].sum()
+    if problem.fresh:
+        known[4] *= math.exp(-eigen * (far - departure) * STEP / known[3])
+    width = 5 if problem.fresh else 4  # (φ, r, M, W[, N]) matched; φ's unknown: the eigenvalue
+    unknowns = np.array([eigen, *known[1:width]])
 
     def mismatch(u):
+        far_state = np.zeros(5)
+        far_state[1:width] = u[1:]
         forward = problem.forward(u[0], meet)[0]
-        backward = problem.backward(np.append(0.0, u[1:]), u[0], far, meet)
-        ahead, behind = forward[-1], backward[0]
+        backward = problem.backward(far_state, u[0], far, meet)
+        ahead, behind = forward[-1, :width], backward[0, :width]
         scale = np.abs(ahead)
         scale[0] = 1.0
         return (ahead - behind) / scale, forward, backward
@@ -432,8 +513,8 @@ def _polish(problem: _Problem, eigen: float, departure: int, far: int):
         if np.abs(residual).max() < MATCH_TOLERANCE:
             states = np.vstack([problem.near_pole(unknowns[0])[:-1], forward, backward[1:]])
             return float(unknowns[0]), states
-        jacobian = np.empty((4, 4))
-        for j in range(4):
+        jacobian = np.empty((width, width))
+        for j in range(width):
             shifted = unknowns.copy()
             shifted[j] += 1e-7 * abs(unknowns[j])
             jacobian[:, j] = (mismatch(shifted)[0] - residual) / (shifted[j] - unknowns[j])
@@ -449,14 +530,16 @@ def shape_from_mechanics(
     *,
     pressure: float = 0.2,
     nu: float | Callable = 0.5,
+    law: str = "secretion",
     fluidity_width: float | None = None,
     fluidity_profile: Callable | None = None,
+    fluidity: float | None = None,
+    hardening_rate: float | None = None,
     thickness: float = 0.2,
     arc_length: float | None = None,
     num_points: int = NUM_POINTS,
 ) -> MechanicalShape:
-    r"""The tip that the wall's mechanics builds from the deposition R(s) under the
-    secretion law (module docstring).
+    r"""The tip that the wall's mechanics builds from the deposition R(s) (module docstring).
 
     Args:
         deposition: R(s) in µm/s on the arc length s from the pole (µm): a vectorised
@@ -464,11 +547,18 @@ def shape_from_mechanics(
             linearly); R is 0 beyond the profile's end.
         pressure: Turgor p in MPa.
         nu: The flow coupling ν ∈ [0, ½]: a number, or a vectorised callable of s (µm).
-        fluidity_width: w_Φ in µm of a fluidity zone Φ = Φ₀ exp(−s²/(2 w_Φ²)) (the unit w
-            of Π); None: Φ = Φ₀ R(s)/R(0) (w: :func:`profile_width` of R).
-        fluidity_profile: Instead, any Φ(s)/Φ₀, a vectorised callable of s (µm), 1 at the
-            pole (w: R's width).
-        thickness: τ∞ in µm, the shank's thickness, which sets v_g = M(∞)/(a τ∞).
+        law: ``"secretion"`` (Φ = Φ₀ × a profile, the eigenvalue Π = pΦ₀w/R(0)) or
+            ``"fresh"`` (Φ = Φ₁ N/M, the fresh wall hardening at `hardening_rate`; the
+            eigenvalue is the pole's strain rate ε̇₀).
+        fluidity_width: Secretion law: w_Φ in µm of a fluidity zone
+            Φ = Φ₀ exp(−s²/(2 w_Φ²)) (the unit w of Π); None: Φ = Φ₀ R(s)/R(0)
+            (w: :func:`profile_width` of R).
+        fluidity_profile: Secretion law, instead: any Φ(s)/Φ₀, a vectorised callable of
+            s (µm), 1 at the pole (w: R's width).
+        fluidity: Fresh law: Φ₁ in 1/(MPa s), the extensibility of fresh wall.
+        hardening_rate: Fresh law: k in 1/s.
+        thickness: Secretion law: τ∞ in µm, the shank's thickness, which sets
+            v_g = M(∞)/(a τ∞) (the fresh law predicts τ∞ and v_g).
         arc_length: The end of a callable profile (µm).
         num_points: Points of the returned meridian.
 
@@ -478,36 +568,75 @@ def shape_from_mechanics(
     Raises:
         NoTubeError: if the profile closes into no tube: R(0) = 0, Φ does not fall to
             :data:`FAR_FLUIDITY` of Φ₀ within the profile (under Φ ∝ R: R must end on
-            the shank), or no Π gives a tube.
+            the shank), the fresh wall does not harden within the grid, or no
+            eigenvalue gives a tube.
         MechanicsNotConverged: if the two shots do not meet (a solver failure).
         ValueError: for bad arguments.
     """
     check_positive("pressure", pressure)
+    if law not in MECHANICS_LAWS:
+        raise ValueError(f"law must be one of {MECHANICS_LAWS}, got {law!r}")
+    fresh = law == "fresh"
+    if fresh and (fluidity_width is not None or fluidity_profile is not None):
+        raise ValueError("fluidity_width and fluidity_profile belong to the secretion law")
+    if fresh and (fluidity is None or hardening_rate is None):
+        raise ValueError("the fresh law needs fluidity (Φ₁, 1/(MPa s)) and hardening_rate (k, 1/s)")
+    if not fresh and (fluidity is not None or hardening_rate is not None):
+        raise ValueError("fluidity and hardening_rate belong to the fresh law (law='fresh')")
     if fluidity_width is not None and fluidity_profile is not None:
         raise ValueError("give fluidity_width or fluidity_profile, not both")
     rate, end = _profile(deposition, arc_length)
     rate0 = float(rate(0.0))
     if not rate0 > 0:
-        raise NoTubeError("no convex apex: R(0) = 0, so κ₀ = (1 − ν) p Φ₀/R(0) is undefined")
+        raise NoTubeError("no convex apex: R(0) = 0, so κ₀ = (1 − ν) p Φ(0)/R(0) is undefined")
     if fluidity_width is None:
         width = profile_width(rate, end)
-        extent = end / width
+        extent = end / width + (FRESH_SHANK if fresh else 0.0)
     else:
         width = check_positive("fluidity_width", fluidity_width)
         extent = max(end / width, math.sqrt(2 * math.log(1 / TAIL_FLUIDITY)))
     samples = np.arange(2 * math.ceil(extent / STEP) + 1) * 0.5 * STEP  # (units of w)
     scaled_rate = rate(samples * width) / rate0
-    if fluidity_profile is not None:
+    group = 0.0
+    if fresh:
+        group = pressure * check_positive("fluidity", fluidity) * width / rate0  # type: ignore[arg-type]
+        check_positive("hardening_rate", hardening_rate)  # type: ignore[arg-type]
+        shape = np.zeros_like(samples)
+    elif fluidity_profile is not None:
         shape = np.asarray(fluidity_profile(samples * width), dtype=float)
     else:
         shape = scaled_rate if fluidity_width is None else np.exp(-0.5 * samples**2)
-    problem = _Problem(scaled_rate, shape, _nu(nu)(samples * width))
-    far = _far_index(problem, problem.steps if fluidity_width else int(end / width / STEP))
+    problem = _Problem(scaled_rate, shape, _nu(nu)(samples * width), fresh, group)
+    own_end = fluidity_width is None and not fresh  # Φ set by the profile: it ends there
+    far = _far_index(problem, int(end / width / STEP) if own_end else problem.steps)
     eigen, departure = _bisect(problem, far)
+    if fresh:
+        if eigen > FRESH_STIFFNESS:
+            raise MechanicsNotConverged(
+                f"the fresh law's k/ε̇₀ = {eigen:.3g} is too stiff for the shots: its fresh "
+                f"fraction relaxes at (2 + k/ε̇₀)/s, and an explicit step from s = "
+                f"{POLE_GRID} steps is stable up to k/ε̇₀ ≈ {FRESH_STIFFNESS:g}"
+            )
+        far = _fresh_far_index(problem, eigen, departure)
     eigen, states = _polish(problem, eigen, departure, far)
     states = np.vstack([states, problem.tail(states[-1], far, eigen)[1:]])
-    return _assemble(problem, states, eigen, width, rate0, pressure,
-                     check_positive("thickness", thickness), num_points)  # fmt: skip
+    if fresh:
+        scale = _Scale(width, rate0, pressure, hardening_rate=hardening_rate)
+    else:
+        scale = _Scale(width, rate0, pressure, thickness=check_positive("thickness", thickness))
+    return _assemble(problem, states, eigen, scale, law, num_points)
+
+
+@dataclass(frozen=True)
+class _Scale:
+    """The units of a solve: w (µm), R(0) (µm/s), p (MPa), and what fixes W's amplitude:
+    the shank's thickness τ∞ (µm, secretion law) or the hardening rate k (1/s, fresh)."""
+
+    width: float
+    rate0: float
+    pressure: float
+    thickness: float | None = None
+    hardening_rate: float | None = None
 
 
 def _profile(deposition, arc_length) -> tuple[Callable, float]:
@@ -550,16 +679,18 @@ def _nu(nu) -> Callable:
     return lambda s: np.full_like(np.asarray(s, dtype=float), value)
 
 
-def _assemble(problem, states, eigen, width, rate0, pressure, thickness,
-              num_points) -> MechanicalShape:  # fmt: skip
+def _assemble(problem, states, eigen, scale: _Scale, law: str, num_points) -> MechanicalShape:
     """The dimensional shape of the meridian's scaled states on the grid (units: module
     docstring): every quantity is computed on the shots' grid, then interpolated onto
     `num_points` points of the dome."""
+    width, rate0, pressure = scale.width, scale.rate0, scale.pressure
     s = np.arange(len(states)) * STEP
-    phi, r, mass, speed = states.T
+    phi, r, mass, speed, new = states.T
     k = 2 * np.arange(len(states))
-    nu, rate, fluidity = problem.nu[k], problem.rate[k], eigen * problem.shape[k]
-    kappa_theta, turn, tau = np.empty_like(s), np.empty_like(s), np.empty_like(s)
+    nu, rate = problem.nu[k], problem.rate[k]
+    fluidity, kappa_theta, turn, tau = (np.empty_like(s) for _ in range(4))
+    with np.errstate(divide="ignore", invalid="ignore"):  # the pole: its limits below
+        fluidity[:] = problem.group * new / mass if problem.fresh else eigen * problem.shape[k]
     kappa_theta[1:] = np.sin(phi[1:]) / r[1:]
     with np.errstate(divide="ignore", invalid="ignore"):  # Φ = 0: rigid, cos φ = 0, x = 0
         turn[1:] = (
@@ -569,16 +700,21 @@ def _assemble(problem, states, eigen, width, rate0, pressure, thickness,
         )
     turn[~np.isfinite(turn)] = 0.0
     tau[1:] = mass[1:] / (r[1:] * speed[1:])  # (in R(0) / ε̇₀)
-    for values in (kappa_theta, turn, tau):  # the pole: even in s, from s₁ and s₂
+    for values in (fluidity, kappa_theta, turn, tau):  # the pole: even in s, from s₁, s₂
         values[0] = (4 * values[1] - values[2]) / 3
     z = -integrate.cumulative_simpson(np.sin(phi), x=s, initial=0.0)
     radius = r[-1]
     mass_flux = mass[-1] * rate0 * width / radius  # τ∞ v_g = M∞ / a, µm²/s
-    growth_rate = mass_flux / thickness
-    pole_rate = growth_rate / (width * speed[-1])  # ε̇₀, 1/s
+    if problem.fresh:
+        pole_rate = scale.hardening_rate / eigen  # ε̇₀ = k/η, 1/s
+        growth_rate = pole_rate * width * speed[-1]
+        thickness = mass_flux / growth_rate
+    else:
+        thickness = scale.thickness
+        growth_rate = mass_flux / thickness
+        pole_rate = growth_rate / (width * speed[-1])
     stress = pressure * pole_rate * width / (2 * tau * rate0 * kappa_theta)  # σs, MPa
     phi_fluid = fluidity * rate0 / (pressure * width)
-    ratio = turn
     end = s[np.argmax(r >= (1 - DOME_END) * radius)]
     lengths = [-float(np.interp(f * radius, r, z)) * width for f in (0.99, 0.999)]
     grid = np.linspace(0.0, end, num_points)
@@ -592,9 +728,9 @@ def _assemble(problem, states, eigen, width, rate0, pressure, thickness,
         nu=at(nu), iterations=0, solver_residual=0.0, tube_radius=float(radius * width),
         deposition=at(rate) * rate0, fluidity=at(phi_fluid),
         speed=at(speed) * pole_rate * width, thickness=at(tau) * rate0 / pole_rate,
-        meridional_strain_rate=at(phi_fluid * stress * (1 - nu * (2 - ratio))),
-        hoop_strain_rate=at(phi_fluid * stress * (2 - ratio - nu)), pressure=pressure,
-        eigenvalue=float(eigen), width=float(width), growth_rate=float(growth_rate),
-        shank_thickness=float(thickness), mass_flux=float(mass_flux), length_99=lengths[0],
-        length_999=lengths[1],
+        meridional_strain_rate=at(phi_fluid * stress * (1 - nu * (2 - turn))),
+        hoop_strain_rate=at(phi_fluid * stress * (2 - turn - nu)), pressure=pressure,
+        eigenvalue=float(pole_rate if problem.fresh else eigen), width=float(width),
+        growth_rate=float(growth_rate), shank_thickness=float(thickness),
+        mass_flux=float(mass_flux), law=law, length_99=lengths[0], length_999=lengths[1],
     )  # fmt: skip
