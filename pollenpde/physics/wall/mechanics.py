@@ -185,7 +185,7 @@ def profile_width(rate: Callable, end: float) -> float:
 @numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
 def _derivative(y, k, eigen, group, fresh, rate, shape, nu):  # pragma: no cover (compiled)
     """dy/ds of the scaled state y = (φ, r, M, W, N) at the half-step sample k; `eigen` is
-    Π (secretion law) or η = k/ε̇₀ (`fresh`, with Φ/Φ(0)... = `group` N/M)."""
+    Π (secretion law: pΦw/R(0) = Π `shape`) or η = k/ε̇₀ (`fresh`: pΦw/R(0) = `group` N/M)."""
     phi, r, mass, speed, new = y[0], y[1], y[2], y[3], y[4]
     fluidity = group * new / mass if fresh else eigen * shape[k]
     kappa_theta = math.sin(phi) / r
