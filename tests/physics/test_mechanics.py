@@ -161,3 +161,11 @@ def test_the_fresh_law_builds_a_physical_wall_with_a_thick_pole():
     flux = tip.r * tip.thickness * tip.speed
     deposited = integrate.cumulative_simpson(tip.r * tip.deposition, x=tip.s, initial=0.0)
     assert np.abs(flux - deposited).max() < 1e-6 * tip.radius * tip.mass_flux
+
+
+def test_a_fresh_law_too_stiff_for_the_shots_is_refused():
+    """Π₁ = 10: every k/ε̇₀ up to 512 departs one way; beyond 50 the explicit shots are
+    unstable (the fresh fraction relaxes at (2 + k/ε̇₀)/s), so the bracket found there is
+    refused, not returned."""
+    with pytest.raises(mechanics.MechanicsNotConverged, match="too stiff for the shots"):
+        fresh_tip(group=10.0)
