@@ -200,6 +200,17 @@ def _derivative(y, k, eigen, group, fresh, rate, shape, nu):  # pragma: no cover
 
 
 @numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
+def _rk4_step(y, k, d, h, eigen, group, fresh, rate, shape, nu):  # pragma: no cover (compiled)
+    """One RK4 step of length h from the sample k, its middle at k + d and its end at
+    k + 2d."""
+    a = _derivative(y, k, eigen, group, fresh, rate, shape, nu)
+    b = _derivative(y + 0.5 * h * a, k + d, eigen, group, fresh, rate, shape, nu)
+    c = _derivative(y + 0.5 * h * b, k + d, eigen, group, fresh, rate, shape, nu)
+    end = _derivative(y + h * c, k + 2 * d, eigen, group, fresh, rate, shape, nu)
+    return y + h / 6.0 * (a + 2.0 * b + 2.0 * c + end)
+
+
+@numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
 def _shoot(
     y0, first, last, step, eigen, group, fresh, rate, shape, nu, record=True
 ):  # pragma: no cover
@@ -218,11 +229,7 @@ def _shoot(
     y = y0.copy()
     for n in range(steps):
         k = 2 * (first + direction * n)
-        a = _derivative(y, k, eigen, group, fresh, rate, shape, nu)
-        b = _derivative(y + 0.5 * h * a, k + direction, eigen, group, fresh, rate, shape, nu)
-        c = _derivative(y + 0.5 * h * b, k + direction, eigen, group, fresh, rate, shape, nu)
-        d = _derivative(y + h * c, k + 2 * direction, eigen, group, fresh, rate, shape, nu)
-        y = y + h / 6.0 * (a + 2.0 * b + 2.0 * c + d)
+        y = _rk4_step(y, k, direction, h, eigen, group, fresh, rate, shape, nu)
         if not np.all(np.isfinite(y)) or y[1] <= 0.0:
             return path, -1, first + direction * n
         if record:
@@ -290,12 +297,7 @@ def _near_pole(y0, sizes, rate3, shape3, nu3, eigen, group, fresh):  # pragma: n
     y = y0.copy()
     path = np.empty((len(sizes), 5))
     for n in range(len(sizes)):
-        h = sizes[n]
-        a = _derivative(y, 0, eigen, group, fresh, rate3[n], shape3[n], nu3[n])
-        b = _derivative(y + 0.5 * h * a, 1, eigen, group, fresh, rate3[n], shape3[n], nu3[n])
-        c = _derivative(y + 0.5 * h * b, 1, eigen, group, fresh, rate3[n], shape3[n], nu3[n])
-        d = _derivative(y + h * c, 2, eigen, group, fresh, rate3[n], shape3[n], nu3[n])
-        y = y + h / 6.0 * (a + 2.0 * b + 2.0 * c + d)
+        y = _rk4_step(y, 0, 1, sizes[n], eigen, group, fresh, rate3[n], shape3[n], nu3[n])
         path[n] = y
     return path
 
@@ -316,14 +318,18 @@ class _Problem:
     def steps(self) -> int:
         return (len(self.rate) - 1) // 2
 
+    @property
+    def law(self) -> tuple[float, bool, np.ndarray, np.ndarray, np.ndarray]:
+        """The kernels' arguments after the eigenvalue: (group, fresh, rate, shape, nu)."""
+        return self.group, self.fresh, self.rate, self.shape, self.nu
+
     def pole_path(self, eigen: float) -> np.ndarray:
         """The states at the edges of the geometric steps: the series r = s, M = s²/2,
         W = s, φ = κ₀ s (κ₀ from x = 1) at POLE_START steps, then RK4."""
         edges, sizes, rate3, shape3, nu3 = self.pole_steps
-        s0 = edges[0]
-        path = _near_pole(self.series(s0, eigen), sizes, rate3, shape3, nu3, eigen, self.group,
-                          self.fresh)  # fmt: skip
-        return np.vstack([self.series(s0, eigen), path])
+        series = self.series(edges[0], eigen)
+        path = _near_pole(series, sizes, rate3, shape3, nu3, eigen, self.group, self.fresh)
+        return np.vstack([series, path])
 
     def series(self, s0: float, eigen: float) -> np.ndarray:
         """The state at s0 ≪ 1: r = s, M = s²/2, W = s, φ = κ₀ s with κ₀ from x = 1, and
@@ -367,35 +373,18 @@ class _Problem:
         """(trajectory (one row unless `record`), sign, stop index) of the shot from the
         pole (from grid index POLE_GRID)."""
         last = self.steps if last is None else last
-        return _shoot(self.pole(eigen), POLE_GRID, last, STEP, eigen, self.group, self.fresh,
-                      self.rate, self.shape, self.nu, record)  # fmt: skip
+        return _shoot(self.pole(eigen), POLE_GRID, last, STEP, eigen, *self.law, record)
 
     def backward(self, far_state: np.ndarray, eigen: float, far: int, meet: int):
         """The trajectory from grid index `far`, φ on the slow manifold, back to `meet`
         (returned from `meet` on)."""
         start = far_state.copy()
-        start[0] = _on_manifold(
-            far_state, 2 * far, eigen, self.group, self.fresh, self.rate, self.shape, self.nu
-        )[0]
-        path = _shoot(
-            start, far, meet, STEP, eigen, self.group, self.fresh, self.rate, self.shape, self.nu
-        )[0]
-        return path[::-1]
+        start[0] = _on_manifold(far_state, 2 * far, eigen, *self.law)[0]
+        return _shoot(start, far, meet, STEP, eigen, *self.law)[0][::-1]
 
     def tail(self, state: np.ndarray, far: int, eigen: float) -> np.ndarray:
         """The slow manifold from `far` to the cylinder."""
-        return _tail(
-            state,
-            far,
-            self.steps,
-            STEP,
-            eigen,
-            self.group,
-            self.fresh,
-            self.rate,
-            self.shape,
-            self.nu,
-        )
+        return _tail(state, far, self.steps, STEP, eigen, *self.law)
 
 
 def _bracket(problem: _Problem, far: int) -> tuple[float, float, int]:
@@ -461,15 +450,20 @@ def _far_index(problem: _Problem, limit: int) -> int:
     return int(below[0])
 
 
-def _fresh_far_index(problem: _Problem, eigen: float, departure: int) -> int:
+def _last_state(problem: _Problem, eigen: float, departure: int) -> np.ndarray:
+    """The state of the forward shot at its `departure` (its last before it stopped)."""
+    path = problem.forward(eigen, departure)[0]
+    return path[~np.isnan(path[:, 0])][-1]
+
+
+def _fresh_far_index(problem: _Problem, eigen: float, departure: int, y) -> int:
     """The fresh law's far end: where the fresh fraction f = N/M, hardening at the rate
-    η/W along the shank, has fallen from its value at the departure to FAR_FLUIDITY.
+    η/W along the shank, has fallen from its value at the departure (state `y`) to
+    FAR_FLUIDITY.
 
     Raises:
         NoTubeError: if that lies beyond the grid.
     """
-    path = problem.forward(eigen, departure)[0]
-    y = path[~np.isnan(path[:, 0])][-1]
     fraction, speed = y[4] / y[2], y[3]
     distance = speed * math.log(max(fraction / FAR_FLUIDITY, 1.0)) / eigen
     far = departure + math.ceil(distance / STEP)
@@ -481,15 +475,15 @@ def _fresh_far_index(problem: _Problem, eigen: float, departure: int) -> int:
     return far
 
 
-def _polish(problem: _Problem, eigen: float, departure: int, far: int):
+def _polish(problem: _Problem, eigen: float, departure: int, far: int, known):
     """Newton's method on (the eigenvalue, the far state) so that the forward and the
-    backward shot meet (module docstring). Returns (the eigenvalue, the meridian's states
-    on the grid from the pole to the far end)."""
+    backward shot meet (module docstring), from the bisected shot's state `known` at its
+    departure. Returns (the eigenvalue, the meridian's states on the grid from the pole to
+    the far end)."""
     meet = max(int(MEET_FRACTION * departure), POLE_GRID + 1)
     if far <= meet + 1:
         raise NoTubeError("no tube: the fluidity falls away before the wall turns into a shank")
-    start = problem.forward(eigen, departure)[0]
-    known = start[~np.isnan(start[:, 0])][-1].copy()
+    known = known.copy()
     known[2] += known[1] * STEP * problem.rate[2 * departure : 2 * far + 1 : 2].sum()
     if problem.fresh:
         known[4] *= math.exp(-eigen * (far - departure) * STEP / known[3])
@@ -610,15 +604,16 @@ def shape_from_mechanics(
     own_end = fluidity_width is None and not fresh  # Φ set by the profile: it ends there
     far = _far_index(problem, int(end / width / STEP) if own_end else problem.steps)
     eigen, departure = _bisect(problem, far)
+    if fresh and eigen > FRESH_STIFFNESS:
+        raise MechanicsNotConverged(
+            f"the fresh law's k/ε̇₀ = {eigen:.3g} is too stiff for the shots: its fresh "
+            f"fraction relaxes at (2 + k/ε̇₀)/s, and an explicit step from s = "
+            f"{POLE_GRID} steps is stable up to k/ε̇₀ ≈ {FRESH_STIFFNESS:g}"
+        )
+    known = _last_state(problem, eigen, departure)
     if fresh:
-        if eigen > FRESH_STIFFNESS:
-            raise MechanicsNotConverged(
-                f"the fresh law's k/ε̇₀ = {eigen:.3g} is too stiff for the shots: its fresh "
-                f"fraction relaxes at (2 + k/ε̇₀)/s, and an explicit step from s = "
-                f"{POLE_GRID} steps is stable up to k/ε̇₀ ≈ {FRESH_STIFFNESS:g}"
-            )
-        far = _fresh_far_index(problem, eigen, departure)
-    eigen, states = _polish(problem, eigen, departure, far)
+        far = _fresh_far_index(problem, eigen, departure, known)
+    eigen, states = _polish(problem, eigen, departure, far, known)
     states = np.vstack([states, problem.tail(states[-1], far, eigen)[1:]])
     if fresh:
         scale = _Scale(width, rate0, pressure, hardening_rate=hardening_rate)
