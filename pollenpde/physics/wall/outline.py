@@ -52,9 +52,9 @@ UNRESOLVED_WARNING = 0.1
 SMOOTHING_GRID = 29
 #: Smallest and largest λ / (chord length)³ that the cross-validation tries.
 SMOOTHING_RANGE = (1e-13, 10.0)
-#: Most points the smoothing splines see: a denser outline is averaged in this many bins
-#: of equal chord length first (:func:`_binned`), so that its fit does not depend on its
-#: point count. Cross-validation takes the structure of a dense polygon (a resampled
+#: Most points the smoothing splines see: a denser outline is averaged in groups of
+#: ⌈n / FIT_POINTS⌉ neighbours first (:func:`_binned`), so that its fit does not depend on
+#: its point count. Cross-validation takes the structure of a dense polygon (a resampled
 #: segmentation) between its neighbouring points for signal: 5000 noise-free points of
 #: the default dome gave a κ₀ 43 % high before (docs/model.md, part 1).
 FIT_POINTS = 500
@@ -257,7 +257,8 @@ def shape_from_contour(
         fit = _symmetric_fit(t, r, z, smoothing, weights, reach=np.abs(t_points).max())
         points = np.stack([np.abs(r_points), z_points - fit["z0"]])
         equator, exponent, window = fit_equator(fit, points)
-        scatter = _scatter(points, fit)
+        misses = _misses(points, fit)
+        scatter = float(np.sqrt(np.mean(misses**2)))
         unresolved = _unresolved(fit, equator, scatter)
         _warn_unresolved_or_scaled(fit, equator, scatter, unresolved)
         if grid_end is not None:
@@ -277,7 +278,7 @@ def shape_from_contour(
         kappa_theta=dome["kappa_theta"], nu=dome["nu"], iterations=0,
         solver_residual=0.0, outline=outline, nu_band=band,
     )  # fmt: skip
-    _warn_missed(shape, fit)
+    _warn_missed(shape, float(misses.max()))
     return shape
 
 
@@ -295,11 +296,10 @@ def _warn_grid_end(end: str, smoothing: float) -> None:
     )  # fmt: skip
 
 
-def _warn_missed(shape: MeasuredShape, fit) -> None:
-    """Warn when the re-solved outline misses the points by more than the fit does
-    (:data:`RESOLVED_SCATTER` times its largest miss, and :data:`RESOLVED_FLOOR` of a)."""
-    points = shape.outline.points.T
-    fitted = distances_from_curve(points, np.stack([fit["r"], fit["z"]], 1)).max()
+def _warn_missed(shape: MeasuredShape, fitted: float) -> None:
+    """Warn when the re-solved outline misses the points by more than the fit does, whose
+    largest miss is `fitted` (µm): :data:`RESOLVED_SCATTER` times that, and
+    :data:`RESOLVED_FLOOR` of a."""
     missed, relative = shape.residual()
     if missed > RESOLVED_SCATTER * fitted and relative > RESOLVED_FLOOR:
         warnings.warn(
@@ -550,11 +550,11 @@ def _fitted_points(t, fit) -> tuple[np.ndarray, np.ndarray]:
     )
 
 
-def _scatter(points, fit) -> float:
-    """RMS distance of the points (∣r∣, z − z0), shape (2, n), from the fitted meridian
-    (µm): the noise σ of each coordinate, since isotropic noise has σ along the normal too."""
-    distance = distances_from_curve(points.T, np.stack([fit["r"], fit["z"]], 1))
-    return float(np.sqrt(np.mean(distance**2)))
+def _misses(points, fit) -> np.ndarray:
+    """Distance of each point (∣r∣, z − z0), shape (2, n), from the fitted meridian (µm).
+    Their RMS is the scatter, the noise σ of each coordinate: isotropic noise has σ along
+    the normal too."""
+    return distances_from_curve(points.T, np.stack([fit["r"], fit["z"]], 1))
 
 
 def distances_from_curve(points, curve) -> np.ndarray:
