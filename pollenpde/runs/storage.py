@@ -54,13 +54,14 @@ class UnfinishedRunWarning(UserWarning):
 
 
 @contextlib.contextmanager
-def frame_lock(path: str | Path, exclusive: bool):
+def frame_lock(path: str | Path, exclusive: bool, remove: bool = False):
     """Hold a lock on ``<path>.lock``: exclusive to write, shared to read.
 
-    A writer creates the lock file, and :meth:`RunStorage.end_writing` removes it, so
-    that only a run that is being written (or was killed) has one. A reader creates
-    none: it takes the shared lock where a lock file exists and reads without one where
-    none does, so that a finished run in a read-only folder can be read.
+    A writer creates the lock file, and its last write (`remove`: :meth:`RunStorage.
+    end_writing` and :meth:`RunStorage.mark_finished`) removes it while it still holds
+    it, so that only a run that is being written (or was killed) has one. A reader
+    creates none: it takes the shared lock where a lock file exists and reads without one
+    where none does, so that a finished run in a read-only folder can be read.
     """
     lock = Path(f"{path}.lock")
     try:
@@ -74,6 +75,8 @@ def frame_lock(path: str | Path, exclusive: bool):
         fcntl.flock(handle, fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
         try:
             yield
+            if remove:
+                lock.unlink(missing_ok=True)
         finally:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
@@ -127,10 +130,11 @@ class RunStorage(FileStorage):
     def mark_finished(self) -> None:
         """Record that the run reached its end (t_end, or a steady state): a file whose
         ``finished`` is false is still being written, or was interrupted or killed."""
-        with frame_lock(self.filename, exclusive=True):
-            with h5py.File(self.filename, "a") as file:
-                file.attrs["finished"] = json.dumps(True)
-            Path(f"{self.filename}.lock").unlink(missing_ok=True)
+        with (
+            frame_lock(self.filename, exclusive=True, remove=True),
+            h5py.File(self.filename, "a") as file,
+        ):
+            file.attrs["finished"] = json.dumps(True)
 
     def _append_data(self, data, time: float) -> None:
         """Keep the frame, and write the kept ones once the first has waited WRITE_SECONDS."""
@@ -161,11 +165,10 @@ class RunStorage(FileStorage):
         if not self._is_writing:
             return
         self.flush()
-        with frame_lock(self.filename, exclusive=True):
+        with frame_lock(self.filename, exclusive=True, remove=True):
             if self._file is None:
                 self._open("appending")
             super().end_writing()
-            Path(f"{self.filename}.lock").unlink(missing_ok=True)  # a finished run has none
 
 
 def run_info(definition: RunDefinition) -> dict:
