@@ -431,9 +431,9 @@ def run_tip(run: TipRun, out: Path, resume: bool = False, draw: bool = True) -> 
 
     solution = solve_tip(run.wall, run.vesicles, run.tip, on_step=report,
                          reference=run.make_start())  # fmt: skip
-    measured = run.contour is not None
+    source = None if run.contour is None else run.contour.source
     reference = (
-        f"the measured outline ({run.contour.source})" if measured  # type: ignore[union-attr]
+        f"the measured outline ({source})" if source
         else f"the SI's dome ([wall] nu = {run.wall.nu!r})"
     )  # fmt: skip
     values, units = tip_summary(solution, reference)
@@ -442,7 +442,7 @@ def run_tip(run: TipRun, out: Path, resume: bool = False, draw: bool = True) -> 
     units["convergence_history"] = "max |Δr|, |Δz| / a of each transport solve"
     values["time_solve"] = time.perf_counter() - started
     units["time_solve"] = "s"
-    label = f"measured: {run.contour.source}" if measured else f"SI: {run.wall.nu} ν"  # type: ignore[union-attr]
+    label = f"measured: {source}" if source else f"SI: {run.wall.nu} ν"
     figures = (
         tip_figures.save_tip_figures(out, solution, run.wall.pressure, run.tip.tolerance, label)
         if draw

@@ -141,6 +141,14 @@ def validate(obj) -> None:
         object.__setattr__(obj, field.name, value)
 
 
+def with_defaults(obj, keys):
+    """The parameter dataclass `obj` with the fields named in `keys` at their defaults (for
+    keys a job does not read, so that they change neither its definition nor its
+    fingerprint)."""
+    defaults = {field.name: field.default for field in dataclasses.fields(obj)}
+    return dataclasses.replace(obj, **{key: defaults[key] for key in keys})
+
+
 @dataclasses.dataclass(frozen=True)
 class Described:
     """One parameter as :func:`describe` lists it."""

@@ -43,6 +43,7 @@ import numpy as np
 from pde import ScalarField
 from scipy import integrate
 
+from ..core.parameters import with_defaults
 from ..numerics.fixed_point import anderson
 from .constants import GROWTH_RATE_PER_MIN
 from .geometry import TubeGeometry
@@ -153,20 +154,15 @@ def tip_transport(vesicles: VesicleParameters) -> VesicleParameters:
     if vesicles.max_volume_fraction is None:
         raise ValueError("the tip needs the crowded transport: set [vesicles] max_volume_fraction")
     return dataclasses.replace(
-        vesicles, geometry="axisymmetric", secretion="fusion", scenario="normal",
-        time_run=False, **_defaults(VesicleParameters(), UNREAD_VESICLE_KEYS),
+        with_defaults(vesicles, UNREAD_VESICLE_KEYS), geometry="axisymmetric",
+        secretion="fusion", scenario="normal", time_run=False,
     )  # fmt: skip
 
 
 def tip_wall(wall: WallParameters, measured: bool) -> WallParameters:
     """`wall` with the keys the tip does not read at their defaults (:data:`UNREAD_WALL_KEYS`,
     and :data:`MEASURED_WALL_KEYS` if the start is a `measured` dome)."""
-    unread = UNREAD_WALL_KEYS + (MEASURED_WALL_KEYS if measured else ())
-    return dataclasses.replace(wall, **_defaults(WallParameters(), unread))
-
-
-def _defaults(defaults, keys) -> dict:
-    return {key: getattr(defaults, key) for key in keys}
+    return with_defaults(wall, UNREAD_WALL_KEYS + (MEASURED_WALL_KEYS if measured else ()))
 
 
 def transport_on(wall: WallShape, vesicles: VesicleParameters) -> VesicleParameters:

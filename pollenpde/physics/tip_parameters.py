@@ -6,7 +6,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from ..core.parameters import parameter, validate
+from ..core.parameters import parameter, validate, with_defaults
 from .vesicles.fusion import FusionZone
 
 
@@ -46,6 +46,4 @@ class TipParameters(FusionZone):
         """These parameters with the zone keys that the zone does not read at their
         defaults: the position of the dome and the apex, the width of the dome."""
         unread = {"dome": ("fusion_position", "fusion_width"), "apex": ("fusion_position",)}
-        defaults = TipParameters()
-        keys = unread.get(self.fusion_zone, ())
-        return dataclasses.replace(self, **{key: getattr(defaults, key) for key in keys})
+        return with_defaults(self, unread.get(self.fusion_zone, ()))
