@@ -9,8 +9,11 @@ import numpy as np
 
 from .figures import _axes, save_figure
 
+#: The label of the dome a tip is set beside, unless it is given: the SI's (the default ν).
+SI_REFERENCE = "SI: sine ν"
 
-def plot_tip_outline(solution, ax=None, reference="SI: sine ν"):
+
+def plot_tip_outline(solution, ax=None, reference=SI_REFERENCE):
     """The predicted meridian (both halves, with its shank) over its `reference` dome."""
     ax = _axes(ax)
     depth = max(solution.shape.length, solution.reference.length) + solution.shape.radius
@@ -53,7 +56,7 @@ def plot_tip_deposition(solution, axes=None):
     return axes
 
 
-def plot_tip_mechanics(solution, pressure, axes=None, reference="SI: sine ν"):
+def plot_tip_mechanics(solution, pressure, axes=None, reference=SI_REFERENCE):
     """ν(s) and the extensibility Φ(s) (SI eq. 3) the tip needs, over its `reference`
     dome's."""
     if axes is None:
@@ -90,7 +93,7 @@ def plot_tip_convergence(changes, tolerance, ax=None):
 
 
 def save_tip_figures(
-    out, solution, pressure: float, tolerance: float, reference: str = "SI: sine ν"
+    out, solution, pressure: float, tolerance: float, reference: str = SI_REFERENCE
 ) -> list[str]:
     """Write the tip's four figures into the folder `out`, its `reference` dome labelled;
     their file names."""
