@@ -140,6 +140,22 @@ class TubeGeometry:
         """y − y_f(∣x∣): positive in the clear zone, negative below the front (µm)."""
         return np.asarray(axial) - self.front_position(lateral)
 
+    @property
+    def shank_middle(self) -> float:
+        """y halfway between the fringe band's end and the shank cut (µm), where the
+        shank's developed streaming is measured."""
+        top = -(self.fringe_distance + self.front.depth + self.band_width)
+        return 0.5 * (top - self.shank_length)
+
+    def zones(self, lateral, axial, width: float) -> tuple[np.ndarray, np.ndarray]:
+        """Smooth weights (below the front, in the band) at points (µm), each
+        ½(1 + tanh(·/width)) of the distance past its edge: 1 below the fringe
+        front and 0 in the clear zone; 1 in the fringe band and 0 in the shank."""
+        height = self.height_above_front(lateral, axial)
+        below_front = 0.5 * (1 - np.tanh(height / width))
+        in_band = 0.5 * (1 + np.tanh((height + self.band_width) / width))
+        return below_front, in_band
+
     def make_grid(self, geometry: str, spacing: float):
         """A grid over the tube with cells of about `spacing` µm.
 

@@ -120,9 +120,7 @@ def region_density(model: VesicleTransportPDE, state: ScalarField, region: str) 
 
 def _shank_section(model) -> int:
     """Index along the axial axis of the cross-section halfway down the shank."""
-    geometry = model.geometry
-    top = -(geometry.fringe_distance + geometry.front.depth + geometry.band_width)
-    middle = 0.5 * (top - geometry.shank_length)
+    middle = model.geometry.shank_middle
     return int(np.argmin(np.abs(model.grid.axes_coords[1] - middle)))
 
 
@@ -242,6 +240,7 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         values["forward_speed"], 1e-300
     )
     values["jammed"] = values["max_volume_fraction"] > JAMMED * PACKING_LIMIT
+    values["flow"] = params.flow
     per = "per µm depth" if isinstance(model.grid, CartesianGrid) else "3-D"
     rates = ("inflow", "outflow", "secretion", "secretion_clear_zone", "delivered", "retrieved",
              "rate_of_content", "residual", "secretion_continuous")  # fmt: skip
@@ -262,6 +261,10 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         corridor_width="µm (where J points backward)",
         apex_over_peak="ρ at the pole / largest ρ in the dome", peak_distance="µm from the axis",
         steady_iterations="Newton iterations", steady_residual="‖dρ/dt‖ / ‖Σ|F|/V‖",
-        backward_over_forward_speed="ratio",
+        backward_over_forward_speed="ratio", flow="prescribed (motors) or computed (Stokes)",
     )  # fmt: skip
+    if model.flow is not None:
+        flow_values, flow_units = model.flow.summary()
+        values.update(flow_values)
+        units.update(flow_units)
     return values, units

@@ -41,6 +41,7 @@ import warnings
 from collections.abc import Callable
 from dataclasses import replace
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 from pde import CartesianGrid, PDEBase, ScalarField
@@ -66,14 +67,12 @@ from ..geometry import TubeGeometry
 from ..wall import WallShape, solve_wall_shape
 from .parameters import VesicleParameters
 
+if TYPE_CHECKING:
+    from ..streaming import CytoplasmicFlow
+
 #: Domain cells above which the crowded steady solve starts from the steady
 #: state at twice the spacing (docs/model.md, "Solving for the steady state").
 NESTED_CELLS = 4_000
-
-
-def _smooth_step(value, width):
-    """0 for value ≪ −width, 1 for value ≫ width: ½(1 + tanh(value/width))."""
-    return 0.5 * (1 + np.tanh(np.asarray(value) / width))
 
 
 def motor_velocity(geometry: TubeGeometry, orientation: Callable, params, lateral, axial, width):
@@ -88,9 +87,7 @@ def motor_velocity(geometry: TubeGeometry, orientation: Callable, params, latera
     s(Θ) = v_f (1 + sin Θ)/2 + v_b (1 − sin Θ)/2.
     """
     lateral, axial = np.broadcast_arrays(np.asarray(lateral, float), np.asarray(axial, float))
-    height = geometry.height_above_front(lateral, axial)
-    below_front = 1 - _smooth_step(height, width)
-    in_band = _smooth_step(height + geometry.band_width, width)
+    below_front, in_band = geometry.zones(lateral, axial, width)
     theta = orientation(np.minimum(np.abs(lateral), geometry.front.length))
     side = np.where(lateral < 0, -1.0, 1.0)
     band = motor_speed(params, np.sin(theta)) * np.stack((side * np.cos(theta), np.sin(theta)))
@@ -134,7 +131,16 @@ class VesicleTransportPDE(PDEBase):
 
     explicit_time_dependence = False
 
-    def __init__(self, params, geometry, raster: Raster, orientation, deposition_rate, fusion=None):
+    def __init__(
+        self,
+        params,
+        geometry,
+        raster: Raster,
+        orientation,
+        deposition_rate,
+        fusion=None,
+        flow: CytoplasmicFlow | None = None,
+    ):
         """
         Args:
             params: The :class:`VesicleParameters` (their scenario included).
@@ -146,15 +152,19 @@ class VesicleTransportPDE(PDEBase):
                 vectorised callable of the wall faces' arc length s from the pole
                 (µm, dome and shank: e.g. a bound
                 :meth:`~pollenpde.physics.vesicles.fusion.FusionZone.velocity`), else None.
+            flow: The computed streaming (``flow = "computed"``), which the
+                vesicles ride, else None (the motors' prescribed field).
         """
         super().__init__()
         if (params.secretion == "fusion") != (fusion is not None):
             raise ValueError("secretion = 'fusion' needs a fusion zone, and only it takes one")
+        if (params.flow == "computed") != (flow is not None):
+            raise ValueError("flow = 'computed' needs a computed flow, and only it takes one")
         self.params, self.geometry, self.raster = params, geometry, raster
         self.orientation, self.deposition_rate, self.fusion = orientation, deposition_rate, fusion
+        self.flow = flow
         secretion, uptake = self._wall_secretion()
-        lateral, axial = np.meshgrid(*self.grid.axes_coords, indexing="ij")
-        self.velocity = np.stack(self._velocity(lateral, axial)) * self.domain_mask
+        self.velocity = self._cell_velocity()
         self.operator = TransportOperator.assemble(
             raster,
             self._face_velocity(raster.interior),
@@ -202,8 +212,18 @@ class VesicleTransportPDE(PDEBase):
             self.geometry, self.orientation, self.params, lateral, axial, self.params.smoothing
         )
 
+    def _cell_velocity(self) -> np.ndarray:
+        """The vesicle velocity at the cell centres, (2, *grid.shape), 0 outside (µm/s)."""
+        if self.flow is not None:
+            return self.flow.cell_velocity(self.raster)
+        lateral, axial = np.meshgrid(*self.grid.axes_coords, indexing="ij")
+        return np.stack(self._velocity(lateral, axial)) * self.domain_mask
+
     def _face_velocity(self, faces) -> np.ndarray:
-        """Velocity component along +axis at the face centres (µm/s)."""
+        """Velocity component along +axis at the face centres (µm/s): the computed
+        flow's face flux / area, or the motors' field at the centres."""
+        if self.flow is not None:
+            return self.flow.face_velocity(self.raster, faces)
         v = self._velocity(faces.lateral, faces.axial)
         return np.where(faces.axis == 0, v[0], v[1])
 
@@ -379,8 +399,9 @@ class VesicleTransportPDE(PDEBase):
             return None
         raster = self.geometry.rasterize(grid)
         return VesicleTransportPDE(
-            params, self.geometry, raster, self.orientation, self.deposition_rate, self.fusion
-        )
+            params, self.geometry, raster, self.orientation, self.deposition_rate, self.fusion,
+            self.flow,
+        )  # fmt: skip
 
     def _overdrawn(self, lowest: float) -> str:
         return (
@@ -430,11 +451,12 @@ def tube_geometry(
             behind a short dome, on the shank, where L = a.)
     """
     radius, distance = wall.radius, params.fringe_distance
-    if params.core_radius is not None and params.core_radius >= radius:
-        raise ValueError(
-            f"core_radius = {params.core_radius} µm must be smaller than the tube radius "
-            f"a = {radius:.4g} µm"
-        )
+    for key in ("core_radius", "cortex_width"):
+        value = getattr(params, key)
+        if value is not None and value >= radius:
+            raise ValueError(
+                f"{key} = {value} µm must be smaller than the tube radius a = {radius:.4g} µm"
+            )
     half_width = TubeGeometry.fringe_half_width(wall, distance)
     if half_width <= params.capillary_length:
         raise ValueError(
@@ -457,6 +479,23 @@ def tube_geometry(
         shank_length=params.shank_length,
     )  # fmt: skip
     return tube, theta
+
+
+def computed_flow(params: VesicleParameters, tube: TubeGeometry, theta: Callable) -> CytoplasmicFlow:
+    """The streaming that the bundles of `params` drive in `tube` (docs/model.md, part 7),
+    the fringe's force along Θ(∣x∣) = `theta`, calibrated to ``streaming_speed``.
+
+    Raises:
+        ValueError: for a layout that drives no backward flow.
+    """
+    from ..streaming import CytoplasmicFlow  # (scikit-fem only where a flow is computed)
+
+    params = params.calibrated()
+    return CytoplasmicFlow(
+        tube, theta, params.bundle_layout(tube.radius),
+        planar=params.geometry == "cartesian", mesh_size=params.mesh_size,
+        backward_speed=params.streaming_speed, wall_speed=params.wall_speed,
+    )  # fmt: skip
 
 
 def build_vesicle_model(
@@ -494,6 +533,7 @@ def build_vesicle_model(
     wall = solve_wall_shape() if wall is None else wall
     tube, theta = tube_geometry(wall, params, profile)
     raster = tube.rasterize(tube.make_grid(params.geometry, params.spacing))
+    flow = computed_flow(params, tube, theta) if params.flow == "computed" else None
     deposition = np.zeros_like(wall.s)
     if params.scenario == "normal":
         deposition = wall.calibrated_deposition_rate(params.mean_fusion_rate)
@@ -503,4 +543,4 @@ def build_vesicle_model(
         total = dome_total(wall, mirrored, cartesian)
         if total > 0:
             deposition = mirrored * dome_total(wall, deposition, cartesian) / total
-    return VesicleTransportPDE(params, tube, raster, theta, deposition, fusion)
+    return VesicleTransportPDE(params, tube, raster, theta, deposition, fusion, flow)

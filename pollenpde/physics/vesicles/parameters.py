@@ -7,9 +7,16 @@ from dataclasses import dataclass, replace
 
 from ...core.parameters import parameter, positive, validate
 from ...numerics.finite_volume import ADVECTION_SCHEMES
-from ..constants import CAPILLARY_LENGTH, MEAN_FUSION_RATE, PACKING_LIMIT, VESICLE_VOLUME
+from ..constants import (
+    CAPILLARY_LENGTH,
+    GROWTH_RATE_PER_MIN,
+    MEAN_FUSION_RATE,
+    PACKING_LIMIT,
+    VESICLE_VOLUME,
+)
 from ..fringe import ORIENTATIONS
 from ..geometry import GEOMETRIES
+from ..streaming.forcing import BUNDLE_LAYOUTS, BundleLayout
 
 #: Scenarios of the SI: normal growth, growth arrest, secretion blocked.
 SCENARIOS = ("normal", "arrest", "no-secretion")
@@ -18,6 +25,15 @@ SCENARIOS = ("normal", "arrest", "no-secretion")
 #: Secretion at the dome: J·n = R(s)/V_ves, k ρ with k = R(s)/(V_ves ρ_s), or k(s) ρ with
 #: k(s) of a fusion zone (:mod:`~pollenpde.physics.vesicles.fusion`, the tip of part 5).
 SECRETION_LAWS = ("prescribed", "first-order", "fusion")
+
+
+#: The vesicles' velocity: motors along the filaments (today's field), or the
+#: cytoplasm's Stokes flow driven by them (:mod:`~pollenpde.physics.streaming`).
+FLOWS = ("prescribed", "computed")
+
+#: Backward streaming speed in µm/s measured by volumetric STICS in Camellia pollen
+#: tubes (Mahmood & Wiseman 2026, arXiv 2603.27484): the computed flow's calibration.
+STICS_BACKWARD_SPEED = 3.0
 
 
 #: Time stepping of the vesicle time run.
@@ -159,6 +175,50 @@ class VesicleParameters:
         unit="µm",
         source="[R] choice",
     )
+    flow: str = parameter(
+        "prescribed",
+        "The vesicles' velocity: the motors' field along the filaments, or the "
+        "cytoplasm's Stokes flow that the motors drive along the bundles",
+        source="prescribed: [R] choice; computed: docs/model.md, part 7",
+        choices=FLOWS,
+    )
+    bundles: str = parameter(
+        "cortex+core",
+        "Shank bundles of the computed flow: cortical (forward) and central (backward), "
+        "or cortical alone with a pressure-driven return",
+        source="[R] choice (Lovy-Wheeler et al. 2005: cortical and central bundles)",
+        choices=BUNDLE_LAYOUTS,
+    )
+    cortex_width: float | None = parameter(
+        None,
+        "Width w_c of the cortical bundles' layer at the wall (computed flow; none: "
+        "the tube radius less core_radius)",
+        unit="µm",
+        source="[R] choice",
+        low=0.0,
+        low_open=True,
+    )
+    streaming_speed: float = positive(
+        STICS_BACKWARD_SPEED,
+        "Fastest backward speed max(−u_z) of the computed flow, to which f₀/μ is calibrated",
+        unit="µm/s",
+        source="volumetric STICS, Camellia (Mahmood & Wiseman 2026)",
+    )
+    growth_rate_per_min: float = parameter(
+        GROWTH_RATE_PER_MIN,
+        "Tip growth rate v_g, the wall's backward speed in the tip frame (computed flow; "
+        "0 under growth arrest)",
+        unit="µm/min",
+        source="SI",
+        low=0.0,
+    )
+    mesh_size: float = positive(
+        0.4,
+        "Edge length of the computed flow's Taylor–Hood triangles",
+        unit="µm",
+        source="choice: the corridor and f₀/μ change by < 1e-4 from 0.4 to 0.2 µm "
+        "(docs/model.md, part 7)",
+    )
     spacing: float = positive(0.2, "Grid spacing", unit="µm", source="choice")
     max_volume_fraction: float | None = parameter(
         PACKING_LIMIT,
@@ -250,6 +310,19 @@ class VesicleParameters:
             backward_speed=_given(self.backward_speed, calibration.backward_speed),
             diffusivity=_given(self.diffusivity, calibration.diffusivity),
         )
+
+    def bundle_layout(self, radius: float) -> BundleLayout:
+        """The computed flow's bundles in a tube of `radius` a (µm): r_c defaults to
+        a/2 and w_c to a − r_c."""
+        core = radius / 2 if self.core_radius is None else self.core_radius
+        cortex = radius - core if self.cortex_width is None else self.cortex_width
+        return BundleLayout(self.bundles, core, cortex, self.smoothing, self.shank_smoothing)
+
+    @property
+    def wall_speed(self) -> float:
+        """v_g in µm/s of the computed flow's wall: 0 unless the tube grows (growth
+        arrest, and blocked secretion, which leaves the wall no material)."""
+        return self.growth_rate_per_min / 60 if self.scenario == "normal" else 0.0
 
     @property
     def supply(self) -> float:

@@ -1,0 +1,331 @@
+r"""Steady Stokes flow in a meridian plane by Taylor–Hood finite elements (scikit-fem).
+
+Solves
+
+.. math::
+    -\nabla p + \mu\nabla^2\mathbf u + \mathbf f = 0, \qquad \nabla\cdot\mathbf u = 0
+
+for u = (u_r, u_z) in the (r, z) half-plane r ≥ 0 of an axisymmetric body
+without swirl, or for u = (u_x, u_z) in a planar section, with continuous
+quadratic velocity and linear pressure on triangles (P2–P1, Taylor–Hood,
+inf-sup stable). Axisymmetric, the weak form carries the weight r and the hoop
+term u_r v_r / r:
+
+.. math::
+    \int \mu\left(\nabla\mathbf u : \nabla\mathbf v + \frac{u_r v_r}{r^2}\right) r
+    - p\,\nabla\cdot\mathbf v\; r
+    = \int \mathbf f\cdot\mathbf v\; r, \qquad
+    \int q\,\nabla\cdot\mathbf u\; r = 0, \qquad
+    \nabla\cdot\mathbf u = \partial_r u_r + \frac{u_r}{r} + \partial_z u_z .
+
+Named boundaries fix some velocity components (Dirichlet); on the rest the
+natural condition μ ∂_n u − p n = 0 holds for the free components. A boundary
+that fixes u_r and leaves u_z free (the axis, or a cut across a developed
+tube) thus carries μ ∂_n u_z = p n_z there.
+
+The stream function ψ, u_r = −∂_zψ / w and u_z = ∂_rψ / w (w = r axisymmetric,
+1 planar), is recovered from u by the projection
+∫ ∇ψ·∇φ / w = ∫ (u_z ∂_rφ − u_r ∂_zφ), ψ = 0 on the boundaries the caller
+names (the axis and an impermeable wall). A flow derived from ψ is exactly
+divergence-free, and its flux between two points is 2π Δψ (axisymmetric) or
+Δψ (planar, per µm of depth).
+
+Units are the caller's; pollenpde uses µm and µm/s with forces per viscosity
+(f/μ in 1/(µm s)).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import triangle
+from matplotlib.tri import Triangulation
+from scipy.sparse import bmat
+from scipy.sparse import linalg as sparse_linalg
+from skfem import (
+    Basis,
+    BilinearForm,
+    ElementTriP1,
+    ElementTriP2,
+    ElementVector,
+    LinearForm,
+    MeshTri1,
+    asm,
+)
+from skfem.helpers import ddot, dot, grad
+
+#: Quadrature order of the assembly: exact for the P2–P1 products times the weight r.
+QUADRATURE_ORDER = 6
+
+
+class TriangleMesh(MeshTri1):
+    """A scikit-fem triangle mesh that locates points with matplotlib's trapezoid map
+    (scikit-fem's own finder tries candidate triangles one by one: 2.6 s for the
+    cell centres of the default 2-D grid, against 0.1 s)."""
+
+    def element_finder(self, mapping=None):
+        finder = Triangulation(*self.p, self.t.T).get_trifinder()
+
+        def find(x, y):
+            cells = finder(x, y)
+            if np.any(cells < 0):
+                raise ValueError("Point is outside of the mesh.")
+            return cells
+
+        return find
+
+
+@dataclass(frozen=True)
+class MeridianMesh:
+    """A triangulated meridian domain and its named boundaries.
+
+    Attributes:
+        mesh: The scikit-fem triangle mesh (coordinates (r, z) or (x, z)).
+        boundaries: Facet indices of each named boundary.
+    """
+
+    mesh: TriangleMesh
+    boundaries: dict[str, np.ndarray]
+
+    @classmethod
+    def triangulate(cls, polygon: dict[str, np.ndarray], size: float) -> MeridianMesh:
+        """A quality mesh (no angle below 30°) of the polygon whose sides are `polygon`.
+
+        Args:
+            polygon: Named polylines, each of shape (n, 2), in order around the
+                domain; each starts where the previous one ends and the last
+                ends where the first starts.
+            size: Target edge length; triangles have at most the area of an
+                equilateral triangle of this side.
+        """
+        names = list(polygon)
+        points, markers = [], []
+        for index, name in enumerate(names):
+            side = np.asarray(polygon[name], float)
+            points.append(side[:-1])
+            markers.append(np.full(len(side) - 1, index + 1))
+        vertices = np.concatenate(points)
+        count = len(vertices)
+        segments = np.stack([np.arange(count), (np.arange(count) + 1) % count], axis=1)
+        area = np.sqrt(3) / 4 * size**2
+        result = triangle.triangulate(
+            {"vertices": vertices, "segments": segments,
+             "segment_markers": np.concatenate(markers)[:, None]},
+            f"pq30a{area:.10f}Q",
+        )  # fmt: skip
+        mesh = TriangleMesh(
+            np.ascontiguousarray(result["vertices"].T), np.ascontiguousarray(result["triangles"].T)
+        )
+        facet_of = {tuple(pair): i for i, pair in enumerate(np.sort(mesh.facets.T, axis=1))}
+        marked = result["segment_markers"].ravel()
+        facets = np.array([facet_of[tuple(sorted(pair))] for pair in result["segments"]])
+        return cls(
+            mesh, {name: facets[marked == index + 1] for index, name in enumerate(names)}
+        )
+
+
+def _forms(planar: bool):
+    """The viscous and the divergence form, and the weight w, of one geometry."""
+
+    def weight(x):
+        return np.ones_like(x[0]) if planar else x[0]
+
+    @BilinearForm
+    def viscous(u, v, w):
+        hoop = 0.0 if planar else u[0] * v[0] / w.x[0]
+        return ddot(grad(u), grad(v)) * weight(w.x) + hoop
+
+    @BilinearForm
+    def divergence(u, q, w):
+        hoop = 0.0 if planar else u[0]
+        return ((u.grad[0][0] + u.grad[1][1]) * weight(w.x) + hoop) * q
+
+    return viscous, divergence, weight
+
+
+@dataclass(frozen=True)
+class BoundaryVelocity:
+    """What one named boundary fixes: the components (0: lateral, 1: axial) and
+    their values, a callable of points (2, n) giving (2, n) (None: zero)."""
+
+    components: tuple[int, ...]
+    values: Callable | None = None
+
+
+class StokesOperator:
+    """The assembled, factorised Stokes system of one mesh, for many forcings.
+
+    Attributes:
+        meridian: The :class:`MeridianMesh`.
+        planar: True for the planar section, False for the axisymmetric body.
+        velocity_basis, pressure_basis: The P2 vector and the P1 scalar basis.
+    """
+
+    def __init__(
+        self,
+        meridian: MeridianMesh,
+        boundaries: dict[str, BoundaryVelocity],
+        *,
+        planar: bool,
+        stream_boundaries: tuple[str, ...] = (),
+    ):
+        """
+        Args:
+            meridian: The mesh.
+            boundaries: What each named boundary fixes.
+            planar: Planar section (True) or axisymmetric body (False).
+            stream_boundaries: Boundaries on which ψ = 0 (the axis, an
+                impermeable wall); empty: no stream function.
+        """
+        self.meridian, self.planar, self.boundaries = meridian, planar, boundaries
+        mesh = meridian.mesh
+        self.velocity_basis = Basis(mesh, ElementVector(ElementTriP2()), intorder=QUADRATURE_ORDER)
+        self.pressure_basis = Basis(mesh, ElementTriP1(), intorder=QUADRATURE_ORDER)
+        viscous, divergence, self._weight = _forms(planar)
+        stiffness = asm(viscous, self.velocity_basis)
+        constraint = asm(divergence, self.velocity_basis, self.pressure_basis)
+        self._size = stiffness.shape[0]
+        system = bmat([[stiffness, -constraint.T], [-constraint, None]], format="csc")
+        self._fixed = self._fixed_dofs()
+        self._free = np.setdiff1d(np.arange(system.shape[0]), self._fixed)
+        self._system = system
+        self._lu = sparse_linalg.splu(system[self._free][:, self._free].tocsc())
+        self._stream = _StreamProjection(self, stream_boundaries) if stream_boundaries else None
+
+    def _fixed_dofs(self) -> np.ndarray:
+        names = ("u^1", "u^2")
+        fixed = [
+            self.velocity_basis.get_dofs(self.meridian.boundaries[name]).all(
+                [names[c] for c in spec.components]
+            )
+            for name, spec in self.boundaries.items()
+        ]
+        return np.unique(np.concatenate(fixed)) if fixed else np.array([], int)
+
+    def _boundary_values(self) -> np.ndarray:
+        """The fixed velocity components' values at the fixed dofs' places."""
+        values = np.zeros(self._size)
+        locations = self.velocity_basis.doflocs
+        names = ("u^1", "u^2")
+        for name, spec in self.boundaries.items():
+            if spec.values is None:
+                continue
+            dofs = self.velocity_basis.get_dofs(self.meridian.boundaries[name])
+            for component in spec.components:
+                index = dofs.all(names[component])
+                values[index] = spec.values(locations[:, index])[component]
+        return values
+
+    def solve(self, force: Callable | None = None, *, moving_boundaries: bool = True) -> StokesFlow:
+        """The flow under the body force `force` (a callable of points (2, ...)
+        giving (2, ...), per viscosity) and, if `moving_boundaries`, the
+        boundaries' prescribed velocities (else those are zero)."""
+        right = np.zeros(self._system.shape[0])
+        if force is not None:
+
+            @LinearForm
+            def load(v, w):
+                return dot(np.asarray(force(w.x)), v) * self._weight(w.x)
+
+            right[: self._size] = asm(load, self.velocity_basis)
+        solution = np.zeros_like(right)
+        if moving_boundaries:
+            solution[: self._size] = self._boundary_values()
+        right = right - self._system @ solution
+        solution[self._free] = self._lu.solve(right[self._free])
+        velocity, pressure = solution[: self._size], solution[self._size :]
+        stream = None if self._stream is None else self._stream.project(velocity)
+        return StokesFlow(self, velocity, pressure, stream)
+
+
+class _StreamProjection:
+    """ψ from u: ∫ ∇ψ·∇φ / w = ∫ (u_z ∂_rφ − u_r ∂_zφ), ψ = 0 on the named boundaries."""
+
+    def __init__(self, operator: StokesOperator, boundaries: tuple[str, ...]):
+        self.operator = operator
+        self.basis = operator.velocity_basis.with_element(ElementTriP2())
+        weight = operator._weight
+
+        @BilinearForm
+        def laplacian(psi, phi, w):
+            return dot(grad(psi), grad(phi)) / weight(w.x)
+
+        matrix = asm(laplacian, self.basis)
+        fixed = np.unique(
+            np.concatenate([self.basis.get_dofs(operator.meridian.boundaries[b]).all()
+                            for b in boundaries])
+        )  # fmt: skip
+        self._free = np.setdiff1d(np.arange(matrix.shape[0]), fixed)
+        self._lu = sparse_linalg.splu(matrix[self._free][:, self._free].tocsc())
+
+    def project(self, velocity: np.ndarray) -> np.ndarray:
+        field = self.operator.velocity_basis.interpolate(velocity)
+
+        @LinearForm
+        def curl(phi, w):
+            return w.u[1] * phi.grad[0] - w.u[0] * phi.grad[1]
+
+        right = asm(curl, self.basis, u=field)
+        stream = np.zeros(self.basis.N)
+        stream[self._free] = self._lu.solve(right[self._free])
+        return stream
+
+
+@dataclass(frozen=True)
+class StokesFlow:
+    """One solution: dofs of u (P2), p (P1) and ψ (P2, or None).
+
+    Attributes:
+        operator: The :class:`StokesOperator` that solved it.
+        velocity, pressure, stream: The dof vectors.
+    """
+
+    operator: StokesOperator
+    velocity: np.ndarray
+    pressure: np.ndarray
+    stream: np.ndarray | None
+
+    def __add__(self, other: StokesFlow) -> StokesFlow:
+        return self.scaled(1.0, other)
+
+    def scaled(self, factor: float, plus: StokesFlow | None = None) -> StokesFlow:
+        """factor × this flow (+ `plus`): Stokes flow is linear in its data."""
+
+        def combine(a, b):
+            if a is None:
+                return None
+            return factor * a + (0 if b is None else b)
+
+        other = plus or StokesFlow(self.operator, 0 * self.velocity, 0 * self.pressure, None)
+        return StokesFlow(
+            self.operator,
+            combine(self.velocity, other.velocity),
+            combine(self.pressure, other.pressure),
+            combine(self.stream, other.stream),
+        )
+
+    def velocity_at(self, points: np.ndarray) -> np.ndarray:
+        """u at points (2, n) inside the mesh, shape (2, n)."""
+        points = np.asarray(points, float)
+        values = self.operator.velocity_basis.probes(points) @ self.velocity
+        return values.reshape(2, points.shape[1])
+
+    def stream_at(self, points: np.ndarray) -> np.ndarray:
+        """ψ at points (2, n) inside the mesh."""
+        if self.stream is None:
+            raise ValueError("this operator recovers no stream function")
+        basis = self.operator._stream.basis  # type: ignore[union-attr]
+        return basis.probes(np.asarray(points, float)) @ self.stream
+
+    def divergence_norm(self) -> float:
+        """‖∇·u‖ over the domain, weighted by w (L²)."""
+        operator = self.operator
+        field = operator.velocity_basis.interpolate(self.velocity)
+        x = operator.velocity_basis.global_coordinates()
+        divergence = field.grad[0][0] + field.grad[1][1]
+        if not operator.planar:
+            divergence = divergence + field[0] / x[0]
+        weights = operator.velocity_basis.dx * operator._weight(x)
+        return float(np.sqrt(np.sum(divergence**2 * weights)))
