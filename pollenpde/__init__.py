@@ -84,6 +84,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
     from .runs.config import Config, ConfigError, load_config
     from .runs.definitions import (
         ActinRun,
+        FlowRun,
         FringeRun,
         GrowthRun,
         ReproduceRun,

@@ -29,7 +29,7 @@ from ..physics.trackers import NetworkTracker, TubeTracker
 from ..physics.vesicles import JammedTubeWarning, balance, transport_summary
 from ..physics.wall import NoTipError, WallParameters, shape_summary
 from ..presentation import figures as plotting
-from ..presentation import growth_figures, tip_figures
+from ..presentation import flow_figures, growth_figures, tip_figures
 from ..presentation.report import write_report
 from ..presentation.views import write_actin_movie, write_vesicle_movie
 from ..runs import definitions
@@ -43,7 +43,13 @@ from ..runs.definitions import (
     WallRun,
     scorecard_runs,
 )
-from ..runs.observations import actin_claims, fringe_time_scales, scorecard, tip_scorecard
+from ..runs.observations import (
+    actin_claims,
+    flow_scorecard,
+    fringe_time_scales,
+    scorecard,
+    tip_scorecard,
+)
 from ..runs.storage import (
     RunFileError,
     UnfinishedRunWarning,
@@ -480,6 +486,25 @@ def run_tip(run: TipRun, out: Path, resume: bool = False, draw: bool = True) -> 
         else []
     )
     return JobResult("self-consistent tip (part 5)", values, units, figures)
+
+
+def run_flow(run: definitions.FlowRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
+    """Solve and calibrate the streaming of the run's bundles (part 7), hold it against
+    vSTICS, draw its stream lines and the shank's profile (unless not `draw`) and
+    summarise."""
+    started = time.perf_counter()
+    flow = run.make_flow()
+    values, units = flow.summary()
+    values["time_solve"] = time.perf_counter() - started
+    units["time_solve"] = "s (mesh, two solves, calibration)"
+    layout = flow.layout
+    values.update(bundles=layout.bundles, core_radius=layout.core_radius,
+                  cortex_width=layout.cortex_width)  # fmt: skip
+    units.update(bundles="layout", core_radius="µm", cortex_width="µm")
+    values["observations"] = {claim: row.to_dict() for claim, row in flow_scorecard(flow).items()}
+    figures = flow_figures.save_flow_figures(out, flow) if draw else []
+    geometry = run.vesicles.geometry
+    return JobResult(f"computed streaming (part 7), {geometry}", values, units, figures)
 
 
 def run_growth(

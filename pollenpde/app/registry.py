@@ -121,12 +121,21 @@ class Job:
         return result
 
 
+#: ``--flow``: the vesicles ride the motors' field or the computed streaming.
+FLOW = Option("--flow", "vesicles.flow", "the vesicles' velocity: the motors' prescribed "
+              "field or the Stokes flow they drive (overrides [vesicles] flow)")  # fmt: skip
+
+#: ``--geometry``: the 2-D section or the 3-D tube.
+GEOMETRY = Option("--geometry", "vesicles.geometry",
+                  "2-D section or 3-D tube (overrides [vesicles] geometry)")  # fmt: skip
+
+
 def _vesicle_options() -> tuple[Option, ...]:
     return (
         Option("--scenario", "vesicles.scenario", "SI scenario (overrides [vesicles] scenario)"),
-        Option("--geometry", "vesicles.geometry",
-               "2-D section or 3-D tube (overrides [vesicles] geometry)"),
-    )  # fmt: skip
+        GEOMETRY,
+        FLOW,
+    )
 
 
 def _read_contour(path, definition):
@@ -198,8 +207,11 @@ JOBS: dict[str, Job] = {
                             "feed the actin run's Θ̄(x) into the fringe front and the vesicle "
                             "flow: the line fitted to it (the default, as the SI did) or "
                             "Θ̄(x) itself (overrides [reproduce] actin_orientation)",
-                            const="fitted"),),
+                            const="fitted"), FLOW),
             inputs=(CONTOUR, GROWTH)),
+        Job("flow", "the cytoplasmic streaming that myosin drives along the actin bundles "
+            "(part 7): stream lines, speed and the shank's profile against vSTICS",
+            "FlowRun", "run_flow", options=(GEOMETRY,), inputs=(CONTOUR,)),
         Job("tip", "the self-consistent tip: the wall grows where the vesicles fuse (part 5)",
             "TipRun", "run_tip", inputs=(GROWTH,)),
         Job("growth", "a lab's growth record (a kymograph or a tip track): the tip, the "

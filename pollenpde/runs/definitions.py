@@ -56,6 +56,7 @@ from ..physics.vesicles import (
     CALIBRATIONS,
     VesicleParameters,
     build_vesicle_model,
+    computed_flow,
     tube_geometry,
 )
 from ..physics.wall import WallParameters
@@ -359,6 +360,30 @@ class ReproduceRun(RunDefinition):
 
 
 @dataclasses.dataclass(frozen=True)
+class FlowRun(RunDefinition):
+    """The flow job: the streaming that myosin drives along the bundles (part 7), in the
+    tube of part 4 (the measured outline's, if there is one)."""
+
+    job: ClassVar[str] = "flow"
+    wall: WallParameters = WallParameters()
+    vesicles: VesicleParameters = VesicleParameters()
+    contour: MeasuredContour | None = None
+
+    def __post_init__(self):
+        VesicleRun(self.wall, self.computed, contour=self.contour)  # refuses a tube that can't be
+
+    @property
+    def computed(self) -> VesicleParameters:
+        """The vesicle parameters with ``flow = "computed"`` (their layout and calibration)."""
+        return dataclasses.replace(self.vesicles, flow="computed")
+
+    def make_flow(self):
+        """The calibrated :class:`~pollenpde.physics.streaming.CytoplasmicFlow`."""
+        tube, theta = tube_geometry(dome_shape(self.wall, self.contour), self.computed)
+        return computed_flow(self.computed, tube, theta)
+
+
+@dataclasses.dataclass(frozen=True)
 class GrowthRun(RunDefinition):
     """The growth job: a lab's kymograph, its tip, growth rate and oscillation. The
     definition holds the record's intensities, so that its fingerprint is the record's;
@@ -427,7 +452,8 @@ def scorecard_runs(run: VesicleRun) -> dict[str, VesicleRun]:
 #: The run definition of each job, by name.
 DEFINITIONS: dict[str, type[RunDefinition]] = {
     cls.job: cls
-    for cls in (WallRun, FringeRun, ActinRun, VesicleRun, ReproduceRun, TipRun, GrowthRun)
+    for cls in (WallRun, FringeRun, ActinRun, VesicleRun, FlowRun, ReproduceRun, TipRun,
+                GrowthRun)
 }
 
 

@@ -71,6 +71,24 @@ class Row:
         return {"value": value, "target": self.target, "holds": bool(self.holds)}
 
 
+def flow_scorecard(flow) -> dict[str, Row]:
+    """The computed streaming (part 7) against volumetric STICS: the calibrated backward
+    speed, the corridor it predicts, and the motors' limit."""
+    values, _ = flow.summary()
+    width, low, high = CORRIDOR_WIDTH
+    speed, target = values["backward_speed_max"], flow.backward_speed
+    fastest = values["fastest_flow_speed"]
+    return {
+        "backward speed, calibrated (µm/s)": Row(
+            speed, f"{target:g} ± 5 % (vSTICS)", abs(speed - target) <= 0.05 * target),
+        "backward corridor width (µm)": Row(
+            values["flow_corridor_width"], f"≈ {width:g} ({low:g}–{high:g}, STICS)",
+            low <= values["flow_corridor_width"] <= high),
+        "flow speeds (µm/s)": Row(fastest, f"≤ {MYOSIN_XI_SPEED:g} (myosin XI)",
+                                  fastest <= MYOSIN_XI_SPEED),
+    }  # fmt: skip
+
+
 def scorecard(run) -> dict[str, Row]:
     """Every claim for one vesicle run definition (its geometry), computed.
 
@@ -105,7 +123,11 @@ def scorecard(run) -> dict[str, Row]:
     low, high = SUPPLY_RATIO[1:]
     width_low, width_high = CORRIDOR_WIDTH[1:]
     speed_ratio = flows["backward_speed"] / max(flows["forward_speed"], 1e-300)
-    top_speed = max(params.forward_speed, params.backward_speed)
+    top_speed = (  # the motors' speeds, or the flow they drive
+        max(params.forward_speed, params.backward_speed)
+        if model.flow is None
+        else model.flow.fastest_speed
+    )
     packing = params.max_volume_fraction or PACKING_LIMIT
     return {
         "V-shaped accumulation: clear zone / shank density": Row(cone, "> 1 (SI)", cone > 1),

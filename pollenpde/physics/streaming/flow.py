@@ -47,7 +47,7 @@ from ..constants import MYOSIN_XI_SPEED
 from ..geometry import TubeGeometry
 from .domain import tube_mesh
 from .forcing import BundleLayout, actin_force
-from .shank import zero_crossings
+from .shank import developed_profile, zero_crossings
 
 #: Points across the shank's mid-section where the corridor is measured.
 SECTION_POINTS = 801
@@ -197,11 +197,24 @@ class CytoplasmicFlow:
     def corridor_width(self) -> float:
         """Width of the backward flow at the shank's mid-section (µm): the diameter
         of the core where u_z < 0 (its whole width in 2-D); 0 if the axis moves forward."""
-        lateral, speed = self.section(self.geometry.shank_middle)
-        if speed[0] >= 0:
-            return 0.0
-        crossings = zero_crossings(lateral, speed)
-        return float(2 * (crossings[0] if len(crossings) else lateral[-1]))
+        return float(2 * _first_crossing(*self.section(self.geometry.shank_middle)))
+
+    def developed(self) -> tuple[np.ndarray, np.ndarray]:
+        """(r, u_z) of the developed shank under this layout and f₀/μ, in closed form
+        (:func:`~.shank.developed_profile`): what the mid-section nears far from the tip."""
+        radius = self.geometry.radius
+        r, u, _ = developed_profile(
+            lambda r: self.force_per_viscosity * self.layout.shank_force(radius, r),
+            radius, self.wall_speed, planar=self.planar,
+        )  # fmt: skip
+        return r, u
+
+    def on_vertices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(points (2, n) in µm, triangles (3, m), ψ, ∣u∣ in µm/s) at the mesh's
+        vertices, for drawing."""
+        mesh = self.operator.meridian.mesh
+        velocity = self.solution.velocity_at(mesh.p)
+        return mesh.p, mesh.t, self.solution.stream_at(mesh.p), np.hypot(*velocity)
 
     def summary(self) -> tuple[dict, dict]:
         """The flow's numbers and their units."""
@@ -213,6 +226,7 @@ class CytoplasmicFlow:
             "fastest_flow_speed": self.fastest_speed,
             "flow_corridor_width": self.corridor_width(),
             "axis_speed": float(speed[0]),
+            "developed_corridor_width": float(2 * _first_crossing(*self.developed())),
             "force_per_viscosity": self.force_per_viscosity,
             "flow_divergence": self.relative_divergence(),
             "flow_elements": int(self.operator.meridian.mesh.t.shape[1]),
@@ -223,6 +237,7 @@ class CytoplasmicFlow:
             "fastest_flow_speed": "µm/s, largest |u|",
             "flow_corridor_width": "µm, where u_z < 0 at the shank's mid-section",
             "axis_speed": "µm/s, u_z on the axis at the shank's mid-section",
+            "developed_corridor_width": "µm, the developed shank's, in closed form",
             "force_per_viscosity": "f₀/μ, 1/(µm s), calibrated",
             "flow_divergence": "‖∇·u‖ / (‖u‖ / a), Taylor–Hood",
             "flow_elements": "triangles",
@@ -262,6 +277,15 @@ def _calibrate(driven: StokesFlow, dragged: StokesFlow, target: float) -> float:
         if abs(step) <= 1e-12 * scale:
             return float(scale)
     raise ValueError("the calibration of f₀/μ did not converge")
+
+
+def _first_crossing(lateral: np.ndarray, speed: np.ndarray) -> float:
+    """The edge of the backward core: the first zero of u_z(∣x∣) from the axis (µm);
+    0 if the axis moves forward, the wall if u_z never turns."""
+    if speed[0] >= 0:
+        return 0.0
+    crossings = zero_crossings(lateral, speed)
+    return float(crossings[0] if len(crossings) else lateral[-1])
 
 
 def _face_ends(grid, faces: Faces) -> tuple[np.ndarray, np.ndarray]:

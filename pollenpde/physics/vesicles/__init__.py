@@ -33,9 +33,16 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         PackingWarning,
         VesicleTransportPDE,
         build_vesicle_model,
+        computed_flow,
         dome_total,
         tube_geometry,
     )
-    from .parameters import CALIBRATIONS, SCENARIOS, GeometryCalibration, VesicleParameters
+    from .parameters import (
+        CALIBRATIONS,
+        FLOWS,
+        SCENARIOS,
+        GeometryCalibration,
+        VesicleParameters,
+    )
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)
