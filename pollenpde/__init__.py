@@ -4,9 +4,10 @@ The model of Kroeger, Bou Daher, Grant & Geitmann (Biophys. J. 97:1822, 2009),
 in six layers, each importing only the ones below it:
 
 - :mod:`pollenpde.core`: parameter metadata, value checks, the memory guard
-- :mod:`pollenpde.numerics`: finite volumes on a raster, time runs, health checks
+- :mod:`pollenpde.numerics`: finite volumes on a raster, finite-element Stokes flow,
+  time runs, health checks
 - :mod:`pollenpde.physics`: the wall, actin, the fringe, the tube geometry, the
-  vesicles and the trackers that record them
+  vesicles, the streaming and the trackers that record them
 - :mod:`pollenpde.runs`: run definitions, configuration, storage, observations
 - :mod:`pollenpde.presentation`: figures, live views, movies, sweep maps, the report
 - :mod:`pollenpde.app`: the jobs, the sweep runner and the command line
@@ -45,6 +46,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
     )
     from .physics.growth import Kymograph, analyse_growth, synthetic_kymograph
     from .physics.simulation import simulate_actin, simulate_vesicles
+    from .physics.streaming import BundleLayout, CytoplasmicFlow
     from .physics.tip import TipNotConverged, TipParameters, TipSolution, solve_tip
     from .physics.trackers import NetworkTracker, TubeTracker
     from .physics.vesicles import (
@@ -53,6 +55,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         VesicleTransportPDE,
         balance,
         build_vesicle_model,
+        computed_flow,
         flux,
         pattern_difference,
     )
@@ -79,6 +82,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         plot_wall_shape,
         plot_wall_stresses,
     )
+    from .presentation.flow_figures import plot_shank_profile, plot_streamlines
     from .presentation.tip_figures import plot_tip_deposition, plot_tip_outline, plot_tip_wall
     from .presentation.views import NetworkPlotTracker, TubePlotTracker
     from .runs.config import Config, ConfigError, load_config

@@ -56,7 +56,11 @@ def _manufactured():
     f = ∇p − ∇²u (μ = 1), derived here; u_r = 0 and ∂_z u_z = p at z = 1, as a developed cut."""
     r, z = sp.symbols("r z", positive=True)
     psi = r**2 * (1 - r**2) ** 2 * sp.cos(sp.pi * z)
-    ur, uz, p = sp.cancel(-sp.diff(psi, z) / r), sp.cancel(sp.diff(psi, r) / r), r**2 * sp.sin(sp.pi * z)
+    ur, uz, p = (
+        sp.cancel(-sp.diff(psi, z) / r),
+        sp.cancel(sp.diff(psi, r) / r),
+        r**2 * sp.sin(sp.pi * z),
+    )
 
     def laplacian(f):
         return sp.diff(f, r, 2) + sp.diff(f, r) / r + sp.diff(f, z, 2)
@@ -197,7 +201,7 @@ def test_flow_converges_under_mesh_refinement(wall):
 
 
 def test_wall_moves_back_at_the_growth_rate_in_the_tip_frame(wall):
-    params, tube, flow = _flow(wall, geometry="axisymmetric")
+    params, _, flow = _flow(wall, geometry="axisymmetric")
     basis = flow.operator.velocity_basis
     dofs = basis.get_dofs(flow.operator.meridian.boundaries["wall"])
     places = basis.doflocs[:, dofs.all("u^2")]
@@ -209,6 +213,13 @@ def test_wall_moves_back_at_the_growth_rate_in_the_tip_frame(wall):
     assert np.hypot(*pole[:, 0]) < 1e-2
     _, _, arrested = _flow(wall, geometry="axisymmetric", scenario="arrest")
     assert arrested.wall_speed == 0
+
+
+def test_a_flow_faster_than_its_motors_warns(wall):
+    from pollenpde.physics.streaming import FlowSpeedWarning
+
+    with pytest.warns(FlowSpeedWarning, match="faster than myosin XI"):
+        _flow(wall, streaming_speed=8.0)
 
 
 def test_calibration_reaches_the_target_and_refuses_no_backward_flow(wall):
@@ -227,7 +238,9 @@ def test_vesicles_ride_the_computed_flow_at_the_defaults(wall, geometry):
     model = build_vesicle_model(params, wall=wall)
     steady = model.steady_state()
     arrest = build_vesicle_model(dataclasses.replace(params, scenario="arrest"), wall=wall)
-    values, units = transport_summary(model, steady, (model, steady), (arrest, arrest.steady_state()))
+    values, units = transport_summary(
+        model, steady, (model, steady), (arrest, arrest.steady_state())
+    )
     assert values["backward_speed_max"] == pytest.approx(3.0, rel=0.05)
     assert units["backward_speed_max"].startswith("µm/s")
     assert 3 <= values["delivered_over_secretion"] <= 30

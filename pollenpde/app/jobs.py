@@ -488,7 +488,9 @@ def run_tip(run: TipRun, out: Path, resume: bool = False, draw: bool = True) -> 
     return JobResult("self-consistent tip (part 5)", values, units, figures)
 
 
-def run_flow(run: definitions.FlowRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
+def run_flow(
+    run: definitions.FlowRun, out: Path, resume: bool = False, draw: bool = True
+) -> JobResult:
     """Solve and calibrate the streaming of the run's bundles (part 7), hold it against
     vSTICS, draw its stream lines and the shank's profile (unless not `draw`) and
     summarise."""

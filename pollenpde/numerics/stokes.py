@@ -66,10 +66,10 @@ class TriangleMesh(MeshTri1):
     cell centres of the default 2-D grid, against 0.1 s)."""
 
     def element_finder(self, mapping=None):
-        finder = Triangulation(*self.p, self.t.T).get_trifinder()
+        finder = Triangulation(self.p[0], self.p[1], self.t.T).get_trifinder()
 
         def find(x, y):
-            cells = finder(x, y)
+            cells = np.asarray(finder(x, y))
             if np.any(cells < 0):
                 raise ValueError("Point is outside of the mesh.")
             return cells
@@ -121,9 +121,7 @@ class MeridianMesh:
         facet_of = {tuple(pair): i for i, pair in enumerate(np.sort(mesh.facets.T, axis=1))}
         marked = result["segment_markers"].ravel()
         facets = np.array([facet_of[tuple(sorted(pair))] for pair in result["segments"]])
-        return cls(
-            mesh, {name: facets[marked == index + 1] for index, name in enumerate(names)}
-        )
+        return cls(mesh, {name: facets[marked == index + 1] for index, name in enumerate(names)})
 
 
 def _forms(planar: bool):
@@ -286,9 +284,6 @@ class StokesFlow:
     velocity: np.ndarray
     pressure: np.ndarray
     stream: np.ndarray | None
-
-    def __add__(self, other: StokesFlow) -> StokesFlow:
-        return self.scaled(1.0, other)
 
     def scaled(self, factor: float, plus: StokesFlow | None = None) -> StokesFlow:
         """factor × this flow (+ `plus`): Stokes flow is linear in its data."""

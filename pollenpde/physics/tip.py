@@ -573,9 +573,11 @@ def tip_summary(solution: TipSolution, reference_name: str = "the SI's dome") ->
             delivery.state.data.max() * delivery.model.params.vesicle_volume
         ),
         "reference_dome": reference_name,
+        "flow": delivery.model.params.flow,
     }
     units = {
         "wall": "what builds the shape: the wall's mechanics or orthogonal growth",
+        "flow": "the vesicles' velocity: prescribed (motors) or computed (Stokes)",
         "radius": f"µm (a, {'held: the reference dome' if held else 'predicted'})",
         "radius_si": "µm (a of the reference dome)",
         "growth_rate_per_min": "µm/min (v_g, predicted: ∫R dA / (2π a τ∞), or by k)",

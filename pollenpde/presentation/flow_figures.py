@@ -1,6 +1,6 @@
 """Figures of the computed streaming (part 7): the stream lines over the speed, and u_z
 across the shank against the developed profile and volumetric STICS. The physics comes
-in as a :class:`~pollenpde.physics.streaming.CytoplasmicFlow`."""
+in as a :class:`~pollenpde.physics.streaming.flow.CytoplasmicFlow`."""
 
 from __future__ import annotations
 
@@ -13,21 +13,24 @@ from .figures import _axes, save_figure
 SHOWN_DEPTH = 25.0
 
 
-def plot_streamlines(flow, ax=None, levels: int = 24):
-    """Stream lines (contours of ψ) over the speed ∣u∣, both halves of the section."""
+def plot_streamlines(flow, ax=None, levels: int = 12):
+    """Stream lines (contours of ψ, `levels` of each sign) over the speed ∣u∣, both halves
+    of the section (ψ odd in x in 2-D, the same on both sides of the axis in 3-D)."""
     from matplotlib.tri import Triangulation
 
     ax = _axes(ax)
     points, triangles, psi, speed = flow.on_vertices()
     top = np.abs(psi).max()
-    contours = np.linspace(-top, top, 2 * levels + 1)[1:-1] if top > 0 else None
+    steps = np.arange(1, levels + 1) / (levels + 1)  # not ψ = 0, the wall and the axis
+    contours = top * np.concatenate([-steps[::-1], steps]) if top > 0 else None
     shading = None
     for side in (1.0, -1.0):
         mesh = Triangulation(side * points[0], points[1], triangles.T)
         shading = ax.tripcolor(mesh, speed, shading="gouraud", cmap="viridis",
-                               vmin=0, vmax=speed.max())  # fmt: skip
+                               vmin=0, vmax=speed.max(), rasterized=True)  # fmt: skip
         if contours is not None:
-            ax.tricontour(mesh, psi, levels=contours, colors="white", linewidths=0.6)
+            ax.tricontour(mesh, side * psi if flow.planar else psi, levels=contours,
+                          colors="white", linewidths=0.6, linestyles="solid")  # fmt: skip
     wall = flow.geometry.wall
     for side in (1.0, -1.0):
         ax.plot(side * wall.r, wall.z, color="k", lw=1)

@@ -378,7 +378,7 @@ class FlowRun(RunDefinition):
         return dataclasses.replace(self.vesicles, flow="computed")
 
     def make_flow(self):
-        """The calibrated :class:`~pollenpde.physics.streaming.CytoplasmicFlow`."""
+        """The calibrated :class:`~pollenpde.physics.streaming.flow.CytoplasmicFlow`."""
         tube, theta = tube_geometry(dome_shape(self.wall, self.contour), self.computed)
         return computed_flow(self.computed, tube, theta)
 
@@ -452,8 +452,7 @@ def scorecard_runs(run: VesicleRun) -> dict[str, VesicleRun]:
 #: The run definition of each job, by name.
 DEFINITIONS: dict[str, type[RunDefinition]] = {
     cls.job: cls
-    for cls in (WallRun, FringeRun, ActinRun, VesicleRun, FlowRun, ReproduceRun, TipRun,
-                GrowthRun)
+    for cls in (WallRun, FringeRun, ActinRun, VesicleRun, FlowRun, ReproduceRun, TipRun, GrowthRun)
 }
 
 

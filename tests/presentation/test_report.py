@@ -143,6 +143,32 @@ def test_the_computed_chain_runs_at_the_defaults(tmp_path):
     assert eq22 == pytest.approx(10.0, rel=1e-3)  # eq. 22's flow is the calibrated one
 
 
+@pytest.mark.slow
+def test_the_chain_on_the_computed_flow_runs_at_the_defaults(tmp_path):
+    """`reproduce --actin-orientation --flow computed` (issue 31): the actin run's fitted
+    orientation sets the fringe's force, the force the flow, the flow moves the vesicles;
+    calibrated to 3 µm/s backward. At eq. 22 (the defaults) the supply is 3–30 × the
+    secretion in both geometries; the fitted chain's 2-D section delivers 31 × (docs/model.md,
+    part 7)."""
+    command = ["reproduce", "--actin-orientation", "--flow", "computed", "--out", str(tmp_path)]
+    assert cli.main(command) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    vesicles = summary["vesicles"]
+    assert summary["orientation_source"] == "fitted" and vesicles["flow"] == "computed"
+    assert vesicles["backward_speed_max"] == pytest.approx(3.0, rel=0.05)
+    assert vesicles["max_volume_fraction"] < 0.64
+    for geometry in ("2-D section", "3-D tube"):
+        for scorecard in ("observations", "observations_eq22"):
+            rows = summary[scorecard][geometry]
+            assert rows["backward corridor width (µm)"]["value"] > 0
+            assert rows["apex depleted: apex / peak density in the dome"]["holds"]
+            assert rows["motor speeds (µm/s)"]["holds"]
+            assert rows["largest volume fraction"]["holds"]
+        assert summary["observations_eq22"][geometry]["delivered / secretion"]["holds"]
+    assert summary["observations"]["3-D tube"]["delivered / secretion"]["holds"]
+    assert summary["tip"]["flow"] == "computed"
+
+
 QUICK = "[actin]\nnum_x = 20\nnum_theta = 18\ndt = 0.02\nt_end = 200.0\n[vesicles]\nspacing = 0.5\n"
 
 

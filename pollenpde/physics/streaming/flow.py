@@ -97,7 +97,6 @@ class CytoplasmicFlow:
         """
         self.geometry, self.layout, self.planar = geometry, layout, planar
         self.backward_speed, self.wall_speed = backward_speed, wall_speed
-        self.mesh_size = mesh_size
         self.operator = StokesOperator(
             tube_mesh(geometry, mesh_size),
             {
@@ -112,7 +111,7 @@ class CytoplasmicFlow:
             lambda x: actin_force(geometry, orientation, layout, x[0], x[1]),
             moving_boundaries=False,
         )
-        dragged = self.operator.solve()
+        dragged = self.operator.solve() if wall_speed > 0 else driven.scaled(0.0)
         self.force_per_viscosity = _calibrate(driven, dragged, backward_speed)
         self.solution = driven.scaled(self.force_per_viscosity, dragged)
         fastest = self.fastest_speed
@@ -144,7 +143,9 @@ class CytoplasmicFlow:
 
     def velocity_at(self, lateral, axial) -> np.ndarray:
         """u in µm/s at points inside the tube (µm), shape (2, n); mirrored for x < 0."""
-        lateral, axial = (np.ravel(np.asarray(v, float)) for v in np.broadcast_arrays(lateral, axial))
+        lateral, axial = (
+            np.ravel(np.asarray(v, float)) for v in np.broadcast_arrays(lateral, axial)
+        )
         velocity = self.solution.velocity_at(self._inside(lateral, axial))
         velocity[0] *= np.where(lateral < 0, -1.0, 1.0)
         return velocity
@@ -180,7 +181,7 @@ class CytoplasmicFlow:
         return np.divide(flux, faces.area, out=np.zeros(len(faces)), where=faces.area > 0)
 
     def cell_velocity(self, raster: Raster) -> np.ndarray:
-        """u at the domain's cell centres, shape (2, *grid.shape), 0 outside (µm/s)."""
+        """u at the domain's cell centres, shape ``(2, *grid.shape)``, 0 outside (µm/s)."""
         lateral, axial = np.meshgrid(*raster.grid.axes_coords, indexing="ij")
         mask = raster.domain_mask
         velocity = np.zeros((2, *mask.shape))
@@ -219,7 +220,7 @@ class CytoplasmicFlow:
     def summary(self) -> tuple[dict, dict]:
         """The flow's numbers and their units."""
         velocity = self.solution.velocity.reshape(-1, 2).T  # P2 nodal values (u_r, u_z)
-        lateral, speed = self.section(self.geometry.shank_middle)
+        _, speed = self.section(self.geometry.shank_middle)
         values = {
             "backward_speed_max": float(np.max(-velocity[1])),
             "forward_speed_max": float(np.max(velocity[1])),

@@ -47,8 +47,8 @@ def developed_profile(
     moment = integrate.cumulative_simpson(g * r, x=r, initial=0)
     ratio = np.divide(moment, r, out=np.zeros_like(r), where=r > 0)
     outer = _from_wall(ratio, r)
-    gradient = 16 / radius**4 * (
-        0.5 * integrate.simpson(moment * r, x=r) - wall_speed * radius**2 / 2
+    gradient = (
+        16 / radius**4 * (0.5 * integrate.simpson(moment * r, x=r) - wall_speed * radius**2 / 2)
     )
     return r, -wall_speed - gradient / 4 * (radius**2 - r**2) + outer, gradient
 

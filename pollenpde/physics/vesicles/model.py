@@ -41,7 +41,6 @@ import warnings
 from collections.abc import Callable
 from dataclasses import replace
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import numpy as np
 from pde import CartesianGrid, PDEBase, ScalarField
@@ -66,9 +65,6 @@ from ..fringe import fringe_front, orientation_profile
 from ..geometry import TubeGeometry
 from ..wall import WallShape, solve_wall_shape
 from .parameters import VesicleParameters
-
-if TYPE_CHECKING:
-    from ..streaming import CytoplasmicFlow
 
 #: Domain cells above which the crowded steady solve starts from the steady
 #: state at twice the spacing (docs/model.md, "Solving for the steady state").
@@ -139,7 +135,7 @@ class VesicleTransportPDE(PDEBase):
         orientation,
         deposition_rate,
         fusion=None,
-        flow: CytoplasmicFlow | None = None,
+        flow=None,
     ):
         """
         Args:
@@ -152,7 +148,8 @@ class VesicleTransportPDE(PDEBase):
                 vectorised callable of the wall faces' arc length s from the pole
                 (µm, dome and shank: e.g. a bound
                 :meth:`~pollenpde.physics.vesicles.fusion.FusionZone.velocity`), else None.
-            flow: The computed streaming (``flow = "computed"``), which the
+            flow: The computed streaming (``flow = "computed"``), a
+                :class:`~pollenpde.physics.streaming.flow.CytoplasmicFlow` that the
                 vesicles ride, else None (the motors' prescribed field).
         """
         super().__init__()
@@ -213,7 +210,8 @@ class VesicleTransportPDE(PDEBase):
         )
 
     def _cell_velocity(self) -> np.ndarray:
-        """The vesicle velocity at the cell centres, (2, *grid.shape), 0 outside (µm/s)."""
+        """The vesicle velocity at the cell centres, shape ``(2, *grid.shape)``, 0 outside
+        (µm/s)."""
         if self.flow is not None:
             return self.flow.cell_velocity(self.raster)
         lateral, axial = np.meshgrid(*self.grid.axes_coords, indexing="ij")
@@ -481,14 +479,16 @@ def tube_geometry(
     return tube, theta
 
 
-def computed_flow(params: VesicleParameters, tube: TubeGeometry, theta: Callable) -> CytoplasmicFlow:
+def computed_flow(params: VesicleParameters, tube: TubeGeometry, theta: Callable):
     """The streaming that the bundles of `params` drive in `tube` (docs/model.md, part 7),
-    the fringe's force along Θ(∣x∣) = `theta`, calibrated to ``streaming_speed``.
+    the fringe's force along Θ(∣x∣) = `theta`, calibrated to ``streaming_speed``: a
+    :class:`~pollenpde.physics.streaming.flow.CytoplasmicFlow` (not annotated, so that
+    the documentation reads the signature without loading scikit-fem).
 
     Raises:
         ValueError: for a layout that drives no backward flow.
     """
-    from ..streaming import CytoplasmicFlow  # (scikit-fem only where a flow is computed)
+    from ..streaming import CytoplasmicFlow  # lazy: scikit-fem only where a flow is computed
 
     params = params.calibrated()
     return CytoplasmicFlow(
