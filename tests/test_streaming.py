@@ -160,7 +160,7 @@ def test_minimal_layout_reverses_where_the_developed_shank_does(wall, geometry):
     layout = params.bundle_layout(tube.radius)
     r, u, _ = developed_profile(
         lambda r: flow.force_per_viscosity * layout.shank_force(tube.radius, r),
-        tube.radius, params.wall_speed, planar=geometry == "cartesian",
+        tube.radius, flow.wall_speed, planar=geometry == "cartesian",
     )  # fmt: skip
     expected = zero_crossings(r, u)  # the corridor's edge, and the wall layer's (v_g < 0)
     assert len(expected) == 2 and expected[1] > tube.radius - 0.2
@@ -201,14 +201,15 @@ def test_flow_converges_under_mesh_refinement(wall):
 
 
 def test_wall_moves_back_at_the_growth_rate_in_the_tip_frame(wall):
-    params, _, flow = _flow(wall, geometry="axisymmetric")
+    _, _, flow = _flow(wall, geometry="axisymmetric")
+    assert flow.wall_speed == pytest.approx(7.0 / 60)  # the SI's growth rate, in µm/s
     basis = flow.operator.velocity_basis
     dofs = basis.get_dofs(flow.operator.meridian.boundaries["wall"])
     places = basis.doflocs[:, dofs.all("u^2")]
-    expected = params.wall_speed * np.sin(np.interp(-places[1], -wall.z, wall.phi, right=np.pi / 2))
+    expected = flow.wall_speed * np.sin(np.interp(-places[1], -wall.z, wall.phi, right=np.pi / 2))
     assert np.allclose(flow.solution.velocity[dofs.all("u^2")], -expected * np.sin(
         np.interp(-places[1], -wall.z, wall.phi, right=np.pi / 2)), atol=1e-12)  # fmt: skip
-    assert np.allclose(flow.solution.velocity[dofs.all("u^2")][places[1] < -20], -params.wall_speed)
+    assert np.allclose(flow.solution.velocity[dofs.all("u^2")][places[1] < -20], -flow.wall_speed)
     pole = flow.velocity_at([0.0], [-2e-3])  # 1 nm inside the pole, which does not move
     assert np.hypot(*pole[:, 0]) < 1e-2
     _, _, arrested = _flow(wall, geometry="axisymmetric", scenario="arrest")

@@ -56,7 +56,8 @@ from skfem import (
 )
 from skfem.helpers import ddot, dot, grad
 
-#: Quadrature order of the assembly: exact for the P2–P1 products times the weight r.
+#: Quadrature order of the assembly: exact for every polynomial integrand (P2 × P2 × r is
+#: of degree 5), and accurate for the hoop term u_r v_r / r and the force.
 QUADRATURE_ORDER = 6
 
 

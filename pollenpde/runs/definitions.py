@@ -236,7 +236,10 @@ class VesicleRun(RunDefinition):
         params = self.vesicles
         if scenario is not None:
             params = dataclasses.replace(params, scenario=scenario)
-        return build_vesicle_model(params, wall=self.make_shape(), profile=self.orientation)
+        return build_vesicle_model(
+            params, wall=self.make_shape(), profile=self.orientation,
+            growth_rate=self.wall.growth_rate,
+        )  # fmt: skip
 
     def comparison_scenario(self) -> str:
         """The scenario the SI compares this run with: arrest for normal growth, else normal."""
@@ -380,7 +383,7 @@ class FlowRun(RunDefinition):
     def make_flow(self):
         """The calibrated :class:`~pollenpde.physics.streaming.flow.CytoplasmicFlow`."""
         tube, theta = tube_geometry(dome_shape(self.wall, self.contour), self.computed)
-        return computed_flow(self.computed, tube, theta)
+        return computed_flow(self.computed, tube, theta, self.wall.growth_rate)
 
 
 @dataclasses.dataclass(frozen=True)

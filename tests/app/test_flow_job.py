@@ -1,5 +1,6 @@
 """The flow job (part 7) and the vesicle job on the computed flow, from the command line."""
 
+import dataclasses
 import json
 
 import pytest
@@ -67,3 +68,15 @@ def test_vesicle_job_rides_the_computed_flow(tmp_path):
     assert summary["backward_speed_max"] == pytest.approx(3.0, rel=0.05)
     assert summary["observations"]["motor speeds (µm/s)"]["value"] == pytest.approx(3.0)
     assert abs(summary["residual"]) < 1e-9 * summary["inflow"]
+
+
+def test_the_flows_wall_moves_at_the_wall_sections_growth_rate(tmp_path):
+    """[wall] growth_rate_per_min (which --growth sets) is the computed flow's v_g."""
+    from pollenpde import FlowRun, VesicleRun
+    from pollenpde.physics.wall import WallParameters
+
+    wall = WallParameters(growth_rate_per_min=3.0)
+    assert FlowRun(wall).make_flow().wall_speed == pytest.approx(0.05)
+    run = VesicleRun(wall, dataclasses.replace(VesicleRun().vesicles, flow="computed"))
+    assert run.make_model().flow.wall_speed == pytest.approx(0.05)
+    assert run.make_model("arrest").flow.wall_speed == 0

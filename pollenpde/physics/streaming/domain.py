@@ -4,7 +4,7 @@ The half-plane r ≥ 0 (or x ≥ 0 of the 2-D section) inside the wall, from the
 pole (0, 0) to the shank cut z = −ℓ: its sides are the cut, the wall (the
 shank, r = a, then the dome's meridian up to the pole) and the axis. The
 wall's meridian is sampled every quarter of the mesh size, so the polygon lies
-within about 10⁻⁴ µm of the dome.
+within 3·10⁻⁴ µm of the SI dome at the default 0.4 µm.
 """
 
 from __future__ import annotations

@@ -53,7 +53,7 @@ from .shank import developed_profile, zero_crossings
 SECTION_POINTS = 801
 
 #: How far inside the wall (µm) points are pulled before the mesh is probed: the
-#: polygon lies within about 10⁻⁴ µm of the dome (:mod:`.domain`).
+#: polygon lies within 3·10⁻⁴ µm of the SI dome (:mod:`.domain`).
 WALL_MARGIN = 1e-3
 
 

@@ -60,7 +60,7 @@ from ...numerics.finite_volume import (
 )
 from ...numerics.grid_stencil import GridStencil, stencil_euler, stencil_rate
 from ...numerics.raster import Raster
-from ..constants import PACKING_LIMIT
+from ..constants import GROWTH_RATE_PER_MIN, PACKING_LIMIT
 from ..fringe import fringe_front, orientation_profile
 from ..geometry import TubeGeometry
 from ..wall import WallShape, solve_wall_shape
@@ -479,11 +479,19 @@ def tube_geometry(
     return tube, theta
 
 
-def computed_flow(params: VesicleParameters, tube: TubeGeometry, theta: Callable):
+def computed_flow(
+    params: VesicleParameters, tube: TubeGeometry, theta: Callable, growth_rate: float | None = None
+):
     """The streaming that the bundles of `params` drive in `tube` (docs/model.md, part 7),
     the fringe's force along Θ(∣x∣) = `theta`, calibrated to ``streaming_speed``: a
     :class:`~pollenpde.physics.streaming.flow.CytoplasmicFlow` (not annotated, so that
     the documentation reads the signature without loading scikit-fem).
+
+    Args:
+        params, tube, theta: The vesicle parameters, the tube and its band's Θ(∣x∣).
+        growth_rate: v_g in µm/s, the wall's backward speed in the tip frame (None: the
+            SI's 7 µm/min); 0 unless the tube grows (growth arrest, and blocked
+            secretion, which leaves the wall no material).
 
     Raises:
         ValueError: for a layout that drives no backward flow.
@@ -491,10 +499,12 @@ def computed_flow(params: VesicleParameters, tube: TubeGeometry, theta: Callable
     from ..streaming import CytoplasmicFlow  # lazy: scikit-fem only where a flow is computed
 
     params = params.calibrated()
+    growth_rate = GROWTH_RATE_PER_MIN / 60 if growth_rate is None else growth_rate
     return CytoplasmicFlow(
         tube, theta, params.bundle_layout(tube.radius),
         planar=params.geometry == "cartesian", mesh_size=params.mesh_size,
-        backward_speed=params.streaming_speed, wall_speed=params.wall_speed,
+        backward_speed=params.streaming_speed,
+        wall_speed=growth_rate if params.scenario == "normal" else 0.0,
     )  # fmt: skip
 
 
@@ -504,6 +514,7 @@ def build_vesicle_model(
     wall: WallShape | None = None,
     profile: Callable | None = None,
     fusion: Callable | None = None,
+    growth_rate: float | None = None,
 ) -> VesicleTransportPDE:
     """Build the vesicle transport model of the default tube (or of a given wall).
 
@@ -525,6 +536,8 @@ def build_vesicle_model(
             the half-width L), instead of the named ``params.orientation``.
         fusion: k(s) in µm/s of ``params.secretion = "fusion"`` (part 5), a callable of
             the wall's arc length s (µm).
+        growth_rate: v_g in µm/s of the computed flow's wall (:func:`computed_flow`;
+            None: the SI's 7 µm/min).
 
     Raises:
         ValueError: for a tube that cannot exist (:func:`tube_geometry`).
@@ -533,7 +546,7 @@ def build_vesicle_model(
     wall = solve_wall_shape() if wall is None else wall
     tube, theta = tube_geometry(wall, params, profile)
     raster = tube.rasterize(tube.make_grid(params.geometry, params.spacing))
-    flow = computed_flow(params, tube, theta) if params.flow == "computed" else None
+    flow = computed_flow(params, tube, theta, growth_rate) if params.flow == "computed" else None
     deposition = np.zeros_like(wall.s)
     if params.scenario == "normal":
         deposition = wall.calibrated_deposition_rate(params.mean_fusion_rate)

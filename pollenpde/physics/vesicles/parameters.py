@@ -7,13 +7,7 @@ from dataclasses import dataclass, replace
 
 from ...core.parameters import parameter, positive, validate
 from ...numerics.finite_volume import ADVECTION_SCHEMES
-from ..constants import (
-    CAPILLARY_LENGTH,
-    GROWTH_RATE_PER_MIN,
-    MEAN_FUSION_RATE,
-    PACKING_LIMIT,
-    VESICLE_VOLUME,
-)
+from ..constants import CAPILLARY_LENGTH, MEAN_FUSION_RATE, PACKING_LIMIT, VESICLE_VOLUME
 from ..fringe import ORIENTATIONS
 from ..geometry import GEOMETRIES
 from ..streaming.forcing import BUNDLE_LAYOUTS, BundleLayout
@@ -204,19 +198,11 @@ class VesicleParameters:
         unit="µm/s",
         source="volumetric STICS, Camellia (Mahmood & Wiseman 2026)",
     )
-    growth_rate_per_min: float = parameter(
-        GROWTH_RATE_PER_MIN,
-        "Tip growth rate v_g, the wall's backward speed in the tip frame (computed flow; "
-        "0 under growth arrest)",
-        unit="µm/min",
-        source="SI",
-        low=0.0,
-    )
     mesh_size: float = positive(
         0.4,
         "Edge length of the computed flow's Taylor–Hood triangles",
         unit="µm",
-        source="choice: the corridor and f₀/μ change by < 1e-4 from 0.4 to 0.2 µm "
+        source="choice: the corridor and f₀/μ change by < 2e-4 from 0.4 to 0.2 µm "
         "(docs/model.md, part 7)",
     )
     spacing: float = positive(0.2, "Grid spacing", unit="µm", source="choice")
@@ -317,12 +303,6 @@ class VesicleParameters:
         core = radius / 2 if self.core_radius is None else self.core_radius
         cortex = radius - core if self.cortex_width is None else self.cortex_width
         return BundleLayout(self.bundles, core, cortex, self.smoothing, self.shank_smoothing)
-
-    @property
-    def wall_speed(self) -> float:
-        """v_g in µm/s of the computed flow's wall: 0 unless the tube grows (growth
-        arrest, and blocked secretion, which leaves the wall no material)."""
-        return self.growth_rate_per_min / 60 if self.scenario == "normal" else 0.0
 
     @property
     def supply(self) -> float:
