@@ -46,6 +46,8 @@ def test_flow_on_a_measured_outline_takes_its_radius(tmp_path):
         ("[vesicles]\ncortex_width = 9.0\n", "cortex_width = 9.0 µm must be smaller"),
         ("[vesicles]\nbundles = 'core'\n", "bundles must be one of"),
         ("[vesicles]\nmesh_size = 0.0\n", "mesh_size must be"),
+        ("[vesicles]\nmesh_size = 2.0\n", "mesh_size = 2.0 µm is too coarse"),
+        ("[vesicles]\nmesh_size = 0.01\n", "triangles (mesh_size 0.01 µm)"),
     ],
 )
 def test_flow_refuses_bad_layouts_before_computing(tmp_path, capsys, config, message):

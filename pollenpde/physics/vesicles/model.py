@@ -62,7 +62,7 @@ from ...numerics.grid_stencil import GridStencil, stencil_euler, stencil_rate
 from ...numerics.raster import Raster
 from ..constants import GROWTH_RATE_PER_MIN, PACKING_LIMIT
 from ..fringe import fringe_front, orientation_profile
-from ..geometry import TubeGeometry
+from ..geometry import TubeGeometry, flow_mesh_triangles
 from ..wall import WallShape, solve_wall_shape
 from .parameters import VesicleParameters
 
@@ -444,9 +444,10 @@ def tube_geometry(
 
     Raises:
         ValueError: if the core is not inside the tube, the tube is narrower
-            than the capillary length at d_F, or the fringe band reaches beyond
-            the shank cut. (The front may meet the wall on the dome or, d_F
-            behind a short dome, on the shank, where L = a.)
+            than the capillary length at d_F, the fringe band reaches beyond
+            the shank cut, or the computed flow's mesh is too coarse or too
+            large. (The front may meet the wall on the dome or, d_F behind a
+            short dome, on the shank, where L = a.)
     """
     radius, distance = wall.radius, params.fringe_distance
     for key in ("core_radius", "cortex_width"):
@@ -455,6 +456,8 @@ def tube_geometry(
             raise ValueError(
                 f"{key} = {value} µm must be smaller than the tube radius a = {radius:.4g} µm"
             )
+    if params.flow == "computed":
+        flow_mesh_triangles(radius, params.shank_length, params.mesh_size)
     half_width = TubeGeometry.fringe_half_width(wall, distance)
     if half_width <= params.capillary_length:
         raise ValueError(
