@@ -497,13 +497,14 @@ def run_flow(
     started = time.perf_counter()
     flow = run.make_flow()
     values, units = flow.summary()
+    rows = flow_scorecard(values, flow.backward_speed)
     values["time_solve"] = time.perf_counter() - started
     units["time_solve"] = "s (mesh, two solves, calibration)"
     layout = flow.layout
     values.update(bundles=layout.bundles, core_radius=layout.core_radius,
                   cortex_width=layout.cortex_width)  # fmt: skip
     units.update(bundles="layout", core_radius="µm", cortex_width="µm")
-    values["observations"] = {claim: row.to_dict() for claim, row in flow_scorecard(flow).items()}
+    values["observations"] = {claim: row.to_dict() for claim, row in rows.items()}
     figures = flow_figures.save_flow_figures(out, flow) if draw else []
     geometry = run.vesicles.geometry
     return JobResult(f"computed streaming (part 7), {geometry}", values, units, figures)

@@ -56,6 +56,9 @@ from skfem import (
 )
 from skfem.helpers import ddot, dot, grad
 
+#: scikit-fem's names of the velocity's components (0: lateral, 1: axial).
+COMPONENTS = ("u^1", "u^2")
+
 #: Quadrature order of the assembly: exact for every polynomial integrand (P2 × P2 × r is
 #: of degree 5), and accurate for the hoop term u_r v_r / r and the force.
 QUADRATURE_ORDER = 6
@@ -194,10 +197,9 @@ class StokesOperator:
         self._stream = _StreamProjection(self, stream_boundaries) if stream_boundaries else None
 
     def _fixed_dofs(self) -> np.ndarray:
-        names = ("u^1", "u^2")
         fixed = [
             self.velocity_basis.get_dofs(self.meridian.boundaries[name]).all(
-                [names[c] for c in spec.components]
+                [COMPONENTS[c] for c in spec.components]
             )
             for name, spec in self.boundaries.items()
         ]
@@ -207,13 +209,12 @@ class StokesOperator:
         """The fixed velocity components' values at the fixed dofs' places."""
         values = np.zeros(self._size)
         locations = self.velocity_basis.doflocs
-        names = ("u^1", "u^2")
         for name, spec in self.boundaries.items():
             if spec.values is None:
                 continue
             dofs = self.velocity_basis.get_dofs(self.meridian.boundaries[name])
             for component in spec.components:
-                index = dofs.all(names[component])
+                index = dofs.all(COMPONENTS[component])
                 values[index] = spec.values(locations[:, index])[component]
         return values
 
@@ -289,18 +290,14 @@ class StokesFlow:
     def scaled(self, factor: float, plus: StokesFlow | None = None) -> StokesFlow:
         """factor × this flow (+ `plus`): Stokes flow is linear in its data."""
 
-        def combine(a, b):
-            if a is None:
+        def combine(mine, theirs):
+            if mine is None:
                 return None
-            return factor * a + (0 if b is None else b)
+            return factor * mine + (0 if theirs is None else theirs)
 
-        other = plus or StokesFlow(self.operator, 0 * self.velocity, 0 * self.pressure, None)
-        return StokesFlow(
-            self.operator,
-            combine(self.velocity, other.velocity),
-            combine(self.pressure, other.pressure),
-            combine(self.stream, other.stream),
-        )
+        mine = (self.velocity, self.pressure, self.stream)
+        theirs = (None, None, None) if plus is None else (plus.velocity, plus.pressure, plus.stream)
+        return StokesFlow(self.operator, *(combine(m, t) for m, t in zip(mine, theirs)))
 
     def velocity_at(self, points: np.ndarray) -> np.ndarray:
         """u at points (2, n) inside the mesh, shape (2, n)."""
@@ -317,11 +314,19 @@ class StokesFlow:
 
     def divergence_norm(self) -> float:
         """‖∇·u‖ over the domain, weighted by w (L²)."""
-        operator = self.operator
-        field = operator.velocity_basis.interpolate(self.velocity)
-        x = operator.velocity_basis.global_coordinates()
+        field, x, weights = self._quadrature()
         divergence = field.grad[0][0] + field.grad[1][1]
-        if not operator.planar:
+        if not self.operator.planar:
             divergence = divergence + field[0] / x[0]
-        weights = operator.velocity_basis.dx * operator._weight(x)
         return float(np.sqrt(np.sum(divergence**2 * weights)))
+
+    def velocity_norm(self) -> float:
+        """‖u‖ over the domain, weighted by w (L²)."""
+        field, _, weights = self._quadrature()
+        return float(np.sqrt(np.sum((field[0] ** 2 + field[1] ** 2) * weights)))
+
+    def _quadrature(self):
+        """u at the quadrature points, the points, and their weights times w."""
+        basis = self.operator.velocity_basis
+        x = basis.global_coordinates()
+        return basis.interpolate(self.velocity), x, basis.dx * self.operator._weight(x)

@@ -71,12 +71,12 @@ class Row:
         return {"value": value, "target": self.target, "holds": bool(self.holds)}
 
 
-def flow_scorecard(flow) -> dict[str, Row]:
+def flow_scorecard(values: dict, target: float) -> dict[str, Row]:
     """The computed streaming (part 7) against volumetric STICS: the calibrated backward
-    speed, the corridor it predicts, and the motors' limit."""
-    values, _ = flow.summary()
+    speed (its `target`, µm/s), the corridor it predicts, and the motors' limit, from the
+    flow's summary `values`."""
     width, low, high = CORRIDOR_WIDTH
-    speed, target = values["backward_speed_max"], flow.backward_speed
+    speed = values["backward_speed_max"]
     fastest = values["fastest_flow_speed"]
     return {
         "backward speed, calibrated (µm/s)": Row(

@@ -220,12 +220,12 @@ class CytoplasmicFlow:
     def summary(self) -> tuple[dict, dict]:
         """The flow's numbers and their units."""
         velocity = self.solution.velocity.reshape(-1, 2).T  # P2 nodal values (u_r, u_z)
-        _, speed = self.section(self.geometry.shank_middle)
+        lateral, speed = self.section(self.geometry.shank_middle)
         values = {
             "backward_speed_max": float(np.max(-velocity[1])),
             "forward_speed_max": float(np.max(velocity[1])),
             "fastest_flow_speed": self.fastest_speed,
-            "flow_corridor_width": self.corridor_width(),
+            "flow_corridor_width": float(2 * _first_crossing(lateral, speed)),
             "axis_speed": float(speed[0]),
             "developed_corridor_width": float(2 * _first_crossing(*self.developed())),
             "force_per_viscosity": self.force_per_viscosity,
@@ -249,11 +249,8 @@ class CytoplasmicFlow:
         """‖∇·u‖₂ of the Taylor–Hood velocity over ‖u‖₂ / a (0 for an exactly
         incompressible flow; falls as the mesh is refined)."""
         solution = self.solution
-        basis = self.operator.velocity_basis
-        field = basis.interpolate(solution.velocity)
-        weights = basis.dx * (1.0 if self.planar else basis.global_coordinates()[0])
-        norm = np.sqrt(np.sum((field[0] ** 2 + field[1] ** 2) * weights))
-        return solution.divergence_norm() * self.geometry.radius / max(norm, 1e-300)
+        norm = max(solution.velocity_norm(), 1e-300)
+        return solution.divergence_norm() * self.geometry.radius / norm
 
 
 class FlowSpeedWarning(UserWarning):

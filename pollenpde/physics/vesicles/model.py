@@ -87,7 +87,7 @@ def motor_velocity(geometry: TubeGeometry, orientation: Callable, params, latera
     theta = orientation(np.minimum(np.abs(lateral), geometry.front.length))
     side = np.where(lateral < 0, -1.0, 1.0)
     band = motor_speed(params, np.sin(theta)) * np.stack((side * np.cos(theta), np.sin(theta)))
-    core = geometry.radius / 2 if params.core_radius is None else params.core_radius
+    core = params.bundle_layout(geometry.radius).core_radius
     shank = np.tanh((np.abs(lateral) - core) / params.shank_smoothing)
     v_lateral = below_front * in_band * band[0]
     v_axial = below_front * (in_band * band[1] + (1 - in_band) * motor_speed(params, shank) * shank)
@@ -501,7 +501,6 @@ def computed_flow(
     """
     from ..streaming import CytoplasmicFlow  # lazy: scikit-fem only where a flow is computed
 
-    params = params.calibrated()
     growth_rate = GROWTH_RATE_PER_MIN / 60 if growth_rate is None else growth_rate
     return CytoplasmicFlow(
         tube, theta, params.bundle_layout(tube.radius),
