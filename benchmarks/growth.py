@@ -21,9 +21,8 @@ from scipy import ndimage
 
 from pollenpde.physics.growth import Kymograph, analyse_growth
 from pollenpde.presentation.growth_figures import save_growth_figures
+from pollenpde.runs.public_data import public_record
 from pollenpde.runs.records import KymographRecord
-
-RECORD = Path(__file__).parents[1] / "tests" / "data" / "Arab_Col-0_Kymo_190815-A.txt"
 
 
 def best(work, repeats: int = 5) -> float:
@@ -37,10 +36,11 @@ def best(work, repeats: int = 5) -> float:
 
 
 def main():
-    record = KymographRecord.read(RECORD)
+    path = public_record("kymograph-190815-A")  # (../shared/data, or fetched)
+    record = KymographRecord.read(path)
     kymograph = Kymograph(record.array, 0.216, 4.0, source=record.source)
     analysis = analyse_growth(kymograph)
-    reading = best(lambda: KymographRecord.read(RECORD))
+    reading = best(lambda: KymographRecord.read(path))
     analysing = best(lambda: analyse_growth(kymograph))
     baseline = best(lambda: ndimage.gaussian_filter(kymograph.intensity, 1.5))
     with tempfile.TemporaryDirectory() as folder:

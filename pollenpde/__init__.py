@@ -44,7 +44,13 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         sigmoid_orientation,
         surface_tension,
     )
-    from .physics.growth import Kymograph, analyse_growth, synthetic_kymograph
+    from .physics.growth import (
+        Kymograph,
+        advance_along_path,
+        analyse_growth,
+        analyse_track,
+        synthetic_kymograph,
+    )
     from .physics.simulation import simulate_actin, simulate_vesicles
     from .physics.streaming import BundleLayout, CytoplasmicFlow
     from .physics.tip import TipNotConverged, TipParameters, TipSolution, solve_tip
@@ -97,7 +103,8 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         WallRun,
     )
     from .runs.measured import MeasuredContour, MeasuredOrientation
-    from .runs.records import KymographRecord
+    from .runs.public_data import RecordUnavailable, public_record
+    from .runs.records import KymographRecord, TipTrackRecord
     from .runs.storage import read_run
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

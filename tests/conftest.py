@@ -2,12 +2,34 @@
 
 import subprocess
 import time
+from pathlib import Path
 
 import matplotlib
 import numpy as np
 import pytest
 
 matplotlib.use("Agg")
+
+#: The repository's root.
+ROOT = Path(__file__).parents[1]
+#: The public records laid beside the repository (``../shared/data``).
+SHARED_DATA = ROOT.parent / "shared" / "data"
+
+
+@pytest.fixture
+def public_data():
+    """``public_data(name)``: the path of a public record (:mod:`pollenpde.runs.public_data`),
+    from ``../shared/data`` or its deposit; the test is skipped, with the reason, where
+    neither can be had."""
+    from pollenpde.runs.public_data import RecordUnavailable, local_folders, public_record
+
+    def find(name):
+        try:
+            return public_record(name, [*local_folders(), SHARED_DATA])
+        except RecordUnavailable as err:
+            pytest.skip(f"public record not available: {err}")
+
+    return find
 
 
 @pytest.fixture

@@ -153,3 +153,24 @@ def test_the_facade_loads_its_names_on_first_use():
     assert printed == ["False", "True", "True"]
     with pytest.raises(AttributeError, match="has no attribute 'solve_everything'"):
         pollenpde.solve_everything  # noqa: B018
+
+
+def test_no_tracked_file_is_a_copy_of_a_public_record():
+    """The project carries no copy of someone else's data file: no file that git tracks
+    has the bytes of a file in ``../shared/data``."""
+    from conftest import ROOT, SHARED_DATA
+
+    from pollenpde.runs.public_data import REGISTRY, sha256
+
+    if not SHARED_DATA.is_dir():
+        pytest.skip(f"no public records beside the repository ({SHARED_DATA})")
+    tracked = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=False)
+    if tracked.returncode != 0:
+        pytest.skip("not a git checkout: its tracked files cannot be listed")
+    files = [path for path in SHARED_DATA.rglob("*") if path.is_file() and path.stat().st_size]
+    published = {sha256(path) for path in files}
+    published |= {record.sha256 for record in REGISTRY.values()}
+    names = [name for name in tracked.stdout.decode().split("\0") if name]
+    copies = [name for name in names if (ROOT / name).is_file()
+              and sha256(ROOT / name) in published]  # fmt: skip
+    assert len(names) > 100 and copies == []

@@ -156,12 +156,16 @@ CONTOUR = DataInput(
 
 
 def _read_record(path, definition):
-    """A growth record: a tip track (``.csv``,
+    """A growth record: a tip track (``.csv``, or a text file with a header line,
     :meth:`pollenpde.runs.records.TipTrackRecord.read`) or a kymograph
     (:meth:`pollenpde.runs.records.KymographRecord.read`)."""
-    from ..runs.records import KymographRecord, TipTrackRecord  # lazy: --help imports no model
+    from ..runs.records import (  # lazy: --help imports no model
+        KymographRecord,
+        TipTrackRecord,
+        is_track,
+    )
 
-    if Path(path).suffix.lower() == ".csv":
+    if is_track(Path(path)):
         scale = definition.growth
         return TipTrackRecord.read(path, scale.frame_interval, scale.time_unit, scale.length_unit)
     return KymographRecord.read(path)

@@ -4,6 +4,8 @@ time, and the wavelet power of its oscillation with the ridge. The physics comes
 
 from __future__ import annotations
 
+from textwrap import fill
+
 import numpy as np
 
 from .figures import _axes, save_figure
@@ -61,12 +63,16 @@ def plot_wavelet_power(analysis, ax=None):
     ax.contourf(time, found.periods, found.cone.astype(float), levels=[0.5, 1.5],
                 colors="none", hatches=["//"])  # fmt: skip
     ax.plot(time, found.ridge_period, color="w", lw=1, label="ridge")
-    ax.axhline(found.period, color="C1", ls="--", lw=1, label=f"median {found.period:.3g} min")
+    if found.oscillating:
+        ax.axhline(found.period, color="C1", ls="--", lw=1,
+                   label=f"median {found.period:.3g} min")  # fmt: skip
     ax.set_yscale("log")
     ax.set_xlabel("time (min)")
     ax.set_ylabel("period (min)")
-    verdict = "oscillating" if found.oscillating else "not oscillating"
-    ax.set_title(f"wavelet power ({verdict})")
+    title = "wavelet power (oscillating)"
+    if not found.oscillating:
+        title = "wavelet power (not oscillating)\n" + fill(found.reason, 70)
+    ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8, loc="upper right")
     return ax
 

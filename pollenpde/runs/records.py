@@ -9,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..physics.growth.path import advance_along_path
+
 #: The fewest frames (and pixels) a kymograph may have.
 MIN_FRAMES = 2
-#: A record's cells: a tab, or any run of spaces (text matrices of Fiji and R).
-CELL_SEPARATOR = re.compile(r"\t|[ ]+")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,9 +61,63 @@ class KymographRecord:
         return cls(tuple(map(tuple, data.tolist())), source=path.name)
 
 
+#: Files that are not text records, by their first bytes: what they are, what to do.
+NOT_TEXT = {
+    b"II*\x00": "a TIFF image: name it .tif or .tiff",
+    b"MM\x00*": "a TIFF image: name it .tif or .tiff",
+    b"Iout": "an ImageJ outline (.roi): give it as --contour",
+    b"PK\x03\x04": "a zip archive (an ImageJ RoiSet.zip?): give an outline as --contour",
+}
+
+
 def _lines(path: Path) -> list[str]:
-    """The lines of a text record, whatever ends them (LF, CRLF or CR)."""
-    return path.read_text(encoding="utf-8", errors="replace").splitlines()
+    """The lines of a text record, whatever ends them (LF, CRLF or CR), read as UTF-8
+    (a byte-order mark dropped) or as UTF-16 where its byte-order mark says so.
+
+    Raises:
+        ValueError: for a file that is not text (an image, an outline, binary bytes).
+    """
+    data = path.read_bytes()
+    for magic, what in NOT_TEXT.items():
+        if data.startswith(magic):
+            raise ValueError(f"{path.name}: not a text record but {what}")
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        text = data.decode("utf-16", errors="replace")
+    elif b"\x00" in data[:4096]:
+        raise ValueError(f"{path.name}: not a text record (it holds binary bytes)")
+    else:
+        text = data.decode("utf-8-sig", errors="replace")
+    return text.splitlines()
+
+
+#: The separators a record's cells may have, in the order they are tried (a run of
+#: spaces last: a cell may hold one).
+SEPARATORS = {"\t": re.compile(r"\t"), ";": re.compile(";"), ",": re.compile(","),
+              " ": re.compile(r"[ ]+")}  # fmt: skip
+#: A number written with a decimal comma (Excel's CSV in most of Europe).
+DECIMAL_COMMA = re.compile(r"^\s*[-+]?\d*,\d+(?:[eE][-+]?\d+)?\s*$")
+
+
+def split_cells(lines: list[str]) -> tuple[list[list[str]], str]:
+    """(the non-blank lines split into cells, the separator): the file's own separator,
+    the first of :data:`SEPARATORS` that splits every one of the first 20 lines into the
+    same number of cells, more than one (as CSV readers detect it), else the one that
+    splits the first line most; with ``;``, a tab or spaces between cells, decimal commas
+    are read as points."""
+    lines = [line.strip() for line in lines if line.strip()]
+    if not lines:
+        return [], " "
+    widest = max(SEPARATORS, key=lambda mark: len(SEPARATORS[mark].split(lines[0])))
+    separator = next(
+        (mark for mark, pattern in SEPARATORS.items()
+         if len({len(pattern.split(line)) for line in lines[:20]}) == 1
+         and len(pattern.split(lines[0])) > 1),
+        widest,
+    )  # fmt: skip
+    rows = [[cell.strip() for cell in SEPARATORS[separator].split(line)] for line in lines]
+    if separator != "," and any(DECIMAL_COMMA.match(cell) for row in rows[1:3] for cell in row):
+        rows = [[cell.replace(",", ".") for cell in row] for row in rows]
+    return rows, separator
 
 
 def _read_tiff(path: Path) -> np.ndarray:
@@ -86,7 +140,7 @@ def read_matrix(path) -> np.ndarray:
             column (from 1).
     """
     path = Path(path)
-    rows = [CELL_SEPARATOR.split(line.strip()) for line in _lines(path) if line.strip()]
+    rows, _ = split_cells(_lines(path))
     if not rows:
         raise ValueError(f"{path.name}: the record is empty")
     width = len(rows[0])
@@ -107,6 +161,19 @@ def read_matrix(path) -> np.ndarray:
                         f"{path.name}: row {number}, column {column} is {cell!r}, not a number"
                     ) from None
         raise
+
+
+def is_track(path: Path) -> bool:
+    """Whether a record is a tip track: a ``.csv`` file, or a text file whose first line
+    is a header (it has a letter; a kymograph's text matrix is numbers only)."""
+    if path.suffix.lower() == ".csv":
+        return True
+    if path.suffix.lower() in (".tif", ".tiff") or not path.is_file():
+        return False
+    with open(path, "rb") as handle:
+        head = handle.read(4096).decode("utf-8-sig", errors="replace")
+    first = next((line for line in head.splitlines() if line.strip()), "")
+    return bool(re.search(r"[A-DF-Za-df-z]", first))  # (not the e of 1e-3)
 
 
 #: Time units of a track's header, in min.
@@ -197,11 +264,19 @@ class TipTrackRecord:
         rate = next((n for n in ("growth rate", "velocity", "speed") if n in column), None)
         for name in units:
             if not units[name]:
-                given = f"{length_unit}/{time_unit}" if name == rate else length_unit
+                both = length_unit is not None and time_unit is not None
+                given = length_unit
+                if name == rate:
+                    given = f"{length_unit}/{time_unit}" if both else None
                 units[name] = time_unit if name in ("time", "t", "elapsed time") else given
         time = _column(path, column, units, ("time", "t", "elapsed time"), TIME_UNITS)
         if rate is not None:
             unit = units[rate]
+            if unit is None:
+                raise ValueError(
+                    f"{path.name}: give the unit of {rate!r} in its header, e.g. "
+                    f"'{rate} (µm/min)', or as [growth] length_unit and time_unit"
+                )
             length, _, per = unit.partition("/")
             if per not in TIME_UNITS:
                 raise ValueError(
@@ -210,12 +285,11 @@ class TipTrackRecord:
             scale, pixels = _length_scale(path, length)
             values = column[rate] * scale / TIME_UNITS[per]
             return cls(tuple(time), tuple(values), "rate", pixels, path.name)
-        if "x" in column and "y" in column:
+        if "x" in column:  # (x and y, or x alone: the advance along the path)
             scale, pixels = _length_scale(path, units["x"])
-            steps = np.hypot(np.diff(column["x"]), np.diff(column["y"])) * scale
-            advance = np.concatenate([[0.0], np.cumsum(steps)])  # along the track
-            return cls(tuple(time), tuple(advance), "position", pixels, path.name)
-        name = next((n for n in ("distance", "position", "x") if n in column), None)
+            xy = np.c_[column["x"], column.get("y", np.zeros_like(column["x"]))] * scale
+            return cls(tuple(time), tuple(advance_along_path(xy)), "position", pixels, path.name)
+        name = next((n for n in ("distance", "position") if n in column), None)
         if name is None:
             raise ValueError(
                 f"{path.name}: the track's header names no position (x and y, distance, "
@@ -266,14 +340,14 @@ def _read_metamorph(
         seconds = (frames - frames[0]) * frame_interval
     else:
         seconds = np.cumsum(steps) - steps[0]
-    advance = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+    advance = advance_along_path(xy)
     return TipTrackRecord(tuple(seconds / 60), tuple(advance), "position", True, path.name)
 
 
 def _read_table(path: Path, lines: list[str]) -> tuple[dict, dict, bool]:
     """({name: column}, {name: unit}, whether it is the data set's unit-less
     ``Time,Growth rate``) of a CSV track; names lower case, without their units."""
-    rows = [re.split(r"[,\t;]", line) for line in lines if line.strip()]
+    rows, _ = split_cells(lines)
     if len(rows) < 1 + MIN_FRAMES:
         raise ValueError(f"{path.name}: a track needs a header and {MIN_FRAMES} rows")
     header = [HEADER_CELL.match(cell.strip().strip('"')).groups() for cell in rows[0]]  # type: ignore[union-attr]

@@ -2,7 +2,6 @@
 records that cannot be analysed."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,8 +9,6 @@ import pytest
 from pollenpde.app import cli
 from pollenpde.physics.growth import oscillating_path, synthetic_kymograph
 
-DATA = Path(__file__).parents[1] / "data"
-KYMOGRAPH = DATA / "Arab_Col-0_Kymo_190815-A.txt"
 SCALE = ["--pixel-size", "0.216", "--frame-interval", "4"]
 
 
@@ -20,10 +17,12 @@ def run(tmp_path, record, *options):
     return cli.main(["growth", str(record), *options, "--out", str(out)]), out
 
 
-def test_the_public_kymograph_grows_and_oscillates_as_chuknorris_reports(tmp_path, capsys):
+def test_the_public_kymograph_grows_and_oscillates_as_chuknorris_reports(
+    tmp_path, capsys, public_data
+):
     """Arab_Col-0_Kymo_190815-A: CHUKNORRIS reports 3.23 µm/min and a periodogram period
-    of 0.75 min (measured here: 3.235 µm/min, 0.778 min; the wavelet ridge's 0.80 min)."""
-    status, out = run(tmp_path, KYMOGRAPH, *SCALE)
+    of 0.75 min (measured here: 3.235 µm/min, 0.778 min; the wavelet ridge's 0.82 min)."""
+    status, out = run(tmp_path, public_data("kymograph-190815-A"), *SCALE)
     assert status == 0
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["mean_growth_rate_per_min"] == pytest.approx(3.23, rel=0.05)
@@ -73,7 +72,7 @@ def test_a_record_that_cannot_be_analysed_exits_2_with_the_reason(tmp_path, caps
                                                                    options, message):  # fmt: skip
     record = tmp_path / "bad.txt"
     if text is None:
-        record.write_bytes(KYMOGRAPH.read_bytes())
+        np.savetxt(record, synthetic_kymograph(oscillating_path(100, 0.8, 20.0, 0.5), 200))
     else:
         record.write_text(text, encoding="utf-8", newline="")
     status, out = run(tmp_path, record, *options)
@@ -140,10 +139,11 @@ def test_a_track_without_its_units_exits_2_naming_them(tmp_path, capsys, header,
     assert status == 2 and message in err and "Traceback" not in err
 
 
-def test_the_model_runs_at_the_measured_growth_rate(tmp_path, capsys):
+def test_the_model_runs_at_the_measured_growth_rate(tmp_path, capsys, public_data):
     """reproduce --growth: [wall] v_g is the record's mean and R̄ is the SI's scaled by it;
     the report says so; tip --growth sets the measured rate and period beside its own."""
-    status, out = run(tmp_path, KYMOGRAPH, *SCALE)
+    kymograph = public_data("kymograph-190815-A")
+    status, out = run(tmp_path, kymograph, *SCALE)
     assert status == 0
     measured = out / "summary.json"
     rate = json.loads(measured.read_text(encoding="utf-8"))["mean_growth_rate_per_min"]
@@ -159,28 +159,29 @@ def test_the_model_runs_at_the_measured_growth_rate(tmp_path, capsys):
     scaled = summary["measured_growth"]["mean_fusion_rate_per_min"]
     assert scaled == pytest.approx(0.02468 * rate / 7.0, rel=1e-3)  # the SI's R̄ × v / 7
     assert summary["definition"]["vesicles"]["mean_fusion_rate_per_min"] == pytest.approx(scaled)
-    assert "measured (Arab_Col-0_Kymo_190815-A.txt" in (model / "report.md").read_text()
+    assert f"measured ({kymograph.name}" in (model / "report.md").read_text()
     tip = summary["tip"]
     assert tip["growth_rate_measured_per_min"] == pytest.approx(rate)
-    assert tip["period_measured_min"] == pytest.approx(0.80, rel=0.05) and tip["period_min"] is None
+    assert tip["period_measured_min"] == pytest.approx(0.82, rel=0.02) and tip["period_min"] is None
     wrong = tmp_path / "wrong.json"
     wrong.write_text(json.dumps({"definition": {"job": "tip"}, "mean_growth_rate_per_min": 1}))
     assert cli.main(["tip", "--growth", str(wrong), "--out", str(tmp_path / "t")]) == 2
 
 
-def test_a_metamorph_export_is_read_as_it_is(tmp_path, capsys):
+def test_a_metamorph_export_is_read_as_it_is(tmp_path, capsys, public_data):
     """The MetaMorph "Track Object" export of the same tube (Damineli et al. 2017): object
     1's x, y in pixels. Its time stamps are wrong (0.002 s a frame): at them the rate is
     implausible and warns; at the 4 s it was filmed at it oscillates at the kymograph's
-    period (0.73 against 0.78 min), growing at 2.87 µm/min (MetaMorph follows its own
-    region of interest, not the edge)."""
-    track = DATA / "Arab_Col-0_Track_190815-A.csv"
+    period (0.73 against 0.78 min), growing at 2.78 µm/min along the tube (the path's
+    length, noise and all, read 2.87; MetaMorph follows its own region of interest, not the
+    edge, and the kymograph reads 3.235)."""
+    track = public_data("metamorph-190815-A")
     status, out = run(tmp_path, track, *SCALE)
     assert status == 0
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["frames"] == 352 and summary["frame_interval"] == pytest.approx(4.0)
     assert summary["periodogram_period_min"] == pytest.approx(0.75, rel=0.10)
-    assert summary["mean_growth_rate_per_min"] == pytest.approx(2.87, rel=0.01)
+    assert summary["mean_growth_rate_per_min"] == pytest.approx(2.785, rel=0.01)
     assert summary["oscillating"]
     capsys.readouterr()
     assert run(tmp_path, track, "--pixel-size", "0.216")[0] == 0

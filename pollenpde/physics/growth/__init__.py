@@ -3,6 +3,7 @@
 from .analysis import GrowthAnalysis, analyse_growth, analyse_track, growth_summary
 from .kymograph import Kymograph, NoEdgeError, TipTrack, detect_tip, tip_end_is_first
 from .oscillation import GrowthRate, Oscillation, morlet_transform
+from .path import advance_along_path
 from .synthetic import arrested_path, oscillating_path, steady_path, synthetic_kymograph
 
 __all__ = [
@@ -12,6 +13,7 @@ __all__ = [
     "NoEdgeError",
     "Oscillation",
     "TipTrack",
+    "advance_along_path",
     "analyse_growth",
     "analyse_track",
     "arrested_path",

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .kymograph import Kymograph, TipTrack, detect_tip
-from .oscillation import LONGEST_FRACTION, SHORTEST_FRAMES, GrowthRate, Oscillation
+from .oscillation import FEWEST_FRAMES, GrowthRate, Oscillation, in_runs
 from .oscillation import growth_rate as rate_of
 from .oscillation import oscillation as oscillation_of
 
@@ -44,14 +44,20 @@ def analyse_growth(kymograph: Kymograph) -> GrowthAnalysis:
     between = np.diff(rate.position) / (kymograph.frame_interval / 60)
     return GrowthAnalysis(
         kymograph=kymograph, track=track, rate=rate,
-        oscillation=_oscillation(between, kymograph.frame_interval), source=kymograph.source,
+        oscillation=_oscillation(between, kymograph.frame_interval, rate), source=kymograph.source,
     )  # fmt: skip
 
 
-def _oscillation(rate: np.ndarray, frame_interval: float) -> Oscillation | None:
-    """The oscillation of a rate between frames, or None for too few frames."""
-    enough = len(rate) >= 2 * LONGEST_FRACTION * SHORTEST_FRAMES
-    return oscillation_of(rate, frame_interval) if enough else None
+def _oscillation(
+    between: np.ndarray, frame_interval: float, rate: GrowthRate, noise: float | None = None
+) -> Oscillation | None:
+    """The oscillation of a rate between frames, with the noise (µm; None: the rate's
+    own) and the stops of `rate`, or None for too few frames."""
+    if len(between) < FEWEST_FRAMES:
+        return None
+    middles = 0.5 * (rate.time[1:] + rate.time[:-1])
+    noise = rate.noise if noise is None else noise
+    return oscillation_of(between, frame_interval, noise, in_runs(middles, rate.stops))
 
 
 #: A track's times are uniform if their steps differ from the median by at most this part.
@@ -82,7 +88,8 @@ def analyse_track(
         between = np.diff(value) / step
     rate = rate_of(position, 1.0, interval)  # (µm: a pixel of 1 µm)
     return GrowthAnalysis(
-        kymograph=None, track=None, rate=rate, oscillation=_oscillation(between, interval),
+        kymograph=None, track=None, rate=rate,
+        oscillation=_oscillation(between, interval, rate, 0.0 if kind == "rate" else None),
         source=source,
     )  # fmt: skip
 
@@ -123,7 +130,12 @@ def growth_summary(analysis: GrowthAnalysis) -> tuple[dict, dict]:
         "amplitude_per_min": None if found is None else found.amplitude,
         "oscillating": None if found is None else found.oscillating,
         "oscillation_significance": None if found is None else found.significance,
+        "oscillation_reason": "too few frames" if found is None else found.reason,
         "stops": [list(stop) for stop in rate.stops],
+        "retractions": [list(back) for back in rate.retractions],
+        "stop_rate_per_min": rate.stop_rate,
+        "localisation_noise_um": rate.noise,
+        "smoothing_frames": rate.window,
         "pixel_size": None if kymo is None else kymo.pixel_size,
         "frame_interval": interval,
         "frames": frames,
@@ -136,12 +148,19 @@ def growth_summary(analysis: GrowthAnalysis) -> tuple[dict, dict]:
         "mean_growth_rate_per_min": "µm/min (the net advance over the record's duration)",
         "median_growth_rate_per_min": "µm/min (of the rate between frames)",
         "growth_rate_spread_per_min": "µm/min (standard deviation of the rate between frames)",
-        "period_min": "min (median of the Morlet wavelet's ridge; none: too few frames)",
-        "periodogram_period_min": "min (the periodogram's peak over the whole record)",
+        "period_min": "min (median of the Morlet wavelet's ridge; none: no oscillation)",
+        "periodogram_period_min": "min (the periodogram's peak above the noise; none: no "
+        "oscillation)",
         "amplitude_per_min": "µm/min (median amplitude of the rate's oscillation on the ridge)",
-        "oscillating": "the global wavelet spectrum above red noise's 99 % level",
-        "oscillation_significance": "its largest ratio to that level (> 1: oscillating)",
-        "stops": "min (start, end) of each stretch where the tube stopped",
+        "oscillating": "the global wavelet spectrum above the 99 % level of red growth noise "
+        "and blue localisation noise, moving the tip by more than its noise",
+        "oscillation_significance": "its largest ratio to that level",
+        "oscillation_reason": "why the record does not oscillate (empty: it does)",
+        "stops": "min (start, end) of each stretch where the tube stood (|v| < stop rate)",
+        "retractions": "min (start, end) of each stretch where the tip went back",
+        "stop_rate_per_min": "µm/min, max(10 % of the mean rate, 3 × the smoothed rate's noise)",
+        "localisation_noise_um": "µm, the tip position's noise (from its second differences)",
+        "smoothing_frames": "frames of the smoothed rate's fit (wider on noisier records)",
         "pixel_size": "µm per pixel (none: a track in µm)",
         "frame_interval": "s between frames (a track's median step)",
         "frames": "frames of the record",

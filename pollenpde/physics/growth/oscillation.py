@@ -2,26 +2,59 @@ r"""The growth rate of a tip track, its stops and its oscillation.
 
 **Growth rate.** v_g(t) = dx_t/dt in µm/min: raw, the difference of consecutive tip
 positions (dropped frames bridged by linear interpolation of the track), and smoothed,
-the derivative of a Savitzky–Golay fit of degree 2 over :data:`SMOOTHING_FRAMES`
-frames. The mean growth rate is the mean of the raw rate, the net advance over the
-record's duration. A stop is a stretch of at least :data:`STOP_FRAMES` frames whose
-smoothed rate is below :data:`STOP_FRACTION` of the median.
+the slope of a least-squares line over W frames (a Savitzky–Golay fit of degree 1; at
+the record's ends, the slope of its first or last W frames). The mean growth rate
+is the mean of the raw rate, the net advance over the record's duration.
 
-**Oscillation.** The smoothed rate less its slow trend (a Gaussian of
-:data:`TREND_PERIODS` of the longest period sought) is analysed two ways:
+**Noise.** The localisation noise σ_x (µm) of the tip's position is measured from the
+track itself: a path that is smooth over three frames has second differences of
+variance 6σ_x², so σ_x = 1.4826 MAD(Δ²x)/√6. The smoothed rate then scatters by
+σ_v(W) = (σ_x/Δt) √(12/(W(W² − 1))) (the least-squares slope over W frames); W is the
+smallest odd number of frames from :data:`SMOOTHING_FRAMES` on at which
+:data:`STOP_NOISE` σ_v(W) is at most half the mean rate (at most an eighth of the
+record).
+
+**Stops and retractions** are defined against the record's own growth: a stop is a
+stretch of at least max(:data:`STOP_FRAMES`, W/2) frames (none shorter is resolved)
+whose smoothed rate is within ±v_stop,
+v_stop = max(:data:`STOP_FRACTION` v̄, :data:`STOP_NOISE` σ_v(W)), a retraction one
+below −v_stop.
+
+**Oscillation.** The raw rate less its slow trend (a Gaussian of :data:`TREND_PERIODS`
+of the longest period sought), the trend of the frames outside its stops alone and the
+stops' frames set to it (a stop is an event, found as one, not a cycle of a rhythm), is
+analysed two ways:
 
 - a periodogram of the whole record: its highest peak between :data:`SHORTEST_FRAMES`
-  frames and an eighth of the record (:data:`LONGEST_FRACTION`);
+  frames and a third of the record (:data:`LONGEST_FRACTION`);
 - a continuous wavelet transform with a Morlet wavelet (ω₀ = 6, written here: an
   analytic Gaussian filter in the frequency domain, G(sω) = 2 exp(−(sω − ω₀)²/2) for
-  ω > 0, so that a sinusoid of amplitude A has ∣W∣ = A at its period P = 2πs/ω₀). Its
-  ridge, the period of largest power at each time outside the cone of influence
-  (√2 s from either end), gives the period and amplitude over time; the record's
-  period is the ridge's median. The record **oscillates** if its global wavelet
-  spectrum (the power averaged over the times outside the cone) exceeds, at some period,
-  the 99 % level of red noise of the same variance and lag-1 autocorrelation:
-  E∣W∣²(s) = Σ_ω ∣G(sω)∣² S_AR1(ω)/N, times χ²_ν(0.99)/ν with ν = 2√(1 + (n/(2.32 s))²)
-  degrees of freedom for n times (Torrence & Compo 1998, eqs. 16 and 23).
+  ω > 0, so that a sinusoid of amplitude A has ∣W∣ = A at its period P = 2πs/ω₀).
+
+Both are held against the null spectrum of a rate that does not oscillate: red noise of
+the growth (AR(1), lag-1 autocorrelation α) plus the localisation noise's blue noise,
+the difference of white positions, 2σ_r²(1 − cos ω) with σ_r = σ_x/Δt. Its red part's
+variance and α come from the rate's own moments less the blue noise's (variance 2σ_r²,
+lag-1 covariance −σ_r²), so that the blue noise is not read as a lack of memory. Its
+wavelet power is E∣W∣²(s) = Σ_ω ∣G(sω)∣² S(ω)/N.
+
+The dominant period is where the global wavelet spectrum (the power averaged over the
+times outside the cone of influence, √2 s from either end) stands highest above the
+null's: where the signal stands above the noise, not where the blue noise's power is
+highest. The **ridge** is the period of the largest power over the null's at each time
+where the dominant period is outside the cone, within :data:`RIDGE_OCTAVES` octaves of
+it (near the ends, where only shorter periods are outside the cone, it would read
+them). The record's period is the ridge's median, its amplitude the ridge's median ∣W∣.
+
+The record **oscillates** if its global wavelet spectrum exceeds, at some period, the
+null's level E∣W∣²(s) χ²_ν(p)/ν with ν = 2√(1 + (n/(2.32 s))²) degrees of freedom for n
+times (Torrence & Compo 1998, eqs. 16 and 23), at p = 1 − (1 − :data:`SIGNIFICANCE`)/K
+for the K = octaves/0.60 independent scales sought (their δj₀), so that a record of noise
+alone passes at one of them with a chance of 1 − SIGNIFICANCE, not K times that; and if
+the oscillation moves the tip by more than the position's noise averaged over its
+cycles, A P/2π > max(σ_x/√(cycles), :data:`POSITION_FLOOR`): a rate that is flat to
+round-off does not oscillate. A record that does not oscillate has no period (None), and
+says why.
 
 Units: min and µm/min.
 """
@@ -36,25 +69,35 @@ from scipy import ndimage, signal, stats
 
 #: Frames of the Savitzky–Golay fit of the smoothed growth rate (odd).
 SMOOTHING_FRAMES = 7
-#: A stop: the smoothed rate below this part of the median ...
+#: A stop: the smoothed rate below this part of the mean rate ...
 STOP_FRACTION = 0.1
+#: ... or below this many times its noise σ_v(W) ...
+STOP_NOISE = 3.0
 #: ... for at least this many frames.
 STOP_FRAMES = 3
 #: The shortest period sought, in frames (two frames is the Nyquist period).
 SHORTEST_FRAMES = 4
-#: The longest period sought is the record's length over this (at 1/4 a stop of 50 of
-#: 400 frames, a step in the rate, passed red noise's 99 % level at 100 frames).
-LONGEST_FRACTION = 8
+#: The longest period sought is the record's length over this.
+LONGEST_FRACTION = 3
 #: The width of the trend's Gaussian, in units of the longest period sought.
 TREND_PERIODS = 1.0
 #: The red-noise level that a global wavelet spectrum must exceed to oscillate.
 SIGNIFICANCE = 0.99
-#: Torrence & Compo's decorrelation factor of the Morlet wavelet (ω₀ = 6) in time.
+#: Torrence & Compo's decorrelation factor of the Morlet wavelet (ω₀ = 6) in time ...
 DECORRELATION = 2.32
+#: ... and in scale, octaves (δj₀, their Table 2).
+SCALE_DECORRELATION = 0.60
 #: The Morlet wavelet's ω₀.
 MORLET = 6.0
 #: Scales of the wavelet transform per octave of period.
 VOICES = 24
+#: The ridge is sought within this many octaves of the dominant period.
+RIDGE_OCTAVES = 1.0
+#: The smallest displacement an oscillation may have, µm: a nanometre, far below what
+#: a light microscope resolves, so that round-off is not an oscillation.
+POSITION_FLOOR = 1e-3
+#: The fewest frames an oscillation is sought in: sixteen of the shortest periods.
+FEWEST_FRAMES = 16 * SHORTEST_FRAMES
 
 
 @dataclass(frozen=True)
@@ -69,6 +112,10 @@ class GrowthRate:
         smoothed: µm/min at each frame.
         mean, median, spread: of the raw rate, µm/min (spread: its standard deviation).
         stops: (start, end) in min of each stretch where the tube stopped.
+        retractions: (start, end) in min of each stretch where the tip went back.
+        noise: σ_x, the localisation noise of the tip's position, µm.
+        window: W, the frames of the smoothed rate's fit.
+        stop_rate: v_stop, the smoothed rate below which the tube stands, µm/min.
     """
 
     time: np.ndarray
@@ -79,6 +126,33 @@ class GrowthRate:
     median: float
     spread: float
     stops: list
+    retractions: list
+    noise: float
+    window: int
+    stop_rate: float
+
+
+def localisation_noise(position: np.ndarray) -> float:
+    """σ_x of a track's positions (any length unit): 1.4826 MAD(Δ²x)/√6 (module
+    docstring)."""
+    second = np.diff(position, 2)
+    return float(1.4826 * np.median(np.abs(second - np.median(second))) / np.sqrt(6))
+
+
+def rate_noise(noise: float, dt: float, window: int) -> float:
+    """σ_v(W) = (σ_x/Δt) √(12/(W(W² − 1))): the scatter of a slope fitted over `window`
+    frames `dt` apart to positions of noise `noise`."""
+    return noise / dt * np.sqrt(12.0 / (window * (window**2 - 1)))
+
+
+def smoothing_window(noise: float, dt: float, mean: float, frames: int) -> int:
+    """W: the smallest odd number of frames from SMOOTHING_FRAMES on at which
+    STOP_NOISE σ_v(W) ≤ v̄/2, at most an eighth of the record (module docstring)."""
+    widest = max(SMOOTHING_FRAMES, (frames // LONGEST_FRACTION) | 1)
+    window = SMOOTHING_FRAMES
+    while window < widest and STOP_NOISE * rate_noise(noise, dt, window) > 0.5 * mean:
+        window += 2
+    return min(window, frames - (1 - frames % 2))
 
 
 def growth_rate(position_px: np.ndarray, pixel_size: float, frame_interval: float) -> GrowthRate:
@@ -90,28 +164,42 @@ def growth_rate(position_px: np.ndarray, pixel_size: float, frame_interval: floa
     position = np.interp(time, time[valid], position_px[valid]) * pixel_size
     raw = np.diff(position) / dt
     raw[~(valid[1:] & valid[:-1])] = np.nan
-    window = min(SMOOTHING_FRAMES, frames - (1 - frames % 2))
-    smoothed = signal.savgol_filter(position, window, 2, deriv=1, delta=dt)
     rates = np.diff(position) / dt  # (bridged: the net advance over the record)
-    median = float(np.nanmedian(raw))
+    mean = float(rates.mean())
+    noise = localisation_noise(position)
+    window = smoothing_window(noise, dt, mean, frames)
+    smoothed = signal.savgol_filter(position, window, 1, deriv=1, delta=dt)
+    stop_rate = max(STOP_FRACTION * mean, STOP_NOISE * rate_noise(noise, dt, window))
     return GrowthRate(
-        time=time, position=position, raw=raw, smoothed=smoothed, mean=float(rates.mean()),
-        median=median, spread=float(np.nanstd(raw)), stops=_stops(time, smoothed, median),
+        time=time, position=position, raw=raw, smoothed=smoothed, mean=mean,
+        median=float(np.nanmedian(raw)), spread=float(np.nanstd(raw)),
+        stops=_runs(time, np.abs(smoothed) < stop_rate, window),
+        retractions=_runs(time, smoothed < -stop_rate, window),
+        noise=noise, window=int(window), stop_rate=float(stop_rate),
     )  # fmt: skip
 
 
-def _stops(time, smoothed, median) -> list:
-    """(start, end) in min of each run of ≥ STOP_FRAMES frames below STOP_FRACTION of the
-    median rate, runs less than STOP_FRAMES apart joined (noise about the threshold)."""
-    slow = np.concatenate([[False], smoothed < STOP_FRACTION * median, [False]])
+def in_runs(time: np.ndarray, runs: list) -> np.ndarray:
+    """Which of the times `time` (min) lie in one of the (start, end) `runs`."""
+    inside = np.zeros(len(time), dtype=bool)
+    for start, end in runs:
+        inside |= (time >= start) & (time <= end)
+    return inside
+
+
+def _runs(time, slow, window: int) -> list:
+    """(start, end) in min of each run of at least max(STOP_FRAMES, W/2) frames where
+    `slow` holds, runs closer than that joined (noise about the threshold)."""
+    shortest = max(STOP_FRAMES, (window + 1) // 2)
+    slow = np.concatenate([[False], slow, [False]])
     edges = np.flatnonzero(np.diff(slow.astype(int)))
     runs: list[list[int]] = []
     for start, end in zip(edges[::2], edges[1::2], strict=True):
-        if runs and start - runs[-1][1] < STOP_FRAMES:
+        if runs and start - runs[-1][1] < shortest:
             runs[-1][1] = end
         else:
             runs.append([start, end])
-    return [(float(time[a]), float(time[b - 1])) for a, b in runs if b - a >= STOP_FRAMES]
+    return [(float(time[a]), float(time[b - 1])) for a, b in runs if b - a >= shortest]
 
 
 @dataclass(frozen=True)
@@ -124,12 +212,14 @@ class Oscillation:
         cone: Whether each (period, time) lies inside the cone of influence (unreliable).
         ridge_period, ridge_amplitude: Along the ridge, per time (NaN in the cone), min
             and µm/min.
-        period: The ridge's median period, min.
-        amplitude: The ridge's median amplitude, µm/min.
-        periodogram_period: The periodogram's peak period, min.
-        significance: The largest ratio of the global wavelet spectrum to red noise's
-            :data:`SIGNIFICANCE` level (> 1: it oscillates).
-        oscillating: significance > 1.
+        period: The ridge's median period, min (None: it does not oscillate).
+        amplitude: The ridge's median amplitude, µm/min (None: it does not oscillate).
+        periodogram_period: The periodogram's peak period, min (None: it does not
+            oscillate).
+        significance: The largest ratio of the global wavelet spectrum to the null
+            spectrum's :data:`SIGNIFICANCE` level.
+        oscillating: Whether it oscillates (module docstring).
+        reason: Why it does not (empty if it does).
     """
 
     periods: np.ndarray
@@ -137,73 +227,145 @@ class Oscillation:
     cone: np.ndarray
     ridge_period: np.ndarray
     ridge_amplitude: np.ndarray
-    period: float
-    amplitude: float
-    periodogram_period: float
+    period: float | None
+    amplitude: float | None
+    periodogram_period: float | None
     significance: float
     oscillating: bool
+    reason: str = ""
 
 
-def detrended(rate: np.ndarray, longest: float) -> np.ndarray:
-    """The rate less its trend, a Gaussian of TREND_PERIODS × `longest` frames."""
-    return rate - ndimage.gaussian_filter1d(rate, TREND_PERIODS * longest, mode="nearest")
+def detrended(rate: np.ndarray, longest: float, growing: np.ndarray | None = None) -> np.ndarray:
+    """The rate less its trend, a Gaussian of TREND_PERIODS × `longest` frames; with the
+    mask `growing`, the trend of those frames alone (a normalised convolution) and the
+    others set to it (0)."""
+    width = TREND_PERIODS * longest
+    if growing is None or growing.all():
+        return rate - ndimage.gaussian_filter1d(rate, width, mode="nearest")
+    weight = growing.astype(float)
+    trend = ndimage.gaussian_filter1d(rate * weight, width, mode="nearest") / np.maximum(
+        ndimage.gaussian_filter1d(weight, width, mode="nearest"), 1e-12
+    )
+    return np.where(growing, rate - trend, 0.0)
 
 
-def oscillation(rate: np.ndarray, frame_interval: float) -> Oscillation:
-    """The oscillation of the smoothed growth rate `rate` (µm/min, one per frame) sampled
-    every `frame_interval` s (module docstring).
+def oscillation(
+    rate: np.ndarray, frame_interval: float, noise: float = 0.0, stopped: np.ndarray | None = None
+) -> Oscillation:
+    """The oscillation of the growth rate `rate` between frames (µm/min, one per frame)
+    sampled every `frame_interval` s, whose positions have the localisation noise `noise`
+    (σ_x, µm), with the frames `stopped` (a mask; None: none) in stops (module docstring).
 
     Raises:
-        ValueError: for fewer than 2 × LONGEST_FRACTION × SHORTEST_FRAMES frames.
+        ValueError: for fewer than :data:`FEWEST_FRAMES` frames.
     """
     frames = len(rate)
-    if frames < 2 * LONGEST_FRACTION * SHORTEST_FRAMES:
+    if frames < FEWEST_FRAMES:
         raise ValueError(
-            f"an oscillation needs at least {2 * LONGEST_FRACTION * SHORTEST_FRAMES} frames, "
-            f"the record has {frames}"
+            f"an oscillation needs at least {FEWEST_FRAMES} frames, the record has {frames}"
         )
     dt = frame_interval / 60.0
     longest = frames / LONGEST_FRACTION  # frames
-    series = detrended(rate, longest)
-    frequency, spectrum = signal.periodogram(series, fs=1.0)
-    band = (frequency >= 1 / longest) & (frequency <= 1 / SHORTEST_FRAMES)
-    peak = np.flatnonzero(band)[np.argmax(spectrum[band])]
+    growing = ~stopped if stopped is not None and not stopped.all() else np.ones(frames, bool)
+    series = detrended(rate, longest, growing)
     periods, transform = morlet_transform(series, SHORTEST_FRAMES, longest)
     power = np.abs(transform) ** 2
+    null = NullSpectrum.fit(series, noise / dt, growing)
+    expected = null.power(periods, frames)
     t = np.arange(frames)
     scales = MORLET * periods / (2 * np.pi)
     cone = np.sqrt(2) * scales[:, None] > np.minimum(t, frames - 1 - t)[None, :]
-    masked = np.where(cone, -np.inf, power)
-    best = np.argmax(masked, axis=0)
-    inside = ~cone[best, t]
+    ratio = _global_ratio(periods, power, cone, expected)
+    significance = float(ratio.max())
+    dominant = int(np.argmax(ratio))
+    near = np.abs(np.log2(periods / periods[dominant])) <= RIDGE_OCTAVES
+    best = np.argmax(np.where(cone | ~near[:, None], -np.inf, power / expected[:, None]), axis=0)
+    inside = ~cone[dominant] & ~cone[best, t] & near[best]
     ridge_period = np.where(inside, periods[best], np.nan) * dt
     ridge_amplitude = np.where(inside, np.abs(transform[best, t]), np.nan)
-    significance = _red_noise_ratio(series, periods, power, cone)
+    period, amplitude = float(np.nanmedian(ridge_period)), float(np.nanmedian(ridge_amplitude))
+    reason = _no_oscillation(significance, period, amplitude, noise, frames * dt)
+    frequency, spectrum = signal.periodogram(series, fs=1.0)
+    band = (frequency >= 1 / longest) & (frequency <= 1 / SHORTEST_FRAMES)
+    above = spectrum[band] / null.density(2 * np.pi * frequency[band])
+    peak = np.flatnonzero(band)[np.argmax(above)]
+    found = not reason
     return Oscillation(
         periods=periods * dt, power=power, cone=cone, ridge_period=ridge_period,
-        ridge_amplitude=ridge_amplitude, period=float(np.nanmedian(ridge_period)),
-        amplitude=float(np.nanmedian(ridge_amplitude)),
-        periodogram_period=float(dt / frequency[peak]), significance=significance,
-        oscillating=bool(significance > 1),
+        ridge_amplitude=ridge_amplitude, period=period if found else None,
+        amplitude=amplitude if found else None,
+        periodogram_period=float(dt / frequency[peak]) if found else None,
+        significance=significance, oscillating=found, reason=reason,
     )  # fmt: skip
 
 
-def _red_noise_ratio(series, periods, power, cone) -> float:
-    """The largest ratio of the global wavelet spectrum to red noise's SIGNIFICANCE level
-    (module docstring)."""
-    alpha = float(np.clip(np.corrcoef(series[:-1], series[1:])[0, 1], 0.0, 0.99))
-    size = 2 ** (math.ceil(math.log2(len(series))) + 1)
-    omega = 2 * np.pi * np.fft.fftfreq(size)
-    red = series.var() * (1 - alpha**2) / (1 + alpha**2 - 2 * alpha * np.cos(omega))
+def _no_oscillation(significance, period, amplitude, noise, duration) -> str:
+    """Why a record does not oscillate (module docstring), or "" if it does."""
+    if not significance > 1:
+        return (
+            f"its wavelet spectrum stays below the {SIGNIFICANCE:.0%} level of a rate that "
+            f"does not oscillate (largest ratio {significance:.3g})"
+        )
+    displacement = amplitude * period / (2 * np.pi)  # µm
+    floor = max(noise / np.sqrt(duration / period), POSITION_FLOOR)
+    if not displacement > floor:
+        return (
+            f"its oscillation moves the tip by {displacement:.3g} µm, not more than the "
+            f"position's noise over its cycles ({floor:.3g} µm)"
+        )
+    return ""
+
+
+@dataclass(frozen=True)
+class NullSpectrum:
+    """The spectrum of a rate that does not oscillate (module docstring): red AR(1)
+    noise of variance `variance` and lag-1 autocorrelation `alpha`, plus the blue noise
+    of positions whose noise gives the rate σ_r = `rate_noise` (µm/min)."""
+
+    variance: float
+    alpha: float
+    rate_noise: float
+
+    @classmethod
+    def fit(cls, series: np.ndarray, rate_noise: float, used: np.ndarray) -> NullSpectrum:
+        """The red part from the moments of `series` at the frames `used` less those of
+        the blue noise (module docstring), at least two standard errors of the variance."""
+        values = series[used]
+        total = float(values.var())
+        floor = 2 * total * np.sqrt(2 / max(len(values), 1))
+        variance = max(total - 2 * rate_noise**2, floor)
+        if variance <= 0:
+            return cls(0.0, 0.0, rate_noise)
+        pairs = used[1:] & used[:-1]
+        centred = series - values.mean()
+        lagged = float(np.mean(centred[:-1][pairs] * centred[1:][pairs])) if pairs.any() else 0.0
+        alpha = float(np.clip((lagged + rate_noise**2) / variance, 0.0, 0.99))
+        return cls(variance, alpha, rate_noise)
+
+    def density(self, omega: np.ndarray) -> np.ndarray:
+        """S(ω) at ω in rad per sample (its mean over ω is the variance)."""
+        alpha = self.alpha
+        red = self.variance * (1 - alpha**2) / (1 + alpha**2 - 2 * alpha * np.cos(omega))
+        return red + 2 * self.rate_noise**2 * (1 - np.cos(omega)) + 1e-300
+
+    def power(self, periods: np.ndarray, samples: int) -> np.ndarray:
+        """E∣W∣²(s) at each period (in samples) of a record of `samples` samples."""
+        size = 2 ** (math.ceil(math.log2(3 * samples)) + 1)
+        omega = 2 * np.pi * np.fft.fftfreq(size)
+        gain = _gain(MORLET * periods / (2 * np.pi), omega)
+        return (gain**2 * self.density(omega)[None, :]).mean(axis=1)
+
+
+def _global_ratio(periods, power, cone, expected) -> np.ndarray:
+    """The ratio of the global wavelet spectrum to the null spectrum's SIGNIFICANCE
+    level at each period (module docstring; 0 where the cone covers every time)."""
     scales = MORLET * periods / (2 * np.pi)
-    gain = _gain(scales, omega)
-    expected = (gain**2 * red[None, :]).mean(axis=1)
     counts = (~cone).sum(axis=1)
-    usable = counts > 0
-    spectrum = np.where(~cone, power, 0.0).sum(axis=1)[usable] / counts[usable]
-    dof = 2 * np.sqrt(1 + (counts[usable] / (DECORRELATION * scales[usable])) ** 2)
-    level = stats.chi2.ppf(SIGNIFICANCE, dof) / dof
-    return float(np.max(spectrum / (expected[usable] * level))) if usable.any() else 0.0
+    spectrum = np.where(~cone, power, 0.0).sum(axis=1) / np.maximum(counts, 1)
+    dof = 2 * np.sqrt(1 + (counts / (DECORRELATION * scales)) ** 2)
+    independent = max(1.0, math.log2(periods[-1] / periods[0]) / SCALE_DECORRELATION)
+    level = stats.chi2.ppf(1 - (1 - SIGNIFICANCE) / independent, dof) / dof
+    return np.where(counts > 0, spectrum / (expected * level), 0.0)
 
 
 def _gain(scales: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -216,13 +378,17 @@ def _gain(scales: np.ndarray, omega: np.ndarray) -> np.ndarray:
 def morlet_transform(series: np.ndarray, shortest: float, longest: float):
     """(periods in samples, W of shape (periods, samples)) of the Morlet transform of
     `series` from `shortest` to `longest` samples, :data:`VOICES` per octave (module
-    docstring); the series is padded with zeros to twice a power of two."""
+    docstring); the series is extended by its mirror images at both ends (so that a
+    period near the record's length meets no step at its ends) and padded with zeros to
+    a power of two."""
     n = len(series)
-    size = 2 ** (math.ceil(math.log2(n)) + 1)
-    spectrum = np.fft.fft(series - series.mean(), size)
+    centred = series - series.mean()
+    extended = np.concatenate([centred[::-1], centred, centred[::-1]])
+    size = 2 ** (math.ceil(math.log2(3 * n)) + 1)
+    spectrum = np.fft.fft(extended, size)
     omega = 2 * np.pi * np.fft.fftfreq(size)  # rad per sample
     octaves = math.log2(longest / shortest)
     periods = shortest * 2.0 ** (np.arange(int(octaves * VOICES) + 1) / VOICES)
     scales = MORLET * periods / (2 * np.pi)
     gain = _gain(scales, omega)
-    return periods, np.fft.ifft(spectrum[None, :] * gain, axis=1)[:, :n]
+    return periods, np.fft.ifft(spectrum[None, :] * gain, axis=1)[:, n : 2 * n]

@@ -1,0 +1,83 @@
+"""Growth records as labs write them: separators and decimal marks of any locale, byte-order
+marks, UTF-16, and files that are not records at all (pollenpde.runs.records)."""
+
+import numpy as np
+import pytest
+
+from pollenpde.app import cli
+from pollenpde.runs.records import KymographRecord, TipTrackRecord, is_track, split_cells
+
+SECONDS = 2.0 * np.arange(300)
+X_PX = 0.5 * np.arange(300)  # 0.5 px a frame of 2 s: 3.0 µm/min at 0.2 µm
+RATE = 3.0  # µm/min
+
+
+def _write(path, header, columns, separator=",", decimal=".", encoding="utf-8"):
+    rows = [header] + [
+        separator.join(f"{value:.6f}".replace(".", decimal) for value in row)
+        for row in zip(*columns, strict=True)
+    ]
+    path.write_text("\r\n".join(rows) + "\r\n", encoding=encoding, newline="")
+    return path
+
+
+@pytest.mark.parametrize(
+    "separator, decimal, encoding",
+    [(",", ".", "utf-8"), (";", ",", "utf-8"), ("\t", ",", "utf-8"), (";", ",", "utf-8-sig"),
+     (",", ".", "utf-8-sig"), ("\t", ".", "utf-16")],
+    ids=["plain", "european", "tab-comma", "european-bom", "excel-utf8", "utf16"],
+)  # fmt: skip
+def test_a_track_is_read_whatever_its_locale(tmp_path, separator, decimal, encoding):
+    """A European CSV (';' between cells, ',' as the decimal mark) read 0.0 µm/min before;
+    a byte-order mark gave 'no time column'."""
+    header = separator.join(["Time (s)", "x (px)", "y (px)"])
+    path = _write(tmp_path / "track.csv", header, [SECONDS, X_PX, 0 * X_PX], separator,
+                  decimal, encoding)  # fmt: skip
+    track = TipTrackRecord.read(path)
+    rate = (track.value[-1] - track.value[0]) * 0.2 / (track.time[-1] - track.time[0])
+    assert rate == pytest.approx(RATE, rel=1e-6)
+
+
+def test_the_separator_is_the_file_s_own():
+    rows, separator = split_cells(["a;b;c", "1,5;2,5;3", "4;5;6"])
+    assert separator == ";" and rows[1] == ["1.5", "2.5", "3"]
+    rows, separator = split_cells(["1.5,2,3", "4,5,6"])
+    assert separator == "," and rows[0] == ["1.5", "2", "3"]
+    rows, separator = split_cells(["1 2  3", "4 5 6"])
+    assert separator == " " and rows[0] == ["1", "2", "3"]
+
+
+def test_a_comma_separated_kymograph_is_read(tmp_path):
+    data = np.arange(12.0).reshape(3, 4)
+    path = tmp_path / "kymo.txt"
+    path.write_text("\n".join(",".join(f"{v:g}" for v in row) for row in data) + "\n")
+    np.testing.assert_array_equal(KymographRecord.read(path).array, data)
+
+
+def test_a_track_saved_as_text_is_read_as_a_track(tmp_path):
+    path = _write(tmp_path / "track.txt", "Time (s)\tx (px)", [SECONDS, X_PX], "\t")
+    numbers = tmp_path / "kymo.txt"
+    numbers.write_text("1e-3 2 3\n4 5 6\n")
+    assert is_track(path) and not is_track(numbers)
+
+
+def test_a_rate_without_its_unit_is_refused_naming_the_column(tmp_path):
+    path = _write(tmp_path / "rate.csv", "Time (min),Growth rate", [SECONDS / 60, X_PX])
+    with pytest.raises(ValueError, match=r"give the unit of 'growth rate' in its header"):
+        TipTrackRecord.read(path)
+
+
+@pytest.mark.parametrize(
+    "head, message",
+    [(b"II*\x00" + bytes(100), "a TIFF image: name it .tif"),
+     (b"Iout" + bytes(100), "an ImageJ outline (.roi): give it as --contour"),
+     (b"\x01\x02\x00\x00junk" * 20, "binary bytes")],
+    ids=["tiff", "roi", "junk"],
+)  # fmt: skip
+def test_a_file_that_is_not_a_text_record_says_what_it_is(tmp_path, capsys, head, message):
+    path = tmp_path / "record.txt"
+    path.write_bytes(head)
+    status = cli.main(["growth", str(path), "--pixel-size", "0.2", "--frame-interval", "2",
+                       "--out", str(tmp_path / "out")])  # fmt: skip
+    err = capsys.readouterr().err
+    assert status == 2 and message in err and "Traceback" not in err
