@@ -56,6 +56,7 @@ from ..physics.vesicles import (
     CALIBRATIONS,
     VesicleParameters,
     build_vesicle_model,
+    check_streaming_speed,
     computed_flow,
     tube_geometry,
 )
@@ -219,6 +220,7 @@ class VesicleRun(RunDefinition):
             )
         shape = self.make_shape()
         try:
+            check_streaming_speed(self.vesicles, self.wall.growth_rate)
             tube_geometry(shape, self.vesicles, self.orientation)
             grid_shape(
                 self.vesicles.geometry, shape.radius, self.vesicles.shank_length,
@@ -267,6 +269,7 @@ class TipRun(RunDefinition):
         try:
             transport = tip_transport(self.vesicles)
             start = self.make_start()
+            check_streaming_speed(transport, self.wall.growth_rate)
             tube_geometry(start, transport_on(start, transport))
             grid_shape("axisymmetric", start.radius, transport.shank_length,
                        transport.spacing)  # fmt: skip

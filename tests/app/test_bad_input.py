@@ -17,6 +17,7 @@ from pollenpde.runs import storage
 
 VESICLES = "[vesicles]\nspacing = 0.8\ntime_run = false\n"
 EXPLICIT = "[vesicles]\nspacing = 0.8\ntime_stepping = 'explicit'\n"
+SLOW_FLOW = "[vesicles]\nflow = 'computed'\nstreaming_speed = 0.1\n"
 
 
 @pytest.mark.parametrize(
@@ -46,6 +47,13 @@ EXPLICIT = "[vesicles]\nspacing = 0.8\ntime_stepping = 'explicit'\n"
         ("fringe", "[fringe]\nactin_concentration = 1e300\n", "[fringe] actin_concentration"),
         ("actin", "[actin]\nseed = 100000000000000000000000\n", "[actin] seed must be an integer"),
         ("vesicles", f'[vesicles]\nscenario = "{"x" * 100_000}"\n', "got 'xxxxxxxx"),
+        # issue 36: a streaming speed that the wall's own speed reaches (it divided by 0)
+        *[(job, SLOW_FLOW, "[vesicles] streaming_speed = 0.1 µm/s is not faster than the wall")
+          for job in ("flow", "vesicles", "reproduce", "tip")],
+        # issue 36: a dome deeper than the modelled tube (the computed flow hung)
+        *[(job, "[wall]\nradius = 18.5\n", "[vesicles] the dome (a = 18.5 µm) is 40.65 µm "
+           "deep: with band_width = 5.0 µm it does not fit the modelled tube")
+          for job in ("flow", "vesicles", "reproduce", "tip")],
     ],
 )  # fmt: skip
 def test_bad_values_exit_2_before_anything_runs(tmp_path, capsys, job, text, message):

@@ -33,6 +33,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         PackingWarning,
         VesicleTransportPDE,
         build_vesicle_model,
+        check_streaming_speed,
         computed_flow,
         dome_total,
         tube_geometry,

@@ -443,7 +443,8 @@ def tube_geometry(
     named by the key that causes it.
 
     Raises:
-        ValueError: if the core is not inside the tube, the tube is narrower
+        ValueError: if the dome and the fringe band do not fit above the shank cut,
+            the core is not inside the tube, the tube is narrower
             than the capillary length at d_F, the fringe band reaches beyond
             the shank cut, or the computed flow's mesh is too coarse or too
             large. (The front may meet the wall on the dome or, d_F behind a
@@ -475,11 +476,41 @@ def tube_geometry(
             f"beyond shank_length = {params.shank_length} µm; lower band_width or "
             f"fringe_distance, or raise shank_length"
         )
+    depth = float(-np.min(wall.z))
+    if depth + params.band_width >= params.shank_length:
+        raise ValueError(
+            f"the dome (a = {radius:.4g} µm) is {depth:.4g} µm deep: with band_width = "
+            f"{params.band_width} µm it does not fit the modelled tube, shank_length = "
+            f"{params.shank_length} µm; raise shank_length above "
+            f"{depth + params.band_width:.4g} µm"
+        )
     tube = TubeGeometry(
         wall, front, fringe_distance=distance, band_width=params.band_width,
         shank_length=params.shank_length,
     )  # fmt: skip
     return tube, theta
+
+
+def check_streaming_speed(params: VesicleParameters, growth_rate: float) -> None:
+    """Refuse a computed flow whose ``streaming_speed`` the wall's own speed reaches: in
+    the tip frame the wall moves backwards at v_g, so the flow's fastest backward speed
+    is at least v_g without any motor, and no force can be calibrated to a slower one.
+
+    Args:
+        params: The vesicle parameters (checked only where ``flow = "computed"``).
+        growth_rate: v_g in µm/s (0 where the tube does not grow).
+
+    Raises:
+        ValueError: naming both speeds and the keys to change.
+    """
+    wall_speed = growth_rate if params.scenario == "normal" else 0.0
+    if params.flow == "computed" and params.streaming_speed <= wall_speed:
+        raise ValueError(
+            f"streaming_speed = {params.streaming_speed} µm/s is not faster than the wall "
+            f"itself moves in the tip frame ([wall] growth_rate_per_min = "
+            f"{60 * wall_speed:.4g} µm/min = {wall_speed:.4g} µm/s): the motors must drive "
+            f"the cytoplasm faster than the wall; raise streaming_speed (STICS: 1–3 µm/s)"
+        )
 
 
 def computed_flow(
@@ -497,11 +528,13 @@ def computed_flow(
             secretion, which leaves the wall no material).
 
     Raises:
-        ValueError: for a layout that drives no backward flow.
+        ValueError: for a layout that drives no backward flow, or a streaming speed
+            that the wall's own speed reaches (:func:`check_streaming_speed`).
     """
     from ..streaming import CytoplasmicFlow  # lazy: scikit-fem only where a flow is computed
 
     growth_rate = GROWTH_RATE_PER_MIN / 60 if growth_rate is None else growth_rate
+    check_streaming_speed(params, growth_rate)
     return CytoplasmicFlow(
         tube, theta, params.bundle_layout(tube.radius),
         planar=params.geometry == "cartesian", mesh_size=params.mesh_size,
