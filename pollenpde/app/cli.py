@@ -111,22 +111,49 @@ def definition_of(args):
     except ValueError as err:
         where = f"{args.config}: " if args.config else ""
         raise ConfigError(f"{where}{err}") from err
-    inputs = args.job.inputs + ((args.job.record,) if args.job.record is not None else ())
-    for data in inputs:
-        path = getattr(args, data.flag.lstrip("-").replace("-", "_"))
-        if path is not None:
-            try:
-                value = data.read(path, definition)
-                definition = dataclasses.replace(definition, **{data.field: value})
-            except ValueError as err:
-                raise ConfigError(str(err)) from err
+    for data, path in _input_files(args):
+        try:
+            value = data.read(path, definition)
+            definition = dataclasses.replace(definition, **{data.field: value})
+        except ValueError as err:
+            raise ConfigError(str(err)) from err
     return definition
+
+
+def _input_files(args) -> list:
+    """(data input, path) of each data file given to a job (its record and options)."""
+    inputs = args.job.inputs + ((args.job.record,) if args.job.record is not None else ())
+    given = [(data, getattr(args, data.flag.lstrip("-").replace("-", "_"))) for data in inputs]
+    return [(data, path) for data, path in given if path is not None]
+
+
+def _check_inputs_outside(args) -> None:
+    """Refuse an input file that the run would replace: one in ``--out`` that the earlier
+    job there wrote (its summary, report, figures or storage files), such as the growth
+    run's own ``summary.json`` given as ``--growth``.
+
+    Raises:
+        ConfigError: naming the input, the folder and what to do.
+    """
+    from .output import result_files  # lazy: --help imports no model
+
+    out = args.out.resolve()
+    written = {path.resolve() for path in result_files(args.out)} if args.out.is_dir() else set()
+    for data, path in _input_files(args):
+        if path.resolve().parent != out:
+            continue
+        if path.resolve() in written or path.suffix == ".h5" or path.name == "summary.json":
+            raise ConfigError(
+                f"{data.flag} {path} is in --out {args.out}, whose results this run "
+                f"replaces: copy it elsewhere, or choose another --out"
+            )
 
 
 def _run_job(args) -> int:
     from ..runs.storage import claim_output  # lazy: --help imports no model
 
     definition = definition_of(args)
+    _check_inputs_outside(args)
     with claim_output(args.out):
         try:
             args.job.execute(definition, args.out, getattr(args, "resume", False))

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
+import shutil
 import sys
 from pathlib import Path
 
 from ..runs.definitions import RunDefinition
+from ..runs.storage import RunFileError
 
 
 @dataclasses.dataclass
@@ -36,19 +39,93 @@ class JobResult:
         return self
 
 
-def clear_results(out: Path) -> None:
-    """Remove the results of an earlier job from `out`: its ``summary.json`` and the
-    figures (and report) it lists, so that no file in `out` outlives the run it describes."""
+#: Where a run keeps the results it replaces until its own are written (in --out).
+PREVIOUS = ".pollenpde-previous"
+
+
+def result_files(out: Path) -> list[Path]:
+    """The files of the job whose results are in `out`: its ``summary.json``, the figures
+    (and report) it lists; none if there is no summary."""
     summary = out / "summary.json"
     if not summary.is_file():
-        return
+        return []
     try:
         listed = json.loads(summary.read_text(encoding="utf-8")).get("figures", [])
     except (ValueError, UnicodeDecodeError, AttributeError):
         listed = []
     names = [name for name in listed if isinstance(name, str) and Path(name).name == name]
-    for name in [*names, "report.md", summary.name]:
-        (out / name).unlink(missing_ok=True)
+    return [out / name for name in dict.fromkeys([*names, "report.md", summary.name])]
+
+
+def _move(files: list[Path], into: Path) -> None:
+    """Move `files` into the folder `into`; if one cannot be moved, those moved go back.
+
+    Raises:
+        RunFileError: naming the file that cannot be moved.
+    """
+    moved: list[tuple[Path, Path]] = []
+    for path in files:
+        if not path.exists():
+            continue
+        try:
+            path.replace(into / path.name)
+        except OSError as err:
+            for source, target in reversed(moved):
+                target.replace(source)
+            raise RunFileError(
+                f"cannot replace {path} ({err.strerror}): the earlier results in its folder "
+                f"are left as they were; make it writable or choose another --out"
+            ) from err
+        moved.append((path, into / path.name))
+
+
+def _restore(out: Path) -> None:
+    """Put back the results set aside in ``PREVIOUS``, over what a failed run left."""
+    stash = out / PREVIOUS
+    for path in result_files(out):  # (the failed run's own, incomplete)
+        path.unlink(missing_ok=True)
+    for path in sorted(stash.iterdir()):
+        path.replace(out / path.name)
+    stash.rmdir()
+
+
+def recover_interrupted(out: Path) -> None:
+    """Settle what a run killed inside :func:`replacing_results` left in `out`: if it had
+    written its summary, its results stand and the set-aside ones go; if not, the
+    set-aside results are put back over its half-written files."""
+    stash = out / PREVIOUS
+    if not stash.is_dir():
+        return
+    if (out / "summary.json").is_file():
+        shutil.rmtree(stash, ignore_errors=True)
+    else:
+        _restore(out)
+
+
+@contextlib.contextmanager
+def replacing_results(out: Path):
+    """The block of a fresh run into `out`: the earlier job's results (:func:`result_files`)
+    are set aside in ``PREVIOUS`` first, removed when the block ends and put back if it
+    fails or is interrupted, so that no file in `out` outlives the run it describes and
+    a run that does not finish loses nothing.
+
+    Raises:
+        RunFileError: if an earlier result cannot be set aside (nothing is changed).
+    """
+    recover_interrupted(out)
+    stash = out / PREVIOUS
+    stash.mkdir()
+    try:
+        _move(result_files(out), stash)
+    except RunFileError:
+        stash.rmdir()
+        raise
+    try:
+        yield
+    except BaseException:
+        _restore(out)
+        raise
+    shutil.rmtree(stash, ignore_errors=True)
 
 
 def _finite(value, key: str, undefined: dict):
@@ -78,7 +155,10 @@ def write_summary(out: Path, values, units, figures, definition=None) -> Path:
         summary.update(fingerprint=definition.fingerprint(), definition=definition.to_dict())
     path = out / "summary.json"
     text = json.dumps(summary, indent=2, ensure_ascii=False, allow_nan=False)
-    path.write_text(text + "\n", encoding="utf-8")
+    try:
+        path.write_text(text + "\n", encoding="utf-8")
+    except OSError as err:
+        raise RunFileError(f"cannot write {path}: {err.strerror}") from err
     return path
 
 

@@ -9,6 +9,7 @@ imports no model, so that ``pollenpde --help`` starts at once.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import importlib
 from collections.abc import Callable
@@ -108,16 +109,16 @@ class Job:
         self, definition: RunDefinition, out: Path, resume: bool = False, draw: bool = True
     ) -> JobResult:
         """Run the job into `out` and write its summary (and its figures, unless not
-        `draw`). A fresh run first removes an earlier job's results; a resumed one keeps
-        them until it rewrites them, so that a refused resume loses nothing (they belong to
-        the same definition)."""
-        from .output import clear_results  # lazy: --help imports no model
+        `draw`). A fresh run replaces an earlier job's results only once its own are
+        written, and puts them back if it fails (:func:`~pollenpde.app.output.
+        replacing_results`); a resumed one keeps them until it rewrites them, so that a
+        refused resume loses nothing (they belong to the same definition)."""
+        from .output import replacing_results  # lazy: --help imports no model
 
-        if not resume:
-            clear_results(out)
-        result = self.run(definition, out, resume, draw)
-        if self.writes_summary:
-            result.write(out, definition)
+        with contextlib.nullcontext() if resume else replacing_results(out):
+            result = self.run(definition, out, resume, draw)
+            if self.writes_summary:
+                result.write(out, definition)
         return result
 
 

@@ -33,8 +33,6 @@ import json
 import typing
 from typing import ClassVar
 
-import numpy as np
-
 from ..core.checks import shown
 from ..core.version import VERSION
 from ..physics.actin import ActinParameters
@@ -46,7 +44,9 @@ from ..physics.growth import (
     Kymograph,
     analyse_growth,
     analyse_track,
+    check_record_size,
     detect_tip,
+    even_times,
     tip_end_is_first,
 )
 from ..physics.growth.parameters import GrowthParameters
@@ -64,7 +64,7 @@ from ..physics.wall import WallParameters
 from .claim_targets import ActinClaimTargets
 from .config import SECTIONS, ReproduceParameters
 from .measured import MeasuredContour, MeasuredOrientation, measured_orientation
-from .records import KymographRecord, MeasuredGrowth, TipTrackRecord
+from .records import KymographRecord, MeasuredGrowth, RecordData, TipTrackRecord
 
 
 class RunDefinition:
@@ -88,7 +88,10 @@ class RunDefinition:
         result: dict = {"job": self.job}
         for field in dataclasses.fields(self):  # type: ignore[arg-type]
             value = getattr(self, field.name)
-            result[field.name] = None if value is None else dataclasses.asdict(value)
+            if isinstance(value, RecordData):  # (its digest, not its numbers)
+                result[field.name] = value.to_dict()
+            else:
+                result[field.name] = None if value is None else dataclasses.asdict(value)
         return json.loads(json.dumps(result))  # tuples become lists, as in TOML and JSON
 
     @classmethod
@@ -102,6 +105,11 @@ class RunDefinition:
         values = {}
         for field in dataclasses.fields(cls):  # type: ignore[arg-type]
             value = data.get(field.name)
+            if value is not None and "sha256" in value:
+                raise ValueError(
+                    f"a {cls.job} definition holds its {field.name} {value.get('source')!r} "
+                    f"by its digest only: read the file again to run it"
+                )
             kinds = [k for k in typing.get_args(hints[field.name]) if k is not type(None)]
             values[field.name] = (
                 None if value is None else _kind_of(kinds or [hints[field.name]], value)(**value)
@@ -392,8 +400,9 @@ class FlowRun(RunDefinition):
 @dataclasses.dataclass(frozen=True)
 class GrowthRun(RunDefinition):
     """The growth job: a lab's kymograph, its tip, growth rate and oscillation. The
-    definition holds the record's intensities, so that its fingerprint is the record's;
-    a record is checked when it is set (its scale given, a tip edge to follow)."""
+    definition holds the record, its dict (and so its fingerprint and summary) the
+    record's digest; a record is checked when it is set (its scale given, a tip edge to
+    follow, enough frames)."""
 
     job: ClassVar[str] = "growth"
     growth: GrowthParameters = GrowthParameters()
@@ -402,6 +411,11 @@ class GrowthRun(RunDefinition):
     def __post_init__(self):
         if isinstance(self.record, TipTrackRecord):
             self.record.values(self.growth.pixel_size)  # (a track in pixels needs the size)
+            try:
+                frames = len(even_times(self.record.time))
+            except ValueError as err:
+                raise ValueError(f"{self.record.source}: {err}") from err
+            check_record_size(frames, self.record.source)
             return
         if self.record is None:
             return
@@ -411,14 +425,16 @@ class GrowthRun(RunDefinition):
                     f"{self.record.source}: give the record's {key.replace('_', ' ')} "
                     f"({flag} or [growth] {key}): a text matrix does not carry it"
                 )
-        detect_tip(self.kymograph())  # (raises NoEdgeError, a ValueError, without an edge)
+        kymograph = self.kymograph()
+        check_record_size(kymograph.frames, self.record.source)
+        detect_tip(kymograph)  # (raises NoEdgeError, a ValueError, without an edge)
 
     def analyse(self) -> GrowthAnalysis:
         """The record's tip (a kymograph's), growth rate and oscillation."""
         if isinstance(self.record, TipTrackRecord):
             record = self.record
             value = record.values(self.growth.pixel_size)
-            return analyse_track(np.asarray(record.time), value, record.kind, record.source)
+            return analyse_track(record.time, value, record.kind, record.source)
         return analyse_growth(self.kymograph())
 
     def kymograph(self) -> Kymograph:

@@ -4,6 +4,7 @@ images (:class:`KymographRecord`), checked before anything is computed."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import re
 from pathlib import Path
 
@@ -15,21 +16,49 @@ from ..physics.growth.path import advance_along_path
 MIN_FRAMES = 2
 
 
+def digest(*arrays: np.ndarray) -> str:
+    """The sha256 of arrays' shapes and bytes (as float64), in hex: what a record's
+    fingerprint holds in place of its numbers."""
+    hasher = hashlib.sha256()
+    for array in arrays:
+        data = np.ascontiguousarray(array, dtype=np.float64)
+        hasher.update(repr(data.shape).encode())
+        hasher.update(data.tobytes())
+    return hasher.hexdigest()
+
+
+class RecordData:
+    """A record held by its numbers: its run definition's dict, and so its fingerprint
+    and ``summary.json``, carry its source, size and digest, not the numbers."""
+
+    source: str
+    sha256: str
+
+    def to_dict(self) -> dict:
+        """The record as a run definition holds it (it cannot be rebuilt from it)."""
+        return {"source": self.source, "size": self.size, "sha256": self.sha256}
+
+    @property
+    def size(self) -> list:
+        raise NotImplementedError
+
+
 @dataclasses.dataclass(frozen=True)
-class KymographRecord:
+class KymographRecord(RecordData):
     """A kymograph as read: intensities of shape (rows, columns), not yet oriented.
 
     Attributes:
-        intensity: The rows of intensities (the run definition holds them, so that its
-            fingerprint is the record's).
+        intensity: The rows of intensities (compared, and fingerprinted, by `sha256`).
         source: The file's name.
+        sha256: The digest of the intensities (set from them).
     """
 
-    intensity: tuple[tuple[float, ...], ...]
+    intensity: np.ndarray = dataclasses.field(compare=False, repr=False)
     source: str = "record"
+    sha256: str = dataclasses.field(default="", init=False)
 
     def __post_init__(self):
-        data = np.asarray(self.intensity, dtype=float)
+        data = np.array(self.intensity, dtype=float)
         if data.ndim != 2 or min(data.shape) < MIN_FRAMES:
             raise ValueError(
                 f"{self.source}: a kymograph needs at least {MIN_FRAMES} rows and columns, "
@@ -37,12 +66,19 @@ class KymographRecord:
             )
         if not np.all(np.isfinite(data)):
             raise ValueError(f"{self.source}: the kymograph has a cell that is not finite")
-        object.__setattr__(self, "intensity", tuple(tuple(float(v) for v in row) for row in data))
+        data.setflags(write=False)
+        object.__setattr__(self, "intensity", data)
+        object.__setattr__(self, "sha256", digest(data))
 
     @property
     def array(self) -> np.ndarray:
         """The intensities, (rows, columns)."""
-        return np.asarray(self.intensity, dtype=float)
+        return self.intensity
+
+    @property
+    def size(self) -> list:
+        """[rows, columns]."""
+        return list(self.intensity.shape)
 
     @classmethod
     def read(cls, path) -> KymographRecord:
@@ -58,7 +94,7 @@ class KymographRecord:
             raise ValueError(f"{path}: no such record")
         tiff = path.suffix.lower() in (".tif", ".tiff")
         data = _read_tiff(path) if tiff else read_matrix(path)
-        return cls(tuple(map(tuple, data.tolist())), source=path.name)
+        return cls(data, source=path.name)
 
 
 #: Files that are not text records, by their first bytes: what they are, what to do.
@@ -188,7 +224,7 @@ DATA_SET_SERIES = ("time", "growth rate")
 
 
 @dataclasses.dataclass(frozen=True)
-class TipTrackRecord:
+class TipTrackRecord(RecordData):
     """A tip track as read: its times in min and either the tip's advance in µm (from a
     position, a distance or x and y) or its growth rate in µm/min.
 
@@ -199,24 +235,39 @@ class TipTrackRecord:
         kind: ``"position"`` or ``"rate"``.
         in_pixels: Whether `value` awaits the pixel size.
         source: The file's name.
+        sha256: The digest of the times and values (set from them).
     """
 
-    time: tuple[float, ...]
-    value: tuple[float, ...]
+    time: np.ndarray = dataclasses.field(compare=False, repr=False)
+    value: np.ndarray = dataclasses.field(compare=False, repr=False)
     kind: str = "position"
     in_pixels: bool = False
     source: str = "track"
+    sha256: str = dataclasses.field(default="", init=False)
 
     def __post_init__(self):
-        time, value = np.asarray(self.time, float), np.asarray(self.value, float)
+        time, value = np.array(self.time, float), np.array(self.value, float)
         if time.shape != value.shape or time.ndim != 1 or len(time) < MIN_FRAMES:
             raise ValueError(f"{self.source}: a track needs at least {MIN_FRAMES} rows")
         if not (np.all(np.isfinite(time)) and np.all(np.isfinite(value))):
             raise ValueError(f"{self.source}: the track has a cell that is not finite")
         if np.any(np.diff(time) <= 0):
             raise ValueError(f"{self.source}: the track's times must increase")
-        object.__setattr__(self, "time", tuple(time.tolist()))
-        object.__setattr__(self, "value", tuple(value.tolist()))
+        for array in (time, value):
+            array.setflags(write=False)
+        object.__setattr__(self, "time", time)
+        object.__setattr__(self, "value", value)
+        object.__setattr__(self, "sha256", digest(time, value))
+
+    @property
+    def size(self) -> list:
+        """[rows]."""
+        return [len(self.time)]
+
+    def to_dict(self) -> dict:
+        """The track as a run definition holds it: :meth:`RecordData.to_dict` with its
+        kind and units."""
+        return {**super().to_dict(), "kind": self.kind, "in_pixels": self.in_pixels}
 
     def values(self, pixel_size: float | None) -> np.ndarray:
         """`value` in µm or µm/min.
@@ -284,11 +335,11 @@ class TipTrackRecord:
                 )
             scale, pixels = _length_scale(path, length)
             values = column[rate] * scale / TIME_UNITS[per]
-            return cls(tuple(time), tuple(values), "rate", pixels, path.name)
+            return cls(time, values, "rate", pixels, path.name)
         if "x" in column:  # (x and y, or x alone: the advance along the path)
             scale, pixels = _length_scale(path, units["x"])
             xy = np.c_[column["x"], column.get("y", np.zeros_like(column["x"]))] * scale
-            return cls(tuple(time), tuple(advance_along_path(xy)), "position", pixels, path.name)
+            return cls(time, advance_along_path(xy), "position", pixels, path.name)
         name = next((n for n in ("distance", "position") if n in column), None)
         if name is None:
             raise ValueError(
@@ -296,7 +347,7 @@ class TipTrackRecord:
                 f"position) and no growth rate"
             )
         scale, pixels = _length_scale(path, units[name])
-        return cls(tuple(time), tuple(column[name] * scale), "position", pixels, path.name)
+        return cls(time, column[name] * scale, "position", pixels, path.name)
 
 
 #: The columns of a MetaMorph "Track Object" export that the track takes.
@@ -341,7 +392,7 @@ def _read_metamorph(
     else:
         seconds = np.cumsum(steps) - steps[0]
     advance = advance_along_path(xy)
-    return TipTrackRecord(tuple(seconds / 60), tuple(advance), "position", True, path.name)
+    return TipTrackRecord(seconds / 60, advance, "position", True, path.name)
 
 
 def _read_table(path: Path, lines: list[str]) -> tuple[dict, dict, bool]:

@@ -30,7 +30,7 @@ def test_a_record_that_cannot_be_fetched_says_why(tmp_path, monkeypatch):
         raise ConnectionError("no network")
 
     monkeypatch.setattr(pooch, "retrieve", offline)
-    with pytest.raises(RecordUnavailable, match="POLLENPDE_DATA.*cannot be fetched"):
+    with pytest.raises(RecordUnavailable, match=r"POLLENPDE_DATA.*cannot be fetched"):
         public_record("kymograph-190815-A", [tmp_path])
 
 

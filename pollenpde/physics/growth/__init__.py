@@ -1,6 +1,13 @@
 """A lab's growth records: the tip in a kymograph, its growth rate and its oscillation."""
 
-from .analysis import GrowthAnalysis, analyse_growth, analyse_track, growth_summary
+from .analysis import (
+    GrowthAnalysis,
+    analyse_growth,
+    analyse_track,
+    check_record_size,
+    even_times,
+    growth_summary,
+)
 from .kymograph import Kymograph, NoEdgeError, TipTrack, detect_tip, tip_end_is_first
 from .oscillation import GrowthRate, Oscillation, morlet_transform
 from .path import advance_along_path
@@ -17,7 +24,9 @@ __all__ = [
     "analyse_growth",
     "analyse_track",
     "arrested_path",
+    "check_record_size",
     "detect_tip",
+    "even_times",
     "growth_summary",
     "morlet_transform",
     "oscillating_path",

@@ -9,8 +9,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...core.memory import check_memory
 from .kymograph import Kymograph, TipTrack, detect_tip
-from .oscillation import FEWEST_FRAMES, GrowthRate, Oscillation, in_runs
+from .oscillation import (
+    FEWEST_FRAMES,
+    SMOOTHING_FRAMES,
+    GrowthRate,
+    Oscillation,
+    analysis_bytes,
+    in_runs,
+)
 from .oscillation import growth_rate as rate_of
 from .oscillation import oscillation as oscillation_of
 
@@ -62,6 +70,44 @@ def _oscillation(
 
 #: A track's times are uniform if their steps differ from the median by at most this part.
 UNIFORM_STEPS = 0.01
+#: Uneven times are interpolated onto their median step into at most this many times
+#: their rows.
+MOST_INTERPOLATED = 4
+#: The fewest frames a record is analysed in (the smoothed rate's fit).
+FEWEST_ANALYSED = SMOOTHING_FRAMES
+
+
+def check_record_size(frames: int, source: str = "the record") -> None:
+    """Refuse a record too short to analyse, or whose analysis would not fit in memory.
+
+    Raises:
+        ValueError: naming the record, its frames and the limit.
+    """
+    if frames < FEWEST_ANALYSED:
+        raise ValueError(
+            f"{source}: {frames} frames; a growth record needs at least {FEWEST_ANALYSED} "
+            f"(the smoothed rate is fitted over {SMOOTHING_FRAMES})"
+        )
+    check_memory(f"{source}: the oscillation of {frames} frames", analysis_bytes(frames))
+
+
+def even_times(time: np.ndarray) -> np.ndarray:
+    """The times of a track on its median step (min): `time` itself if it is uniform.
+
+    Raises:
+        ValueError: if the even times would be more than MOST_INTERPOLATED times as many.
+    """
+    step = float(np.median(np.diff(time)))
+    if np.max(np.abs(np.diff(time) / step - 1)) <= UNIFORM_STEPS:
+        return time
+    count = int((time[-1] - time[0]) / step) + 1
+    if count > MOST_INTERPOLATED * len(time):
+        raise ValueError(
+            f"the track's times are uneven: on their median step ({60 * step:.3g} s) its "
+            f"{len(time)} rows would become {count}; give a track with even times, or "
+            f"drop the rows of the short steps"
+        )
+    return time[0] + step * np.arange(count)
 
 
 def analyse_track(
@@ -73,12 +119,13 @@ def analyse_track(
     (its advance, for the smoothed rate and the stops, is its integral).
 
     Raises:
-        ValueError: for times that are not increasing.
+        ValueError: for uneven times that would interpolate into too many, or a record
+            too short or too long (:func:`check_record_size`).
     """
-    step = float(np.median(np.diff(time)))
-    if np.max(np.abs(np.diff(time) / step - 1)) > UNIFORM_STEPS:
-        even = time[0] + step * np.arange(int((time[-1] - time[0]) / step) + 1)
-        value, time = np.interp(even, time, value), even
+    even = even_times(time)
+    value, time = np.interp(even, time, value), even
+    step = float(time[1] - time[0])
+    check_record_size(len(time), source or "the track")
     interval = step * 60  # s
     if kind == "rate":
         position = np.concatenate([[0.0], np.cumsum(0.5 * (value[1:] + value[:-1]) * step)])

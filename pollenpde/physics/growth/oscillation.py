@@ -96,6 +96,8 @@ RIDGE_OCTAVES = 1.0
 #: The smallest displacement an oscillation may have, µm: a nanometre, far below what
 #: a light microscope resolves, so that round-off is not an oscillation.
 POSITION_FLOOR = 1e-3
+#: The bytes of FFTs the wavelet transform holds at once.
+FFT_BYTES = 2**26
 #: The fewest frames an oscillation is sought in: sixteen of the shortest periods.
 FEWEST_FRAMES = 16 * SHORTEST_FRAMES
 
@@ -390,5 +392,19 @@ def morlet_transform(series: np.ndarray, shortest: float, longest: float):
     octaves = math.log2(longest / shortest)
     periods = shortest * 2.0 ** (np.arange(int(octaves * VOICES) + 1) / VOICES)
     scales = MORLET * periods / (2 * np.pi)
-    gain = _gain(scales, omega)
-    return periods, np.fft.ifft(spectrum[None, :] * gain, axis=1)[:, n : 2 * n]
+    transform = np.empty((len(periods), n), dtype=complex)
+    chunk = max(1, FFT_BYTES // (16 * size))  # (scales at a time: a long record's memory)
+    for start in range(0, len(periods), chunk):
+        gain = _gain(scales[start : start + chunk], omega)
+        transform[start : start + chunk] = np.fft.ifft(spectrum[None, :] * gain, axis=1)[
+            :, n : 2 * n
+        ]
+    return periods, transform
+
+
+def analysis_bytes(frames: int) -> float:
+    """The bytes the oscillation of `frames` frames holds at once: the transform, its
+    power, the cone and their masks (about 48 bytes a period and frame), and one chunk of
+    FFTs."""
+    octaves = math.log2(max(frames / LONGEST_FRACTION / SHORTEST_FRAMES, 1.0))
+    return 48.0 * (octaves * VOICES + 1) * frames + 2 * FFT_BYTES
