@@ -510,6 +510,27 @@ def run_flow(
     return JobResult(f"computed streaming (part 7), {geometry}", values, units, figures)
 
 
+def _warn_of_reading(run: definitions.GrowthRun, analysis) -> None:
+    """Say how a kymograph was read where it could have been read otherwise: a dark tube
+    found (or a fluorescent one in reversed time), a tip that left the field of view."""
+    kymograph = analysis.kymograph
+    if kymograph is None:
+        return
+    if kymograph.inverted and run.growth.contrast == "auto":
+        warnings.warn(
+            f"{kymograph.source}: the tube is darker than its medium (bright field), and is "
+            f"read so; were it a fluorescent tube, the record's time would run backwards: "
+            f"[growth] contrast = 'bright' checks that",
+            UserWarning, stacklevel=3,
+        )  # fmt: skip
+    if analysis.frames_cut:
+        warnings.warn(
+            f"{kymograph.source}: the tip leaves the field of view after "
+            f"{kymograph.frames} frames; the last {analysis.frames_cut} are not analysed",
+            UserWarning, stacklevel=3,
+        )  # fmt: skip
+
+
 def run_growth(
     run: definitions.GrowthRun, out: Path, resume: bool = False, draw: bool = True
 ) -> JobResult:
@@ -518,6 +539,7 @@ def run_growth(
     not `draw`), and summarise."""
     started = time.perf_counter()
     analysis = run.analyse()
+    _warn_of_reading(run, analysis)
     values, units = growth_summary(analysis)
     values["time_analysis"] = time.perf_counter() - started
     units["time_analysis"] = "s"

@@ -8,6 +8,7 @@ import json
 import math
 import shutil
 import sys
+import time
 from pathlib import Path
 
 from ..runs.definitions import RunDefinition
@@ -107,7 +108,10 @@ def replacing_results(out: Path):
     """The block of a fresh run into `out`: the earlier job's results (:func:`result_files`)
     are set aside in ``PREVIOUS`` first, removed when the block ends and put back if it
     fails or is interrupted, so that no file in `out` outlives the run it describes and
-    a run that does not finish loses nothing.
+    a run that does not finish loses nothing. A time run that fails or is interrupted
+    after it has stored frames of its own (a storage file written in the block) has
+    replaced the earlier run's storage, which those results described: they are removed,
+    and its frames stay for ``--resume``.
 
     Raises:
         RunFileError: if an earlier result cannot be set aside (nothing is changed).
@@ -120,10 +124,14 @@ def replacing_results(out: Path):
     except RunFileError:
         stash.rmdir()
         raise
+    started = time.time_ns()
     try:
         yield
     except BaseException:
-        _restore(out)
+        if any(path.stat().st_mtime_ns >= started for path in out.glob("*.h5")):
+            shutil.rmtree(stash)  # (a time run's own frames, to resume: see the docstring)
+        else:
+            _restore(out)
         raise
     shutil.rmtree(stash, ignore_errors=True)
 

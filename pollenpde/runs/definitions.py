@@ -42,12 +42,14 @@ from ..physics.geometry import TubeGeometry, grid_shape
 from ..physics.growth import (
     GrowthAnalysis,
     Kymograph,
+    ReversedRecordError,
     analyse_growth,
     analyse_track,
     check_record_size,
     detect_tip,
     even_times,
     tip_end_is_first,
+    tube_is_dark,
 )
 from ..physics.growth.parameters import GrowthParameters
 from ..physics.tip import check_zone_on_dome, tip_transport, tip_wall, transport_on
@@ -444,13 +446,19 @@ class GrowthRun(RunDefinition):
         data = self.record.array
         if self.growth.time_axis == "columns":
             data = data.T
+        try:
+            dark = tube_is_dark(data, self.growth.contrast)
+        except ReversedRecordError as err:
+            raise ReversedRecordError(f"{self.record.source}: {err}") from err
+        if dark:
+            data = data.max() + data.min() - data
         flipped = {"first": True, "last": False}.get(self.growth.tip_end)
         if flipped is None:
             flipped = tip_end_is_first(data)
         return Kymograph(
             data[:, ::-1] if flipped else data, float(self.growth.pixel_size),  # type: ignore[arg-type]
             float(self.growth.frame_interval), flipped=flipped,  # type: ignore[arg-type]
-            source=self.record.source,
+            source=self.record.source, inverted=dark,
         )  # fmt: skip
 
 

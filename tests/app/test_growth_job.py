@@ -64,7 +64,8 @@ def test_a_tiff_and_a_transposed_record_give_the_same_growth(tmp_path):
     [("1\t2\t3\r4\t5\r", SCALE, "ragged rows: row 2 has 2 cells, row 1 has 3"),
      ("1 2 3\n4 x 6\n", SCALE, "row 2, column 2 is 'x', not a number"),
      ("1 2 3 4\n", SCALE, "at least 2 rows and columns"),
-     ("5 5 5 5\n5 5 5 5\n5 5 5 5\n", SCALE, "no tip edge in the record"),
+     ("5 5 5 5\n" * 8, SCALE, "no tip edge in the record"),
+     ("1 2 3 4\n" * 3, SCALE, "3 frames; a growth record needs at least 7"),
      (None, ["--pixel-size", "-0.2", "--frame-interval", "4"], "pixel_size must be"),
      (None, ["--frame-interval", "4"], "give the record's pixel size")],
 )  # fmt: skip

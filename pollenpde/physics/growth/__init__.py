@@ -8,7 +8,17 @@ from .analysis import (
     even_times,
     growth_summary,
 )
-from .kymograph import Kymograph, NoEdgeError, TipTrack, detect_tip, tip_end_is_first
+from .kymograph import (
+    Kymograph,
+    NoEdgeError,
+    ReversedRecordError,
+    TipTrack,
+    detect_tip,
+    frames_in_field,
+    swept_change,
+    tip_end_is_first,
+    tube_is_dark,
+)
 from .oscillation import GrowthRate, Oscillation, morlet_transform
 from .path import advance_along_path
 from .synthetic import arrested_path, oscillating_path, steady_path, synthetic_kymograph
@@ -19,6 +29,7 @@ __all__ = [
     "Kymograph",
     "NoEdgeError",
     "Oscillation",
+    "ReversedRecordError",
     "TipTrack",
     "advance_along_path",
     "analyse_growth",
@@ -27,10 +38,13 @@ __all__ = [
     "check_record_size",
     "detect_tip",
     "even_times",
+    "frames_in_field",
     "growth_summary",
     "morlet_transform",
     "oscillating_path",
     "steady_path",
+    "swept_change",
     "synthetic_kymograph",
     "tip_end_is_first",
+    "tube_is_dark",
 ]  # fmt: skip

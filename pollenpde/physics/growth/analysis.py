@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...core.memory import check_memory
-from .kymograph import Kymograph, TipTrack, detect_tip
+from .kymograph import Kymograph, TipTrack, detect_tip, frames_in_field
 from .oscillation import (
     FEWEST_FRAMES,
     SMOOTHING_FRAMES,
@@ -34,6 +34,8 @@ class GrowthAnalysis:
         oscillation: The oscillation of the raw rate (dropped frames bridged), or None
             for a record too short to seek one.
         source: The record's name.
+        frames_cut: The frames cut from the record's end, where its tip had left the
+            field of view.
     """
 
     kymograph: Kymograph | None
@@ -41,18 +43,32 @@ class GrowthAnalysis:
     rate: GrowthRate
     oscillation: Oscillation | None
     source: str = ""
+    frames_cut: int = 0
 
 
 def analyse_growth(kymograph: Kymograph) -> GrowthAnalysis:
     """Detect the tip, its growth rate and its oscillation (of the raw rate between
-    frames, the track bridged over dropped frames: the wavelet and the periodogram filter
-    it themselves, and the raw rate's noise is white, as the red-noise test assumes)."""
+    frames, the track bridged over dropped frames). The analysed stretch ends where the
+    tip leaves the field of view (:func:`~pollenpde.physics.growth.kymograph.
+    frames_in_field`); the frames cut are counted in the analysis.
+
+    Raises:
+        ValueError: if the tip leaves the field before :data:`FEWEST_ANALYSED` frames.
+    """
     track = detect_tip(kymograph)
+    inside = frames_in_field(track, kymograph.intensity.shape[1])
+    cut = kymograph.frames - inside
+    if cut:
+        check_record_size(inside, f"{kymograph.source or 'the record'} (its tip leaves the "
+                          f"field of view after {inside} frames)")  # fmt: skip
+        kymograph = kymograph.first_frames(inside)
+        track = detect_tip(kymograph)
     rate = rate_of(track.position, kymograph.pixel_size, kymograph.frame_interval)
     between = np.diff(rate.position) / (kymograph.frame_interval / 60)
     return GrowthAnalysis(
         kymograph=kymograph, track=track, rate=rate,
         oscillation=_oscillation(between, kymograph.frame_interval, rate), source=kymograph.source,
+        frames_cut=cut,
     )  # fmt: skip
 
 
@@ -189,6 +205,8 @@ def growth_summary(analysis: GrowthAnalysis) -> tuple[dict, dict]:
         "pixels": None if kymo is None else int(kymo.intensity.shape[1]),
         "dropped_frames": None if analysis.track is None else int(analysis.track.dropped.sum()),
         "tip_end": None if kymo is None else ("first column" if kymo.flipped else "last column"),
+        "tube_contrast": None if kymo is None else ("dark" if kymo.inverted else "bright"),
+        "frames_cut": analysis.frames_cut,
         "record": analysis.source,
     }
     units = {
@@ -214,6 +232,8 @@ def growth_summary(analysis: GrowthAnalysis) -> tuple[dict, dict]:
         "pixels": "pixels along the midline (a kymograph's)",
         "dropped_frames": "frames without a tip edge (bridged; a kymograph's)",
         "tip_end": "the kymograph's column at the tube's tip end",
+        "tube_contrast": "the tube against its medium (dark: bright field, inverted to read)",
+        "frames_cut": "frames cut from the end, where the tip had left the field of view",
         "record": "the record's file",
     }
     return values, units

@@ -29,6 +29,7 @@ frame interval (s).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,6 +66,8 @@ class Kymograph:
         flipped: Whether the record's columns were reversed (its tip end was the first
             column).
         source: Where it came from (a file name), for the report.
+        inverted: Whether its intensities were inverted (a dark tube on a bright medium,
+            turned into a bright one).
     """
 
     intensity: np.ndarray
@@ -72,6 +75,7 @@ class Kymograph:
     frame_interval: float
     flipped: bool = False
     source: str = ""
+    inverted: bool = False
 
     @property
     def frames(self) -> int:
@@ -81,6 +85,10 @@ class Kymograph:
     def time(self) -> np.ndarray:
         """The frames' times in s from the first."""
         return np.arange(self.frames) * self.frame_interval
+
+    def first_frames(self, frames: int) -> Kymograph:
+        """The record's first `frames` frames."""
+        return dataclasses.replace(self, intensity=self.intensity[:frames])
 
 
 @dataclass(frozen=True)
@@ -101,16 +109,78 @@ class TipTrack:
     dropped: np.ndarray
 
 
-def tip_end_is_first(intensity: np.ndarray) -> bool:
-    """Whether the tube's tip end is the first column of a (frames, pixels) record: the
-    darker end, with each frame scaled by its own range (which removes bleaching) and
-    averaged over the frames. The tube is bright behind its tip, so its base end stays
-    bright, and the medium it grows into is dark until the tip reaches it."""
+def _scaled(intensity: np.ndarray) -> np.ndarray:
+    """Each frame of a (frames, pixels) record scaled to its own 5–95 % range (which
+    removes bleaching)."""
     low = np.percentile(intensity, 5, axis=1, keepdims=True)
     high = np.percentile(intensity, 95, axis=1, keepdims=True)
-    scaled = ((intensity - low) / np.maximum(high - low, 1e-12)).mean(axis=0)
+    return (intensity - low) / np.maximum(high - low, 1e-12)
+
+
+def tip_end_is_first(intensity: np.ndarray) -> bool:
+    """Whether the tube's tip end is the first column of a (frames, pixels) record of a
+    bright tube: the darker end, with each frame scaled by its own range and averaged over
+    the frames. The tube is bright behind its tip, so its base end stays bright, and the
+    medium it grows into is dark until the tip reaches it."""
+    scaled = _scaled(intensity).mean(axis=0)
     tenth = max(1, len(scaled) // 10)
     return bool(scaled[:tenth].mean() < scaled[-tenth:].mean())
+
+
+#: The part of the record's columns, those that change most from its first quarter to
+#: its last, that the tip sweeps over.
+SWEPT = 0.2
+
+
+#: The least change of the swept columns, in units of a frame's 5–95 % range, from which
+#: the tube's contrast is read (below it the tube barely moves: taken as bright).
+SWEPT_CHANGE = 0.2
+
+
+class ReversedRecordError(ValueError):
+    """A record in which the tube recedes over its whole length: its time runs backwards."""
+
+
+def swept_change(intensity: np.ndarray) -> float | None:
+    """How the columns the tip sweeps over change through a (frames, pixels) record: the
+    mean change, from the record's first quarter to its last, of the :data:`SWEPT` part
+    of the columns that change most, each frame scaled to its own 5–95 % range; None if
+    it is below :data:`SWEPT_CHANGE` (the tube barely moves).
+
+    As the tube grows the swept columns turn from the medium's intensity to the tube's:
+    the change is > 0 for a bright tube (fluorescence) and < 0 for a dark one (bright
+    field). A record whose time runs backwards has the sign of the other contrast, so the
+    sign says the contrast only where time runs forwards, and the time's direction only
+    where the contrast is known.
+    """
+    scaled = _scaled(intensity)
+    quarter = max(1, len(scaled) // 4)
+    change = scaled[-quarter:].mean(axis=0) - scaled[:quarter].mean(axis=0)
+    swept = np.abs(change) >= np.quantile(np.abs(change), 1 - SWEPT)
+    mean = float(change[swept].mean())
+    return mean if abs(mean) >= SWEPT_CHANGE else None
+
+
+def tube_is_dark(intensity: np.ndarray, contrast: str = "auto") -> bool:
+    """Whether a (frames, pixels) record shows a dark tube, from :func:`swept_change`
+    with time running forwards (``contrast = "auto"``; a tube that barely moves is
+    taken as bright), or as given (``"bright"``, ``"dark"``), checked.
+
+    Raises:
+        ReversedRecordError: if the given contrast makes the tube recede over the whole
+            record.
+    """
+    change = swept_change(intensity)
+    if contrast == "auto":
+        return change is not None and change < 0
+    dark = contrast == "dark"
+    if change is not None and (change < 0) != dark:
+        raise ReversedRecordError(
+            f"with a {contrast} tube the record's tube recedes over its whole length (the "
+            f"columns its tip sweeps turn from the tube's intensity to the medium's): is "
+            f"its time reversed? Reverse its frames, or check [growth] contrast and time_axis"
+        )
+    return dark
 
 
 def detect_tip(kymograph: Kymograph) -> TipTrack:
@@ -198,3 +268,12 @@ def _levels(design: np.ndarray, values: np.ndarray) -> np.ndarray:
     normal = np.einsum("fki,fkj->fij", design, design) + 1e-12 * np.eye(2)
     right = np.einsum("fki,fk->fi", design, values)
     return np.linalg.solve(normal, right[..., None])[..., 0]
+
+
+def frames_in_field(track: TipTrack, pixels: int) -> int:
+    """The frames before the tip first comes within :data:`HALF_WINDOW` pixels of the
+    record's tip end (its running median over :data:`NEIGHBOURS` frames on either side):
+    beyond them its edge leaves the field of view, and what is found there is not it."""
+    near = ndimage.median_filter(track.coarse, size=2 * NEIGHBOURS + 1, mode="nearest")
+    out = np.flatnonzero(near >= pixels - 1 - HALF_WINDOW)
+    return int(out[0]) if len(out) else len(track.coarse)

@@ -10,6 +10,8 @@ from ...core.parameters import parameter, validate
 TIME_AXES = ("rows", "columns")
 #: Which end of the midline is the tube's tip: found, or the first or last pixel.
 TIP_ENDS = ("auto", "first", "last")
+#: The tube against its medium: found, bright (fluorescence) or dark (bright field).
+CONTRASTS = ("auto", "bright", "dark")
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,10 @@ class GrowthParameters:
     tip_end: str = parameter(
         "auto", "Which end of the midline is the tip: found (the end the tube grows into), "
         "or the first or the last pixel", source="choice", choices=TIP_ENDS,
+    )  # fmt: skip
+    contrast: str = parameter(
+        "auto", "The tube against its medium: found (from the columns the tip sweeps), "
+        "bright (fluorescence) or dark (bright field)", source="choice", choices=CONTRASTS,
     )  # fmt: skip
 
     time_unit: str | None = parameter(
