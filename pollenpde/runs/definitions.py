@@ -42,13 +42,14 @@ from ..physics.geometry import TubeGeometry, grid_shape
 from ..physics.growth import (
     GrowthAnalysis,
     Kymograph,
+    NoEdgeError,
     ReversedRecordError,
     analyse_growth,
     analyse_track,
     check_record_size,
-    detect_tip,
     even_times,
     tip_end_is_first,
+    tip_in_field,
     tube_is_dark,
 )
 from ..physics.growth.parameters import GrowthParameters
@@ -422,14 +423,21 @@ class GrowthRun(RunDefinition):
         if self.record is None:
             return
         for key, flag in (("pixel_size", "--pixel-size"), ("frame_interval", "--frame-interval")):
-            if getattr(self.growth, key) is None:
+            if self.scale(key) is None:
                 raise ValueError(
                     f"{self.record.source}: give the record's {key.replace('_', ' ')} "
-                    f"({flag} or [growth] {key}): a text matrix does not carry it"
+                    f"({flag} or [growth] {key}): the file does not carry it"
                 )
         kymograph = self.kymograph()
         check_record_size(kymograph.frames, self.record.source)
-        detect_tip(kymograph)  # (raises NoEdgeError, a ValueError, without an edge)
+        try:
+            tip_in_field(kymograph)  # (a tip edge to follow, for long enough)
+        except NoEdgeError as err:
+            other = "columns" if self.growth.time_axis == "rows" else "rows"
+            raise NoEdgeError(
+                f"{self.record.source}: {err}; is time along its {other}? ([growth] "
+                f"time_axis = {other!r})"
+            ) from err
 
     def analyse(self) -> GrowthAnalysis:
         """The record's tip (a kymograph's), growth rate and oscillation."""
@@ -438,6 +446,17 @@ class GrowthRun(RunDefinition):
             value = record.values(self.growth.pixel_size)
             return analyse_track(record.time, value, record.kind, record.source)
         return analyse_growth(self.kymograph())
+
+    def scale(self, key: str) -> float | None:
+        """``[growth]`` `key` (``pixel_size`` or ``frame_interval``), or where it is not
+        given the kymograph file's own (an ImageJ TIFF's calibration)."""
+        given = getattr(self.growth, key)
+        if given is not None or not isinstance(self.record, KymographRecord):
+            return given
+        time = self.growth.time_axis
+        if key == "frame_interval":
+            return self.record.step(time, "s")
+        return self.record.step("columns" if time == "rows" else "rows", "µm")
 
     def kymograph(self) -> Kymograph:
         """The record oriented: one row per frame, the tip moving to larger columns."""
@@ -456,8 +475,8 @@ class GrowthRun(RunDefinition):
         if flipped is None:
             flipped = tip_end_is_first(data)
         return Kymograph(
-            data[:, ::-1] if flipped else data, float(self.growth.pixel_size),  # type: ignore[arg-type]
-            float(self.growth.frame_interval), flipped=flipped,  # type: ignore[arg-type]
+            data[:, ::-1] if flipped else data, float(self.scale("pixel_size")),  # type: ignore[arg-type]
+            float(self.scale("frame_interval")), flipped=flipped,  # type: ignore[arg-type]
             source=self.record.source, inverted=dark,
         )  # fmt: skip
 

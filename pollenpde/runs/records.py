@@ -50,11 +50,15 @@ class KymographRecord(RecordData):
     Attributes:
         intensity: The rows of intensities (compared, and fingerprinted, by `sha256`).
         source: The file's name.
+        column_step, row_step: The steps between columns and between rows as the file
+            says, (value, "µm" or "s") (an ImageJ TIFF's calibration; None: it does not).
         sha256: The digest of the intensities (set from them).
     """
 
     intensity: np.ndarray = dataclasses.field(compare=False, repr=False)
     source: str = "record"
+    column_step: tuple[float, str] | None = None
+    row_step: tuple[float, str] | None = None
     sha256: str = dataclasses.field(default="", init=False)
 
     def __post_init__(self):
@@ -80,6 +84,17 @@ class KymographRecord(RecordData):
         """[rows, columns]."""
         return list(self.intensity.shape)
 
+    def to_dict(self) -> dict:
+        """:meth:`RecordData.to_dict` with the file's own calibration."""
+        return {**super().to_dict(), "column_step": self.column_step,
+                "row_step": self.row_step}  # fmt: skip
+
+    def step(self, along: str, unit: str) -> float | None:
+        """The file's step between its `along` (``"rows"`` or ``"columns"``) in `unit`
+        (``"µm"`` or ``"s"``), or None where it says none in that unit."""
+        step = self.row_step if along == "rows" else self.column_step
+        return step[0] if step is not None and step[1] == unit else None
+
     @classmethod
     def read(cls, path) -> KymographRecord:
         """A kymograph file: a TIFF image (``.tif``, ``.tiff``) or a text matrix (cells
@@ -88,13 +103,16 @@ class KymographRecord(RecordData):
         Raises:
             ValueError: naming the file and what is wrong (ragged rows, a cell that is
                 not a number, a single frame, an image that is not 2-D).
+
+        An ImageJ TIFF's calibration is read (:func:`_read_tiff`).
         """
         path = Path(path)
         if not path.is_file():
             raise ValueError(f"{path}: no such record")
-        tiff = path.suffix.lower() in (".tif", ".tiff")
-        data = _read_tiff(path) if tiff else read_matrix(path)
-        return cls(data, source=path.name)
+        if path.suffix.lower() in (".tif", ".tiff"):
+            data, calibration = _read_tiff(path)
+            return cls(data, source=path.name, **calibration)
+        return cls(read_matrix(path), source=path.name)
 
 
 #: Files that are not text records, by their first bytes: what they are, what to do.
@@ -156,16 +174,47 @@ def split_cells(lines: list[str]) -> tuple[list[list[str]], str]:
     return rows, separator
 
 
-def _read_tiff(path: Path) -> np.ndarray:
+#: ImageJ's length units that are µm, and its time units with their length in s.
+IMAGEJ_MICRONS = ("micron", "microns", "µm", "um", "μm")
+IMAGEJ_SECONDS = {"sec": 1.0, "s": 1.0, "second": 1.0, "seconds": 1.0, "min": 60.0}
+
+
+def _step(resolution, unit) -> tuple[float, str] | None:
+    """(the step between pixels, "µm" or "s") of an ImageJ resolution (pixels, per unit)
+    in `unit`, or None for another unit."""
+    if not resolution or resolution[0] <= 0:
+        return None
+    step = resolution[1] / resolution[0]
+    if unit in IMAGEJ_MICRONS:
+        return (step, "µm")
+    if unit in IMAGEJ_SECONDS:
+        return (step * IMAGEJ_SECONDS[unit], "s")
+    return None
+
+
+def _read_tiff(path: Path) -> tuple[np.ndarray, dict]:
+    """(the image, its calibration): the step between its columns and between its rows,
+    each (value, "µm" or "s"), from an ImageJ TIFF's x and y resolutions in their units
+    (``unit``, ``yunit``: a kymograph has µm along one axis and s along the other), the
+    rows' from its ``finterval`` where the y unit is not a time; None where the file does
+    not say."""
     import tifffile  # (only where a TIFF is read)
 
     try:
-        data = np.squeeze(tifffile.imread(path))
-    except (ValueError, OSError, tifffile.TiffFileError) as err:
+        with tifffile.TiffFile(path) as tiff:
+            data = np.squeeze(tiff.asarray())
+            tags, imagej = tiff.pages.first.tags, tiff.imagej_metadata or {}
+            x_res = tags["XResolution"].value if "XResolution" in tags else None
+            y_res = tags["YResolution"].value if "YResolution" in tags else None
+    except (ValueError, OSError, KeyError, tifffile.TiffFileError) as err:
         raise ValueError(f"{path.name}: not a readable TIFF image ({err})") from err
     if data.ndim != 2:
         raise ValueError(f"{path.name}: a kymograph is one 2-D image, got shape {data.shape}")
-    return data.astype(float)
+    steps = {"column_step": _step(x_res, imagej.get("unit")),
+             "row_step": _step(y_res, imagej.get("yunit", imagej.get("unit")))}  # fmt: skip
+    if steps["row_step"] is None and imagej.get("finterval"):
+        steps["row_step"] = (float(imagej["finterval"]), "s")
+    return data.astype(float), steps
 
 
 def read_matrix(path) -> np.ndarray:

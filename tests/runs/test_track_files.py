@@ -1,6 +1,8 @@
 """Growth records as labs write them: separators and decimal marks of any locale, byte-order
 marks, UTF-16, and files that are not records at all (pollenpde.runs.records)."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -81,3 +83,26 @@ def test_a_file_that_is_not_a_text_record_says_what_it_is(tmp_path, capsys, head
                        "--out", str(tmp_path / "out")])  # fmt: skip
     err = capsys.readouterr().err
     assert status == 2 and message in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("time_axis", ["rows", "columns"])
+def test_an_imagej_tiff_carries_its_own_calibration(tmp_path, time_axis):
+    """An ImageJ kymograph calibrated in microns and seconds needs no --pixel-size or
+    --frame-interval (it was told that it does not carry them)."""
+    tifffile = pytest.importorskip("tifffile")
+    from pollenpde.physics.growth import oscillating_path, synthetic_kymograph
+
+    data = synthetic_kymograph(oscillating_path(200, 0.5, 20.0, 0.5), 200).astype(np.float32)
+    steps = {"unit": "micron", "yunit": "sec"}
+    resolution = (1 / 0.2, 1 / 2.0)
+    if time_axis == "columns":
+        data, steps, resolution = data.T, {"unit": "sec", "yunit": "micron"}, (1 / 2.0, 1 / 0.2)
+    path = tmp_path / "kymo.tif"
+    tifffile.imwrite(path, data, imagej=True, resolution=resolution, metadata=steps)
+    config = tmp_path / "axis.toml"
+    config.write_text(f'[growth]\ntime_axis = "{time_axis}"\n')
+    out = tmp_path / "out"
+    assert cli.main(["growth", str(path), "--config", str(config), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["pixel_size"] == pytest.approx(0.2) and summary["frame_interval"] == 2.0
+    assert summary["mean_growth_rate_per_min"] == pytest.approx(3.0, rel=0.02)

@@ -7,6 +7,7 @@ from .analysis import (
     check_record_size,
     even_times,
     growth_summary,
+    tip_in_field,
 )
 from .kymograph import (
     Kymograph,
@@ -46,5 +47,6 @@ __all__ = [
     "swept_change",
     "synthetic_kymograph",
     "tip_end_is_first",
+    "tip_in_field",
     "tube_is_dark",
 ]  # fmt: skip

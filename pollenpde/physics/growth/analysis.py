@@ -46,14 +46,13 @@ class GrowthAnalysis:
     frames_cut: int = 0
 
 
-def analyse_growth(kymograph: Kymograph) -> GrowthAnalysis:
-    """Detect the tip, its growth rate and its oscillation (of the raw rate between
-    frames, the track bridged over dropped frames). The analysed stretch ends where the
-    tip leaves the field of view (:func:`~pollenpde.physics.growth.kymograph.
-    frames_in_field`); the frames cut are counted in the analysis.
+def tip_in_field(kymograph: Kymograph) -> tuple[Kymograph, TipTrack, int]:
+    """(the stretch of the record before its tip leaves the field of view, its tip, the
+    frames cut) (:func:`~pollenpde.physics.growth.kymograph.frames_in_field`).
 
     Raises:
-        ValueError: if the tip leaves the field before :data:`FEWEST_ANALYSED` frames.
+        ValueError: if the record has no tip edge (NoEdgeError), or its tip leaves the
+            field before :data:`FEWEST_ANALYSED` frames.
     """
     track = detect_tip(kymograph)
     inside = frames_in_field(track, kymograph.intensity.shape[1])
@@ -63,6 +62,19 @@ def analyse_growth(kymograph: Kymograph) -> GrowthAnalysis:
                           f"field of view after {inside} frames)")  # fmt: skip
         kymograph = kymograph.first_frames(inside)
         track = detect_tip(kymograph)
+    return kymograph, track, cut
+
+
+def analyse_growth(kymograph: Kymograph) -> GrowthAnalysis:
+    """Detect the tip, its growth rate and its oscillation (of the raw rate between
+    frames, the track bridged over dropped frames). The analysed stretch ends where the
+    tip leaves the field of view (:func:`~pollenpde.physics.growth.kymograph.
+    frames_in_field`); the frames cut are counted in the analysis.
+
+    Raises:
+        ValueError: as :func:`tip_in_field`.
+    """
+    kymograph, track, cut = tip_in_field(kymograph)
     rate = rate_of(track.position, kymograph.pixel_size, kymograph.frame_interval)
     between = np.diff(rate.position) / (kymograph.frame_interval / 60)
     return GrowthAnalysis(
