@@ -150,10 +150,11 @@ def _check_inputs_outside(args) -> None:
 
 
 def _run_job(args) -> int:
-    from ..runs.storage import claim_output  # lazy: --help imports no model
+    from ..runs.storage import check_folder_kind, claim_output  # lazy: --help imports no model
 
     definition = definition_of(args)
     _check_inputs_outside(args)
+    check_folder_kind(args.out, sweep=False)
     with claim_output(args.out):
         try:
             args.job.execute(definition, args.out, getattr(args, "resume", False))
@@ -188,13 +189,14 @@ def _run_replay(args) -> int:
 
 
 def _run_sweep(args) -> int:
-    from ..runs.storage import claim_output  # lazy: --help imports no model
+    from ..runs.storage import check_folder_kind, claim_output  # lazy: --help imports no model
     from ..runs.sweep_spec import load_spec  # lazy: --help imports no model
     from .sweep import run_sweep  # lazy: --help imports no model
 
     spec = load_spec(args.spec, base=args.config)  # a bad one stops here (exit status 2)
     if args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+    check_folder_kind(args.out, sweep=True)
     with claim_output(args.out):
         rows = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler)
     failed = [row["point"] for row in rows if row["status"] == "failed"]

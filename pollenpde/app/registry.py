@@ -186,6 +186,12 @@ GROWTH = DataInput(
     "and R̄ scaled with it), its period set beside the model's",
 )  # fmt: skip
 
+#: ``tip --growth summary.json``: the measured growth beside the tip's prediction.
+TIP_GROWTH = dataclasses.replace(
+    GROWTH, help="the summary.json of a pollenpde growth run: its mean growth rate and "
+    "period set beside the tip's (the tip predicts its own growth rate: nothing is scaled)",
+)  # fmt: skip
+
 #: ``pollenpde growth RECORD``: a lab's kymograph or tip track.
 KYMOGRAPH = DataInput(
     "record", "record", _read_record,
@@ -218,7 +224,7 @@ JOBS: dict[str, Job] = {
             "(part 7): stream lines, speed and the shank's profile against vSTICS",
             "FlowRun", "run_flow", options=(GEOMETRY,), inputs=(CONTOUR,)),
         Job("tip", "the self-consistent tip: the wall grows where the vesicles fuse (part 5)",
-            "TipRun", "run_tip", inputs=(GROWTH,)),
+            "TipRun", "run_tip", inputs=(TIP_GROWTH,)),
         Job("growth", "a lab's growth record (a kymograph or a tip track): the tip, the "
             "growth rate and its oscillation",
             "GrowthRun", "run_growth", record=KYMOGRAPH,

@@ -159,8 +159,6 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
         SweepInterrupted: after Ctrl-C, once the table of the finished points
             is written (the other points have the status ``"interrupted"``).
     """
-    from distributed import as_completed
-
     out.mkdir(parents=True, exist_ok=True)
     folders = [out / f"point-{index:03d}" for index in range(len(spec.points))]
     _remove_stale_points(out, len(folders))
@@ -177,26 +175,10 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
     pending = [index for index, outcome in enumerate(outcomes) if outcome is None]
     interrupted = False
     if pending:
-        client, cluster = _client(workers, scheduler)
         try:
-            futures = {
-                client.submit(run_point, spec.definitions[index], spec.figures, pure=False): index
-                for index in pending
-            }
-            try:
-                for future in as_completed(futures):
-                    index = futures[future]
-                    outcome = future.result()
-                    store_point(folders[index], outcome.pop("files"))
-                    outcomes[index] = outcome
-                    _report(spec, outcomes, index)
-            except KeyboardInterrupt:
-                interrupted = True
-                client.cancel(list(futures))
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            _run_points(spec, pending, folders, outcomes, workers, scheduler)
+        except KeyboardInterrupt:  # (at any moment: the table of what finished is written)
+            interrupted = True
     rows = [
         result_row(index, point, outcome or _interrupted(fingerprint))
         for index, (point, fingerprint, outcome) in
@@ -218,6 +200,34 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
             f"points are skipped)"
         )
     return rows
+
+
+def _run_points(spec: SweepSpec, pending: list, folders: list, outcomes: list, workers: int,
+                scheduler: str | None) -> None:  # fmt: skip
+    """Run the `pending` points on Dask, storing each into its folder and its outcome into
+    `outcomes` as it finishes; on Ctrl-C the unfinished ones are cancelled."""
+    from distributed import as_completed
+
+    client, cluster = _client(workers, scheduler)
+    futures: dict = {}
+    try:
+        futures = {
+            client.submit(run_point, spec.definitions[index], spec.figures, pure=False): index
+            for index in pending
+        }
+        for future in as_completed(futures):
+            index = futures[future]
+            outcome = future.result()
+            store_point(folders[index], outcome.pop("files"))
+            outcomes[index] = outcome
+            _report(spec, outcomes, index)
+    except KeyboardInterrupt:
+        client.cancel(list(futures))
+        raise
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def _remove_stale_points(out: Path, count: int) -> None:

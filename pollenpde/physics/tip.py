@@ -384,7 +384,7 @@ class ShapeStep:
                     delivery, self.tip, pressure, thickness, self.radius, self.held_input
                 )
         except MechanicsNotConverged as err:  # the solver, not the tip
-            raise TipNotConverged(str(err)) from err
+            raise TipNotConverged(f"{err}: {mechanics_advice(self.tip)}") from err
         return delivery, self.dome(self.iterate(built)), built
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
@@ -456,12 +456,33 @@ TREND_SOLVES = 5
 JUMP_SIZE = 1e-3
 
 
+def mechanics_advice(tip: TipParameters) -> str:
+    """What would let the mechanics' shots build a tube where they failed: under the fresh
+    law a narrower deposition (with the radius held, wider zones need Π₁ above what the
+    shots solve), else a fluidity zone nearer the deposition's width (docs/model.md,
+    part 6)."""
+    if tip.fluidity == "fresh":
+        return (
+            "the fresh law holds the tube's radius only from a narrow deposition: set "
+            "[tip] fusion_zone = 'apex' with fusion_width = 2 µm (docs/model.md, part 6)"
+        )
+    return (
+        "the wall this fluidity builds from this deposition has no tube the shots reach: "
+        "bring [tip] fluidity_width nearer the fusion zone's width, or use fluidity = 'zone'"
+    )
+
+
 def convergence_advice(changes: list, tip: TipParameters) -> str:
     """What would let a loop that ran out of solves converge, from its changes of shape:
     a higher tolerance if they stalled at round-off, more solves (or more mixing) if they
     were still shrinking, a higher tolerance or a finer grid if they stalled at the jumps
     of the map (below :data:`JUMP_SIZE`), less mixing (or more memory) if they oscillate
     or grow."""
+    if len(changes) < 2:
+        return (
+            f"one solve shows no trend: raise [tip] max_iterations (it is "
+            f"{tip.max_iterations}; the defaults converge in 4)"
+        )
     recent = changes[-TREND_SOLVES:]
     factor = (recent[-1] / recent[0]) ** (1 / max(len(recent) - 1, 1)) if recent[0] else 1.0
     if factor < 0.9:

@@ -75,6 +75,9 @@ class RunDefinition:
 
     #: The job's name in the registry (:data:`pollenpde.app.jobs.JOBS`).
     job: ClassVar[str]
+    #: The field holding the lab's record the job analyses, if it needs one (a sweep
+    #: cannot carry it).
+    record_field: ClassVar[str | None] = None
 
     @classmethod
     def sections(cls) -> list[str]:
@@ -307,10 +310,16 @@ def at_measured_growth(
     = v, and the mean deposition R̄ = N_V V_ves / S_A scaled by v / 7 µm/min, as the SI
     calibrates N_V (the vesicles that build the wall at its growth rate)."""
     scale = growth.rate_per_min / GROWTH_RATE_PER_MIN
-    return (
-        dataclasses.replace(wall, growth_rate_per_min=growth.rate_per_min),
-        dataclasses.replace(vesicles, mean_fusion_rate_per_min=MEAN_FUSION_RATE * scale),
-    )
+    try:
+        return (
+            dataclasses.replace(wall, growth_rate_per_min=growth.rate_per_min),
+            dataclasses.replace(vesicles, mean_fusion_rate_per_min=MEAN_FUSION_RATE * scale),
+        )
+    except ValueError as err:
+        raise ValueError(
+            f"--growth {growth.source}: its mean growth rate cannot be the model's ([wall] "
+            f"{err}); check the record's pixel size and frame interval"
+        ) from err
 
 
 @dataclasses.dataclass(frozen=True)
@@ -408,6 +417,7 @@ class GrowthRun(RunDefinition):
     follow, enough frames)."""
 
     job: ClassVar[str] = "growth"
+    record_field: ClassVar[str | None] = "record"
     growth: GrowthParameters = GrowthParameters()
     record: KymographRecord | TipTrackRecord | None = None
 

@@ -299,6 +299,29 @@ def check_resume(path: Path, definition: RunDefinition) -> MemoryStorage:
     return frames
 
 
+def check_folder_kind(folder: Path, sweep: bool) -> None:
+    """Refuse to mix a job's results and a sweep's in one folder: a job's ``--out`` that
+    holds a sweep (``results.csv``, ``point-NNN/``), or a sweep's that holds a job's
+    ``summary.json``.
+
+    Raises:
+        RunFileError: naming the folder and what it holds.
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        return
+    if sweep and (folder / "summary.json").is_file():
+        raise RunFileError(
+            f"--out {folder} holds the results of a pollenpde job (summary.json); a sweep "
+            f"would mix its points with them: choose another --out"
+        )
+    if not sweep and ((folder / "results.csv").is_file() or any(folder.glob("point-[0-9]*"))):
+        raise RunFileError(
+            f"--out {folder} holds a sweep (results.csv, point-NNN/); a job would mix its "
+            f"results with the sweep's: choose another --out"
+        )
+
+
 @contextlib.contextmanager
 def claim_output(folder: Path):
     """Hold `folder` for this process: create it, check it is writable, lock it with

@@ -163,6 +163,11 @@ def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
     job = data.get("job")
     if job not in DEFINITIONS:
         raise ConfigError(f"{where}job must be one of {', '.join(DEFINITIONS)}, got {shown(job)}")
+    if DEFINITIONS[job].record_field is not None:
+        raise ConfigError(
+            f"{where}job {job!r} analyses a lab's record, which a sweep's points cannot "
+            f"carry: run pollenpde {job} on each record"
+        )
     sections = _base(data, base, where)
     config = Config().updated(sections, f"{where}[base] ")
     points = _points(data, where)

@@ -124,6 +124,11 @@ def test_sweep_on_an_existing_cluster(tmp_path, dask_scheduler):
             r"job 'wall' reads the sections \[wall\]; sweeping vesicles.diffusivity would not",
         ),
         ('job = "wall"\n[product.wall]\nradius = [5.0, 5]\n', "points 0 and 1 are the same run"),
+        # issue 36: a growth sweep was accepted and failed at every point
+        (
+            'job = "growth"\n[product.growth]\npixel_size = [0.2, 0.3]\n',
+            "analyses a lab's record, which a sweep's points cannot carry",
+        ),
         (
             'job = "wall"\n[product.wall]\n'
             + "".join(
@@ -397,3 +402,34 @@ def test_a_tip_sweep_over_a_key_the_tip_does_not_read_is_refused(tmp_path, swept
     spec.write_text(f'job = "tip"\n{swept}')
     with pytest.raises(ConfigError, match=f"are the same run: job 'tip' does not read {unread}"):
         load_spec(spec)
+
+
+def test_ctrl_c_at_any_moment_writes_the_table(tmp_path, monkeypatch, capsys):
+    """SIGINT to the sweep's process alone, outside the wait for points (here, as the
+    cluster starts): results.csv is written, every point interrupted (it wrote none)."""
+    spec, out = tmp_path / "sweep.toml", tmp_path / "out"
+    spec.write_text(SPEC)
+
+    def interrupted(*args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep, "_client", interrupted)
+    assert cli.main(["sweep", str(spec), "--out", str(out)]) == 130
+    with (out / "results.csv").open() as stream:
+        assert [row["status"] for row in csv.DictReader(stream)] == ["interrupted"] * 4
+    assert "the same command continues the sweep" in capsys.readouterr().err
+
+
+def test_a_job_and_a_sweep_do_not_share_a_folder(tmp_path, capsys):
+    """A tip run into a sweep's folder mixed their files."""
+    out = tmp_path / "out"
+    (out / "point-000").mkdir(parents=True)
+    (out / "results.csv").write_text("point,status\n")
+    assert cli.main(["wall", "--out", str(out)]) == 2
+    assert "holds a sweep (results.csv, point-NNN/)" in capsys.readouterr().err
+    job = tmp_path / "job"
+    assert cli.main(["wall", "--out", str(job)]) == 0
+    spec = tmp_path / "sweep.toml"
+    spec.write_text(SPEC)
+    assert cli.main(["sweep", str(spec), "--out", str(job)]) == 2
+    assert "holds the results of a pollenpde job" in capsys.readouterr().err

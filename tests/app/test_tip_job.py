@@ -47,7 +47,13 @@ def test_a_tip_that_does_not_exist_exits_1_with_the_reason(tmp_path, capsys):
     assert "pollenpde: no convex apex" in capsys.readouterr().err
     config.write_text(COARSE + "[tip]\nmax_iterations = 1\n")
     assert cli.main(["tip", "--config", str(config), "--out", str(out)]) == 1
-    assert "did not converge in 1 transport solves" in capsys.readouterr().err
+    err = capsys.readouterr().err  # (issue 36: it was told to lower the mixing)
+    assert "did not converge in 1 transport solves" in err
+    assert "one solve shows no trend: raise [tip] max_iterations" in err
+    config.write_text(COARSE + '[tip]\nfluidity = "fresh"\nradius = "held"\n')
+    assert cli.main(["tip", "--config", str(config), "--out", str(out)]) == 1
+    err = capsys.readouterr().err  # (issue 36: the guide's setting, with no advice)
+    assert "set [tip] fusion_zone = 'apex' with fusion_width = 2 µm" in err
     config.write_text('[vesicles]\nmax_volume_fraction = "none"\n')
     assert cli.main(["tip", "--config", str(config), "--out", str(out)]) == 2
     assert "needs the crowded transport" in capsys.readouterr().err

@@ -261,6 +261,13 @@ def test_wall_command_with_a_contour(tmp_path, capsys):
     assert definition.fingerprint() != WallRun().fingerprint()
 
 
+def _swapped(r, z, first, second):
+    """The outline with two of its points swapped: a small loop."""
+    order = np.arange(len(r))
+    order[[first, second]] = order[[second, first]]
+    return r[order], z[order]
+
+
 def bad_outlines():
     r, z, _ = synthetic_contour("sine", num_points=80)
     cut = np.abs(r) < 4.5  # the top of the dome only: it never turns straight
@@ -276,6 +283,8 @@ def bad_outlines():
             "not in order along the outline",
         ),
         "reversed z": (r, -z, "flip the sign of z"),
+        # issue 36: it was told to flip z
+        "crossing itself": (*_swapped(r, z, 30, 31), "the outline crosses itself (its steps"),
         "all zero": (np.zeros(80), np.zeros(80), "at least 20 points"),
         "one z": (r, np.zeros(80), "degenerate"),
         "too many": (np.resize(r, 6000), np.resize(z, 6000), "thin it"),

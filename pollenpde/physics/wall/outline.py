@@ -402,12 +402,46 @@ def _check_order(r, z) -> None:
             f"neighbours are longer than {ORDER_JUMP:g} of its size ({size:.3g} µm); order "
             f"them from one flank over the pole to the other (or from the pole down)"
         )
+    crossing = self_crossing(r, z)
+    if crossing is not None:
+        raise ValueError(
+            f"the outline crosses itself (its steps {crossing[0] + 1} and {crossing[1] + 1} "
+            f"cross); trace it once, from one flank over the pole to the other (or from the "
+            f"pole down one flank)"
+        )
     apex = z[np.argmin(np.abs(r - 0.5 * (r.max() + r.min())) if r.min() < 0 else r)]
     if apex < z.min() + 0.5 * np.ptp(z):
         raise ValueError(
             f"z must increase towards the apex, but the outline's narrow end is at its bottom "
             f"(z = {apex:.3g} µm); flip the sign of z"
         )
+
+
+def self_crossing(r: np.ndarray, z: np.ndarray, rows: int = 256) -> tuple[int, int] | None:
+    """The first pair (i, j), i < j − 1, of steps of the polyline (r, z) that cross each
+    other (each step's ends on strictly opposite sides of the other's line), or None.
+    Pairs are tested `rows` steps at a time."""
+    start = np.column_stack([r[:-1], z[:-1]])
+    step = np.diff(np.column_stack([r, z]), axis=0)
+
+    def side(origin, direction, points):  # the cross product's sign, (rows, steps)
+        offset = points[None, :, :] - origin[:, None, :]
+        return np.sign(
+            direction[:, None, 0] * offset[..., 1] - direction[:, None, 1] * offset[..., 0]
+        )
+
+    count = len(step)
+    for first in range(0, count, rows):
+        block = slice(first, min(first + rows, count))
+        a, d = start[block], step[block]
+        ends = side(a, d, start) * side(a, d, start + step)  # j's ends about i's line
+        backs = (side(start, step, a) * side(start, step, a + d)).T  # i's ends about j's
+        index = np.arange(block.start, block.stop)[:, None]
+        crossed = (ends < 0) & (backs < 0) & (np.arange(count)[None, :] > index + 1)
+        if crossed.any():
+            i, j = np.argwhere(crossed)[0]
+            return int(index[i, 0]), int(j)
+    return None
 
 
 def _chord_parameter(r, z):
