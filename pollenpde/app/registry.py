@@ -224,7 +224,7 @@ JOBS: dict[str, Job] = {
             "(part 7): stream lines, speed and the shank's profile against vSTICS",
             "FlowRun", "run_flow", options=(GEOMETRY,), inputs=(CONTOUR,)),
         Job("tip", "the self-consistent tip: the wall grows where the vesicles fuse (part 5)",
-            "TipRun", "run_tip", inputs=(TIP_GROWTH,)),
+            "TipRun", "run_tip", inputs=(CONTOUR, TIP_GROWTH)),
         Job("growth", "a lab's growth record (a kymograph or a tip track): the tip, the "
             "growth rate and its oscillation",
             "GrowthRun", "run_growth", record=KYMOGRAPH,

@@ -62,7 +62,7 @@ from .vesicles import (
 from .wall import WallParameters, WallShape
 from .wall.deposition import SUBSTEPS, NoTipError, check_convex_apex, close_dome
 from .wall.mechanics import MechanicalShape, MechanicsNotConverged
-from .wall.outline import distances_from_curve
+from .wall.outline import MeasuredShape, distances_from_curve
 
 #: The tip's capillary length is at most this part of the front's half-width L, so
 #: that the fringe exists for the narrow domes the iteration may visit ([R] choice).
@@ -353,7 +353,8 @@ class ShapeStep:
     def __init__(self, wall: WallParameters, transport, tip: TipParameters, start: WallShape):
         self.wall, self.transport, self.tip = wall, transport, tip
         self.radius, self.points = start.radius, len(start.s)
-        self.predicted = tip.mechanical and tip.radius == "predicted"
+        measured = isinstance(start, MeasuredShape)  # (its radius is held under "auto")
+        self.predicted = tip.mechanical and tip.radius_mode(measured) == "predicted"
         self.zone_end = start.arc_length if tip.mechanical else None
         # the last held solve's w_Φ or Φ₁, the start of the next one
         self.held_input: float | None = None

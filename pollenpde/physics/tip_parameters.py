@@ -15,7 +15,7 @@ from .vesicles.fusion import FusionZone
 TIP_WALLS = ("mechanics", "orthogonal")
 #: The mechanical tip's radius: predicted by the mechanics, or held at the start's
 #: (then the fluidity zone's width w_Φ is solved for).
-TIP_RADII = ("predicted", "held")
+TIP_RADII = ("auto", "predicted", "held")
 #: The wall's extensibility: the secretion law's fluidity zone of its own width, or
 #: Φ ∝ R; or the fresh-material law, the wall hardening as it flows.
 FLUIDITIES = ("zone", "deposition", "fresh")
@@ -33,9 +33,11 @@ class TipParameters(FusionZone):
         choices=TIP_WALLS,
     )  # fmt: skip
     radius: str = parameter(
-        "predicted", "The mechanical tip's radius: predicted, or held at the start's "
-        "(w_Φ, or the fresh law's Φ₁, is then solved for)",
-        source="choice: the free loop converges (docs/model.md, part 6)", choices=TIP_RADII,
+        "auto", "The mechanical tip's radius: predicted, or held at the start's (w_Φ, or "
+        "the fresh law's Φ₁, is then solved for); auto: held at a measured outline's "
+        "radius (and under the fresh law), predicted otherwise (and under Φ ∝ R)",
+        source="choice: the free loop converges (docs/model.md, part 6); a measured "
+        "outline says what its radius is", choices=TIP_RADII,
     )  # fmt: skip
     fluidity: str = parameter(
         "zone", "The wall's extensibility: Φ₀ exp(−s²/(2 w_Φ²)), a fluidity zone; Φ ∝ R "
@@ -106,6 +108,17 @@ class TipParameters(FusionZone):
                 "wider tube delivers more, which widens it further; docs/model.md, part 6): "
                 "set radius = 'held', which solves for Φ₁"
             )
+
+    def radius_mode(self, measured: bool) -> str:
+        """``"held"`` or ``"predicted"``: `radius` as given, or under ``"auto"`` held at a
+        measured outline's radius (`measured`) and under the fresh law (whose predicted
+        radius is unstable), predicted otherwise and under Φ ∝ R (which has no width to
+        solve for)."""
+        if self.radius != "auto":
+            return self.radius
+        if self.fluidity == "deposition":
+            return "predicted"
+        return "held" if measured or self.fluidity == "fresh" else "predicted"
 
     @property
     def mechanical(self) -> bool:

@@ -132,3 +132,27 @@ def test_a_loop_that_runs_out_of_solves_is_told_what_helps(changes, mixing, advi
     """Issue 28: tolerance = 1e-300 was told to raise max_iterations, mixing = 1e-6 to lower
     mixing."""
     assert advice in convergence_advice(changes, TipParameters(mixing=mixing))
+
+
+def test_a_measured_outline_holds_its_radius_unless_a_prediction_is_asked_for(tmp_path):
+    """Issue 36: `tip --contour` of a 6.5 µm outline predicted 5.63 µm. Under radius =
+    "auto" (the default) the outline's radius is held, w_Φ solved for it (wider than the
+    SI tube's 4.11 µm); "predicted" asks the mechanics, whose tube is the SI-sized one."""
+    from pollenpde import synthetic_contour
+
+    r, z, _ = synthetic_contour("sine", radius=6.5, num_points=200)
+    outline = tmp_path / "outline.csv"
+    outline.write_text("r,z\n" + "".join(f"{a:.9f},{b:.9f}\n" for a, b in zip(r, z)))
+    config = tmp_path / "tip.toml"
+    results = {}
+    for mode in ("auto", "predicted"):
+        config.write_text(COARSE + f'[tip]\nradius = "{mode}"\n')
+        out = tmp_path / mode
+        command = ["tip", "--config", str(config), "--contour", str(outline), "--out", str(out)]
+        assert cli.main(command) == 0
+        results[mode] = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    held, predicted = results["auto"], results["predicted"]
+    assert held["radius_mode"] == "held" and predicted["radius_mode"] == "predicted"
+    assert held["radius"] == pytest.approx(6.5, rel=1e-3)  # the outline's fitted radius
+    assert held["fluidity_width"] == pytest.approx(4.67, rel=0.02)  # (measured: 4.665 µm)
+    assert predicted["radius"] == pytest.approx(5.63, rel=0.02)

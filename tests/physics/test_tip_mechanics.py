@@ -149,8 +149,9 @@ def test_the_fresh_law_holds_its_radius_and_its_hardening_rate_sets_the_growth_r
     is solved for; v_g ∝ k with the shape and τ∞ v_g unchanged (the transport does not
     see k), and a shank thinner than 0.02 µm warns."""
     with pytest.raises(ValueError, match="unstable fixed point"):
-        TipParameters(fluidity="fresh")
-    zone = dict(fluidity="fresh", radius="held", fusion_zone="apex", fusion_width=2.0)
+        TipParameters(fluidity="fresh", radius="predicted")
+    assert TipParameters(fluidity="fresh").radius_mode(measured=False) == "held"  # ("auto")
+    zone = dict(fluidity="fresh", fusion_zone="apex", fusion_width=2.0)
     slow = solve_tip(WALL, COARSE, TipParameters(hardening_rate=0.0016, **zone))
     fast = solve_tip(WALL, COARSE, TipParameters(hardening_rate=0.0048, **zone))
     values, _ = tip_summary(slow)
