@@ -26,7 +26,7 @@ from ..physics.growth import growth_summary
 from ..physics.simulation import simulate_actin, simulate_vesicles
 from ..physics.tip import TipNotConverged, solve_tip, tip_summary
 from ..physics.trackers import NetworkTracker, TubeTracker
-from ..physics.vesicles import JammedTubeWarning, balance, transport_summary
+from ..physics.vesicles import SCALED_LENGTHS, JammedTubeWarning, balance, transport_summary
 from ..physics.wall import NoTipError, WallParameters, shape_summary
 from ..presentation import figures as plotting
 from ..presentation import flow_figures, growth_figures, tip_figures
@@ -198,6 +198,13 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False, draw: bool = 
     values["observations"] = observation_rows(run)
     if run.contour is not None:
         values["contour"] = run.contour.source
+    values["length_scale"] = model.geometry.radius / DEFAULT_RADIUS
+    units["length_scale"] = (
+        f"a / {DEFAULT_RADIUS} µm: the tube's lengths ([vesicles] {', '.join(SCALED_LENGTHS)}) "
+        f"times this"
+        if run.vesicles.size_scaling == "radius"
+        else "a / 5.65 µm (not applied: [vesicles] size_scaling = 'none')"
+    )
     if values["jammed"]:
         warnings.warn(
             f"the tube is jammed: its largest volume fraction {values['max_volume_fraction']:.3g} "

@@ -323,6 +323,12 @@ class TipSolution:
         return len(self.changes)
 
 
+def sized_tip(tip: TipParameters, vesicles: VesicleParameters, radius: float) -> TipParameters:
+    """`tip` in a tube of `radius` (µm): its zone's and fluidity's lengths follow the radius
+    where the transport's do (``[vesicles] size_scaling = "radius"``)."""
+    return tip.at_radius(radius) if vesicles.size_scaling == "radius" else tip
+
+
 def check_zone_on_dome(tip: TipParameters, dome: WallShape) -> None:
     """Refuse a fusion zone whose k(s) nowhere on `dome` reaches :data:`ZONE_REACH` of
     its peak k₀: no vesicle would fuse, and no wall would grow.
@@ -412,6 +418,9 @@ def solve_tip(
         on_step: Called with (iteration, change) after each transport solve.
         reference: The start and the dome the tip is compared with (default: the SI's
             dome of `wall`; e.g. a measured outline's, whose radius is then the held one).
+            The transport's and the zone's lengths follow its radius once
+            (:meth:`~pollenpde.physics.vesicles.VesicleParameters.at_radius`,
+            :func:`sized_tip`), not each dome's on the way.
 
     Raises:
         ~pollenpde.physics.wall.deposition.NoTipError: if a dome on the way has no
@@ -419,8 +428,9 @@ def solve_tip(
         TipNotConverged: if `tip.max_iterations` run out, or the mechanics' shots fail
             (a solver failure).
     """
-    transport = tip_transport(vesicles)
     reference = wall.make_shape() if reference is None else reference
+    transport = tip_transport(vesicles).at_radius(reference.radius)  # (once: the start's a)
+    tip = sized_tip(tip, vesicles, reference.radius)
     step = ShapeStep(wall, transport, tip, reference)
     result = anderson(
         step, step.iterate(reference), tolerance=tip.tolerance,

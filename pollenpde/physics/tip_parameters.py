@@ -8,6 +8,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from ..core.parameters import parameter, validate, with_defaults
+from .constants import DEFAULT_RADIUS
 from .vesicles.fusion import FusionZone
 
 #: How the tip's shape follows from its deposition: the wall's mechanics (part 6) or
@@ -19,6 +20,8 @@ TIP_RADII = ("auto", "predicted", "held")
 #: The wall's extensibility: the secretion law's fluidity zone of its own width, or
 #: Φ ∝ R; or the fresh-material law, the wall hardening as it flows.
 FLUIDITIES = ("zone", "deposition", "fresh")
+#: The ``[tip]`` lengths that follow the tube's radius (:meth:`TipParameters.at_radius`).
+SCALED_TIP_LENGTHS = ("fusion_position", "fusion_width")
 
 
 @dataclass(frozen=True)
@@ -119,6 +122,14 @@ class TipParameters(FusionZone):
         if self.fluidity == "deposition":
             return "predicted"
         return "held" if measured or self.fluidity == "fresh" else "predicted"
+
+    def at_radius(self, radius: float) -> TipParameters:
+        """These parameters at a tube of `radius` a (µm): each of :data:`SCALED_TIP_LENGTHS`
+        × a/5.65 µm (with ``[vesicles] size_scaling = "radius"``, as the tube's)."""
+        scale = radius / DEFAULT_RADIUS
+        return dataclasses.replace(
+            self, **{key: getattr(self, key) * scale for key in SCALED_TIP_LENGTHS}
+        )
 
     @property
     def mechanical(self) -> bool:

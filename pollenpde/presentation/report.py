@@ -90,7 +90,10 @@ def _dome_source(wall: dict) -> str:
         return (
             f"The dome of every part, the tip's included, is the measured outline's "
             f"({wall['contour']}, a = {wall['radius']:.4g} µm); the SI's area is that of "
-            f"its own tube."
+            f"its own tube. The vesicle tube's lengths (the shank, the fringe's distance "
+            f"and band, the capillary length, the switches, the grid and the mesh) are the "
+            f"SI tube's × a/5.65 µm ([vesicles] size_scaling), the tip's radius is the "
+            f"outline's ([tip] radius)."
         )
     return "The default ν profile and tube radius are chosen to give the SI's apex area."
 

@@ -53,7 +53,13 @@ from ..physics.growth import (
     tube_is_dark,
 )
 from ..physics.growth.parameters import GrowthParameters
-from ..physics.tip import check_zone_on_dome, tip_transport, tip_wall, transport_on
+from ..physics.tip import (
+    check_zone_on_dome,
+    sized_tip,
+    tip_transport,
+    tip_wall,
+    transport_on,
+)
 from ..physics.tip_parameters import TipParameters
 from ..physics.vesicles import (
     CALIBRATIONS,
@@ -236,10 +242,8 @@ class VesicleRun(RunDefinition):
         try:
             check_streaming_speed(self.vesicles, self.wall.growth_rate)
             tube_geometry(shape, self.vesicles, self.orientation)
-            grid_shape(
-                self.vesicles.geometry, shape.radius, self.vesicles.shank_length,
-                self.vesicles.spacing,
-            )  # fmt: skip
+            sized = self.vesicles.at_radius(shape.radius)
+            grid_shape(sized.geometry, shape.radius, sized.shank_length, sized.spacing)
         except ValueError as err:
             raise ValueError(f"[vesicles] {err}") from err
 
@@ -284,13 +288,13 @@ class TipRun(RunDefinition):
             transport = tip_transport(self.vesicles)
             start = self.make_start()
             check_streaming_speed(transport, self.wall.growth_rate)
-            tube_geometry(start, transport_on(start, transport))
-            grid_shape("axisymmetric", start.radius, transport.shank_length,
-                       transport.spacing)  # fmt: skip
+            sized = transport_on(start, transport.at_radius(start.radius))
+            tube_geometry(start, sized)
+            grid_shape("axisymmetric", start.radius, sized.shank_length, sized.spacing)
         except ValueError as err:
             raise ValueError(f"[vesicles] {err}") from err
         try:
-            check_zone_on_dome(self.tip, start)
+            check_zone_on_dome(sized_tip(self.tip, self.vesicles, start.radius), start)
         except ValueError as err:
             raise ValueError(f"[tip] {err}") from err
         object.__setattr__(self, "vesicles", transport)

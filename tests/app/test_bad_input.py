@@ -51,9 +51,9 @@ SLOW_FLOW = "[vesicles]\nflow = 'computed'\nstreaming_speed = 0.1\n"
         *[(job, SLOW_FLOW, "[vesicles] streaming_speed = 0.1 µm/s is not faster than the wall")
           for job in ("flow", "vesicles", "reproduce", "tip")],
         # issue 36: a dome deeper than the modelled tube (the computed flow hung)
-        *[(job, "[wall]\nradius = 18.5\n", "[vesicles] the dome (a = 18.5 µm) is 40.65 µm "
-           "deep: with band_width = 5.0 µm it does not fit the modelled tube")
-          for job in ("flow", "vesicles", "reproduce", "tip")],
+        *[(job, "[wall]\nradius = 18.5\n[vesicles]\nsize_scaling = 'none'\n",
+           "[vesicles] the dome (a = 18.5 µm) is 40.65 µm deep: with band_width = 5.0 µm it "
+           "does not fit the modelled tube") for job in ("flow", "vesicles", "reproduce", "tip")],
     ],
 )  # fmt: skip
 def test_bad_values_exit_2_before_anything_runs(tmp_path, capsys, job, text, message):

@@ -41,6 +41,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
     from .parameters import (
         CALIBRATIONS,
         FLOWS,
+        SCALED_LENGTHS,
         SCENARIOS,
         GeometryCalibration,
         VesicleParameters,

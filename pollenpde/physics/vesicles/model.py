@@ -450,6 +450,7 @@ def tube_geometry(
             large. (The front may meet the wall on the dome or, d_F behind a
             short dome, on the shank, where L = a.)
     """
+    params = params.at_radius(wall.radius)
     radius, distance = wall.radius, params.fringe_distance
     for key in ("core_radius", "cortex_width"):
         value = getattr(params, key)
@@ -534,6 +535,7 @@ def computed_flow(
     from ..streaming import CytoplasmicFlow  # lazy: scikit-fem only where a flow is computed
 
     growth_rate = GROWTH_RATE_PER_MIN / 60 if growth_rate is None else growth_rate
+    params = params.at_radius(tube.radius)
     check_streaming_speed(params, growth_rate)
     return CytoplasmicFlow(
         tube, theta, params.bundle_layout(tube.radius),
@@ -576,9 +578,12 @@ def build_vesicle_model(
 
     Raises:
         ValueError: for a tube that cannot exist (:func:`tube_geometry`).
+
+    The tube's lengths follow the dome's radius (``params.size_scaling``,
+    :meth:`~pollenpde.physics.vesicles.VesicleParameters.at_radius`).
     """
-    params = (VesicleParameters() if params is None else params).calibrated()
     wall = solve_wall_shape() if wall is None else wall
+    params = (VesicleParameters() if params is None else params).calibrated().at_radius(wall.radius)
     tube, theta = tube_geometry(wall, params, profile)
     raster = tube.rasterize(tube.make_grid(params.geometry, params.spacing))
     flow = computed_flow(params, tube, theta, growth_rate) if params.flow == "computed" else None

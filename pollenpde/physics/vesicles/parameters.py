@@ -7,7 +7,13 @@ from dataclasses import dataclass, replace
 
 from ...core.parameters import parameter, positive, validate
 from ...numerics.finite_volume import ADVECTION_SCHEMES
-from ..constants import CAPILLARY_LENGTH, MEAN_FUSION_RATE, PACKING_LIMIT, VESICLE_VOLUME
+from ..constants import (
+    CAPILLARY_LENGTH,
+    DEFAULT_RADIUS,
+    MEAN_FUSION_RATE,
+    PACKING_LIMIT,
+    VESICLE_VOLUME,
+)
 from ..fringe import ORIENTATIONS
 from ..geometry import GEOMETRIES
 from ..streaming.forcing import BUNDLE_LAYOUTS, BundleLayout
@@ -24,6 +30,15 @@ SECRETION_LAWS = ("prescribed", "first-order", "fusion")
 #: The vesicles' velocity: motors along the filaments (today's field), or the
 #: cytoplasm's Stokes flow driven by them (:mod:`~pollenpde.physics.streaming`).
 FLOWS = ("prescribed", "computed")
+#: How the tube's lengths follow its radius: scaled with it from the SI's, or as given.
+SIZE_SCALINGS = ("radius", "none")
+#: The lengths that ``size_scaling = "radius"`` scales by a / :data:`DEFAULT_RADIUS`:
+#: the geometry of the tube, the fringe and the bundles, and the grid and the mesh
+#: that resolve them.
+SCALED_LENGTHS = (
+    "shank_length", "fringe_distance", "band_width", "capillary_length", "smoothing",
+    "core_radius", "shank_smoothing", "cortex_width", "mesh_size", "spacing",
+)  # fmt: skip
 
 #: Backward streaming speed in µm/s measured by volumetric STICS in Camellia pollen
 #: tubes (Mahmood & Wiseman 2026, arXiv 2603.27484): the computed flow's calibration.
@@ -235,6 +250,16 @@ class VesicleParameters:
         "0.2 µm (docs/model.md, part 4); exponential: Scharfetter–Gummel",
         choices=ADVECTION_SCHEMES,
     )
+    size_scaling: str = parameter(
+        "radius",
+        "How the tube's lengths follow its radius a: 'radius', each length here given for "
+        "the SI's a = 5.65 µm and scaled by a/5.65 (the shank, the fringe's distance and "
+        "band, the capillary length, the switches, the core and the cortex, the grid and "
+        "the mesh); 'none', each in µm as given",
+        source="choice: the fringe starts 1–5 µm behind tubes of 2–10 µm radius (Lovy-"
+        "Wheeler et al. 2005); a tube in units of its radius keeps its grid and its cost",
+        choices=SIZE_SCALINGS,
+    )
     geometry: str = parameter(
         "cartesian",
         "Cartesian 2-D section (per µm of depth) or the axisymmetric tube",
@@ -296,6 +321,17 @@ class VesicleParameters:
             backward_speed=_given(self.backward_speed, calibration.backward_speed),
             diffusivity=_given(self.diffusivity, calibration.diffusivity),
         )
+
+    def at_radius(self, radius: float) -> VesicleParameters:
+        """These parameters in a tube of `radius` a (µm): under ``size_scaling =
+        "radius"`` each of :data:`SCALED_LENGTHS` × a/5.65 µm, and ``size_scaling``
+        then ``"none"`` (so that they are scaled once); as they are otherwise."""
+        if self.size_scaling == "none" or radius == DEFAULT_RADIUS:
+            return self
+        scale = radius / DEFAULT_RADIUS
+        lengths = {key: getattr(self, key) * scale for key in SCALED_LENGTHS
+                   if getattr(self, key) is not None}  # fmt: skip
+        return replace(self, size_scaling="none", **lengths)
 
     def bundle_layout(self, radius: float) -> BundleLayout:
         """The computed flow's bundles in a tube of `radius` a (µm): r_c defaults to
