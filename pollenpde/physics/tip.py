@@ -353,11 +353,15 @@ class ShapeStep:
     The iterate is φ(u) on u = s/S, and, when the mechanics predicts the radius, a/a₀
     after it (a₀ the start's). The orthogonal step rescales the grown dome to a₀; the
     mechanics builds it on the whole wall (:mod:`~pollenpde.physics.tip_mechanics`),
-    the uniform zone ending at the start's S, with a predicted or a held radius.
+    the uniform zone ending at the start's S, with a predicted or a held radius. The
+    transport's and the zone's lengths follow the start's radius, once
+    (:meth:`~pollenpde.physics.vesicles.VesicleParameters.at_radius`, :func:`sized_tip`).
     """
 
     def __init__(self, wall: WallParameters, transport, tip: TipParameters, start: WallShape):
-        self.wall, self.transport, self.tip = wall, transport, tip
+        # the transport's and the zone's lengths follow the start's radius, once
+        tip = sized_tip(tip, transport, start.radius)
+        self.wall, self.transport, self.tip = wall, transport.at_radius(start.radius), tip
         self.radius, self.points = start.radius, len(start.s)
         measured = isinstance(start, MeasuredShape)  # (its radius is held under "auto")
         self.predicted = tip.mechanical and tip.radius_mode(measured) == "predicted"
@@ -429,9 +433,8 @@ def solve_tip(
             (a solver failure).
     """
     reference = wall.make_shape() if reference is None else reference
-    transport = tip_transport(vesicles).at_radius(reference.radius)  # (once: the start's a)
-    tip = sized_tip(tip, vesicles, reference.radius)
-    step = ShapeStep(wall, transport, tip, reference)
+    step = ShapeStep(wall, tip_transport(vesicles), tip, reference)
+    tip = step.tip
     result = anderson(
         step, step.iterate(reference), tolerance=tip.tolerance,
         max_iterations=tip.max_iterations, memory=tip.memory, mixing=tip.mixing,

@@ -2,6 +2,7 @@
 radius ([vesicles] size_scaling), so outlines of 2–10 µm run at the defaults, and a tube
 too deep for its modelled length is refused rather than hung."""
 
+import dataclasses
 import json
 import time
 
@@ -53,7 +54,7 @@ def test_the_lengths_scale_with_the_radius_once():
         value = getattr(params, key)
         assert getattr(small, key) == (None if value is None else pytest.approx(value / 2))
     assert small.at_radius(1.0) == small  # (scaled once: size_scaling is then "none")
-    assert params.at_radius(5.65) == params
+    assert params.at_radius(5.65) == dataclasses.replace(params, size_scaling="none")
     fixed = VesicleParameters(size_scaling="none")
     assert fixed.at_radius(2.0) == fixed
 

@@ -211,7 +211,8 @@ def test_front_behind_a_short_dome_meets_the_shank():
     """d_F beyond the dome's length: the front spans the whole tube (L = a), and the
     clear zone holds the dome and the shank above the front."""
     wall = solve_wall_shape("hemisphere", 4.0)  # length 4 µm
-    model = build_vesicle_model(VesicleParameters(spacing=0.4, fringe_distance=6.0), wall=wall)
+    params = VesicleParameters(spacing=0.4, fringe_distance=6.0, size_scaling="none")
+    model = build_vesicle_model(params, wall=wall)
     assert model.geometry.front.length == pytest.approx(4.0, rel=1e-12)
     lateral, axial = np.meshgrid(*model.grid.axes_coords, indexing="ij")
     clear = model.regions["clear_zone"]

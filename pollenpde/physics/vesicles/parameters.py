@@ -326,9 +326,9 @@ class VesicleParameters:
         """These parameters in a tube of `radius` a (µm): under ``size_scaling =
         "radius"`` each of :data:`SCALED_LENGTHS` × a/5.65 µm, and ``size_scaling``
         then ``"none"`` (so that they are scaled once); as they are otherwise."""
-        if self.size_scaling == "none" or radius == DEFAULT_RADIUS:
+        if self.size_scaling == "none":
             return self
-        scale = radius / DEFAULT_RADIUS
+        scale = radius / DEFAULT_RADIUS  # (1 for the SI's tube: the lengths as given)
         lengths = {key: getattr(self, key) * scale for key in SCALED_LENGTHS
                    if getattr(self, key) is not None}  # fmt: skip
         return replace(self, size_scaling="none", **lengths)
