@@ -60,20 +60,22 @@ def test_the_lengths_scale_with_the_radius_once():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("radius", [2.0, 8.0])
-def test_reproduce_runs_on_small_and_large_outlines(outlines, tmp_path, radius):
-    """The whole chain, the tip held at the outline's radius, its fixed point found (2, 3,
-    4 and 8 µm measured; at 10 µm it stalls at 2–6·10⁻⁵ a, the map's jumps on its grid,
-    and the report says so: docs/model.md)."""
+@pytest.mark.parametrize("radius", RADII)
+def test_reproduce_runs_on_outlines_of_any_size(outlines, tmp_path, radius):
+    """The whole chain at the defaults, the tip held at the outline's radius and its fixed
+    point found to 1e-6 a up to 8 µm (at 10 µm it stalls at 2–6·10⁻⁵ a, the map's jumps
+    on its grid, and the report's closure row says so: docs/model.md)."""
     out = tmp_path / "out"
     assert cli.main(["reproduce", "--contour", str(outlines[radius]), "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
-    vesicles, tip = summary["vesicles"], summary["tip"]
+    vesicles = summary["vesicles"]
     assert 3.0 <= vesicles["delivered_over_secretion"] <= 30.0
     assert vesicles["max_volume_fraction"] < PACKING_LIMIT
     assert vesicles["length_scale"] == pytest.approx(radius / 5.65, rel=1e-3)
-    assert tip["radius_mode"] == "held" and tip["radius"] == pytest.approx(radius, rel=1e-3)
-    assert tip["fixed_point_residual"] < 1e-6
+    if radius <= 8.0:
+        tip = summary["tip"]
+        assert tip["radius_mode"] == "held" and tip["radius"] == pytest.approx(radius, rel=1e-3)
+        assert tip["fixed_point_residual"] < 1e-6
     assert "× a/5.65 µm" in (out / "report.md").read_text(encoding="utf-8")
 
 

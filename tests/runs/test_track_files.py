@@ -106,3 +106,21 @@ def test_an_imagej_tiff_carries_its_own_calibration(tmp_path, time_axis):
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["pixel_size"] == pytest.approx(0.2) and summary["frame_interval"] == 2.0
     assert summary["mean_growth_rate_per_min"] == pytest.approx(3.0, rel=0.02)
+
+
+@pytest.mark.parametrize(
+    "seconds, message",
+    [(np.concatenate([np.arange(100) * 1e-6, [100.0]]), "would become 100000001"),
+     (np.arange(200_001) * 2.0, "200001 frames; a growth record is analysed in at most")],
+    ids=["tiny-steps", "too-long"],
+)  # fmt: skip
+def test_a_track_too_large_to_analyse_is_refused_at_once(tmp_path, capsys, seconds, message):
+    """A track with a tiny time step tried to allocate 7.28 TiB; 400 000 rows hit a
+    MemoryError after 87 s."""
+    path = tmp_path / "track.csv"
+    np.savetxt(path, np.c_[seconds, 0.05 * seconds], delimiter=",", header="time (s),x (µm)",
+               comments="")  # fmt: skip
+    out = tmp_path / "out"
+    assert cli.main(["growth", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and not out.exists()

@@ -103,10 +103,14 @@ UNIFORM_STEPS = 0.01
 MOST_INTERPOLATED = 4
 #: The fewest frames a record is analysed in (the smoothed rate's fit).
 FEWEST_ANALYSED = SMOOTHING_FRAMES
+#: The most frames a record is analysed in: its wavelet transform then takes about 20 s
+#: on 2 cores (the transform's cost grows as frames × log(frames)²).
+MOST_ANALYSED = 100_000
 
 
 def check_record_size(frames: int, source: str = "the record") -> None:
-    """Refuse a record too short to analyse, or whose analysis would not fit in memory.
+    """Refuse a record too short to analyse, too long to analyse in seconds, or whose
+    analysis would not fit in memory.
 
     Raises:
         ValueError: naming the record, its frames and the limit.
@@ -115,6 +119,12 @@ def check_record_size(frames: int, source: str = "the record") -> None:
         raise ValueError(
             f"{source}: {frames} frames; a growth record needs at least {FEWEST_ANALYSED} "
             f"(the smoothed rate is fitted over {SMOOTHING_FRAMES})"
+        )
+    if frames > MOST_ANALYSED:
+        raise ValueError(
+            f"{source}: {frames} frames; a growth record is analysed in at most "
+            f"{MOST_ANALYSED} (its wavelet transform would take minutes): analyse a part of "
+            f"it, or a track sampled less often"
         )
     check_memory(f"{source}: the oscillation of {frames} frames", analysis_bytes(frames))
 
