@@ -104,10 +104,14 @@ def test_the_ridge_and_the_periodogram_find_the_period_through_blue_noise(period
 
 
 def test_a_period_of_a_third_of_the_record_is_found():
-    """20/3 min in a 20 min record, 0.25 px of noise: both periods within 10 % in at least
-    6 of 8 records (measured: 7 of 8; with 0.5 px, 4 of 8: three cycles, most of their
-    times in the cone of influence)."""
+    """20/3 min in a 20 min record: without noise both periods within 10 %; under 0.25 px
+    of noise in at least 6 of 8 records (measured: 7 of 8; with 0.1 px 7 of 8, with 0.5 px
+    4 of 8: three cycles, most of their times in the cone of influence, and a record the
+    test does not call oscillating reports no period)."""
     period = MINUTES[-1] / 3
+    exact = _oscillating(period, 0.0, 0)  # (without noise: found, both within 10 %)
+    assert exact.oscillating and exact.period == pytest.approx(period, rel=0.1)
+    assert exact.periodogram_period == pytest.approx(period, rel=0.1)
     right = 0
     for seed in range(8):
         found = _oscillating(period, 0.25, seed)
