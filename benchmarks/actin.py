@@ -30,6 +30,7 @@ from threadpoolctl import threadpool_limits
 
 from pollenpde import simulate_actin
 from pollenpde.physics import actin
+from pollenpde.physics.actin.model import _convolve_pair, angular_kernel, spatial_kernel
 
 
 def rate_per_second(func, min_time=0.1, batches=5, max_calls=100_000):
@@ -58,7 +59,7 @@ def numpy_fft_rhs(eq, state):
     dx, dtheta = grid.discretization
     _x, _theta = grid.axes_coords
     offsets_x = np.arange(-(num_x - 1), num_x) * dx  # x − x′ for the linear part
-    kernel = actin.spatial_kernel(offsets_x, eq.kernel_width)[:, None] * actin.angular_kernel(
+    kernel = spatial_kernel(offsets_x, eq.kernel_width)[:, None] * angular_kernel(
         (np.arange(num_theta) * dtheta)[None, :], eq.kernel_strength, eq.window
     )
     kernel_hat = np.fft.rfft2(kernel * dx * dtheta, s=(2 * num_x - 1, num_theta))
@@ -116,7 +117,7 @@ def benchmark_grid(num_x, num_theta, rng):
     )  # fmt: skip
     left, right = kernel.spatial_factors
     floor = rate_per_second(
-        lambda: actin._convolve_pair(
+        lambda: _convolve_pair(
             network, free, left, right, kernel.offset_ranges, kernel.angular_weight
         )
     )

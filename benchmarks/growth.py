@@ -21,7 +21,7 @@ from scipy import ndimage
 
 from pollenpde.physics.growth import Kymograph, analyse_growth
 from pollenpde.presentation.growth_figures import save_growth_figures
-from pollenpde.runs.public_data import public_record
+from pollenpde.runs.public_data import RecordUnavailable, public_record
 from pollenpde.runs.records import KymographRecord
 
 
@@ -36,7 +36,11 @@ def best(work, repeats: int = 5) -> float:
 
 
 def main():
-    path = public_record("kymograph-190815-A")  # (../shared/data, or fetched)
+    try:
+        path = public_record("kymograph-190815-A")  # (../shared/data, or fetched)
+    except RecordUnavailable as err:
+        print(f"skipped: the public kymograph is not available ({err})")
+        return
     record = KymographRecord.read(path)
     kymograph = Kymograph(record.array, 0.216, 4.0, source=record.source)
     analysis = analyse_growth(kymograph)

@@ -47,7 +47,7 @@ SI_FRINGE_STEPS = 10000
 CAPILLARY_LENGTH = 1.5
 #: Actin concentration in µM for the surface-tension estimate (SI).
 ACTIN_CONCENTRATION = 10.0
-#: Temperature in K for the surface-tension estimate (SI).
+#: Temperature T in K for the surface-tension estimate (SI; room temperature).
 TEMPERATURE = 298.0
 #: The surface tension the SI reports, in N/m.
 SI_SURFACE_TENSION = 4e-5

@@ -44,10 +44,8 @@ from .constants import (
     DEFAULT_RADIUS,
     NUM_POINTS,
     SI_SURFACE_TENSION,
+    TEMPERATURE,
 )
-
-#: Temperature T in K (choice: room temperature).
-TEMPERATURE = 298.0
 
 
 def linear_orientation(x, length: float):

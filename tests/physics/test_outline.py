@@ -261,10 +261,11 @@ def test_wall_command_with_a_contour(tmp_path, capsys):
     assert definition.fingerprint() != WallRun().fingerprint()
 
 
-def _swapped(r, z, first, second):
-    """The outline with two of its points swapped: a small loop."""
+def _folded(r, z, start, end):
+    """The outline with the points start … end − 1 traced backwards: it runs back over
+    itself."""
     order = np.arange(len(r))
-    order[[first, second]] = order[[second, first]]
+    order[start:end] = order[start:end][::-1]
     return r[order], z[order]
 
 
@@ -283,8 +284,8 @@ def bad_outlines():
             "not in order along the outline",
         ),
         "reversed z": (r, -z, "flip the sign of z"),
-        # issue 36: it was told to flip z
-        "crossing itself": (*_swapped(r, z, 30, 31), "the outline crosses itself (its steps"),
+        # issue 36: it was told to flip z (a stretch of 20 points traced backwards)
+        "crossing itself": (*_folded(r, z, 20, 40), "the outline crosses itself (its steps"),
         "all zero": (np.zeros(80), np.zeros(80), "at least 20 points"),
         "one z": (r, np.zeros(80), "degenerate"),
         "too many": (np.resize(r, 6000), np.resize(z, 6000), "thin it"),

@@ -417,10 +417,16 @@ def _check_order(r, z) -> None:
         )
 
 
+#: Steps of an outline this part of its length apart (and at least 4) that cross make it
+#: cross itself; nearer ones are its scatter zigzagging.
+CROSSING_APART = 0.05
+
+
 def self_crossing(r: np.ndarray, z: np.ndarray, rows: int = 256) -> tuple[int, int] | None:
-    """The first pair (i, j), i < j − 1, of steps of the polyline (r, z) that cross each
-    other (each step's ends on strictly opposite sides of the other's line), or None.
-    Pairs are tested `rows` steps at a time."""
+    """The first pair (i, j) of steps of the polyline (r, z), at least
+    :data:`CROSSING_APART` of its steps (and 4) apart, that cross each other (each step's
+    ends on strictly opposite sides of the other's line), or None: a trace that runs back
+    over itself, not the zigzag of its scatter. Pairs are tested `rows` steps at a time."""
     start = np.column_stack([r[:-1], z[:-1]])
     step = np.diff(np.column_stack([r, z]), axis=0)
 
@@ -437,7 +443,8 @@ def self_crossing(r: np.ndarray, z: np.ndarray, rows: int = 256) -> tuple[int, i
         ends = side(a, d, start) * side(a, d, start + step)  # j's ends about i's line
         backs = (side(start, step, a) * side(start, step, a + d)).T  # i's ends about j's
         index = np.arange(block.start, block.stop)[:, None]
-        crossed = (ends < 0) & (backs < 0) & (np.arange(count)[None, :] > index + 1)
+        apart = max(4, int(CROSSING_APART * count))
+        crossed = (ends < 0) & (backs < 0) & (np.arange(count)[None, :] >= index + apart)
         if crossed.any():
             i, j = np.argwhere(crossed)[0]
             return int(index[i, 0]), int(j)
