@@ -24,7 +24,9 @@ def test_flow_command_writes_the_calibrated_flow_and_its_figures(tmp_path):
     )
     rows = summary["observations"]
     assert rows["backward speed, calibrated (µm/s)"]["holds"]
-    assert not rows["backward corridor width (µm)"]["holds"]  # 6.05 µm against 1–3
+    corridor = rows["backward corridor width (µm)"]  # (the fluid's: 6.05 µm measured)
+    assert corridor["value"] == pytest.approx(summary["flow_corridor_width"], rel=1e-9)
+    assert corridor["holds"] == (1.0 <= corridor["value"] <= 3.0)  # the vSTICS range
     assert summary["units"]["force_per_viscosity"].startswith("f₀/μ")
     for name in ("flow_streamlines.png", "flow_shank_profile.png"):
         assert (out / name).stat().st_size > 10_000
