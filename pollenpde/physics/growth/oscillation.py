@@ -11,8 +11,8 @@ track itself: a path that is smooth over three frames has second differences of
 variance 6σ_x², so σ_x = 1.4826 MAD(Δ²x)/√6. The smoothed rate then scatters by
 σ_v(W) = (σ_x/Δt) √(12/(W(W² − 1))) (the least-squares slope over W frames); W is the
 smallest odd number of frames from :data:`SMOOTHING_FRAMES` on at which
-:data:`STOP_NOISE` σ_v(W) is at most half the mean rate (at most an eighth of the
-record).
+:data:`STOP_NOISE` σ_v(W) is at most half the mean rate (at most
+:data:`WIDEST_WINDOW`, an eighth, of the record).
 
 **Stops and retractions** are defined against the record's own growth: a stop is a
 stretch of at least max(:data:`STOP_FRAMES`, W/2) frames (none shorter is resolved)
@@ -75,6 +75,8 @@ STOP_FRACTION = 0.1
 STOP_NOISE = 3.0
 #: ... for at least this many frames.
 STOP_FRAMES = 3
+#: The smoothed rate's window W widens with the noise up to this part of the record.
+WIDEST_WINDOW = 1 / 8
 #: The shortest period sought, in frames (two frames is the Nyquist period).
 SHORTEST_FRAMES = 4
 #: The longest period sought is the record's length over this.
@@ -149,8 +151,9 @@ def rate_noise(noise: float, dt: float, window: int) -> float:
 
 def smoothing_window(noise: float, dt: float, mean: float, frames: int) -> int:
     """W: the smallest odd number of frames from SMOOTHING_FRAMES on at which
-    STOP_NOISE σ_v(W) ≤ v̄/2, at most an eighth of the record (module docstring)."""
-    widest = max(SMOOTHING_FRAMES, (frames // LONGEST_FRACTION) | 1)
+    STOP_NOISE σ_v(W) ≤ v̄/2, at most :data:`WIDEST_WINDOW` of the record (module
+    docstring)."""
+    widest = max(SMOOTHING_FRAMES, int(WIDEST_WINDOW * frames) | 1)
     window = SMOOTHING_FRAMES
     while window < widest and STOP_NOISE * rate_noise(noise, dt, window) > 0.5 * mean:
         window += 2
@@ -351,11 +354,13 @@ class NullSpectrum:
         return red + 2 * self.rate_noise**2 * (1 - np.cos(omega)) + 1e-300
 
     def power(self, periods: np.ndarray, samples: int) -> np.ndarray:
-        """E∣W∣²(s) at each period (in samples) of a record of `samples` samples."""
-        size = 2 ** (math.ceil(math.log2(3 * samples)) + 1)
-        omega = 2 * np.pi * np.fft.fftfreq(size)
-        gain = _gain(MORLET * periods / (2 * np.pi), omega)
-        return (gain**2 * self.density(omega)[None, :]).mean(axis=1)
+        """E∣W∣²(s) at each period (in samples) of a record of `samples` samples, on the
+        frequencies of its transform (:func:`morlet_transform`)."""
+        omega = _frequencies(samples)
+        density = self.density(omega)
+        scales = MORLET * periods / (2 * np.pi)
+        return np.concatenate([(_gain(scales[block], omega) ** 2 * density).mean(axis=1)
+                               for block in _blocks(len(periods), len(omega))])  # fmt: skip
 
 
 def _global_ratio(periods, power, cone, expected) -> np.ndarray:
@@ -385,21 +390,29 @@ def morlet_transform(series: np.ndarray, shortest: float, longest: float):
     a power of two."""
     n = len(series)
     centred = series - series.mean()
-    extended = np.concatenate([centred[::-1], centred, centred[::-1]])
-    size = 2 ** (math.ceil(math.log2(3 * n)) + 1)
-    spectrum = np.fft.fft(extended, size)
-    omega = 2 * np.pi * np.fft.fftfreq(size)  # rad per sample
+    omega = _frequencies(n)  # rad per sample
+    spectrum = np.fft.fft(np.concatenate([centred[::-1], centred, centred[::-1]]), len(omega))
     octaves = math.log2(longest / shortest)
     periods = shortest * 2.0 ** (np.arange(int(octaves * VOICES) + 1) / VOICES)
     scales = MORLET * periods / (2 * np.pi)
     transform = np.empty((len(periods), n), dtype=complex)
-    chunk = max(1, FFT_BYTES // (16 * size))  # (scales at a time: a long record's memory)
-    for start in range(0, len(periods), chunk):
-        gain = _gain(scales[start : start + chunk], omega)
-        transform[start : start + chunk] = np.fft.ifft(spectrum[None, :] * gain, axis=1)[
-            :, n : 2 * n
-        ]
+    for block in _blocks(len(periods), len(omega)):
+        gain = _gain(scales[block], omega)
+        transform[block] = np.fft.ifft(spectrum[None, :] * gain, axis=1)[:, n : 2 * n]
     return periods, transform
+
+
+def _frequencies(samples: int) -> np.ndarray:
+    """ω (rad per sample) of the FFT of a series of `samples` extended by its mirror
+    images (3 × `samples`) and padded with zeros to twice a power of two."""
+    return 2 * np.pi * np.fft.fftfreq(2 ** (math.ceil(math.log2(3 * samples)) + 1))
+
+
+def _blocks(count: int, size: int) -> list[slice]:
+    """Slices of `count` scales, each few enough that their FFTs of `size` points hold at
+    most :data:`FFT_BYTES` (a long record's memory)."""
+    step = max(1, FFT_BYTES // (16 * size))
+    return [slice(start, start + step) for start in range(0, count, step)]
 
 
 def analysis_bytes(frames: int) -> float:
