@@ -131,17 +131,23 @@ def _lines(path: Path) -> list[str]:
     Raises:
         ValueError: for a file that is not text (an image, an outline, binary bytes).
     """
-    data = path.read_bytes()
+    return _text(path.read_bytes(), path.name).splitlines()
+
+
+def _text(data: bytes, name: str) -> str:
+    """The bytes of a text record (or its first ones) as text (:func:`_lines`).
+
+    Raises:
+        ValueError: for bytes that are not text.
+    """
     for magic, what in NOT_TEXT.items():
         if data.startswith(magic):
-            raise ValueError(f"{path.name}: not a text record but {what}")
+            raise ValueError(f"{name}: not a text record but {what}")
     if data.startswith((b"\xff\xfe", b"\xfe\xff")):
-        text = data.decode("utf-16", errors="replace")
-    elif b"\x00" in data[:4096]:
-        raise ValueError(f"{path.name}: not a text record (it holds binary bytes)")
-    else:
-        text = data.decode("utf-8-sig", errors="replace")
-    return text.splitlines()
+        return data.decode("utf-16", errors="replace")
+    if b"\x00" in data[:4096]:
+        raise ValueError(f"{name}: not a text record (it holds binary bytes)")
+    return data.decode("utf-8-sig", errors="replace")
 
 
 #: The separators a record's cells may have, in the order they are tried (a run of
@@ -256,8 +262,12 @@ def is_track(path: Path) -> bool:
     if path.suffix.lower() in (".tif", ".tiff") or not path.is_file():
         return False
     with open(path, "rb") as handle:
-        head = handle.read(4096).decode("utf-8-sig", errors="replace")
-    first = next((line for line in head.splitlines() if line.strip()), "")
+        head = handle.read(4096)
+    try:
+        text = _text(head, path.name)
+    except ValueError:  # (not text: read, and named, as a kymograph)
+        return False
+    first = next((line for line in text.splitlines() if line.strip()), "")
     return bool(re.search(r"[A-DF-Za-df-z]", first))  # (not the e of 1e-3)
 
 

@@ -60,7 +60,9 @@ def test_a_track_saved_as_text_is_read_as_a_track(tmp_path):
     path = _write(tmp_path / "track.txt", "Time (s)\tx (px)", [SECONDS, X_PX], "\t")
     numbers = tmp_path / "kymo.txt"
     numbers.write_text("1e-3 2 3\n4 5 6\n")
-    assert is_track(path) and not is_track(numbers)
+    wide = _write(tmp_path / "wide.txt", "Time (s)\tx (px)", [SECONDS, X_PX], "\t",
+                  encoding="utf-16")  # fmt: skip
+    assert is_track(path) and not is_track(numbers) and is_track(wide)
 
 
 def test_a_rate_without_its_unit_is_refused_naming_the_column(tmp_path):
