@@ -199,12 +199,14 @@ def run_vesicles(run: VesicleRun, out: Path, resume: bool = False, draw: bool = 
     if run.contour is not None:
         values["contour"] = run.contour.source
     values["length_scale"] = model.geometry.radius / DEFAULT_RADIUS
-    units["length_scale"] = (
-        f"a / {DEFAULT_RADIUS} µm: the tube's lengths ([vesicles] {', '.join(SCALED_LENGTHS)}) "
-        f"times this"
+    values["size_scaling"] = run.vesicles.size_scaling
+    applied = (
+        f"the tube's lengths ([vesicles] {', '.join(SCALED_LENGTHS)}) times this"
         if run.vesicles.size_scaling == "radius"
-        else "a / 5.65 µm (not applied: [vesicles] size_scaling = 'none')"
+        else "not applied: [vesicles] size_scaling = 'none'"
     )
+    units["length_scale"] = f"a / {DEFAULT_RADIUS} µm ({applied})"
+    units["size_scaling"] = "[vesicles] size_scaling: whether the lengths follow a"
     if values["jammed"]:
         warnings.warn(
             f"the tube is jammed: its largest volume fraction {values['max_volume_fraction']:.3g} "

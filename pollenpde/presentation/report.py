@@ -12,6 +12,7 @@ from pathlib import Path
 
 from ..physics.constants import (
     APEX_AREA,
+    DEFAULT_RADIUS,
     PACKING_LIMIT,
     PRINTED_FUSION_RATE,
     SI_FRINGE_STEPS,
@@ -40,7 +41,7 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
          relative(wall["mean_fusion_rate"], PRINTED_FUSION_RATE),
          "N_V V_ves / S_A with the SI's own numbers; the SI prints a value 1 % lower."),
         ("dome area (µm²)", wall["dome_area"], f"{APEX_AREA:g}",
-         relative(wall["dome_area"], APEX_AREA), _dome_source(wall)),
+         relative(wall["dome_area"], APEX_AREA), _dome_source(summary)),
         ("surface tension (J/m²)", fringe["surface_tension"], f"≈ {SI_SURFACE_TENSION:g}",
          relative(fringe["surface_tension"], SI_SURFACE_TENSION),
          "L_c G k_B T with the SI's numbers; the SI quotes only the order of magnitude."),
@@ -84,18 +85,26 @@ def comparisons(summary: dict) -> list[tuple[str, float, str, str, str]]:
     ]  # fmt: skip
 
 
-def _dome_source(wall: dict) -> str:
-    """Where the dome of every part comes from, for the dome area's row."""
-    if "contour" in wall:
-        return (
-            f"The dome of every part, the tip's included, is the measured outline's "
-            f"({wall['contour']}, a = {wall['radius']:.4g} µm); the SI's area is that of "
-            f"its own tube. The vesicle tube's lengths (the shank, the fringe's distance "
-            f"and band, the capillary length, the switches, the grid and the mesh) are the "
-            f"SI tube's × a/5.65 µm ([vesicles] size_scaling), the tip's radius is the "
-            f"outline's ([tip] radius)."
-        )
-    return "The default ν profile and tube radius are chosen to give the SI's apex area."
+def _dome_source(summary: dict) -> str:
+    """Where the dome of every part comes from, for the dome area's row: a measured
+    outline's, with how the tube's lengths and the tip's radius follow it."""
+    wall, ves = summary["wall"], summary["vesicles"]
+    if "contour" not in wall:
+        return "The default ν profile and tube radius are chosen to give the SI's apex area."
+    lengths = (
+        f"the SI tube's × a/{DEFAULT_RADIUS:g} µm = {ves['length_scale']:.3g}"
+        if ves["size_scaling"] == "radius"
+        else "in µm as given"
+    )
+    radius = {"held": "holds the outline's radius", "predicted": "predicts its own radius"}
+    tip = summary.get("tip", {}).get("radius_mode")
+    return (
+        f"The dome of every part, the tip's included, is the measured outline's "
+        f"({wall['contour']}, a = {wall['radius']:.4g} µm); the SI's area is that of its own "
+        f"tube. The vesicle tube's lengths (the shank, the fringe's distance and band, the "
+        f"capillary length, the switches, the grid and the mesh) are {lengths} ([vesicles] "
+        f"size_scaling)" + (f"; the tip {radius[tip]} ([tip] radius)." if tip in radius else ".")
+    )
 
 
 def verdict_lines(heading: str, intro: str, rows: dict, label: str) -> list[str]:
