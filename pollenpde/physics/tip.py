@@ -324,8 +324,9 @@ class TipSolution:
 
 
 def sized_tip(tip: TipParameters, vesicles: VesicleParameters, radius: float) -> TipParameters:
-    """`tip` in a tube of `radius` (µm): its zone's and fluidity's lengths follow the radius
-    where the transport's do (``[vesicles] size_scaling = "radius"``)."""
+    """`tip` in a tube of `radius` (µm): its zone's lengths follow the radius where the
+    transport's do (``[vesicles] size_scaling = "radius"``; w_Φ does not: the held radius
+    solves for it, and a predicted one follows from it)."""
     return tip.at_radius(radius) if vesicles.size_scaling == "radius" else tip
 
 

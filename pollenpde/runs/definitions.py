@@ -81,9 +81,8 @@ class RunDefinition:
 
     #: The job's name in the registry (:data:`pollenpde.app.jobs.JOBS`).
     job: ClassVar[str]
-    #: The field holding the lab's record the job analyses, if it needs one (a sweep
-    #: cannot carry it).
-    record_field: ClassVar[str | None] = None
+    #: Whether the job analyses a lab's record (a data file that a sweep cannot carry).
+    needs_record: ClassVar[bool] = False
 
     @classmethod
     def sections(cls) -> list[str]:
@@ -421,7 +420,7 @@ class GrowthRun(RunDefinition):
     follow, enough frames)."""
 
     job: ClassVar[str] = "growth"
-    record_field: ClassVar[str | None] = "record"
+    needs_record: ClassVar[bool] = True
     growth: GrowthParameters = GrowthParameters()
     record: KymographRecord | TipTrackRecord | None = None
 

@@ -163,7 +163,7 @@ def load_spec(path: str | Path, base: str | Path | None = None) -> SweepSpec:
     job = data.get("job")
     if job not in DEFINITIONS:
         raise ConfigError(f"{where}job must be one of {', '.join(DEFINITIONS)}, got {shown(job)}")
-    if DEFINITIONS[job].record_field is not None:
+    if DEFINITIONS[job].needs_record:
         raise ConfigError(
             f"{where}job {job!r} analyses a lab's record, which a sweep's points cannot "
             f"carry: run pollenpde {job} on each record"

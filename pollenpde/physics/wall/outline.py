@@ -437,13 +437,13 @@ def self_crossing(r: np.ndarray, z: np.ndarray, rows: int = 256) -> tuple[int, i
         )
 
     count = len(step)
+    apart = max(4, int(CROSSING_APART * count))
     for first in range(0, count, rows):
         block = slice(first, min(first + rows, count))
         a, d = start[block], step[block]
         ends = side(a, d, start) * side(a, d, start + step)  # j's ends about i's line
         backs = (side(start, step, a) * side(start, step, a + d)).T  # i's ends about j's
         index = np.arange(block.start, block.stop)[:, None]
-        apart = max(4, int(CROSSING_APART * count))
         crossed = (ends < 0) & (backs < 0) & (np.arange(count)[None, :] >= index + apart)
         if crossed.any():
             i, j = np.argwhere(crossed)[0]
