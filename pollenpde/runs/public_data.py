@@ -50,6 +50,28 @@ class PublicRecord:
     about: str
 
 
+#: The data set's MetaMorph "Track Object" exports: tube → sha256.
+METAMORPH_TUBES = {
+    "020813-A": "d6a2618ef0895dbf1e729a94590e66b4b82634e719da8d3f42b3c51a82b3d9fb",
+    "020813-B": "cb5ec795dda1f9618544d64704366238d9f172b28da33e4ed4f14ed1c1b6f491",
+    "090913-A": "7c4364566c4ffd9bc08f414358c151426db20746b46561c666a9fbbe5b8097f1",
+    "190815-A": "70f0e58fc32b3816087f107e0edfc01e03e9ae9729353f4b68fe3173b2b538ed",
+    "250713-A": "87b5973a483608e76f893c81f0af5f96ce770138e5f688398e262e9a64768de4",
+    "260713-A": "c0044c5de6f59fa209e79b24a2fde9cc768399b9c48e7250c4539095994b1951",
+    "300713-A": "ec602227d35a0ac117945ff31d6fbbfb81d010e79b9a8178a426c22e48381067",
+}
+
+
+def _metamorph(tube: str, digest: str) -> PublicRecord:
+    name = f"Arab_Col-0_Track_{tube}.csv"
+    return PublicRecord(
+        f"damineli2017/metamorph/{name}",
+        CHUKNORRIS + f"data/track/{name}",
+        digest,
+        f"MetaMorph Track Object export of tube {tube} (pixels; frames of 4 s)",
+    )
+
+
 #: The public records that the tests, examples and benchmarks read, by name.
 REGISTRY: dict[str, PublicRecord] = {
     "kymograph-190815-A": PublicRecord(
@@ -57,18 +79,13 @@ REGISTRY: dict[str, PublicRecord] = {
         "852cb481f66e285d2ccaba1e474423a3fb18913e45b306116614dd2ad6aba009",
         "kymograph of Arabidopsis tube 190815-A: 351 frames of 4 s × 506 pixels of 0.216 µm",
     ),
-    "metamorph-190815-A": PublicRecord(
-        "damineli2017/metamorph/Arab_Col-0_Track_190815-A.csv",
-        CHUKNORRIS + "data/track/Arab_Col-0_Track_190815-A.csv",
-        "70f0e58fc32b3816087f107e0edfc01e03e9ae9729353f4b68fe3173b2b538ed",
-        "MetaMorph Track Object export of tube 190815-A (pixels; frames of 4 s)",
-    ),
     "series-190815-A": PublicRecord(
         "damineli2017/track_190815-A.csv",
         CHUKNORRIS + "data/track/only_ts/TS_Object_1_Arab_Col-0_Track_190815-A.csv",
         "2ddf065aab0bef272406deb596773fc78b6c0a28b72df97151da889af844b7f1",
         "the data set's growth series of tube 190815-A (Time, Growth rate in min, µm/min)",
     ),
+    **{f"metamorph-{tube}": _metamorph(tube, digest) for tube, digest in METAMORPH_TUBES.items()},
 }  # fmt: skip
 
 

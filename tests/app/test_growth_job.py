@@ -1,13 +1,16 @@
 """The ``pollenpde growth`` command on the public kymograph of Damineli et al. 2017 and on
 records that cannot be analysed."""
 
+import csv
 import json
 
 import numpy as np
 import pytest
 
 from pollenpde.app import cli
-from pollenpde.physics.growth import oscillating_path, synthetic_kymograph
+from pollenpde.physics.growth import analyse_track, oscillating_path, synthetic_kymograph
+from pollenpde.runs.public_data import METAMORPH_TUBES
+from pollenpde.runs.records import TipTrackRecord
 
 SCALE = ["--pixel-size", "0.216", "--frame-interval", "4"]
 
@@ -187,3 +190,23 @@ def test_a_metamorph_export_is_read_as_it_is(tmp_path, capsys, public_data):
     capsys.readouterr()
     assert run(tmp_path, track, "--pixel-size", "0.216")[0] == 0
     assert "faster than any pollen tube" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("tube", sorted(METAMORPH_TUBES))
+def test_every_public_metamorph_track_advances_along_its_tube(public_data, tube):
+    """The data set's seven MetaMorph exports (4 s a frame, 0.216 µm a pixel): each grows
+    at least at the rate of its chord, the net displacement over the duration, and at most
+    7 % faster (they bend little; measured 0.6–5.6 %). Orienting the tangents by
+    continuity read 260713-A at −1.07 µm/min (its chord: 1.05) and 300713-A at 1.91
+    (1.48)."""
+    path = public_data(f"metamorph-{tube}")
+    track = TipTrackRecord.read(path, frame_interval=4.0)
+    rate = analyse_track(track.time, track.values(0.216), track.kind).rate.mean
+    rows = [row for row in csv.reader(path.read_text().splitlines()) if row]
+    names = [cell.strip().strip('"').lower() for cell in rows[0]]
+    column = {name: names.index(name) for name in ("x", "y", "object #")}
+    cells = [{name: float(row[k].strip().strip('"')) for name, k in column.items()}
+             for row in rows[1:]]  # fmt: skip
+    xy = np.array([[row["x"], row["y"]] for row in cells if row["object #"] == 1])
+    chord = np.hypot(*(xy[-1] - xy[0])) * 0.216 / (track.time[-1] - track.time[0])
+    assert chord <= rate <= 1.07 * chord

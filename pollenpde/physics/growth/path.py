@@ -10,10 +10,13 @@ its own):
 
 .. math:: a_i = \sum_{j < i} \Delta p_j \cdot \hat t_j .
 
-The tangents are oriented along the tube: the first along the track's principal axis,
-signed by its net displacement, and each next one by continuity (t̂_{j+1}·t̂_j ≥ 0), so
-that a tube which turns is followed along its bend while a tip that goes back, whose
-smoothed path reverses, is counted backwards. On a straight track a is the projection
+The tangents are oriented along the tube, each by the track's principal axis ê signed by
+its net displacement (t̂·ê ≥ 0), so that a tube which turns (by less than a half-turn,
+whose every tangent is within 90° of its chord) is followed along its bend while a tip
+that goes back, whose smoothed path reverses, is counted backwards. (Orienting each
+tangent by the one before it instead, by continuity, let a slow stretch whose smoothed
+direction wandered through a half-turn in the noise count all the growth after it
+backwards: a MetaMorph track of 260713-A read −1.07 µm/min.) On a straight track a is the projection
 on the growth axis; for a stopped tip it is the projection of the noise on ê, which
 stays at the size of the noise.
 
@@ -63,8 +66,7 @@ def advance_along_path(xy: np.ndarray, smoothing: float = PATH_SMOOTHING) -> np.
     noise = float(np.hypot(localisation_noise(xy[:, 0]), localisation_noise(xy[:, 1])))
     moving = length > MOVING * noise * _step_gain(smoothing)
     tangent = np.where(moving[:, None], tangent / np.maximum(length, 1e-300)[:, None], axis)
-    turns = np.sign(np.einsum("ij,ij->i", tangent[1:], tangent[:-1])) >= 0
-    signs = np.cumprod(np.concatenate([[np.dot(tangent[0], axis) >= 0], turns]) * 2.0 - 1.0)
+    signs = np.where(tangent @ axis >= 0, 1.0, -1.0)
     return np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", steps, tangent) * signs)])
 
 
