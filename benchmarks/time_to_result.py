@@ -44,7 +44,7 @@ from matplotlib.figure import Figure
 from vesicles import step_cost_per_cell
 
 from pollenpde import ActinRun, NetworkTracker, VesicleParameters, build_vesicle_model, read_run
-from pollenpde.app.jobs import JOBS
+from pollenpde.app.jobs import execute
 from pollenpde.presentation.views import actin_movie_views, movie_frames
 
 ROOT = Path(__file__).parents[1]
@@ -77,7 +77,7 @@ def in_process(definition) -> tuple[float, dict]:
         with tempfile.TemporaryDirectory() as where:
             start = time.perf_counter()
             with contextlib.redirect_stdout(io.StringIO()):  # (the table is stdout)
-                JOBS[definition.job].execute(definition, Path(where))
+                execute(definition, Path(where))
             elapsed = time.perf_counter() - start
             summary = json.loads((Path(where) / "summary.json").read_text())
     return elapsed, summary
@@ -88,7 +88,7 @@ def movie_frame_costs() -> tuple[float, float]:
     drawing each frame whole in the same reused artists."""
     with tempfile.TemporaryDirectory() as where:
         with contextlib.redirect_stdout(io.StringIO()):
-            JOBS["actin"].execute(ActinRun(), Path(where), draw=False)
+            execute(ActinRun(), Path(where), draw=False)
         _, storage = read_run(Path(where) / "actin.h5")
         history = NetworkTracker()
         for t, field in storage.items():

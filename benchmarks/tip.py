@@ -30,12 +30,12 @@ from pollenpde.physics.tip import TipParameters, deliver, solve_tip, tip_summary
 #: (name, [tip] keys) of the cases compared: the wall and the fixed-point method.
 CASES = (
     ("mechanics", {}),
-    ("mech held", {"radius": "held"}),
+    ("mech held", {"radius_mode": "held"}),
     ("mech Picard", {"memory": 0}),
-    ("orthogonal", {"wall": "orthogonal"}),
-    ("orth Picard", {"wall": "orthogonal", "memory": 0}),
-    ("orth ½", {"wall": "orthogonal", "mixing": 0.5}),
-    ("orth Pic ½", {"wall": "orthogonal", "memory": 0, "mixing": 0.5}),
+    ("orthogonal", {"shape_builder": "orthogonal"}),
+    ("orth Picard", {"shape_builder": "orthogonal", "memory": 0}),
+    ("orth ½", {"shape_builder": "orthogonal", "mixing": 0.5}),
+    ("orth Pic ½", {"shape_builder": "orthogonal", "memory": 0, "mixing": 0.5}),
 )
 
 

@@ -20,8 +20,8 @@ from pollenpde import (
 
 wall, transport = WallParameters(), VesicleParameters(spacing=0.4)  # µm
 walls = {
-    "orthogonal step (part 5)": TipParameters(wall="orthogonal"),
-    "the wall's mechanics (part 6)": TipParameters(wall="mechanics"),
+    "orthogonal step (part 5)": TipParameters(shape_builder="orthogonal"),
+    "the wall's mechanics (part 6)": TipParameters(shape_builder="mechanics"),
 }
 fig, axes = plt.subplots(1, 2, figsize=(9, 5), layout="constrained")
 for ax, (name, tip) in zip(axes, walls.items()):

@@ -36,6 +36,8 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         initial_actin_state,
         mean_orientation,
     )
+    from .physics.actin.simulation import simulate_actin
+    from .physics.actin.trackers import NetworkTracker
     from .physics.fringe import (
         FringeFront,
         FringeParameters,
@@ -51,10 +53,8 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         analyse_track,
         synthetic_kymograph,
     )
-    from .physics.simulation import simulate_actin, simulate_vesicles
     from .physics.streaming import BundleLayout, CytoplasmicFlow
     from .physics.tip import TipNotConverged, TipParameters, TipSolution, solve_tip
-    from .physics.trackers import NetworkTracker, TubeTracker
     from .physics.vesicles import (
         FusionZone,
         VesicleParameters,
@@ -65,6 +65,8 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         flux,
         pattern_difference,
     )
+    from .physics.vesicles.simulation import simulate_vesicles
+    from .physics.vesicles.trackers import TubeTracker
     from .physics.wall import (
         GrownShape,
         MeasuredShape,

@@ -100,6 +100,8 @@ def definition_of(args):
     Raises:
         ConfigError: for a bad configuration or a definition that is refused.
     """
+    from ..runs.definitions import DEFINITIONS  # lazy: --help imports no model
+
     config = load_config(args.config)
     changes = {
         option.key: getattr(args, option.flag.lstrip("-").replace("-", "_"))
@@ -107,7 +109,7 @@ def definition_of(args):
     }
     config = config.updated({key: value for key, value in changes.items() if value is not None})
     try:
-        definition = args.job.definition.from_config(config)
+        definition = DEFINITIONS[args.job.name].from_config(config)
     except ValueError as err:
         where = f"{args.config}: " if args.config else ""
         raise ConfigError(f"{where}{err}") from err
@@ -151,13 +153,14 @@ def _check_inputs_outside(args) -> None:
 
 def _run_job(args) -> int:
     from ..runs.storage import check_folder_kind, claim_output  # lazy: --help imports no model
+    from .jobs import execute  # lazy: --help imports no model
 
     definition = definition_of(args)
     _check_inputs_outside(args)
     check_folder_kind(args.out, sweep=False)
     with claim_output(args.out):
         try:
-            args.job.execute(definition, args.out, getattr(args, "resume", False))
+            execute(definition, args.out, getattr(args, "resume", False))
         except ConfigError as err:  # a key found bad once the model is built: name the file
             if args.config is None or str(err).startswith(f"{args.config}:"):
                 raise

@@ -1,5 +1,5 @@
-"""The jobs of the ``pollenpde`` command (their registry is :data:`JOBS`, in
-:mod:`pollenpde.app.registry`).
+"""The jobs of the ``pollenpde`` command: one run function per job (:data:`RUNNERS`), and
+:func:`execute`, which runs one into an output folder and writes its summary.
 
 A job takes its run definition (:mod:`pollenpde.runs.definitions`), computes with the
 physics modules, writes its figures (PNG) and a ``summary.json`` of its
@@ -9,10 +9,12 @@ their units.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import sys
 import time
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -20,14 +22,17 @@ import numpy as np
 from ..core.limits import MAX_STEPS
 from ..numerics.time_run import frame_interrupts
 from ..physics.actin import LineFit, orientation_fits, run_summary
-from ..physics.constants import DEFAULT_RADIUS, PACKING_LIMIT
+from ..physics.actin.simulation import simulate_actin
+from ..physics.actin.trackers import NetworkTracker
+from ..physics.constants import PACKING_LIMIT
 from ..physics.fringe import front_summary
 from ..physics.growth import growth_summary
-from ..physics.simulation import simulate_actin, simulate_vesicles
 from ..physics.tip import TipNotConverged, solve_tip, tip_summary
-from ..physics.trackers import NetworkTracker, TubeTracker
 from ..physics.vesicles import SCALED_LENGTHS, JammedTubeWarning, balance, transport_summary
+from ..physics.vesicles.simulation import simulate_vesicles
+from ..physics.vesicles.trackers import TubeTracker
 from ..physics.wall import NoTipError, WallParameters, shape_summary
+from ..physics.wall.shape import DEFAULT_RADIUS
 from ..presentation import figures as plotting
 from ..presentation import flow_figures, growth_figures, tip_figures
 from ..presentation.report import write_report
@@ -57,8 +62,7 @@ from ..runs.storage import (
     read_run,
     start_time_run,
 )
-from .output import JobResult, print_table, write_summary
-from .registry import JOBS
+from .output import JobResult, print_table, replacing_results, write_summary
 
 
 def run_wall(run: WallRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
@@ -403,12 +407,12 @@ def run_reproduce(
             if (out / f"{name}.h5").is_file():
                 check_resume(out / f"{name}.h5", first[name])
     results = {
-        "wall": JOBS["wall"].run(first["wall"], out, resume, draw),
-        "actin": JOBS["actin"].run(first["actin"], out, resume, draw),
+        "wall": run_wall(first["wall"], out, resume, draw),  # type: ignore[arg-type]
+        "actin": run_actin(first["actin"], out, resume, draw),  # type: ignore[arg-type]
     }
     later = chain_parts(run, results["actin"].data["orientation"])
-    for name in ("fringe", "vesicles"):
-        results[name] = JOBS[name].run(later[name], out, resume, draw)
+    results["fringe"] = run_fringe(later["fringe"], out, resume, draw)
+    results["vesicles"] = run_vesicles(later["vesicles"], out, resume, draw)
     tip, tip_error = _tip_part(run.tip_run(), out, draw)
     if tip is not None:
         results["tip"] = tip
@@ -432,7 +436,7 @@ def run_reproduce(
     if run.measured_growth is not None:
         values["measured_growth"] = {
             "growth_rate_per_min": run.measured_growth.rate_per_min,
-            "mean_fusion_rate_per_min": run.vesicles.mean_fusion_rate_per_min,
+            "mean_fusion_rate_per_min": run.growth_inputs()[1].mean_fusion_rate_per_min,
             "period_min": run.measured_growth.period_min,
             "source": run.measured_growth.source,
         }
@@ -547,10 +551,39 @@ def run_growth(
     oscillation; draw the kymograph with its tip, v_g(t) and the wavelet power (unless
     not `draw`), and summarise."""
     started = time.perf_counter()
-    analysis = run.analyse()
+    try:
+        analysis = run.analyse()
+    except ValueError as err:  # a record whose tip cannot be followed: bad input (exit 2)
+        raise ConfigError(str(err)) from err
     _warn_of_reading(run, analysis)
     values, units = growth_summary(analysis)
     values["time_analysis"] = time.perf_counter() - started
     units["time_analysis"] = "s"
     figures = growth_figures.save_growth_figures(out, analysis) if draw else []
     return JobResult("growth record", values, units, figures)
+
+
+#: The run function of each job, by name: ``run(definition, out, resume, draw) ->
+#: JobResult`` (its definition class is :data:`~pollenpde.runs.definitions.DEFINITIONS`
+#: [name]).
+RUNNERS: dict[str, Callable[..., JobResult]] = {
+    "wall": run_wall, "fringe": run_fringe, "actin": run_actin, "vesicles": run_vesicles,
+    "reproduce": run_reproduce, "flow": run_flow, "tip": run_tip, "growth": run_growth,
+}  # fmt: skip
+#: The jobs whose run function writes its own summary.json (reproduce gathers its parts').
+OWN_SUMMARY = ("reproduce",)
+
+
+def execute(
+    definition: definitions.RunDefinition, out: Path, resume: bool = False, draw: bool = True
+) -> JobResult:
+    """Run `definition`'s job into `out` and write its summary (and its figures, unless
+    not `draw`). A fresh run replaces an earlier job's results only once its own are
+    written, and puts them back if it fails (:func:`~pollenpde.app.output.
+    replacing_results`); a resumed one keeps them until it rewrites them, so that a
+    refused resume loses nothing (they belong to the same definition)."""
+    with contextlib.nullcontext() if resume else replacing_results(out):
+        result = RUNNERS[definition.job](definition, out, resume, draw)
+        if definition.job not in OWN_SUMMARY:
+            result.write(out, definition)
+    return result

@@ -1,27 +1,19 @@
-"""The one registry of the ``pollenpde`` command's jobs, :data:`JOBS`.
+"""The command line's table of jobs, :data:`JOBS`: each job's name, help, and the
+command-line options and data files that set its definition.
 
-The command line (:mod:`pollenpde.app.cli`), sweeps (:mod:`pollenpde.app.sweep`),
-the configuration and ``reproduce`` all read :data:`JOBS`, so a job is declared
-once: its name, help, definition, the command-line options that set keys of its
-configuration, and its run function (:mod:`pollenpde.app.jobs`). This module
-imports no model, so that ``pollenpde --help`` starts at once.
+A job's definition is :data:`pollenpde.runs.definitions.DEFINITIONS` [name] and its run
+function :data:`pollenpde.app.jobs.RUNNERS` [name]; neither module reads this one. This
+module imports no model, so that ``pollenpde --help`` starts at once.
 """
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-import importlib
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from ..core.parameters import describe
 from ..runs.config import SECTIONS
-
-if TYPE_CHECKING:
-    from ..runs.definitions import RunDefinition
-    from .output import JobResult
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,58 +60,23 @@ class DataInput:
 
 @dataclasses.dataclass(frozen=True)
 class Job:
-    """One job of the registry.
-
-    The definition and the run function are named, and imported when first used, so
-    that the command's ``--help`` imports no model.
+    """One job of the command line.
 
     Attributes:
         name: Subcommand and sweep job name.
         help: One line for ``--help``.
-        definition_name: Its run definition class in :mod:`pollenpde.runs.definitions`.
-        runner: Its run function in :mod:`pollenpde.app.jobs`.
         resumable: Whether it has time runs that ``--resume`` continues.
         options: Command-line options that set keys of its configuration.
         inputs: Command-line options that read data files into its definition.
         record: The positional argument that reads the job's data file, if it takes one.
-        writes_summary: Whether the caller writes ``summary.json`` (reproduce writes its own).
     """
 
     name: str
     help: str
-    definition_name: str
-    runner: str
     resumable: bool = False
     options: tuple[Option, ...] = ()
     inputs: tuple[DataInput, ...] = ()
     record: DataInput | None = None
-    writes_summary: bool = True
-
-    @property
-    def definition(self) -> type[RunDefinition]:
-        """Its run definition class (:mod:`pollenpde.runs.definitions`)."""
-        return getattr(importlib.import_module("pollenpde.runs.definitions"), self.definition_name)
-
-    @property
-    def run(self) -> Callable[..., JobResult]:
-        """``run(definition, out, resume) -> JobResult`` (:mod:`pollenpde.app.jobs`)."""
-        return getattr(importlib.import_module("pollenpde.app.jobs"), self.runner)
-
-    def execute(
-        self, definition: RunDefinition, out: Path, resume: bool = False, draw: bool = True
-    ) -> JobResult:
-        """Run the job into `out` and write its summary (and its figures, unless not
-        `draw`). A fresh run replaces an earlier job's results only once its own are
-        written, and puts them back if it fails (:func:`~pollenpde.app.output.
-        replacing_results`); a resumed one keeps them until it rewrites them, so that a
-        refused resume loses nothing (they belong to the same definition)."""
-        from .output import replacing_results  # lazy: --help imports no model
-
-        with contextlib.nullcontext() if resume else replacing_results(out):
-            result = self.run(definition, out, resume, draw)
-            if self.writes_summary:
-                result.write(out, definition)
-        return result
 
 
 #: ``--flow``: the vesicles ride the motors' field or the computed streaming.
@@ -200,20 +157,18 @@ KYMOGRAPH = DataInput(
     "y, distance or growth rate, units in the header or [growth] time_unit, length_unit)",
 )  # fmt: skip
 
-#: Every job, by name: read by the CLI, sweeps, the configuration and reproduce.
+#: Every job of the command line, by name.
 JOBS: dict[str, Job] = {
     job.name: job
     for job in (
-        Job("wall", "cell-wall shape, stresses and deposition rate (part 1)", "WallRun", "run_wall",
-            inputs=(CONTOUR,)),
-        Job("fringe", "fringe front with its capillary tail (part 3)", "FringeRun", "run_fringe"),
+        Job("wall", "cell-wall shape, stresses and deposition rate (part 1)", inputs=(CONTOUR,)),
+        Job("fringe", "fringe front with its capillary tail (part 3)"),
         Job("actin", "actin network and free filaments over (x, Θ) (part 2, SI Fig. 1)",
-            "ActinRun", "run_actin", resumable=True),
+            resumable=True),
         Job("vesicles", "vesicle density and flux in the tube (part 4, main Fig. 4, SI Fig. 2)",
-            "VesicleRun", "run_vesicles", resumable=True, options=_vesicle_options(),
-            inputs=(CONTOUR,)),
+            resumable=True, options=_vesicle_options(), inputs=(CONTOUR,)),
         Job("reproduce", "the whole model: every figure, summary.json and report.md",
-            "ReproduceRun", "run_reproduce", resumable=True, writes_summary=False,
+            resumable=True,
             options=(Option("--actin-orientation", "reproduce.actin_orientation",
                             "feed the actin run's Θ̄(x) into the fringe front and the vesicle "
                             "flow: the line fitted to it (the default, as the SI did) or "
@@ -222,12 +177,11 @@ JOBS: dict[str, Job] = {
             inputs=(CONTOUR, GROWTH)),
         Job("flow", "the cytoplasmic streaming that myosin drives along the actin bundles "
             "(part 7): stream lines, speed and the shank's profile against vSTICS",
-            "FlowRun", "run_flow", options=(GEOMETRY,), inputs=(CONTOUR,)),
+            options=(GEOMETRY,), inputs=(CONTOUR,)),
         Job("tip", "the self-consistent tip: the wall grows where the vesicles fuse (part 5)",
-            "TipRun", "run_tip", inputs=(CONTOUR, TIP_GROWTH)),
+            inputs=(CONTOUR, TIP_GROWTH)),
         Job("growth", "a lab's growth record (a kymograph or a tip track): the tip, the "
-            "growth rate and its oscillation",
-            "GrowthRun", "run_growth", record=KYMOGRAPH,
+            "growth rate and its oscillation", record=KYMOGRAPH,
             options=(Option("--pixel-size", "growth.pixel_size", "µm per pixel (overrides "
                             "[growth] pixel_size)", kind=float),
                      Option("--frame-interval", "growth.frame_interval", "s between frames "

@@ -32,12 +32,13 @@ from pathlib import Path
 
 from threadpoolctl import threadpool_limits
 
+from ..core.failures import failure_reason
 from ..presentation.sweep_maps import plot_sweep, save_claims_map, save_regime_map, save_tip_map
 from ..runs.config import ConfigError
 from ..runs.definitions import definition_from_dict
 from ..runs.results import result_row, write_table
 from ..runs.sweep_spec import SweepSpec
-from .jobs import JOBS
+from .jobs import execute
 
 
 def run_point(definition: dict, draw: bool = True) -> dict:
@@ -58,18 +59,20 @@ def run_point(definition: dict, draw: bool = True) -> dict:
     matplotlib.use("Agg")
 
     run = definition_from_dict(definition)
-    outcome = {"status": "done", "error": "", "fingerprint": run.fingerprint(), "values": {}}
+    outcome = {"status": "done", "error": "", "reason": "", "fingerprint": run.fingerprint(),
+               "values": {}}  # fmt: skip
     with tempfile.TemporaryDirectory(prefix="pollenpde-point-") as where:
         folder = Path(where)
         (folder / "point.json").write_text(json.dumps(definition, indent=2) + "\n")
         try:
             # one BLAS thread per worker: the workers already fill the cores
             with threadpool_limits(limits=1, user_api="blas"):
-                JOBS[run.job].execute(run, folder, draw=draw)
+                execute(run, folder, draw=draw)
             outcome["values"] = json.loads((folder / "summary.json").read_text())
         except Exception as err:  # a failing point is recorded, not raised
             (folder / "error.txt").write_text(traceback.format_exc())
-            outcome.update(status="failed", error=f"{type(err).__name__}: {err}")
+            outcome.update(status="failed", error=f"{type(err).__name__}: {err}",
+                           reason=failure_reason(err))  # fmt: skip
         outcome["files"] = {
             path.name: path.read_bytes() for path in sorted(folder.iterdir()) if path.is_file()
         }

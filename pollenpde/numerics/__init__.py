@@ -15,4 +15,5 @@ fixed points.
    ~time_run.InterruptTracker
    ~health.HealthTracker
    ~fixed_point.anderson
+   ~shooting.newton_match
 """

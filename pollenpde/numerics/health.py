@@ -7,7 +7,8 @@ it raises :class:`UnstableRunError`, whose message names the time, the step
 and the likely cause that the numbers support: a time step above the
 explicit-Euler stability limit, or else stiff reaction terms.
 
-This module imports nothing else from :mod:`pollenpde`.
+This module imports nothing else from :mod:`pollenpde` but the failure type of its
+error (:mod:`pollenpde.core.failures`).
 """
 
 from __future__ import annotations
@@ -15,12 +16,16 @@ from __future__ import annotations
 import numpy as np
 from pde.trackers import ConsistencyTracker
 
+from ..core.failures import Failure
+
 #: The likely cause of a broken state when the time step is within its limit.
 STIFF = "stiff reaction terms, which outgrow the time step; reduce dt or the rates"
 
 
-class UnstableRunError(RuntimeError):
+class UnstableRunError(Failure, RuntimeError):
     """A run stopped because its state became NaN, infinite or negative."""
+
+    reason = "unstable"
 
 
 class HealthTracker(ConsistencyTracker):

@@ -5,7 +5,8 @@ Euler), checked and interruptible.
 :class:`InterruptTracker` last: Ctrl-C (SIGINT) ends the run at its next frame,
 after that frame is stored, and raises :class:`RunInterrupted`, so that storage
 stays consistent and ``--resume`` continues exactly. The models' runs
-(:mod:`pollenpde.physics.simulation`) add their health check.
+(:mod:`pollenpde.physics.actin.simulation`, :mod:`pollenpde.physics.vesicles.simulation`)
+add their health check.
 """
 
 from __future__ import annotations

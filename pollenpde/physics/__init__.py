@@ -9,10 +9,10 @@ and returns arrays, shapes, py-pde fields and summaries as dicts.
    constants
    wall
    actin
+   growth
    fringe
-   geometry
+   tube
+   streaming
    vesicles
-   trackers
-   simulation
    tip
 """

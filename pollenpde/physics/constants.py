@@ -21,11 +21,6 @@ GROWTH_RATE_PER_MIN = 7.0
 MEAN_FUSION_RATE = VESICLES_PER_MIN * VESICLE_VOLUME / APEX_AREA
 #: The same rate as the SI prints it, in µm/min (0.0244; its product is 0.02468).
 PRINTED_FUSION_RATE = 0.0244
-#: Default tube radius a in µm, chosen with the default ν profile so that the
-#: dome area is the SI's S_A = 415 µm² (it gives 414.97 µm², see docs/model.md).
-DEFAULT_RADIUS = 5.65
-#: Default number of points along the meridian (and along the fringe front).
-NUM_POINTS = 401
 #: Radii of tip-growing cells in µm, about: fungal hyphae and root hairs from 1 µm,
 #: pollen tubes 2–10 µm, algal rhizoids and giant hyphae up to some tens of µm.
 TIP_RADIUS = (1.0, 50.0)
@@ -58,10 +53,3 @@ SI_SURFACE_TENSION = 4e-5
 PACKING_LIMIT = 0.64
 #: Myosin XI speed limit in µm/s (single molecule, pollen-tube myosin in vitro).
 MYOSIN_XI_SPEED = 7.0
-
-#: Default mean ξ̄ of the initial noise: with L = 40 it meets 5 of the SI's 8
-#: statements, the most any setting of examples/actin_claims.toml meets
-#: (docs/model.md, part 2).
-NOISE_MEAN = 0.02
-#: Boundary conditions along x: the SI's bounded domain, or periodic.
-BOUNDARIES_X = ("no-flux", "periodic")

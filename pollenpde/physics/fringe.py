@@ -41,11 +41,10 @@ from ..core.parameters import parameter, positive, validate
 from .constants import (
     ACTIN_CONCENTRATION,
     CAPILLARY_LENGTH,
-    DEFAULT_RADIUS,
-    NUM_POINTS,
     SI_SURFACE_TENSION,
     TEMPERATURE,
 )
+from .wall.shape import DEFAULT_RADIUS, NUM_POINTS
 
 
 def linear_orientation(x, length: float):

@@ -12,12 +12,12 @@ from pathlib import Path
 
 from ..physics.constants import (
     APEX_AREA,
-    DEFAULT_RADIUS,
     PACKING_LIMIT,
     PRINTED_FUSION_RATE,
     SI_FRINGE_STEPS,
     SI_SURFACE_TENSION,
 )
+from ..physics.wall.shape import DEFAULT_RADIUS
 from ..runs.results import claim_settings, value_label
 
 

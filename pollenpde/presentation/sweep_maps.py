@@ -201,7 +201,7 @@ def _tip_legend_keys(rows) -> tuple[str | None, str | None]:
 def _tip_legend_value(row, key):
     """The value of `key` by which a row is coloured or marked ("Φ ∝ R" for the
     deposition's fluidity, which has no w_Φ)."""
-    if key == "tip.fluidity_width" and row.get("tip.fluidity") == "deposition":
+    if key == "tip.fluidity_width" and row.get("tip.fluidity_profile") == "deposition":
         return "Φ ∝ R"
     return row.get(key)
 
@@ -217,25 +217,13 @@ def tip_zone_label(row) -> str:
     return str(zone)
 
 
-def failure_reason(error: str) -> str:
-    """The short reason of a failed tip point: which tip does not exist, or a solver failure."""
-    for reason in ("no convex apex", "no closure", "no tube", "jammed", "did not converge"):
-        if reason in error:
-            return reason
-    if "still fuses at the modelled tube's cut" in error:
-        return "zone at the cut"
-    if "shots of the tip's mechanics" in error:
-        return "shots failed"
-    return "other"
-
-
 def save_tip_map(path, rows) -> str:
     """κ₀a, the dome length / a (or under the mechanics a, κ₀a, L99/a) and v_g of a tip
     sweep by fusion zone (parts 5 and 6).
 
     Colour: w_Φ if swept, else the fringe distance d_F; marker: d_F or the backward
     speed; hollow: a wall that part 1 cannot build (``wall_physical`` 0); dashed: the
-    SI's dome (the rows' ``*_si`` columns). Points whose tip does not exist (or whose
+    SI's dome (the rows' ``*_reference`` columns). Points whose tip does not exist (or whose
     solver failed) are counted above each zone by their reason.
 
     Args:
@@ -248,8 +236,8 @@ def save_tip_map(path, rows) -> str:
     finished = [row for row in rows if row["status"] in FINISHED]
     mechanical = any("length_99_over_radius" in row for row in finished)
     outputs = MECHANICAL_TIP_OUTPUTS if mechanical else TIP_OUTPUTS
-    reference = {key: finished[0][f"{key}_si"] for key in outputs
-                 if finished and f"{key}_si" in finished[0]}  # fmt: skip
+    reference = {key: finished[0][f"{key}_reference"] for key in outputs
+                 if finished and f"{key}_reference" in finished[0]}  # fmt: skip
     colour_key, marker_key = _tip_legend_keys(rows)
     shades = sorted({_tip_legend_value(row, colour_key) for row in rows} - {None}, key=value_order)
     kinds = sorted({_tip_legend_value(row, marker_key) for row in rows} - {None}, key=value_order)
@@ -276,7 +264,7 @@ def save_tip_map(path, rows) -> str:
             ax.axhline(reference[key], color="0.5", ls="--", lw=1, label="SI dome")
         ax.set_ylabel(label)
     for index, zone in enumerate(zones):
-        failed = [failure_reason(row["error"]) for row in rows
+        failed = [row.get("reason") or "other" for row in rows
                   if tip_zone_label(row) == zone and row["status"] == "failed"]  # fmt: skip
         if failed:
             counts = {reason: failed.count(reason) for reason in dict.fromkeys(failed)}

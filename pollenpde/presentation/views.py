@@ -10,7 +10,7 @@
   frames compare.
 
 Each is a tracker in the tracker list, beside the recording trackers of
-:mod:`pollenpde.physics.trackers`.
+:mod:`pollenpde.physics.actin.trackers`.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from pde.tools.plotting import plot_on_figure
 from pde.trackers.trackers import PlotTracker
 
 from ..physics.actin import mean_orientation
-from ..physics.trackers import NetworkTracker
+from ..physics.actin.trackers import NetworkTracker
 from .figures import (
     density_image,
     flux_arrows,
@@ -259,7 +259,7 @@ def write_actin_movie(storage, history, path, fps: int = 10):
 
     Args:
         storage: The run's frames.
-        history: Its :class:`~pollenpde.physics.trackers.NetworkTracker`.
+        history: Its :class:`~pollenpde.physics.actin.trackers.NetworkTracker`.
         path: Output file; must end in ``.gif``.
         fps: Frames per second.
     """

@@ -25,7 +25,8 @@ from ..core.parameters import NONE, describe, parameter, validate
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters
 from ..physics.growth.parameters import GrowthParameters
-from ..physics.tip_parameters import TipParameters
+from ..physics.tip.parameters import RENAMED_KEYS as RENAMED_TIP_KEYS
+from ..physics.tip.parameters import TipParameters
 from ..physics.vesicles import VesicleParameters
 from ..physics.wall import WallParameters
 from .claim_targets import ActinClaimTargets
@@ -93,7 +94,9 @@ class Config:
                 raise ConfigError(
                     f"{where}unknown section [{section}]; allowed: {', '.join(SECTIONS)}"
                 )
-            parts[section] = _build(f"{where}[{section}]", getattr(self, section), values)
+            parts[section] = _build(
+                f"{where}[{section}]", getattr(self, section), values, RENAMED.get(section, {})
+            )
         return dataclasses.replace(self, **parts)
 
 
@@ -103,10 +106,17 @@ SECTIONS: dict[str, type] = {
 }
 
 
-def _build(where: str, current, values: dict):
+#: Keys renamed in each section: the old name → what to write instead. A configuration
+#: written for an earlier version is refused with that advice, not misread.
+RENAMED: dict[str, dict[str, str]] = {"tip": RENAMED_TIP_KEYS}
+
+
+def _build(where: str, current, values: dict, renamed: dict[str, str]):
     """Replace fields of one parameter object, checking keys, types and ranges."""
     names = [field.name for field in dataclasses.fields(current)]
     for key in values:
+        if key in renamed:
+            raise ConfigError(f"{where} key '{key}' is renamed: write {renamed[key]}")
         if key not in names:
             raise ConfigError(f"{where} has no key '{key}'; allowed: {', '.join(names)}")
     try:

@@ -36,9 +36,7 @@ from typing import ClassVar
 from ..core.checks import shown
 from ..core.version import VERSION
 from ..physics.actin import ActinParameters
-from ..physics.constants import GROWTH_RATE_PER_MIN, MEAN_FUSION_RATE
 from ..physics.fringe import FringeParameters, fringe_front
-from ..physics.geometry import TubeGeometry, grid_shape
 from ..physics.growth import (
     GrowthAnalysis,
     Kymograph,
@@ -49,18 +47,17 @@ from ..physics.growth import (
     check_record_size,
     even_times,
     tip_end_is_first,
-    tip_in_field,
     tube_is_dark,
 )
 from ..physics.growth.parameters import GrowthParameters
 from ..physics.tip import (
+    TipParameters,
     check_zone_on_dome,
     sized_tip,
     tip_transport,
-    tip_wall,
     transport_on,
 )
-from ..physics.tip_parameters import TipParameters
+from ..physics.tube import TubeGeometry, grid_shape
 from ..physics.vesicles import (
     CALIBRATIONS,
     VesicleParameters,
@@ -74,12 +71,13 @@ from .claim_targets import ActinClaimTargets
 from .config import SECTIONS, ReproduceParameters
 from .measured import MeasuredContour, MeasuredOrientation, measured_orientation
 from .records import KymographRecord, MeasuredGrowth, RecordData, TipTrackRecord
+from .unread import tip_keys, tip_vesicles, tip_wall
 
 
 class RunDefinition:
     """Everything that determines a job's result (base of the job definitions)."""
 
-    #: The job's name in the registry (:data:`pollenpde.app.jobs.JOBS`).
+    #: The job's name (a key of :data:`DEFINITIONS`, and of the command's jobs).
     job: ClassVar[str]
     #: Whether the job analyses a lab's record (a data file that a sweep cannot carry).
     needs_record: ClassVar[bool] = False
@@ -105,6 +103,19 @@ class RunDefinition:
                 result[field.name] = None if value is None else dataclasses.asdict(value)
         return json.loads(json.dumps(result))  # tuples become lists, as in TOML and JSON
 
+    def read_dict(self) -> dict:
+        """:meth:`to_dict` with the keys the job does not read at their defaults
+        (:mod:`pollenpde.runs.unread`): what determines its result, which the
+        fingerprint hashes."""
+        return self.to_dict()
+
+    def _sections_as(self, **sections) -> dict:
+        """:meth:`to_dict` with each of `sections` (a section's name → its parameters)."""
+        result = self.to_dict()
+        for name, value in sections.items():
+            result[name] = json.loads(json.dumps(dataclasses.asdict(value)))
+        return result
+
     @classmethod
     def from_dict(cls, data: dict):
         """Rebuild a definition from :meth:`to_dict` (or a storage file's info)."""
@@ -128,19 +139,20 @@ class RunDefinition:
         return cls(**values)
 
     def fingerprint(self) -> str:
-        """A stable hash of :meth:`to_dict`, the package version and the calibration
+        """A stable hash of :meth:`read_dict`, the package version and the calibration
         table (16 hex digits): a value left "none" is the geometry's calibrated one
         (:data:`~pollenpde.physics.vesicles.CALIBRATIONS`), so a changed table must not
         match a run stored under the old one."""
         calibrations = {name: dataclasses.asdict(value) for name, value in CALIBRATIONS.items()}
         text = json.dumps(
-            [VERSION, self.to_dict(), calibrations], sort_keys=True, ensure_ascii=True
+            [VERSION, self.read_dict(), calibrations], sort_keys=True, ensure_ascii=True
         )
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def differences(self, other: RunDefinition) -> list[str]:
-        """The keys in which two definitions differ, as ``section.key: this → other``."""
-        return _differences(self.to_dict(), other.to_dict())
+        """The keys that the jobs read in which two definitions differ, as
+        ``section.key: this → other``."""
+        return _differences(self.read_dict(), other.read_dict())
 
 
 def _kind_of(kinds: list, value: dict) -> type:
@@ -269,11 +281,8 @@ class VesicleRun(RunDefinition):
 class TipRun(RunDefinition):
     """The tip job: the self-consistent tip (part 5). The transport is ``[vesicles]`` in
     the 3-D tube with the fusion law; the radius a, the thickness τ and the start (the
-    SI's dome) are ``[wall]``'s, or a measured outline's dome and radius. The definition
-    holds only what the tip reads: every other key takes its default
-    (:func:`~pollenpde.physics.tip.tip_transport`, :func:`~pollenpde.physics.tip.tip_wall`,
-    :meth:`~pollenpde.physics.tip_parameters.TipParameters.read`), so that a key the tip
-    does not read changes neither its fingerprint nor its summary."""
+    SI's dome) are ``[wall]``'s, or a measured outline's dome and radius. A key the tip
+    does not read is left out of its fingerprint (:meth:`read_dict`)."""
 
     job: ClassVar[str] = "tip"
     wall: WallParameters = WallParameters()
@@ -296,9 +305,14 @@ class TipRun(RunDefinition):
             check_zone_on_dome(sized_tip(self.tip, self.vesicles, start.radius), start)
         except ValueError as err:
             raise ValueError(f"[tip] {err}") from err
-        object.__setattr__(self, "vesicles", transport)
-        object.__setattr__(self, "wall", tip_wall(self.wall, self.contour is not None))
-        object.__setattr__(self, "tip", self.tip.read())
+
+    def read_dict(self) -> dict:
+        """:meth:`to_dict` with the ``[wall]``, ``[vesicles]`` and ``[tip]`` keys the tip
+        does not read at their defaults (:mod:`pollenpde.runs.unread`)."""
+        return self._sections_as(
+            vesicles=tip_vesicles(self.vesicles), tip=tip_keys(self.tip),
+            wall=tip_wall(self.wall, self.contour is not None),
+        )  # fmt: skip
 
     def make_start(self):
         """The dome the loop starts from and holds the radius of: the measured outline's,
@@ -310,13 +324,16 @@ def at_measured_growth(
     wall: WallParameters, vesicles: VesicleParameters, growth: MeasuredGrowth
 ) -> tuple[WallParameters, VesicleParameters]:
     """`wall` and `vesicles` at a measured growth rate v: ``[wall] growth_rate_per_min``
-    = v, and the mean deposition R̄ = N_V V_ves / S_A scaled by v / 7 µm/min, as the SI
-    calibrates N_V (the vesicles that build the wall at its growth rate)."""
-    scale = growth.rate_per_min / GROWTH_RATE_PER_MIN
+    = v, and the mean deposition R̄ = N_V V_ves / S_A of ``[vesicles]`` scaled by v / the
+    ``[wall]`` growth rate, as the SI calibrates N_V (the vesicles that build the wall at
+    its growth rate)."""
+    scale = growth.rate_per_min / wall.growth_rate_per_min
     try:
         return (
             dataclasses.replace(wall, growth_rate_per_min=growth.rate_per_min),
-            dataclasses.replace(vesicles, mean_fusion_rate_per_min=MEAN_FUSION_RATE * scale),
+            dataclasses.replace(
+                vesicles, mean_fusion_rate_per_min=vesicles.mean_fusion_rate_per_min * scale
+            ),
         )
     except ValueError as err:
         raise ValueError(
@@ -341,20 +358,28 @@ class ReproduceRun(RunDefinition):
     measured_growth: MeasuredGrowth | None = None
 
     def __post_init__(self):
-        if self.measured_growth is not None:  # the model at the measured growth rate
-            wall, vesicles = at_measured_growth(self.wall, self.vesicles, self.measured_growth)
-            object.__setattr__(self, "wall", wall)
-            object.__setattr__(self, "vesicles", vesicles)
         # checks the outline, the tube, the vesicle grid and the tip before anything runs
-        VesicleRun(self.wall, self.vesicles, contour=self.contour)
+        wall, vesicles = self.growth_inputs()
+        VesicleRun(wall, vesicles, contour=self.contour)
         self.tip_run()
 
-    def tip_run(self, wall: str | None = None) -> TipRun:
+    def growth_inputs(self) -> tuple[WallParameters, VesicleParameters]:
+        """``[wall]`` and ``[vesicles]`` as the parts run them: as given, or at the measured
+        growth rate (:func:`at_measured_growth`)."""
+        if self.measured_growth is None:
+            return self.wall, self.vesicles
+        return at_measured_growth(self.wall, self.vesicles, self.measured_growth)
+
+    def tip_run(self, shape_builder: str | None = None) -> TipRun:
         """Part 5, the self-consistent tip, on the dome of parts 1–4 (the measured
         outline's, if there is one), with the transport of ``[vesicles]``; its shape
-        built by `wall` (default ``[tip] wall``: the mechanics or the orthogonal step)."""
-        tip = self.tip if wall is None else dataclasses.replace(self.tip, wall=wall)
-        return TipRun(self.wall, self.vesicles, tip, self.contour, self.measured_growth)
+        built by `shape_builder` (default ``[tip] shape_builder``: the mechanics or the
+        orthogonal step)."""
+        tip = self.tip
+        if shape_builder is not None:
+            tip = dataclasses.replace(tip, shape_builder=shape_builder)
+        walls, vesicles = self.growth_inputs()
+        return TipRun(walls, vesicles, tip, self.contour, self.measured_growth)
 
     def parts(self, actin_profile=None, source: str | None = None) -> dict[str, RunDefinition]:
         """The definitions of the four parts; the actin profile feeds parts 3 and 4.
@@ -369,6 +394,7 @@ class ReproduceRun(RunDefinition):
                 (:func:`measured_orientation`).
         """
         source = self.reproduce.actin_orientation if source is None else source
+        wall, vesicles = self.growth_inputs()
         front = vesicle = None
         if source != "eq. 22" and actin_profile is not None:
             x, length, theta, line = actin_profile
@@ -377,14 +403,14 @@ class ReproduceRun(RunDefinition):
             label = f"actin run ({source})"
             front = measured_orientation(x, length, theta, self.fringe.length, label)
             half_width = TubeGeometry.fringe_half_width(
-                dome_shape(self.wall, self.contour), self.vesicles.fringe_distance
+                dome_shape(wall, self.contour), vesicles.fringe_distance
             )
             vesicle = measured_orientation(x, length, theta, half_width, label)
         return {
-            "wall": WallRun(self.wall, self.contour),
+            "wall": WallRun(wall, self.contour),
             "actin": ActinRun(self.actin, self.actin_claims),
             "fringe": FringeRun(self.fringe, front),
-            "vesicles": VesicleRun(self.wall, self.vesicles, vesicle, self.contour),
+            "vesicles": VesicleRun(wall, vesicles, vesicle, self.contour),
         }
 
 
@@ -416,8 +442,8 @@ class FlowRun(RunDefinition):
 class GrowthRun(RunDefinition):
     """The growth job: a lab's kymograph, its tip, growth rate and oscillation. The
     definition holds the record, its dict (and so its fingerprint and summary) the
-    record's digest; a record is checked when it is set (its scale given, a tip edge to
-    follow, enough frames)."""
+    record's digest; a record is checked when it is set (its scale given, enough frames),
+    and its tip when it is analysed."""
 
     job: ClassVar[str] = "growth"
     needs_record: ClassVar[bool] = True
@@ -441,24 +467,28 @@ class GrowthRun(RunDefinition):
                     f"{self.record.source}: give the record's {key.replace('_', ' ')} "
                     f"({flag} or [growth] {key}): the file does not carry it"
                 )
-        kymograph = self.kymograph()
-        check_record_size(kymograph.frames, self.record.source)
-        try:
-            tip_in_field(kymograph)  # (a tip edge to follow, for long enough)
-        except NoEdgeError as err:
-            other = "columns" if self.growth.time_axis == "rows" else "rows"
-            raise NoEdgeError(
-                f"{self.record.source}: {err}; is time along its {other}? ([growth] "
-                f"time_axis = {other!r})"
-            ) from err
+        check_record_size(self.kymograph().frames, self.record.source)
 
     def analyse(self) -> GrowthAnalysis:
-        """The record's tip (a kymograph's), growth rate and oscillation."""
+        """The record's tip (a kymograph's), growth rate and oscillation.
+
+        Raises:
+            ~pollenpde.physics.growth.NoEdgeError: for a kymograph with no tip edge to
+                follow, saying whether time may run along its other axis.
+        """
         if isinstance(self.record, TipTrackRecord):
             record = self.record
             value = record.values(self.growth.pixel_size)
             return analyse_track(record.time, value, record.kind, record.source)
-        return analyse_growth(self.kymograph())
+        kymograph = self.kymograph()
+        try:
+            return analyse_growth(kymograph)
+        except NoEdgeError as err:
+            other = "columns" if self.growth.time_axis == "rows" else "rows"
+            raise NoEdgeError(
+                f"{kymograph.source}: {err}; is time along its {other}? ([growth] "
+                f"time_axis = {other!r})"
+            ) from err
 
     def scale(self, key: str) -> float | None:
         """``[growth]`` `key` (``pixel_size`` or ``frame_interval``), or where it is not

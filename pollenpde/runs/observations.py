@@ -385,17 +385,17 @@ def tip_scorecard(values: dict | None, error: str | None = None) -> dict[str, Ro
             values["apex_curvature_times_radius"], "> 0", values["apex_curvature_times_radius"] > 0
         ),
     }
-    if values.get("wall") == "mechanics":
+    if values.get("shape_builder") == "mechanics":
         return rows | _mechanical_rows(values)
     return rows | _orthogonal_rows(values)
 
 
-def _near(values: dict, key: str, relative: float, reference: str, si_key=None) -> Row:
-    """The value of `key` within `relative` of its reference's (`si_key`, default
-    ``key_si``)."""
-    computed, si = values[key], values[si_key or f"{key}_si"]
-    return Row(computed, f"{si:.3g} ± {relative:.0%} ({reference})",
-               abs(computed / si - 1) <= relative)  # fmt: skip
+def _near(values: dict, key: str, relative: float, reference: str, reference_key=None) -> Row:
+    """The value of `key` within `relative` of its reference's (`reference_key`, default
+    ``key_reference``: the reference dome's)."""
+    computed, expected = values[key], values[reference_key or f"{key}_reference"]
+    return Row(computed, f"{expected:.3g} ± {relative:.0%} ({reference})",
+               abs(computed / expected - 1) <= relative)  # fmt: skip
 
 
 def _orthogonal_rows(values: dict) -> dict[str, Row]:
@@ -406,8 +406,8 @@ def _orthogonal_rows(values: dict) -> dict[str, Row]:
         "dome length / a": _near(values, "dome_length_over_radius", relative, reference),
         "apex curvature κ₀a": _near(values, "apex_curvature_times_radius", relative, reference),
         "meridian within the reference dome": Row(
-            values["distance_from_si_shape"], f"< {distance} a",
-            values["distance_from_si_shape"] < distance,
+            values["distance_from_reference"], f"< {distance} a",
+            values["distance_from_reference"] < distance,
         ),
     }  # fmt: skip
 

@@ -13,10 +13,11 @@ from pathlib import Path
 
 
 def result_row(index: int, point: dict, outcome: dict) -> dict:
-    """One row of the results: the point, its status, fingerprint and numeric outputs (a
-    flag as 1 or 0)."""
+    """One row of the results: the point, its status, a failure's message and short reason
+    (:func:`~pollenpde.core.failures.failure_reason`), its fingerprint and numeric outputs
+    (a flag as 1 or 0)."""
     row = {"point": index, "status": outcome["status"], "error": outcome["error"],
-           "fingerprint": outcome["fingerprint"]}  # fmt: skip
+           "reason": outcome.get("reason", ""), "fingerprint": outcome["fingerprint"]}  # fmt: skip
     row.update(point)
     for key, value in outcome["values"].items():
         if isinstance(value, bool):

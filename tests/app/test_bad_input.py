@@ -162,6 +162,7 @@ def test_a_storage_file_that_hangs_its_reader_is_refused(stored_run, monkeypatch
     assert time.perf_counter() - clock < 10
 
 
+@pytest.mark.slow
 def test_no_corruption_of_the_file_header_hangs_or_passes(stored_run, tmp_path, monkeypatch):
     """5 kB zeroed anywhere in the first 20 kB (h5py hung on some such files): each is
     reported as damaged, in time, or read as the run it is. (A hung read is refused after

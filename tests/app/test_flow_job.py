@@ -61,6 +61,7 @@ def test_flow_refuses_bad_layouts_before_computing(tmp_path, capsys, config, mes
     assert message in err and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_vesicle_job_rides_the_computed_flow(tmp_path):
     config = tmp_path / "quick.toml"
     config.write_text("[vesicles]\nspacing = 0.5\nt_end = 2000.0\n")

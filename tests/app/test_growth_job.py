@@ -143,6 +143,7 @@ def test_a_track_without_its_units_exits_2_naming_them(tmp_path, capsys, header,
     assert status == 2 and message in err and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_the_model_runs_at_the_measured_growth_rate(tmp_path, capsys, public_data):
     """reproduce --growth: [wall] v_g is the record's mean and R̄ is the SI's scaled by it;
     the report says so; tip --growth sets the measured rate and period beside its own."""
@@ -159,10 +160,11 @@ def test_the_model_runs_at_the_measured_growth_rate(tmp_path, capsys, public_dat
     # the orthogonal comparison's ν < 0 is named as the comparison's, not the tip's
     assert "part 5, orthogonal step (for comparison): the flow coupling" in capsys.readouterr().err
     summary = json.loads((model / "summary.json").read_text(encoding="utf-8"))
-    assert summary["definition"]["wall"]["growth_rate_per_min"] == pytest.approx(rate)
+    assert summary["measured_growth"]["growth_rate_per_min"] == pytest.approx(rate)
     scaled = summary["measured_growth"]["mean_fusion_rate_per_min"]
     assert scaled == pytest.approx(0.02468 * rate / 7.0, rel=1e-3)  # the SI's R̄ × v / 7
-    assert summary["definition"]["vesicles"]["mean_fusion_rate_per_min"] == pytest.approx(scaled)
+    # the definition keeps what it was given; the parts run at the record's rate
+    assert summary["definition"]["wall"]["growth_rate_per_min"] == 7.0
     assert f"measured ({kymograph.name}" in (model / "report.md").read_text()
     tip = summary["tip"]
     assert tip["growth_rate_measured_per_min"] == pytest.approx(rate)

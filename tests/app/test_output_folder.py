@@ -42,7 +42,7 @@ def test_a_run_that_fails_after_drawing_leaves_the_earlier_results(finished, mon
         (folder / "summary.json").write_text("{}")
         raise error
 
-    monkeypatch.setattr(jobs, "run_growth", failing)
+    monkeypatch.setitem(jobs.RUNNERS, "growth", failing)
     command = ["growth", str(record), *SCALE, "--out", str(out)]
     if isinstance(error, KeyboardInterrupt):
         assert cli.main(command) == 130

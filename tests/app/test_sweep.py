@@ -39,6 +39,7 @@ def test_sweep_on_a_local_cluster(tmp_path, dask_scheduler):
         rows = list(csv.DictReader(stream))
     assert [row["status"] for row in rows] == ["failed", "done", "done", "done"]
     assert "prescribed secretion takes more vesicles" in rows[0]["error"]
+    assert [row["reason"] for row in rows] == ["other", "", "", ""]  # (a refused input)
     assert (out / "point-000" / "error.txt").is_file()
     diffusivities = [float(row["vesicles.diffusivity"]) for row in rows]
     assert diffusivities == [0.3, 0.5, 0.7, 1.0]
@@ -87,6 +88,7 @@ def test_sweep_on_a_local_cluster(tmp_path, dask_scheduler):
         assert stored.vesicles.smoothing == 0.6
 
 
+@pytest.mark.slow
 def test_sweep_on_an_existing_cluster(tmp_path, dask_scheduler):
     spec, out = tmp_path / "sweep.toml", tmp_path / "out"
     spec.write_text('job = "wall"\n[product.wall]\nradius = [4.0, 6.0]\nnu = ["sine", "linear"]\n')
@@ -296,6 +298,7 @@ def test_sweep_on_a_cluster_without_a_shared_disk(tmp_path):
             process.wait(timeout=60)
 
 
+@pytest.mark.slow
 def test_point_figures_follow_the_spec(tmp_path, dask_scheduler):
     """figures = false draws no point's figures; asking for them later reruns those points
     (their numbers alone do not make them finished), and a third run skips them."""
@@ -391,7 +394,7 @@ def test_a_smaller_sweep_removes_the_points_beyond_it(tmp_path, dask_scheduler, 
     [("[product.vesicles]\ngeometry = ['cartesian', 'axisymmetric']\n", "vesicles.geometry"),
      ("[product.vesicles]\nt_end = [1000.0, 2000.0]\n", "vesicles.t_end"),
      ("[product.tip]\nfusion_position = [1.0, 2.0]\n", "tip.fusion_position"),
-     ("[base.tip]\nwall = 'orthogonal'\n[product.tip]\nfluidity_width = [3.0, 4.0]\n",
+     ("[base.tip]\nshape_builder = 'orthogonal'\n[product.tip]\nfluidity_width = [3.0, 4.0]\n",
       "tip.fluidity_width")],
 )  # fmt: skip
 def test_a_tip_sweep_over_a_key_the_tip_does_not_read_is_refused(tmp_path, swept, unread):

@@ -13,7 +13,7 @@ COARSE = "[vesicles]\nspacing = 0.4\n"
 
 KEYS = (
     "radius", "growth_rate_per_min", "dome_length_over_radius", "apex_curvature_times_radius",
-    "fixed_point_residual", "iterations", "distance_from_si_shape", "fusion_weighted_position",
+    "fixed_point_residual", "iterations", "distance_from_reference", "fusion_weighted_position",
     "convergence_history",
 )  # fmt: skip
 
@@ -26,7 +26,7 @@ def test_tip_job_writes_its_summary_and_figures(tmp_path, capsys):
     values = summary
     assert all(key in values for key in KEYS)
     assert values["radius"] == pytest.approx(5.65, rel=0.1)  # predicted by the mechanics
-    assert values["wall"] == "mechanics" and values["wall_physical"]
+    assert values["shape_builder"] == "mechanics" and values["wall_physical"]
     assert values["fixed_point_residual"] < 1e-6
     assert values["iterations"] == len(values["convergence_history"])
     assert sorted(summary["figures"]) == [
@@ -50,7 +50,7 @@ def test_a_tip_that_does_not_exist_exits_1_with_the_reason(tmp_path, capsys):
     err = capsys.readouterr().err  # (issue 36: it was told to lower the mixing)
     assert "did not converge in 1 transport solves" in err
     assert "one solve shows no trend: raise [tip] max_iterations" in err
-    config.write_text(COARSE + '[tip]\nfluidity = "fresh"\nradius = "held"\n')
+    config.write_text(COARSE + '[tip]\nextensibility_law = "fresh"\nradius_mode = "held"\n')
     assert cli.main(["tip", "--config", str(config), "--out", str(out)]) == 1
     err = capsys.readouterr().err  # (issue 36: the guide's setting, with no advice)
     assert "set [tip] fusion_zone = 'apex' with fusion_width = 2 µm" in err
@@ -77,9 +77,10 @@ def test_tip_inputs_that_cannot_work_exit_2_naming_the_key(tmp_path, capsys, tex
     assert message in err and "Traceback" not in err and "RuntimeWarning" not in err
 
 
-def test_the_tip_definition_holds_only_what_the_tip_reads():
-    """The tip runs the steady 3-D tube with the fusion law; its summary recorded
-    geometry = "cartesian" and fingerprinted keys it never read."""
+def test_the_tip_fingerprints_only_what_the_tip_reads():
+    """The tip runs the steady 3-D tube with the fusion law: a key it never reads changes
+    neither its fingerprint nor the definition's differences; the definition keeps what
+    it was given."""
     reference = TipRun(vesicles=VesicleParameters(spacing=0.4))
     other = TipRun(
         WallParameters(growth_rate_per_min=14.0),
@@ -89,17 +90,22 @@ def test_the_tip_definition_holds_only_what_the_tip_reads():
         TipParameters(fusion_position=1.0),  # the dome zone does not read its position
     )  # fmt: skip
     assert other.fingerprint() == reference.fingerprint()
-    stored = other.to_dict()
-    assert stored["vesicles"]["geometry"] == "axisymmetric"
-    assert stored["vesicles"]["secretion"] == "fusion" and not stored["vesicles"]["time_run"]
-    assert TipRun.from_dict(stored) == other
+    assert other.differences(reference) == []
+    read = other.read_dict()
+    assert read["vesicles"]["geometry"] == "axisymmetric"
+    assert read["vesicles"]["secretion"] == "fusion" and not read["vesicles"]["time_run"]
+    assert read["wall"]["growth_rate_per_min"] == 7.0
+    # what it was given, unchanged (TipRun(WallParameters(growth_rate_per_min=14)) kept 7.0)
+    assert other.wall.growth_rate_per_min == 14.0 and other.vesicles.geometry == "cartesian"
+    assert other.tip.fusion_position == 1.0
+    assert TipRun.from_dict(other.to_dict()) == other
     apex = TipRun(vesicles=VesicleParameters(spacing=0.4), tip=TipParameters(fusion_zone="apex"))
     wider = dataclasses.replace(apex, tip=dataclasses.replace(apex.tip, fusion_width=3.0))
     assert wider.fingerprint() != apex.fingerprint()  # the apex reads its width
     # the mechanics read the width of the dome zone's fall; the orthogonal step reads
     # neither it nor the mechanics' keys
     for wall, same in (("mechanics", False), ("orthogonal", True)):
-        run = TipRun(vesicles=VesicleParameters(spacing=0.4), tip=TipParameters(wall=wall))
+        run = TipRun(vesicles=VesicleParameters(spacing=0.4), tip=TipParameters(shape_builder=wall))
         changed = dataclasses.replace(
             run, tip=dataclasses.replace(run.tip, fusion_width=7.0, fluidity_width=3.0)
         )
@@ -112,7 +118,8 @@ def test_the_si_growth_rate_is_the_sis(tmp_path):
     assert cli.main(["tip", "--config", str(config), "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["growth_rate_si_per_min"] == 7.0  # not [wall]'s 14, which the tip never reads
-    assert summary["definition"]["wall"]["growth_rate_per_min"] == 7.0
+    assert summary["definition"]["wall"]["growth_rate_per_min"] == 14.0  # (as given)
+    assert summary["fingerprint"] == TipRun(vesicles=VesicleParameters(spacing=0.4)).fingerprint()
     assert summary["reference_dome"] == "the SI's dome ([wall] nu = 'sine')"
 
 
@@ -134,6 +141,7 @@ def test_a_loop_that_runs_out_of_solves_is_told_what_helps(changes, mixing, advi
     assert advice in convergence_advice(changes, TipParameters(mixing=mixing))
 
 
+@pytest.mark.slow
 def test_a_measured_outline_holds_its_radius_unless_a_prediction_is_asked_for(tmp_path):
     """Issue 36: `tip --contour` of a 6.5 µm outline predicted 5.63 µm. Under radius =
     "auto" (the default) the outline's radius is held, w_Φ solved for it (wider than the
@@ -146,7 +154,7 @@ def test_a_measured_outline_holds_its_radius_unless_a_prediction_is_asked_for(tm
     config = tmp_path / "tip.toml"
     results = {}
     for mode in ("auto", "predicted"):
-        config.write_text(COARSE + f'[tip]\nradius = "{mode}"\n')
+        config.write_text(COARSE + f'[tip]\nradius_mode = "{mode}"\n')
         out = tmp_path / mode
         command = ["tip", "--config", str(config), "--contour", str(outline), "--out", str(out)]
         assert cli.main(command) == 0

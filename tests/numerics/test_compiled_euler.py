@@ -8,6 +8,7 @@ import pytest
 
 from pollenpde import ActinParameters, VesicleParameters, build_vesicle_model
 from pollenpde.numerics.compiled_euler import CompiledEulerSolver
+from pollenpde.physics.actin.model import build_actin_model, build_initial_state
 
 
 def _solve(pde, state, t_range, dt, **method):
@@ -22,7 +23,7 @@ def test_the_kernel_steps_as_py_pde_does(model):
     may fuse a multiply and an add)."""
     if model == "actin":
         params = ActinParameters(num_x=24, num_theta=32, t_end=20.0, interval=5.0)
-        pde, state, dt = params.make_pde(), params.make_initial_state(), params.dt
+        pde, state, dt = build_actin_model(params), build_initial_state(params), params.dt
     else:
         pde = build_vesicle_model(VesicleParameters(spacing=0.8, time_run=False))
         state, dt = pde.initial_state(), pde.time_step()
@@ -36,12 +37,13 @@ def test_the_kernel_steps_as_py_pde_does(model):
     assert not np.array_equal(ours.data, state.data)
 
 
+@pytest.mark.slow
 def test_the_kernel_is_compiled_once_per_machine(tmp_path):
     """A second process loads the actin kernel from numba's cache instead of compiling it."""
     code = (
         "from pollenpde import ActinParameters\n"
         "from pollenpde.physics.actin.model import _actin_euler\n"
-        "from pollenpde.physics.simulation import simulate_actin\n"
+        "from pollenpde.physics.actin.simulation import simulate_actin\n"
         "simulate_actin(ActinParameters(num_x=12, num_theta=16, t_end=1.0, interval=1.0),"
         " progress=False)\n"
         "print(sum(_actin_euler.stats.cache_hits.values()),"

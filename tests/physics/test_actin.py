@@ -18,6 +18,7 @@ from pollenpde.numerics.compiled_euler import CompiledEulerSolver
 from pollenpde.physics import actin
 from pollenpde.physics.actin import model as actin_model
 from pollenpde.physics.actin.analysis import detect_fringe_time, fit_orientation_sigmoid
+from pollenpde.physics.actin.model import build_actin_grid, build_actin_model
 
 BAND = (math.pi / 2 - 0.4, math.pi / 2)
 
@@ -211,7 +212,7 @@ def test_kernel_transform_and_homogeneous_state():
 
 def mode_growth(params, mass, k, m, eps=1e-6, start=20.0, end=60.0):
     """Measured growth rate of one mode of the periodic model from the homogeneous state."""
-    eq, grid = params.make_pde(), params.make_grid()
+    eq, grid = build_actin_model(params), build_actin_grid(params)
     network, free = actin.homogeneous_state(mass, params)
     x, theta = np.meshgrid(*grid.axes_coords, indexing="ij")
     q = 2 * np.pi * k / params.length
@@ -241,7 +242,7 @@ def test_growth_rate_matches_the_simulated_growth_of_one_mode(k, m):
 
 def test_periodic_model_conserves_mass_and_keeps_the_homogeneous_state():
     params = actin.ActinParameters(boundary_x="periodic", num_x=32, num_theta=62, dt=0.005)
-    eq, grid = params.make_pde(), params.make_grid()
+    eq, grid = build_actin_model(params), build_actin_grid(params)
     network, free = actin.homogeneous_state(0.1, params)
     state = pde.FieldCollection([pde.ScalarField(grid, network, label="N"),
                                  pde.ScalarField(grid, free, label="F")])  # fmt: skip

@@ -159,15 +159,14 @@ def test_every_scheme_is_consistent_and_monotone(rng):
 
 
 @pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
-def test_nested_start_reaches_the_same_steady_state(geometry, monkeypatch):
+def test_nested_start_reaches_the_same_steady_state(geometry):
     """From the steady state at twice the spacing, Newton converges to the cold start's state."""
     nested = build_vesicle_model(VesicleParameters(geometry=geometry, spacing=0.2))
     assert nested.domain_mask.sum() > vesicle_model.NESTED_CELLS
     steady = nested.steady_state()
     info = nested.steady_info
-    monkeypatch.setattr(vesicle_model, "NESTED_CELLS", 10**9)
     cold = build_vesicle_model(VesicleParameters(geometry=geometry, spacing=0.2))
-    reference = cold.steady_state()
+    reference = cold.steady_state(nested=False)
     assert info["start_spacing"] == pytest.approx(0.4, rel=0.05)
     assert cold.steady_info["start_spacing"] is None
     assert info["factorizations"] < cold.steady_info["factorizations"]

@@ -55,10 +55,10 @@ def test_profiles_that_build_no_tip_are_refused():
     shape = solve_wall_shape()
     deposition = shape.deposition_rate(GROWTH_RATE, THICKNESS)
     grow = dict(growth_rate=GROWTH_RATE, thickness=THICKNESS)
-    with pytest.raises(NoTipError, match="too small to close the dome"):
-        shape_from_deposition((shape.s, 0.5 * deposition), **grow)
-    with pytest.raises(NoTipError, match="sin φ would exceed 1 before"):
-        shape_from_deposition((shape.s, 2 * deposition), **grow)
+    for factor, message in ((0.5, "too small to close the dome"), (2, "sin φ would exceed 1")):
+        with pytest.raises(NoTipError, match=message) as failed:
+            shape_from_deposition((shape.s, factor * deposition), **grow)
+        assert failed.value.reason == "no closure"
     flat = deposition * (shape.s / shape.arc_length)  # R(0) = 0
     with pytest.raises(NoTipError, match="no convex apex"):
         shape_from_deposition((shape.s, flat), **grow)

@@ -8,8 +8,9 @@ from scipy import integrate
 
 from pollenpde import WallParameters
 from pollenpde.physics.tip import meridian_distance
-from pollenpde.physics.wall import mechanics
+from pollenpde.physics.wall import mechanics, shots
 from pollenpde.physics.wall.mechanics import NoTubeError, shape_from_mechanics
+from pollenpde.physics.wall.shots import MechanicsResolution
 
 WIDTH = 2.0  # µm, the Gaussian's w
 PEAK = 1e-4  # µm/s, R(0)
@@ -85,16 +86,16 @@ def test_the_orthogonal_limit_gives_back_the_si_dome():
     np.testing.assert_allclose(tip.speed, growth * np.sin(tip.phi), atol=1e-5 * growth)
 
 
-def test_the_shape_converges_under_refinement(monkeypatch):
+def test_the_shape_converges_under_refinement():
     """Half the RK4 step changes a and κ₀a by < 1e-6; a far end at Φ/Φ₀ = 1e-4 instead of
     1e-3 by 1e-5 (measured), the first-order error of the slow manifold's start."""
     coarse = gaussian_tip()
-    monkeypatch.setattr(mechanics, "STEP", 0.5 * mechanics.STEP)
-    finer = shape_from_mechanics(gaussian, arc_length=20 * WIDTH)
+    finer = gaussian_tip(resolution=MechanicsResolution(step=0.5 * shots.STEP))
     assert finer.radius == pytest.approx(coarse.radius, rel=1e-6)
     assert finer.kappa_s[0] == pytest.approx(coarse.kappa_s[0], rel=1e-6)
-    monkeypatch.setattr(mechanics, "FAR_FLUIDITY", 0.1 * mechanics.FAR_FLUIDITY)
-    farther = shape_from_mechanics(gaussian, arc_length=20 * WIDTH)
+    assert finer.radius != coarse.radius  # (the option reached the shots)
+    resolution = MechanicsResolution(step=0.5 * shots.STEP, far_fluidity=1e-4)
+    farther = gaussian_tip(resolution=resolution)
     assert farther.radius == pytest.approx(coarse.radius, rel=3e-5)
     assert farther.kappa_s[0] == pytest.approx(coarse.kappa_s[0], rel=3e-5)
 
@@ -128,11 +129,11 @@ def test_profiles_that_build_no_tube_are_refused(deposition, options, error, mat
         shape_from_mechanics(deposition, **options, **extra)
 
 
-def fresh_tip(group=1.4, hardening_rate=1e-3):
+def fresh_tip(group=1.4, hardening_rate=1e-3, **options):
     """The fresh law on the Gaussian: Φ₁ from Π₁ = p Φ₁ w / R(0) at p = 0.2 MPa."""
     return shape_from_mechanics(
         gaussian, arc_length=10 * WIDTH, law="fresh", fluidity=group * PEAK / (0.2 * WIDTH),
-        hardening_rate=hardening_rate,
+        hardening_rate=hardening_rate, **options,
     )  # fmt: skip
 
 
@@ -170,17 +171,16 @@ def test_a_fresh_law_too_stiff_for_the_shots_is_refused():
         fresh_tip(group=30.0)
 
 
-def test_the_fresh_law_converges_in_its_pole_steps_far_end_and_bisections(monkeypatch):
+def test_the_fresh_law_converges_in_its_pole_steps_far_end_and_bisections():
     """Its fresh fraction relaxes stiffly at the pole: finer geometric steps (1.005 instead
     of 1.01) and half the uniform steps move a and κ₀a by < 1e-4; so do 25 bisections
     instead of 16 (the far end follows the polished wall's own fresh fraction, not the
     bisected shot's departure) and a far end at 3e-5 instead of 1e-4."""
     base = fresh_tip()
-    for name, value in (("FRESH_POLE_GROWTH", 1.005), ("STEP", 0.5 * mechanics.STEP),
-                        ("BISECTIONS", 25), ("FRESH_FAR_FLUIDITY", 3e-5)):  # fmt: skip
-        with monkeypatch.context() as patch:
-            patch.setattr(mechanics, name, value)
-            changed = fresh_tip()
+    for name, value in (("fresh_pole_growth", 1.005), ("step", 0.5 * shots.STEP),
+                        ("bisections", 25), ("fresh_far_fluidity", 3e-5)):  # fmt: skip
+        changed = fresh_tip(resolution=MechanicsResolution(**{name: value}))
+        assert changed.radius != base.radius, name  # (the option reached the shots)
         assert changed.radius == pytest.approx(base.radius, rel=1e-4), name
         assert changed.kappa_s[0] == pytest.approx(base.kappa_s[0], rel=1e-4), name
 

@@ -19,7 +19,6 @@ from pollenpde import (
     synthetic_contour,
 )
 from pollenpde.app import cli
-from pollenpde.physics.wall import outline as fit_module
 from pollenpde.physics.wall.outline import OutlineWarning, UnresolvedEquatorWarning
 
 SMOOTH_PROFILES = ["linear", "quadratic", "sine"]
@@ -144,6 +143,7 @@ def pole_numbers(shape):
     return np.array([shape.kappa_s[0] * shape.radius, stress, secretion])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["smooth", "polygon"])
 def test_dense_outlines_fit_as_sparse_ones(kind):
     """Issue 28: 5000 noise-free points of the default dome (the most allowed) gave κ₀ 43 %
@@ -164,14 +164,12 @@ def test_dense_outlines_fit_as_sparse_ones(kind):
 @pytest.mark.parametrize(
     "lowest, noise, end", [(1e-3, 0.0, "smallest"), (1e-12, 0.003, "largest")]
 )  # fmt: skip
-def test_smoothing_at_an_end_of_its_grid_warns(monkeypatch, lowest, noise, end):
+def test_smoothing_at_an_end_of_its_grid_warns(lowest, noise, end):
     """A grid of λ that lies wholly above what a noise-free outline needs, or wholly
     below what a noisy one needs, ends at its end, and the fit says so."""
-    monkeypatch.setattr(fit_module, "SMOOTHING_RANGE", (lowest, lowest * 10))
-    monkeypatch.setattr(fit_module, "SMOOTHING_GRID", 3)
     r, z, _ = synthetic_contour(num_points=100, noise=noise, rng=np.random.default_rng(5))
     with pytest.warns(OutlineWarning, match=f"is the {end} that the fit tries"):
-        shape_from_contour(r, z)
+        shape_from_contour(r, z, smoothing_range=(lowest, lowest * 10), smoothing_grid=3)
 
 
 def test_a_two_flank_outline_with_one_short_shank_is_one_tip():

@@ -1,4 +1,4 @@
-"""Tests of time runs: the health check, Ctrl-C and resuming (pollenpde.physics.simulation)."""
+"""Tests of time runs: the health check, Ctrl-C and resuming (the parts' simulation modules)."""
 
 import math
 import os
@@ -23,9 +23,9 @@ from pollenpde import (
     simulate_vesicles,
 )
 from pollenpde.app import cli
-from pollenpde.app.jobs import JOBS
 from pollenpde.numerics import time_run
 from pollenpde.numerics.time_run import InterruptTracker
+from pollenpde.runs.definitions import DEFINITIONS
 
 SMALL_ACTIN = "[actin]\nnum_x = 16\nnum_theta = 18\ndt = 0.02\nt_end = {t_end}\n"
 SMALL_VESICLES = "[vesicles]\nspacing = 0.5\ninterval = 100.0\n"
@@ -75,6 +75,7 @@ def _frames(path):
         storage.close()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "job, text, other, at, interval, name",
     [("actin", SMALL_ACTIN.format(t_end=40.0), SMALL_ACTIN.format(t_end=10.0), 21.0, 2.0,
@@ -99,7 +100,7 @@ def test_sigint_stops_at_a_frame_and_the_printed_command_resumes(
     assert not (cut / "summary.json").exists()  # no result is reported
     times, _ = _frames(cut / name)
     assert at <= times[-1] <= at + interval  # stopped at the next frame, which is stored
-    interrupted = JOBS[job].definition.from_config(load_config(config))
+    interrupted = DEFINITIONS[job].from_config(load_config(config))
     assert read_run(cut / name)[0] == interrupted  # the file names the run it holds
     monkeypatch.undo()
     printed = shlex.split(err.split("continue with: ", 1)[1].strip())

@@ -20,20 +20,19 @@ from pollenpde.physics.tip import (
     WallLawWarning,
     deliver,
     dome_of_angles,
-    grown_dome,
     meridian_distance,
-    shape_change,
     solve_tip,
     tip_summary,
     tip_transport,
 )
+from pollenpde.physics.tip.step import grown_dome, shape_change
 from pollenpde.physics.vesicles import FusionZone, balance
 from pollenpde.physics.wall import NoTipError
 
 COARSE = VesicleParameters(spacing=0.4)
 
 
-ORTHOGONAL = TipParameters(wall="orthogonal")
+ORTHOGONAL = TipParameters(shape_builder="orthogonal")
 
 
 @pytest.fixture(scope="module")
@@ -62,9 +61,9 @@ def test_the_fixed_point_is_reached_and_builds_itself(dome_tip):
     assert 0 < values["growth_rate_per_min"] < 7.0  # below the SI's tube: τ = 0.2 µm
     assert values["apex_curvature_times_radius"] > 0  # a convex apex
     # a uniform fusion zone builds a flatter dome than the SI's sine ν
-    assert values["dome_length_over_radius"] < values["dome_length_over_radius_si"]
-    assert values["apex_curvature_times_radius"] < values["apex_curvature_times_radius_si"]
-    assert values["distance_from_si_shape"] == pytest.approx(
+    assert values["dome_length_over_radius"] < values["dome_length_over_radius_reference"]
+    assert values["apex_curvature_times_radius"] < values["apex_curvature_times_radius_reference"]
+    assert values["distance_from_reference"] == pytest.approx(
         meridian_distance(solution.reference, solution.shape)
     )
 
@@ -113,22 +112,27 @@ def test_fusion_law_with_the_first_order_rate_is_the_first_order_law():
 
 
 def test_tips_that_do_not_exist_are_told_apart_from_a_solver_that_failed():
+    """By the error's type, and by its reason (which a sweep's table records)."""
     wall = WallParameters()
     far = TipParameters(fusion_zone="annulus", fusion_position=12.0, fusion_width=0.5)
-    with pytest.raises(NoTipError, match="no convex apex"):
+    with pytest.raises(NoTipError, match="no convex apex") as failed:
         solve_tip(wall, COARSE, far)
-    with pytest.raises(NoTipError, match="no convex apex"):
-        solve_tip(wall, COARSE, dataclasses.replace(far, wall="orthogonal"))
-    with pytest.raises(TipNotConverged, match="did not converge in 2 transport solves"):
+    assert failed.value.reason == "no convex apex"
+    with pytest.raises(NoTipError, match="no convex apex") as failed:
+        solve_tip(wall, COARSE, dataclasses.replace(far, shape_builder="orthogonal"))
+    assert failed.value.reason == "no convex apex"
+    with pytest.raises(TipNotConverged, match="did not converge in 2 transport solves") as failed:
         solve_tip(wall, COARSE, TipParameters(max_iterations=2))
+    assert failed.value.reason == "did not converge"
     with pytest.raises(ValueError, match="needs the crowded transport"):
         tip_transport(VesicleParameters(max_volume_fraction=None))
     long_dome = solve_wall_shape("sine", 1.5)  # S ≈ 2.5 a: 3.3 µm long, too short to fail
     stretched = dome_of_angles(long_dome.phi, 5.65)  # 12 µm long at a = 5.65 µm
     short_tube = tip_transport(VesicleParameters(spacing=0.4, shank_length=15.0,
                                                  band_width=3.0))  # fmt: skip
-    with pytest.raises(NoTipError, match="no closure"):
+    with pytest.raises(NoTipError, match="no closure") as failed:
         deliver(stretched, short_tube, TipParameters())
+    assert failed.value.reason == "no closure"
 
 
 def test_dome_of_angles_is_the_solved_dome():

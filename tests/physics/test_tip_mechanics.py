@@ -13,11 +13,12 @@ from pollenpde.physics.tip import (
     ShapeStep,
     TipParameters,
     WallLawWarning,
+    WallThicknessWarning,
     solve_tip,
     tip_summary,
     tip_transport,
+    wall_deposition,
 )
-from pollenpde.physics.tip_mechanics import WallThicknessWarning, wall_deposition
 from pollenpde.physics.vesicles import FusionZone
 from pollenpde.physics.wall import NoTipError
 
@@ -43,12 +44,12 @@ def test_the_loop_at_the_defaults_reaches_a_physical_fixed_point(default_tip):
     assert values["radius_mode"] == "predicted"
     # the shape the mechanics builds is the SI's within 10 % (measured: 3.3 %, 3.4 %, 0.3 %)
     for key in ("apex_curvature_times_radius", "length_99_over_radius", "radius"):
-        assert values[key] == pytest.approx(values[f"{key}_si"], rel=0.1)
-    assert values["distance_from_si_shape"] < 0.01
+        assert values[key] == pytest.approx(values[f"{key}_reference"], rel=0.1)
+    assert values["distance_from_reference"] < 0.01
     # one more turn of the loop leaves the dome where it is
     step = ShapeStep(WALL, tip_transport(COARSE), TipParameters(), solution.reference)
     again = step.build(solution.shape)[1]
-    assert step.change(step.iterate(solution.shape), step.iterate(again)) < 1e-5
+    assert step.change(step.encode(solution.shape), step.encode(again)) < 1e-5
 
 
 def test_the_loop_s_wall_holds_the_pole_identity_and_mass_balance(default_tip):
@@ -69,7 +70,7 @@ def test_the_loop_s_wall_holds_the_pole_identity_and_mass_balance(default_tip):
 def test_the_held_radius_solves_for_the_fluidity_width(default_tip):
     """Held at a = 5.65 µm, w_Φ is solved (4.11 µm); the predicted radius at that w_Φ
     is 5.65 µm again: the two modes are one tip."""
-    held = solve_tip(WALL, COARSE, TipParameters(radius="held"))
+    held = solve_tip(WALL, COARSE, TipParameters(radius_mode="held"))
     values, _ = tip_summary(held)
     assert held.mechanics.radius == pytest.approx(WALL.radius, rel=1e-8)  # (w_Φ's tube)
     assert values["radius_mode"] == "held" and values["wall_physical"]
@@ -108,13 +109,14 @@ def test_the_shank_faces_carry_their_arc_length():
 
 
 def test_zones_the_mechanics_cannot_build_are_refused():
-    with pytest.raises(NoTipError, match="still fuses at the modelled tube's cut"):
+    with pytest.raises(NoTipError, match="still fuses at the modelled tube's cut") as failed:
         solve_tip(WALL, COARSE, TipParameters(fusion_width=20.0))
+    assert failed.value.reason == "zone at the cut"
     far = TipParameters(fusion_zone="annulus", fusion_position=12.0, fusion_width=0.5)
     with pytest.raises(NoTipError, match="no convex apex"):
         solve_tip(WALL, COARSE, far)
-    with pytest.raises(ValueError, match="needs fluidity = 'zone'"):
-        TipParameters(radius="held", fluidity="deposition")
+    with pytest.raises(ValueError, match="needs fluidity_profile = 'zone'"):
+        TipParameters(radius_mode="held", fluidity_profile="deposition")
 
 
 @pytest.mark.slow
@@ -147,13 +149,15 @@ def test_the_fresh_law_holds_its_radius_and_its_hardening_rate_sets_the_growth_r
     is solved for; v_g ∝ k with the shape and τ∞ v_g unchanged (the transport does not
     see k), and a shank thinner than 0.02 µm warns."""
     with pytest.raises(ValueError, match="unstable fixed point"):
-        TipParameters(fluidity="fresh", radius="predicted")
-    assert TipParameters(fluidity="fresh").radius_mode(measured=False) == "held"  # ("auto")
-    zone = dict(fluidity="fresh", fusion_zone="apex", fusion_width=2.0)
+        TipParameters(extensibility_law="fresh", radius_mode="predicted")
+    assert (
+        TipParameters(extensibility_law="fresh").resolve_radius_mode(measured=False) == "held"
+    )  # ("auto")
+    zone = dict(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
     slow = solve_tip(WALL, COARSE, TipParameters(hardening_rate=0.0016, **zone))
     fast = solve_tip(WALL, COARSE, TipParameters(hardening_rate=0.0048, **zone))
     values, _ = tip_summary(slow)
-    assert values["wall_law"] == "fresh" and values["wall_physical"]
+    assert values["extensibility_law"] == "fresh" and values["wall_physical"]
     assert values["radius"] == pytest.approx(WALL.radius, rel=1e-6)  # (the fresh law's 1e-6)
     assert 0.02 < values["shank_thickness"] < 2.0  # measured: 0.224 µm
     assert fast.growth_rate == pytest.approx(3 * slow.growth_rate, rel=1e-9)

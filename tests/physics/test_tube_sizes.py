@@ -79,6 +79,7 @@ def test_reproduce_runs_on_outlines_of_any_size(outlines, tmp_path, radius):
     assert "× a/5.65 µm" in (out / "report.md").read_text(encoding="utf-8")
 
 
+@pytest.mark.slow
 def test_a_twenty_micron_tube_runs_well_under_a_minute(tmp_path):
     """[wall] radius = 18.5 µm (the probe's): the computed flow hung and the prescribed
     field reported a 20 µm corridor. Its tube, in units of its radius, runs."""

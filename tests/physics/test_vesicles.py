@@ -13,7 +13,7 @@ from pollenpde import (
 )
 from pollenpde import flux as vesicle_flux
 from pollenpde.numerics.compiled_euler import CompiledEulerSolver
-from pollenpde.physics.geometry import TubeGeometry
+from pollenpde.physics.tube import TubeGeometry
 
 
 @pytest.fixture(scope="module")

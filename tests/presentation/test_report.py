@@ -6,8 +6,11 @@ import re
 import pytest
 
 from pollenpde.app import cli
+from pollenpde.core.failures import failure_reason
+from pollenpde.physics.tip import TipNotConverged
+from pollenpde.physics.wall import NoTipError
 from pollenpde.presentation.report import claims_table, number
-from pollenpde.presentation.sweep_maps import failure_reason, save_claims_map, save_tip_map
+from pollenpde.presentation.sweep_maps import save_claims_map, save_tip_map
 from pollenpde.runs.results import result_row
 
 
@@ -79,23 +82,22 @@ def test_claims_are_counted_per_point_and_mapped(tmp_path):
 
 
 def test_tip_map_draws_the_tips_and_counts_those_that_do_not_exist(tmp_path):
-    values = {"apex_curvature_times_radius": 0.7, "apex_curvature_times_radius_si": 1.27,
-              "dome_length_over_radius": 0.6, "dome_length_over_radius_si": 2.2,
+    values = {"apex_curvature_times_radius": 0.7, "apex_curvature_times_radius_reference": 1.27,
+              "dome_length_over_radius": 0.6, "dome_length_over_radius_reference": 2.2,
               "growth_rate_per_min": 0.6}  # fmt: skip
     rows = []
     for index, (zone, error) in enumerate([
-        ("dome", ""), ("annulus", "NoTipError: no closure: the iteration lengthened"),
-        ("apex", "NoTipError: the transport is jammed on this dome"),
-        ("apex", "TipNotConverged: the tip's fixed point did not converge in 40"),
+        ("dome", None), ("annulus", NoTipError("the dome outgrew the tube", "no closure")),
+        ("apex", NoTipError("the transport is jammed on this dome", "jammed")),
+        ("apex", TipNotConverged("the tip's fixed point did not converge in 40")),
     ]):  # fmt: skip
-        outcome = {"status": "failed" if error else "done", "error": error, "fingerprint": "f",
-                   "values": {} if error else values}  # fmt: skip
+        outcome = {"status": "failed" if error else "done", "error": str(error or ""),
+                   "reason": "" if error is None else failure_reason(error),
+                   "fingerprint": "f", "values": {} if error else values}  # fmt: skip
         point = {"tip.fusion_zone": zone, "tip.fusion_width": 2.0,
                  "vesicles.fringe_distance": 5.0, "vesicles.backward_speed": 3.0}  # fmt: skip
         rows.append(result_row(index, point, outcome))
-    assert [failure_reason(row["error"]) for row in rows[1:]] == [
-        "no closure", "jammed", "did not converge",
-    ]  # fmt: skip
+    assert [row["reason"] for row in rows[1:]] == ["no closure", "jammed", "did not converge"]
     assert save_tip_map(tmp_path / "tip.png", rows) == "tip.png"
     assert (tmp_path / "tip.png").stat().st_size > 10_000
 
@@ -105,23 +107,24 @@ def test_the_mechanical_tip_map_colours_by_the_fluidity_width(tmp_path):
     its own colour), marked by d_F, a wall that part 1 cannot build hollow."""
     from pollenpde.presentation.sweep_maps import MECHANICAL_TIP_OUTPUTS, _tip_legend_keys
 
-    values = {"radius": 5.6, "radius_si": 5.65, "apex_curvature_times_radius": 1.23,
-              "apex_curvature_times_radius_si": 1.27, "length_99_over_radius": 1.47,
-              "length_99_over_radius_si": 1.42, "growth_rate_per_min": 1.3}  # fmt: skip
+    values = {"radius": 5.6, "radius_reference": 5.65, "apex_curvature_times_radius": 1.23,
+              "apex_curvature_times_radius_reference": 1.27, "length_99_over_radius": 1.47,
+              "length_99_over_radius_reference": 1.42, "growth_rate_per_min": 1.3}  # fmt: skip
     rows = []
     for index, (width, physical, error) in enumerate([
-        (3.0, True, ""), (4.1, False, ""), (None, True, ""),
-        (4.1, True, "NoTipError: the fusion zone still fuses at the modelled tube's cut"),
-        (4.1, True, "TipNotConverged: the shots of the tip's mechanics left the tube"),
+        (3.0, True, None), (4.1, False, None), (None, True, None),
+        (4.1, True, NoTipError("the fusion zone still fuses at the cut", "zone at the cut")),
+        (4.1, True, TipNotConverged("the shots left the tube", "shots failed")),
     ]):  # fmt: skip
         point = {"tip.fusion_zone": "dome", "vesicles.fringe_distance": 5.0}
-        point |= {"tip.fluidity_width": width} if width else {"tip.fluidity": "deposition"}
-        outcome = {"status": "failed" if error else "done", "error": error, "fingerprint": "f",
+        point |= {"tip.fluidity_width": width} if width else {"tip.fluidity_profile": "deposition"}
+        outcome = {"status": "failed" if error else "done", "error": str(error),
+                   "reason": failure_reason(error) if error else "", "fingerprint": "f",
                    "values": {} if error else values | {"wall_physical": physical}}  # fmt: skip
         rows.append(result_row(index, point, outcome))
     assert rows[1]["wall_physical"] == 0 and rows[0]["wall_physical"] == 1
     assert _tip_legend_keys(rows) == ("tip.fluidity_width", "vesicles.fringe_distance")
-    assert [failure_reason(row["error"]) for row in rows[3:]] == ["zone at the cut", "shots failed"]
+    assert [row["reason"] for row in rows[3:]] == ["zone at the cut", "shots failed"]
     assert "length_99_over_radius" in MECHANICAL_TIP_OUTPUTS
     assert save_tip_map(tmp_path / "tip.png", rows) == "tip.png"
     assert (tmp_path / "tip.png").stat().st_size > 10_000
@@ -188,7 +191,7 @@ def test_reproduce_with_a_contour_runs_every_part_on_the_measured_tip(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["wall"]["radius"] == pytest.approx(6.5, rel=1e-4)
     # the mechanics predicts the tip's radius; it is set beside the measured one
-    assert summary["tip"]["radius_si"] == pytest.approx(summary["wall"]["radius"], rel=1e-12)
+    assert summary["tip"]["radius_reference"] == pytest.approx(summary["wall"]["radius"], rel=1e-12)
     assert summary["tip"]["reference_dome"] == "the measured outline (tip.csv)"
     report = (out / "report.md").read_text()
     assert "is the measured outline's (tip.csv, a = 6.5 µm)" in report

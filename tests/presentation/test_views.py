@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from pollenpde import ActinParameters, VesicleParameters, build_vesicle_model
+from pollenpde.physics.actin.model import build_initial_state
 from pollenpde.presentation.views import MovieScales, NetworkView, TubeView, movie_frames
 
 
@@ -38,7 +39,7 @@ def _check_update(first, second):
 
 def _actin_states(rng):
     params = ActinParameters(num_x=12, num_theta=16)
-    early, late = params.make_initial_state(), params.make_initial_state()
+    early, late = build_initial_state(params), build_initial_state(params)
     late[0].data[...] = rng.uniform(0, 3, late[0].data.shape)
     return early, late
 

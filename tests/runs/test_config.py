@@ -67,6 +67,14 @@ def test_guide_tables_come_from_the_metadata():
     [
         ("[leaf]\nsize = 1\n", r"bad.toml: unknown section \[leaf\]"),
         ("[wall]\ncolour = 'green'\n", r"bad.toml: \[wall\] has no key 'colour'"),
+        # a configuration written before the renames is told the new key
+        ("[tip]\nwall = 'orthogonal'\n", r"\[tip\] key 'wall' is renamed: write shape_builder"),
+        ("[tip]\nradius = 'held'\n", r"\[tip\] key 'radius' is renamed: write radius_mode"),
+        (
+            "[tip]\nfluidity = 'zone'\n",
+            r"'fluidity' is renamed: write extensibility_law .*"
+            r"fluidity_profile = 'zone'",
+        ),
         ("[vesicles]\ndiffusivity = 'fast'\n", r"\[vesicles\] diffusivity must be of type float"),
         ("[actin]\nnum_x = 40.5\n", r"\[actin\] num_x must be of type int"),
         ("[actin]\nnum_x = true\n", r"\[actin\] num_x must be of type int"),

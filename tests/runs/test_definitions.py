@@ -17,21 +17,23 @@ from pollenpde import (
     VesicleRun,
     WallParameters,
 )
-from pollenpde.app.jobs import JOBS, chain_parts
+from pollenpde.app.jobs import RUNNERS, chain_parts
+from pollenpde.app.registry import JOBS
 from pollenpde.physics.actin import fit_orientation_line
 from pollenpde.physics.fringe import cone_branch
 from pollenpde.physics.tip import tip_transport
 from pollenpde.physics.vesicles import parameters as vesicle_parameters
 from pollenpde.runs.config import ReproduceParameters, config_from_tables, dump_config
 from pollenpde.runs.definitions import DEFINITIONS, definition_from_dict
+from pollenpde.runs.records import MeasuredGrowth
 
 MEASURED = MeasuredOrientation((0.0, 2.0, 5.65), (-1.6, -2.9, -4.6), source="actin run")
 
 
-def test_every_job_has_a_definition():
-    assert set(JOBS) == set(DEFINITIONS)
-    for name, job in JOBS.items():
-        assert job.definition.job == name
+def test_every_job_has_a_definition_and_a_runner():
+    assert set(JOBS) == set(DEFINITIONS) == set(RUNNERS)
+    for name, definition in DEFINITIONS.items():
+        assert definition.job == name
 
 
 @pytest.mark.parametrize("job", sorted(DEFINITIONS))
@@ -166,3 +168,17 @@ def test_the_fusion_law_belongs_to_the_tip():
     run = TipRun()
     assert TipRun.from_dict(run.to_dict()) == run
     assert ReproduceRun().tip_run() == run
+
+
+def test_a_measured_growth_rate_scales_the_given_deposition_and_rewrites_nothing():
+    """reproduce --growth runs its parts at the record's rate v with the [vesicles] R̄
+    scaled by v / the [wall] rate (a user's R̄ is kept, not replaced by the SI's), and
+    the definition keeps the sections it was given."""
+    wall = WallParameters(growth_rate_per_min=10.0)
+    vesicles = VesicleParameters(spacing=0.4, mean_fusion_rate_per_min=0.05)
+    run = ReproduceRun(wall=wall, vesicles=vesicles, measured_growth=MeasuredGrowth(2.5))
+    assert run.wall == wall and run.vesicles == vesicles
+    parts = run.parts()
+    assert parts["wall"].wall.growth_rate_per_min == 2.5
+    assert parts["vesicles"].vesicles.mean_fusion_rate_per_min == pytest.approx(0.05 * 2.5 / 10)
+    assert run.tip_run().wall.growth_rate_per_min == 2.5

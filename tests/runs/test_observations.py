@@ -139,9 +139,9 @@ def test_claim_targets_belong_to_the_run_definition():
 
 def test_tip_scorecard_sets_the_tip_beside_the_si_dome():
     values = {
-        "fixed_point_residual": 5e-7, "radius": 5.65, "distance_from_si_shape": 0.18,
-        "apex_curvature_times_radius": 0.73, "apex_curvature_times_radius_si": 1.27,
-        "dome_length_over_radius": 2.0, "dome_length_over_radius_si": 2.2,
+        "fixed_point_residual": 5e-7, "radius": 5.65, "distance_from_reference": 0.18,
+        "apex_curvature_times_radius": 0.73, "apex_curvature_times_radius_reference": 1.27,
+        "dome_length_over_radius": 2.0, "dome_length_over_radius_reference": 2.2,
     }  # fmt: skip
     rows = tip_scorecard(values)
     assert rows["closure: a self-consistent tip exists"].holds
@@ -159,10 +159,10 @@ def test_the_mechanical_tip_s_scorecard_holds_its_wall_shape_radius_and_growth()
     """Under the mechanics: the wall is physical; κ₀a, L99/a and a predicted radius within
     10 % of the reference dome's; the growth rate beside the SI's 7 µm/min."""
     values = {
-        "wall": "mechanics", "fixed_point_residual": 4e-7, "radius_mode": "predicted",
-        "radius": 5.63, "radius_si": 5.65, "reference_dome": "the SI's dome",
-        "apex_curvature_times_radius": 1.229, "apex_curvature_times_radius_si": 1.271,
-        "length_99_over_radius": 1.60, "length_99_over_radius_si": 1.421,
+        "shape_builder": "mechanics", "fixed_point_residual": 4e-7, "radius_mode": "predicted",
+        "radius": 5.63, "radius_reference": 5.65, "reference_dome": "the SI's dome",
+        "apex_curvature_times_radius": 1.229, "apex_curvature_times_radius_reference": 1.271,
+        "length_99_over_radius": 1.60, "length_99_over_radius_reference": 1.421,
         "growth_rate_per_min": 1.29, "growth_rate_si_per_min": 7.0,
         "smallest_strain_rate": -3e-19, "wall_physical": True,
     }  # fmt: skip

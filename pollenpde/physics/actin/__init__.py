@@ -13,6 +13,8 @@
    ~analysis.run_summary
    ~stability.growth_rate
    ~stability.fastest_mode
+   ~simulation.simulate_actin
+   ~trackers.NetworkTracker
 """
 
 from typing import TYPE_CHECKING
@@ -34,8 +36,18 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         orientation_fits,
         run_summary,
     )
-    from .model import ActinNetworkPDE, BindingKernel, actin_grid, initial_actin_state, wrap_angle
+    from .model import (
+        ActinNetworkPDE,
+        BindingKernel,
+        actin_grid,
+        build_actin_grid,
+        build_actin_model,
+        build_initial_state,
+        initial_actin_state,
+        wrap_angle,
+    )
     from .parameters import ActinParameters
+    from .simulation import simulate_actin
     from .stability import (
         fastest_mode,
         growth_rate,
@@ -43,5 +55,6 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         kernel_transform,
         stability_matrix,
     )
+    from .trackers import NetworkTracker
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -199,7 +199,7 @@ def orientation_fits(history, storage) -> dict:
     ∫N dΘ there; and ``"sigmoid"`` unless curve_fit finds no optimum.
 
     Args:
-        history: The run's :class:`~pollenpde.physics.trackers.NetworkTracker`.
+        history: The run's :class:`~pollenpde.physics.actin.trackers.NetworkTracker`.
         storage: Its frames (the same times as `history`).
     """
     index = history.fringe.index
@@ -220,7 +220,7 @@ def run_summary(params: ActinParameters, history, storage, fits: dict) -> tuple[
 
     Args:
         params: The run's parameters.
-        history: Its :class:`~pollenpde.physics.trackers.NetworkTracker`.
+        history: Its :class:`~pollenpde.physics.actin.trackers.NetworkTracker`.
         storage: Its frames (the same times as `history`).
         fits: Its :func:`orientation_fits`.
 

@@ -30,7 +30,7 @@ L = 100). The compiled right-hand side uses its truncated eigendecomposition
 K1 ≈ U Vᵀ (eigenvalues below 10⁻¹⁵ of the largest dropped): it projects onto
 the r factors, runs the box sums in Θ on those r rows, and expands back. Those
 are two small products, run with one BLAS thread (threadpoolctl, in
-:func:`~pollenpde.physics.simulation.simulate_actin` and the sweep's workers), so
+:func:`~pollenpde.physics.actin.simulation.simulate_actin` and the sweep's workers), so
 OpenBLAS's own threads cannot collapse them on a busy machine.
 
 **Window edges.** On the grid the kernel is sampled at the differences of
@@ -53,7 +53,8 @@ import numpy as np
 from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
 
 from ...core.checks import check_choice, check_count, check_non_negative, check_positive
-from ..constants import BOUNDARIES_X, KERNEL_STRENGTH, KERNEL_WIDTH, NOISE_MEAN, SI_RATES
+from ..constants import KERNEL_STRENGTH, KERNEL_WIDTH, SI_RATES
+from .parameters import BOUNDARIES_X, NOISE_MEAN, ActinParameters
 
 #: Eigenvalues of the K1 matrix below this fraction of the largest are
 #: dropped from its factorisation (a few ulp: round-off level).
@@ -237,7 +238,7 @@ def _convolve_pair(network, free, left, right, ranges, weight):
     K∗F = K1 F K2ᵀ ≈ left (rightᵀ F) K2ᵀ: the x pass projects onto the r
     factors first (one small product), the box sums in Θ run on r rows instead
     of nx, and a second small product expands back. Run it with one BLAS
-    thread (:func:`~pollenpde.physics.simulation.simulate_actin` does).
+    thread (:func:`~pollenpde.physics.actin.simulation.simulate_actin` does).
     """
     num = network.shape[1]
     reduced = np.dot(right.T, np.concatenate((network, free), axis=1))
@@ -408,7 +409,7 @@ class ActinNetworkPDE(PDEBase):
         module-level numba functions that are cached on disk, so a new
         grid or process compiles only this thin wrapper. Its two small
         products call BLAS; run it with one BLAS thread, as
-        :func:`~pollenpde.physics.simulation.simulate_actin` does.
+        :func:`~pollenpde.physics.actin.simulation.simulate_actin` does.
         """
         arguments = self._kernel_arguments(state)
 
@@ -466,3 +467,26 @@ def initial_actin_state(
     return FieldCollection(
         [ScalarField(grid, network, label="N"), ScalarField(grid, free, label="F")]
     )
+
+
+def build_actin_model(params: ActinParameters) -> ActinNetworkPDE:
+    """The :class:`ActinNetworkPDE` of the ``[actin]`` parameters."""
+    return ActinNetworkPDE(
+        params.beta1, params.beta2, params.gamma, params.mu1, params.mu2,
+        kernel_width=params.kernel_width,
+        kernel_strength=params.kernel_strength,
+        window=(params.window_low, params.window_high),
+        boundary_x=params.boundary_x,
+    )  # fmt: skip
+
+
+def build_actin_grid(params: ActinParameters) -> CartesianGrid:
+    """The (x, Θ) grid of the ``[actin]`` parameters."""
+    return actin_grid(params.length, params.num_x, params.num_theta)
+
+
+def build_initial_state(params: ActinParameters) -> FieldCollection:
+    """The SI's initial state on the grid of the ``[actin]`` parameters, with their
+    seeded noise."""
+    rng = np.random.default_rng(params.seed)
+    return initial_actin_state(build_actin_grid(params), params.noise_mean, rng=rng)

@@ -4,19 +4,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
-import numpy as np
 
 from ...core.limits import MAX_STEPS
 from ...core.memory import check_memory
 from ...core.parameters import parameter, positive, validate
-from ..constants import BOUNDARIES_X, KERNEL_STRENGTH, KERNEL_WIDTH, NOISE_MEAN, SI_RATES
+from ..constants import KERNEL_STRENGTH, KERNEL_WIDTH, SI_RATES
 
-if TYPE_CHECKING:
-    from pde import CartesianGrid, FieldCollection
-
-    from . import model
+#: Default mean ξ̄ of the initial noise: with L = 40 it meets 5 of the SI's 8
+#: statements, the most any setting of examples/actin_claims.toml meets
+#: (docs/model.md, part 2).
+NOISE_MEAN = 0.02
+#: Boundary conditions along x: the SI's bounded domain, or periodic.
+BOUNDARIES_X = ("no-flux", "periodic")
 
 
 @dataclass(frozen=True)
@@ -155,28 +154,3 @@ class ActinParameters:
     def memory_estimate(self) -> float:
         """Bytes the run needs: the K1 matrix, the state, its copies and the buffers."""
         return 8.0 * (self.num_x**2 + 12 * self.num_x * self.num_theta)
-
-    def make_pde(self) -> model.ActinNetworkPDE:
-        """The :class:`~pollenpde.physics.actin.model.ActinNetworkPDE` with these parameters."""
-        from .model import ActinNetworkPDE  # lazy: [actin] imports no numba
-
-        return ActinNetworkPDE(
-            self.beta1, self.beta2, self.gamma, self.mu1, self.mu2,
-            kernel_width=self.kernel_width,
-            kernel_strength=self.kernel_strength,
-            window=(self.window_low, self.window_high),
-            boundary_x=self.boundary_x,
-        )  # fmt: skip
-
-    def make_grid(self) -> CartesianGrid:
-        """The grid of this simulation."""
-        from .model import actin_grid  # lazy: [actin] imports no numba
-
-        return actin_grid(self.length, self.num_x, self.num_theta)
-
-    def make_initial_state(self) -> FieldCollection:
-        """The SI's initial state on this grid, with the seeded noise."""
-        from .model import initial_actin_state  # lazy: [actin] imports no numba
-
-        rng = np.random.default_rng(self.seed)
-        return initial_actin_state(self.make_grid(), self.noise_mean, rng=rng)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...numerics.stokes import MeridianMesh
-from ..geometry import TubeGeometry
+from ..tube import TubeGeometry
 
 #: Wall samples per mesh size along the meridian.
 WALL_SAMPLES = 4

@@ -44,7 +44,7 @@ import numpy as np
 from ...numerics.raster import Faces, Raster
 from ...numerics.stokes import BoundaryVelocity, StokesFlow, StokesOperator
 from ..constants import MYOSIN_XI_SPEED
-from ..geometry import TubeGeometry
+from ..tube import TubeGeometry
 from .domain import tube_mesh
 from .forcing import BundleLayout, actin_force
 from .shank import developed_profile, zero_crossings
@@ -61,7 +61,7 @@ class CytoplasmicFlow:
     """The calibrated streaming of one tube and one bundle layout.
 
     Attributes:
-        geometry: The :class:`~pollenpde.physics.geometry.TubeGeometry`.
+        geometry: The :class:`~pollenpde.physics.tube.TubeGeometry`.
         layout: The :class:`~.forcing.BundleLayout`.
         planar: True for the 2-D section, False for the axisymmetric tube.
         operator: The assembled :class:`~pollenpde.numerics.stokes.StokesOperator`.

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry import TubeGeometry
+from ..tube import TubeGeometry
 
 #: Bundle layouts of the shank: cortical and central bundles, or cortical alone.
 BUNDLE_LAYOUTS = ("cortex+core", "cortex")

@@ -10,6 +10,8 @@
    ~analysis.flux
    ~analysis.balance
    ~analysis.transport_summary
+   ~simulation.simulate_vesicles
+   ~trackers.TubeTracker
 """
 
 from typing import TYPE_CHECKING
@@ -46,5 +48,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         GeometryCalibration,
         VesicleParameters,
     )
+    from .simulation import simulate_vesicles
+    from .trackers import TubeTracker
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -62,7 +62,8 @@ from ...numerics.grid_stencil import GridStencil, stencil_euler, stencil_rate
 from ...numerics.raster import Raster
 from ..constants import GROWTH_RATE_PER_MIN, PACKING_LIMIT
 from ..fringe import fringe_front, orientation_profile
-from ..geometry import TubeGeometry, flow_mesh_triangles
+from ..streaming.mesh_budget import flow_mesh_triangles
+from ..tube import TubeGeometry
 from ..wall import WallShape, solve_wall_shape
 from .parameters import VesicleParameters
 
@@ -116,7 +117,7 @@ class VesicleTransportPDE(PDEBase):
 
     Attributes:
         params: The :class:`VesicleParameters`.
-        geometry: The :class:`~pollenpde.physics.geometry.TubeGeometry`.
+        geometry: The :class:`~pollenpde.physics.tube.TubeGeometry`.
         raster: The rasterised tube; ``grid``, ``domain_mask`` and ``regions`` are its.
         operator: The assembled :class:`~pollenpde.numerics.finite_volume.TransportOperator`.
         crowding: Its :class:`~pollenpde.numerics.finite_volume.CrowdedTransport`, or None
@@ -140,7 +141,7 @@ class VesicleTransportPDE(PDEBase):
         """
         Args:
             params: The :class:`VesicleParameters` (their scenario included).
-            geometry: The :class:`~pollenpde.physics.geometry.TubeGeometry`.
+            geometry: The :class:`~pollenpde.physics.tube.TubeGeometry`.
             raster: The tube rasterised on the model's grid.
             orientation: Θ(∣x∣) in rad in the fringe band, ∣x∣ in µm.
             deposition_rate: R(s) in µm/s at the wall's arc lengths ``geometry.wall.s``.
@@ -315,8 +316,9 @@ class VesicleTransportPDE(PDEBase):
         return ScalarField(self.grid, density.astype(float), label="vesicle density")
 
     @threadpool_limits.wrap(limits=1, user_api="blas")
-    def steady_state(self) -> ScalarField:
-        """The steady density (vesicles/µm³).
+    def steady_state(self, nested: bool = True) -> ScalarField:
+        """The steady density (vesicles/µm³); `nested`: a large grid may start from the
+        steady state at twice the spacing (below), else from the filled tube.
 
         It runs with one BLAS thread: SuperLU's dense kernels gain nothing
         from OpenBLAS's threads on these matrices, and with two other busy
@@ -344,7 +346,7 @@ class VesicleTransportPDE(PDEBase):
             self.steady_info = {"iterations": 1, "factorizations": 1, "residual": residual,
                                 "start_spacing": None}  # fmt: skip
         else:
-            coarse = self._coarsened()
+            coarse = self._coarsened() if nested else None
             if coarse is None:
                 start, step, source = (
                     self._domain_values(self.initial_state()),

@@ -9,14 +9,14 @@ from ...core.parameters import parameter, positive, validate
 from ...numerics.finite_volume import ADVECTION_SCHEMES
 from ..constants import (
     CAPILLARY_LENGTH,
-    DEFAULT_RADIUS,
     MEAN_FUSION_RATE,
     PACKING_LIMIT,
     VESICLE_VOLUME,
 )
 from ..fringe import ORIENTATIONS
-from ..geometry import GEOMETRIES
 from ..streaming.forcing import BUNDLE_LAYOUTS, BundleLayout
+from ..tube import GEOMETRIES
+from ..wall.shape import DEFAULT_RADIUS
 
 #: Scenarios of the SI: normal growth, growth arrest, secretion blocked.
 SCENARIOS = ("normal", "arrest", "no-secretion")

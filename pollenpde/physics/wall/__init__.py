@@ -10,7 +10,7 @@ the shape its mechanics builds from a deposition profile.
    ~deposition.shape_from_deposition
    ~deposition.GrownShape
    ~mechanics.shape_from_mechanics
-   ~mechanics.MechanicalShape
+   ~mechanical_shape.MechanicalShape
    ~parameters.WallParameters
    ~outline.shape_from_contour
    ~outline.MeasuredShape
@@ -26,7 +26,8 @@ from ...core.lazy import lazy_exports
 if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
     from .deposition import GrownShape, NoTipError, shape_from_deposition
     from .equator import fit_equator
-    from .mechanics import MechanicalShape, MechanicsNotConverged, NoTubeError, shape_from_mechanics
+    from .mechanical_shape import MechanicalShape
+    from .mechanics import MechanicsNotConverged, NoTubeError, shape_from_mechanics
     from .outline import (
         MeasuredShape,
         OutlineFit,
@@ -46,6 +47,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         read_only,
         solve_wall_shape,
     )
+    from .shots import MechanicsResolution
     from .summary import shape_summary
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -44,8 +44,9 @@ import numpy as np
 from scipy import interpolate
 
 from ...core.checks import check_count, check_positive
-from ..constants import NUM_POINTS
-from .shape import WallShape
+from ...core.failures import Failure
+from ...numerics.shooting import ShotsDidNotMeet, ShotsLeftTheDomain, newton_match
+from .shape import NUM_POINTS, WallShape
 
 #: Largest ∣c τ v_g − 1∣ that :func:`shape_from_deposition` accepts: how far the
 #: profile's total may miss the closure 2π a τ v_g (a profile sampled from a solved
@@ -56,6 +57,8 @@ GUESS_BISECTIONS = 30
 #: The largest mismatch of r and c M (/ a) where the shots meet that closes the dome:
 #: above the round-off of the shots (1e-13 stalled at 2e-13 once in 48 sweep points).
 CLOSURE_MISMATCH = 1e-11
+#: The message of a deposition that no amplitude closes.
+NO_CLOSURE = "no dome closes this deposition profile into a shank at S"
 #: RK4 steps of the fine grid per step of the returned shape.
 SUBSTEPS = 20
 #: The shots meet where the forward one reaches sin φ = MATCH_SINE, or at S/2 if
@@ -81,8 +84,11 @@ class GrownShape(WallShape):
     closure: float
 
 
-class NoTipError(ValueError):
-    """A deposition profile that builds no tip: no convex apex, or no closure into a shank."""
+class NoTipError(Failure, ValueError):
+    """A deposition profile that builds no tip: no convex apex, or no closure into a shank
+    (its :attr:`reason` says which)."""
+
+    reason = "no tip"
 
 
 def shape_from_deposition(
@@ -128,13 +134,15 @@ def shape_from_deposition(
         raise NoTipError(
             f"the deposition is too small to close the dome: ∫R dA would have to be "
             f"{closure:.4g} times larger to turn the wall parallel to the axis by "
-            f"S = {s[-1]:.4g} µm (2π a τ v_g with the a it reaches)"
+            f"S = {s[-1]:.4g} µm (2π a τ v_g with the a it reaches)",
+            reason="no closure",
         )
     if closure < 1 - tolerance:
         raise NoTipError(
             f"the deposition is too large for the dome: sin φ would exceed 1 before "
             f"the profile ends at S = {s[-1]:.4g} µm (it closes only at {closure:.4g} "
-            f"times the given R, or with a faster growth_rate or a thicker wall)"
+            f"times the given R, or with a faster growth_rate or a thicker wall)",
+            reason="no closure",
         )
     return dome.shape(growth_rate=growth_rate, thickness=thickness)
 
@@ -184,11 +192,15 @@ FLAT_APEX = 1e-9
 def check_convex_apex(rate: np.ndarray) -> None:
     """Raise NoTipError unless R(0) = `rate[0]` > FLAT_APEX × max R (a convex apex)."""
     if not rate.max() > 0:
-        raise NoTipError("no deposition: R(s) is zero on the whole dome, nothing builds a tip")
+        raise NoTipError(
+            "no deposition: R(s) is zero on the whole dome, nothing builds a tip",
+            reason="no deposition",
+        )
     if not rate[0] > FLAT_APEX * rate.max():
         raise NoTipError(
             f"no convex apex: R(0) = {rate[0]:.3g} µm/s, {rate[0] / rate.max():.3g} of the "
-            f"peak, gives the apex curvature κ₀ = R(0)/(2 τ v_g) ≈ 0"
+            f"peak, gives the apex curvature κ₀ = R(0)/(2 τ v_g) ≈ 0",
+            reason="no convex apex",
         )
 
 
@@ -266,24 +278,25 @@ def close_dome(s: np.ndarray, rate: np.ndarray, max_iter: int = 50) -> ClosedDom
     """
     step = s[1] - s[0]
     amplitude, radius, meet = _first_guess(rate, step)
-    x = np.array([amplitude, radius])  # (c, a)
-    residual = math.inf
-    for iteration in range(1, max_iter + 1):  # noqa: B007 (the count is returned)
-        mismatch = _mismatch(rate, step, meet, x)
-        residual = float(np.max(np.abs(mismatch)))
-        if residual < CLOSURE_MISMATCH:
-            break
-        jacobian = np.empty((2, 2))
-        for k in range(2):
-            dx = np.zeros(2)
-            dx[k] = 1e-7 * x[k]
-            jacobian[:, k] = (_mismatch(rate, step, meet, x + dx) - mismatch) / dx[k]
-        x = x - np.linalg.solve(jacobian, mismatch)
+
+    def mismatch(x, _base):
+        return _mismatch(rate, step, meet, x), None
+
+    def accept(x):
         if not (np.all(np.isfinite(x)) and x[0] > 0 and x[1] > 0):
-            raise NoTipError("no dome closes this deposition profile into a shank at S")
-    else:
-        raise RuntimeError(f"the dome's closure did not converge (mismatch {residual:.3g} a)")
-    amplitude, radius = x
+            raise NoTipError(NO_CLOSURE, reason="no closure")
+
+    try:
+        (amplitude, radius), _, residual, iteration = newton_match(
+            mismatch, [amplitude, radius], tolerance=CLOSURE_MISMATCH, max_steps=max_iter,
+            accept=accept,
+        )  # fmt: skip
+    except ShotsLeftTheDomain as err:
+        raise NoTipError(NO_CLOSURE, reason="no closure") from err
+    except ShotsDidNotMeet as err:
+        raise RuntimeError(
+            f"the dome's closure did not converge (mismatch {err.mismatch:.3g} a)"
+        ) from err
     (r_f, m_f, z_f), (r_b, m_b, z_b) = _shots(rate, step, meet, amplitude, radius)
     r = np.concatenate([r_f, r_b[::-1][1:]])
     m = np.concatenate([m_f, m_b[::-1][1:]])
@@ -301,7 +314,7 @@ def _first_guess(rate, step):
     while _shoot_forward(rate, step, high, count - 1)[1] < 0:  # not yet turned
         low, high = high, 2 * high
         if high > 1e300:
-            raise NoTipError("no dome closes this deposition profile into a shank at S")
+            raise NoTipError(NO_CLOSURE, reason="no closure")
     for _ in range(GUESS_BISECTIONS):
         middle = 0.5 * (low + high)
         if _shoot_forward(rate, step, middle, count - 1)[1] < 0:

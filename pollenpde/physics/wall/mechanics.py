@@ -58,7 +58,6 @@ Units: µm, s, MPa; R in µm/s, Φ in 1/(MPa s).
 from __future__ import annotations
 
 import dataclasses
-import functools
 import itertools
 import math
 from collections.abc import Callable
@@ -68,39 +67,32 @@ import numpy as np
 from scipy import integrate, interpolate
 
 from ...core.checks import check_non_negative, check_positive
-from ..constants import NUM_POINTS
+from ...core.failures import Failure
+from ...numerics.shooting import ShotsDidNotMeet, ShotsLeftTheDomain, newton_match
 from .deposition import profile_arrays
-from .shape import WallShape
-from .shots import TAIL_FLUIDITY, hoops, manifold_tail, on_manifold, pole_rk4, shoot
+from .mechanical_shape import DOME_END, MechanicalShape
+from .parameters import MECHANICS_LAWS
+from .shape import NUM_POINTS
+from .shots import (
+    POLE_GRID,
+    RESOLUTION,
+    TAIL_FLUIDITY,
+    MechanicsResolution,
+    ScaledWall,
+    flow_law,
+    wall_states,
+)
 
-#: The laws of the extensibility (module docstring).
-MECHANICS_LAWS = ("secretion", "fresh")
 #: Arc length of shank (units of w) beyond the deposition profile in which the fresh
 #: law's wall may harden.
 FRESH_SHANK = 40.0
-#: The far end of the shots: where Φ has fallen to this part of Φ₀. The backward shot
-#: starts there on the slow manifold (whose first-order error, x ≈ 2 % there, it damps),
-#: and the meridian follows that manifold beyond it (from 1e-3 to 1e-4 on the Gaussian a
-#: and κ₀a change by 1e-5, L99/a by 1.5e-4; a backward RK4 step at 1e-4 is unstable).
-FAR_FLUIDITY = 1e-3
-#: The fresh law's far end: where its fresh fraction N/M has fallen to this (from 1e-3
-#: to 3e-4 its a moves by 1.0 %, from 3e-4 to 1e-4 by 0.08 %: it converges more slowly
-#: than the secretion law's).
-FRESH_FAR_FLUIDITY = 1e-4
-#: The returned dome ends where 1 − r/a falls below this (its meridian then runs
-#: within 10⁻⁴ a of the shank cylinder).
-DOME_END = 1e-4
-#: RK4 step of the shots, in units of the width w (a, κ₀a and L99/a change by < 2e-6
-#: from 1e-3 to 2.5e-4 on the Gaussian).
-STEP = 1e-3
-#: Bisections of the eigenvalue before Newton's polish (2⁻¹⁶ of its bracket: 25 give
-#: the Gaussian's shape to 1e-10 and the fresh law's to 1.4e-7 again, in a third more time).
-BISECTIONS = 16
 #: Where the shots meet, as a part of the arc length at which the bisected forward
 #: shot departs from the tube.
 MEET_FRACTION = 0.6
 #: The largest relative mismatch of the two shots that counts as one meridian.
 MATCH_TOLERANCE = 1e-10
+#: Newton steps of one polish of the two shots.
+POLISH_STEPS = 30
 #: Grid points past the dome's end that its interpolating spline takes in.
 SPLINE_MARGIN = 20
 #: Most polishes of the fresh law's meridian that move its far end onto its own
@@ -108,91 +100,18 @@ SPLINE_MARGIN = 20
 FAR_POLISHES = 5
 
 
-class NoTubeError(ValueError):
+class NoTubeError(Failure, ValueError):
     """A deposition (and extensibility) profile that closes into no tube: the wall never
     turns parallel to the axis, or keeps widening."""
 
+    reason = "no tube"
 
-class MechanicsNotConverged(RuntimeError):
+
+class MechanicsNotConverged(Failure, RuntimeError):
     """Newton's method on the two shots failed (a solver failure, not a tip that does
     not exist)."""
 
-
-@dataclass(frozen=True)
-class MechanicalShape(WallShape):
-    """A tip whose wall's mechanics builds it (:func:`shape_from_mechanics`).
-
-    The inherited arrays run from the pole to where the meridian comes within
-    :data:`DOME_END` × a of the shank cylinder; `radius` is the cylinder's a, and
-    `nu` the material's flow coupling (not (1 − κs/κθ)/2, which holds only for
-    orthogonal growth).
-
-    Attributes:
-        tube_radius: a = r(∞), µm.
-        deposition: R(s) in µm/s.
-        fluidity: Φ(s) in 1/(MPa s).
-        speed: W(s), the wall material's speed along the meridian in the tip frame, µm/s
-            (→ v_g on the shank).
-        thickness: τ(s) in µm (→ τ∞ on the shank).
-        meridional_strain_rate, hoop_strain_rate: ε̇s = dW/ds and ε̇θ = W cos φ / r
-            in 1/s.
-        pressure: The turgor p in MPa.
-        eigenvalue: Π = p Φ₀ w / R(0) (secretion law), w the width of
-            :func:`shape_from_mechanics`, or the pole's strain rate ε̇₀ in 1/s (fresh law).
-        width: That w in µm.
-        law: ``"secretion"`` or ``"fresh"``.
-        growth_rate: v_g in µm/s.
-        shank_thickness: τ∞ in µm.
-        mass_flux: τ∞ v_g = M(∞)/a in µm²/s, the wall deposited per unit length of the
-            shank's circumference.
-        length_99, length_999: Axial distance from the pole to where r = 0.99 a and
-            0.999 a, µm.
-        fresh_fluidity, hardening_rate: The fresh law's Φ₁ in 1/(MPa s) and k in 1/s
-            (None under the secretion law).
-        yield_stress: σy in MPa (the strain rates carry its factor 1 − σy/σe).
-    """
-
-    tube_radius: float
-    deposition: np.ndarray
-    fluidity: np.ndarray
-    speed: np.ndarray
-    thickness: np.ndarray
-    meridional_strain_rate: np.ndarray
-    hoop_strain_rate: np.ndarray
-    pressure: float
-    eigenvalue: float
-    width: float
-    law: str
-    growth_rate: float
-    shank_thickness: float
-    mass_flux: float
-    length_99: float
-    length_999: float
-    fresh_fluidity: float | None = None
-    hardening_rate: float | None = None
-    yield_stress: float = 0.0
-
-    @property
-    def radius(self) -> float:  # type: ignore[override]
-        """The tube radius a = r(∞) in µm."""
-        return self.tube_radius
-
-    @property
-    def both_strain_rates(self) -> np.ndarray:
-        """ε̇s then ε̇θ along the meridian, one array, 1/s."""
-        return np.concatenate([self.meridional_strain_rate, self.hoop_strain_rate])
-
-    @property
-    def physical(self) -> bool:
-        """Whether this is a wall of part 1: ε̇s, ε̇θ ≥ 0 (to 10⁻⁶ of their largest: the
-        shots' round-off where the meridian joins the shank), τ > 0 and ν ∈ [0, ½]."""
-        rates = self.both_strain_rates
-        return bool(
-            rates.min() >= -1e-6 * np.abs(rates).max()
-            and self.thickness.min() > 0
-            and self.nu.min() >= 0
-            and self.nu.max() <= 0.5
-        )
+    reason = "shots failed"
 
 
 def profile_width(rate: Callable, end: float) -> float:
@@ -206,110 +125,12 @@ def profile_width(rate: Callable, end: float) -> float:
 YIELD_FLOOR = 1e-6
 
 
-#: The series start at the pole, in units of one step: from there geometric RK4 steps
-#: (each :data:`POLE_GROWTH` times the last) reach the grid point :data:`POLE_GRID`,
-#: where the uniform steps begin. W′ = W g with g ≈ 1/s: a uniform step from s = h
-#: put W off by 0.9 % for good (RK4's error grows like (h/s)⁵).
-POLE_START, POLE_GROWTH, POLE_GRID = 1e-3, 1.05, 20
-#: The fresh law's geometric steps grow by less: its fresh fraction relaxes at
-#: (2 + η)/s, and at 1.05 the steps put a off by 0.7 % and τ(0)/τ∞ by 3 % (1.02:
-#: 0.02 %; 1.01 and 1.005 agree to 1e-5, as do half the uniform steps).
-FRESH_POLE_GROWTH = 1.01
 #: Largest k/ε̇₀ of the fresh law that the uniform RK4 steps from POLE_GRID take stably:
 #: its fresh fraction relaxes at (2 + k/ε̇₀)/s, and RK4 is stable to a step × rate of 2.8.
 FRESH_STIFFNESS = 2.5 * POLE_GRID
 
 
-@dataclass(frozen=True)
-class _Problem:
-    """The scaled equations on the shots' grid: lengths in units of w, R in units of R(0),
-    M and N in R(0) w², W in ε̇₀ w (W = s near the pole), pΦw/R(0) as Π Φ/Φ₀ (secretion
-    law; `group` = Y = σy/σ*, σ* = pε̇₀w/(2R(0)), the yield stress) or Π₁ N/M (`fresh`,
-    Π₁ = `group` = pΦ₁w/R(0)); samples at half steps."""
-
-    rate: np.ndarray  # R/R(0) at s = k h/2
-    shape: np.ndarray  # Φ/Φ₀ (secretion law; unused by the fresh law)
-    nu: np.ndarray
-    fresh: bool = False
-    group: float = 0.0
-
-    @property
-    def steps(self) -> int:
-        return (len(self.rate) - 1) // 2
-
-    @property
-    def law(self) -> tuple[float, bool, np.ndarray, np.ndarray, np.ndarray]:
-        """The kernels' arguments after the eigenvalue: (group, fresh, rate, shape, nu)."""
-        return self.group, self.fresh, self.rate, self.shape, self.nu
-
-    def pole_path(self, eigen: float) -> np.ndarray:
-        """The states at the edges of the geometric steps: the series r = s, M = s²/2,
-        W = s, φ = κ₀ s (κ₀ from x = 1) at POLE_START steps, then RK4."""
-        edges, sizes, rate3, shape3, nu3 = self.pole_steps
-        series = self.series(edges[0], eigen)
-        path = pole_rk4(series, sizes, rate3, shape3, nu3, eigen, self.group, self.fresh)
-        return np.vstack([series, path])
-
-    def series(self, s0: float, eigen: float) -> np.ndarray:
-        """The state at s0 ≪ 1: r = s, M = s²/2, W = s, φ = κ₀ s with κ₀ from x = 1, and
-        (fresh law) N = s²/(2 + η): the pole's fresh fraction is 2/(2 + η), not 1."""
-        fraction = 2 / (2 + eigen) if self.fresh else 1.0
-        kappa0 = (1 - self.nu[0]) * (self.group * fraction if self.fresh else eigen)
-        if not self.fresh and self.group > 0:  # κ₀ = (1 − ν) Π (1 − Y κ₀/(2 g(1)))
-            kappa0 /= 1 + kappa0 * self.group / (2 * math.sqrt(2 * (1 - self.nu[0])))
-        new = 0.5 * fraction * s0**2 if self.fresh else 0.0
-        return np.array([kappa0 * s0, s0, 0.5 * s0**2, s0, new])
-
-    def near_pole(self, eigen: float) -> np.ndarray:
-        """The states at the grid points 0 … POLE_GRID (cubic interpolation of the
-        geometric steps' states; the pole's are 0)."""
-        path = self.pole_path(eigen)
-        states = np.zeros((POLE_GRID + 1, 5))
-        grid = STEP * np.arange(1, POLE_GRID + 1)
-        states[1:] = interpolate.CubicSpline(self.pole_steps[0], path)(grid)
-        states[-1] = path[-1]
-        return states
-
-    def pole(self, eigen: float) -> np.ndarray:
-        """The state at the grid point POLE_GRID, where the uniform shots start."""
-        return self.pole_path(eigen)[-1]
-
-    @functools.cached_property
-    def pole_steps(self):
-        """(the geometric steps' edges and sizes, and the samples of R, Φ/Φ₀ and ν at
-        each step's start, middle and end) from POLE_START steps to POLE_GRID steps."""
-        end = float(POLE_GRID)
-        growth = FRESH_POLE_GROWTH if self.fresh else POLE_GROWTH
-        count = math.ceil(math.log(end / POLE_START) / math.log(growth))
-        edges = STEP * np.geomspace(POLE_START, end, count + 1)
-        points = np.stack([edges[:-1], 0.5 * (edges[:-1] + edges[1:]), edges[1:]], axis=1)
-        first = 0.5 * STEP * np.arange(2 * POLE_GRID + 1)
-
-        def sampled(values):
-            return np.interp(points, first, values[: 2 * POLE_GRID + 1])
-
-        sizes = np.diff(edges)
-        return edges, sizes, sampled(self.rate), sampled(self.shape), sampled(self.nu)
-
-    def forward(self, eigen: float, last: int | None = None, record: bool = True):
-        """(trajectory (one row unless `record`), sign, stop index) of the shot from the
-        pole (from grid index POLE_GRID)."""
-        last = self.steps if last is None else last
-        return shoot(self.pole(eigen), POLE_GRID, last, STEP, eigen, *self.law, record)
-
-    def backward(self, far_state: np.ndarray, eigen: float, far: int, meet: int):
-        """The trajectory from grid index `far`, φ on the slow manifold, back to `meet`
-        (returned from `meet` on)."""
-        start = far_state.copy()
-        start[0] = on_manifold(far_state, 2 * far, eigen, *self.law)[0]
-        return shoot(start, far, meet, STEP, eigen, *self.law)[0][::-1]
-
-    def tail(self, state: np.ndarray, far: int, eigen: float) -> np.ndarray:
-        """The slow manifold from `far` to the cylinder."""
-        return manifold_tail(state, far, self.steps, STEP, eigen, *self.law)
-
-
-def _bracket(problem: _Problem, far: int) -> tuple[float, float, int]:
+def _bracket(problem: ScaledWall, far: int) -> tuple[float, float, int]:
     """Eigenvalues (low, high) whose shots (to the grid index `far`) depart the two ways,
     by a scan of factors of 2 about 1, and the sign of the larger (+1: it overturns, as a
     larger Π does; −1: it turns outward, as a larger η = k/ε̇₀ does).
@@ -332,12 +153,12 @@ def _bracket(problem: _Problem, far: int) -> tuple[float, float, int]:
     )
 
 
-def _bisect(problem: _Problem, far: int) -> tuple[float, int]:
+def _bisect(problem: ScaledWall, far: int) -> tuple[float, int]:
     """The eigenvalue bisected on forward shots to the grid index `far`, and the latest
     departure."""
     low, high, larger = _bracket(problem, far)
     latest = 0
-    for _ in range(BISECTIONS):
+    for _ in range(problem.resolution.bisections):
         middle = 0.5 * (low + high)
         _, sign, stop = problem.forward(middle, far, record=False)
         latest = max(latest, stop)
@@ -350,7 +171,7 @@ def _bisect(problem: _Problem, far: int) -> tuple[float, int]:
     return 0.5 * (low + high), latest
 
 
-def _far_index(problem: _Problem, limit: int) -> int:
+def _far_index(problem: ScaledWall, limit: int) -> int:
     """The grid index of the far end, where Φ/Φ₀ has fallen to FAR_FLUIDITY (secretion
     law; the fresh law's far end follows its departure, :func:`_fresh_far_index`).
 
@@ -361,24 +182,24 @@ def _far_index(problem: _Problem, limit: int) -> int:
     if problem.fresh:
         return limit
     grid = problem.shape[: 2 * limit + 1 : 2]
-    below = np.nonzero(grid < FAR_FLUIDITY)[0]
+    below = np.nonzero(grid < problem.resolution.far_fluidity)[0]
     if not len(below):
         raise NoTubeError(
             f"the fluidity ends at {grid[-1]:.3g} of Φ₀: under the secretion law the wall "
             f"is fluid wherever it grows, so R (or the fluidity zone) must fall to "
-            f"{FAR_FLUIDITY:g} of its value at the pole on the shank, within the profile, "
-            f"for the wall to stop widening"
+            f"{problem.resolution.far_fluidity:g} of its value at the pole on the shank, "
+            f"within the profile, for the wall to stop widening"
         )
     return int(below[0])
 
 
-def _last_state(problem: _Problem, eigen: float, departure: int) -> np.ndarray:
+def _last_state(problem: ScaledWall, eigen: float, departure: int) -> np.ndarray:
     """The state of the forward shot at its `departure` (its last before it stopped)."""
     path = problem.forward(eigen, departure)[0]
     return path[~np.isnan(path[:, 0])][-1]
 
 
-def _fresh_far_index(problem: _Problem, eigen: float, departure: int, y) -> int:
+def _fresh_far_index(problem: ScaledWall, eigen: float, departure: int, y) -> int:
     """The fresh law's far end: where the fresh fraction f = N/M, hardening at the rate
     η/W along the shank, has fallen from its value at the departure (state `y`) to
     FRESH_FAR_FLUIDITY.
@@ -387,8 +208,8 @@ def _fresh_far_index(problem: _Problem, eigen: float, departure: int, y) -> int:
         NoTubeError: if that lies beyond the grid.
     """
     fraction, speed = y[4] / y[2], y[3]
-    distance = speed * math.log(max(fraction / FRESH_FAR_FLUIDITY, 1.0)) / eigen
-    far = departure + math.ceil(distance / STEP)
+    distance = speed * math.log(max(fraction / problem.resolution.fresh_far_fluidity, 1.0)) / eigen
+    far = departure + math.ceil(distance / problem.resolution.step)
     if far >= problem.steps:
         raise NoTubeError(
             "no tube: the fresh wall does not harden before the modelled shank ends (raise "
@@ -397,17 +218,17 @@ def _fresh_far_index(problem: _Problem, eigen: float, departure: int, y) -> int:
     return far
 
 
-def _far_guess(problem: _Problem, known, start: int, far: int, eigen: float) -> np.ndarray:
+def _far_guess(problem: ScaledWall, known, start: int, far: int, eigen: float) -> np.ndarray:
     """The state at the grid index `far` guessed from the state `known` at `start` on the
     shank: r and W held, M grown by r R, N hardened at η/W (fresh law)."""
     guess = known.copy()
-    guess[2] += known[1] * STEP * problem.rate[2 * start : 2 * far + 1 : 2].sum()
+    guess[2] += known[1] * problem.resolution.step * problem.rate[2 * start : 2 * far + 1 : 2].sum()
     if problem.fresh:
-        guess[4] *= math.exp(-eigen * (far - start) * STEP / known[3])
+        guess[4] *= math.exp(-eigen * (far - start) * problem.resolution.step / known[3])
     return guess
 
 
-def _fresh_far_end(problem: _Problem, eigen: float, states, meet: int, far: int):
+def _fresh_far_end(problem: ScaledWall, eigen: float, states, meet: int, far: int):
     """The fresh law's meridian polished again until its far end is where its own fresh
     fraction N/M has fallen to FRESH_FAR_FLUIDITY (the first far end is estimated from the
     bisected shot's departure: with that one, 20 instead of 25 bisections moved a by
@@ -415,7 +236,7 @@ def _fresh_far_end(problem: _Problem, eigen: float, states, meet: int, far: int)
     Returns (the eigenvalue, the states, the far end)."""
     for _ in range(FAR_POLISHES):
         fraction = states[meet:, 4] / states[meet:, 2]
-        below = np.flatnonzero(fraction < FRESH_FAR_FLUIDITY)
+        below = np.flatnonzero(fraction < problem.resolution.fresh_far_fluidity)
         if len(below):
             moved = meet + int(below[0])
         else:
@@ -429,7 +250,7 @@ def _fresh_far_end(problem: _Problem, eigen: float, states, meet: int, far: int)
     return eigen, states, far
 
 
-def _polish(problem: _Problem, eigen: float, meet: int, far: int, guess):
+def _polish(problem: ScaledWall, eigen: float, meet: int, far: int, guess):
     """Newton's method on (the eigenvalue, the far state) so that the forward and the
     backward shot meet at the grid index `meet` (module docstring), from the far state
     `guess`. Returns (the eigenvalue, the meridian's states on the grid from the pole to
@@ -437,36 +258,32 @@ def _polish(problem: _Problem, eigen: float, meet: int, far: int, guess):
     if far <= meet + 1:
         raise NoTubeError("no tube: the fluidity falls away before the wall turns into a shank")
     width = 5 if problem.fresh else 4  # (φ, r, M, W[, N]) matched; φ's unknown: the eigenvalue
-    unknowns = np.array([eigen, *guess[1:width]])
 
-    def mismatch(u, forward=None):  # (the forward shot depends on the eigenvalue alone)
+    def mismatch(u, base):  # (the forward shot depends on the eigenvalue alone)
         far_state = np.zeros(5)
         far_state[1:width] = u[1:]
-        forward = problem.forward(u[0], meet)[0] if forward is None else forward
+        reused = base is not None and base[0] > 0
+        forward = base[1][0] if reused else problem.forward(u[0], meet)[0]
         backward = problem.backward(far_state, u[0], far, meet)
         ahead, behind = forward[-1, :width], backward[0, :width]
         scale = np.abs(ahead)
         scale[0] = 1.0
-        return (ahead - behind) / scale, forward, backward
+        return (ahead - behind) / scale, (forward, backward)
 
-    for _ in range(30):
-        residual, forward, backward = mismatch(unknowns)
-        if not np.all(np.isfinite(residual)):
-            raise MechanicsNotConverged("the shots of the tip's mechanics left the tube")
-        if np.abs(residual).max() < MATCH_TOLERANCE:
-            states = np.vstack([problem.near_pole(unknowns[0])[:-1], forward, backward[1:]])
-            return float(unknowns[0]), states
-        jacobian = np.empty((width, width))
-        for j in range(width):
-            shifted = unknowns.copy()
-            shifted[j] += 1e-7 * abs(unknowns[j])
-            same = forward if j else None
-            jacobian[:, j] = (mismatch(shifted, same)[0] - residual) / (shifted[j] - unknowns[j])
-        unknowns = unknowns - np.linalg.solve(jacobian, residual)
-    raise MechanicsNotConverged(
-        f"the two shots of the tip's mechanics did not meet in 30 Newton steps (mismatch "
-        f"{np.abs(residual).max():.3g})"
-    )
+    try:
+        unknowns, (forward, backward), _, _ = newton_match(
+            mismatch, [eigen, *guess[1:width]], tolerance=MATCH_TOLERANCE,
+            max_steps=POLISH_STEPS,
+        )  # fmt: skip
+    except ShotsLeftTheDomain as err:
+        raise MechanicsNotConverged("the shots of the tip's mechanics left the tube") from err
+    except ShotsDidNotMeet as err:
+        raise MechanicsNotConverged(
+            f"the two shots of the tip's mechanics did not meet in {POLISH_STEPS} Newton "
+            f"steps (mismatch {err.mismatch:.3g})"
+        ) from err
+    states = np.vstack([problem.near_pole(unknowns[0])[:-1], forward, backward[1:]])
+    return float(unknowns[0]), states
 
 
 def shape_from_mechanics(
@@ -483,6 +300,7 @@ def shape_from_mechanics(
     yield_stress: float = 0.0,
     arc_length: float | None = None,
     num_points: int = NUM_POINTS,
+    resolution: MechanicsResolution = RESOLUTION,
 ) -> MechanicalShape:
     r"""The tip that the wall's mechanics builds from the deposition R(s) (module docstring).
 
@@ -509,6 +327,7 @@ def shape_from_mechanics(
             law, and the problem is solved again until σy/σ* settles.
         arc_length: The end of a callable profile (µm).
         num_points: Points of the returned meridian.
+        resolution: How finely the shots resolve the wall (:class:`MechanicsResolution`).
 
     Returns:
         The :class:`MechanicalShape`, its radius a predicted.
@@ -538,14 +357,19 @@ def shape_from_mechanics(
     rate, end = _profile(deposition, arc_length)
     rate0 = float(rate(0.0))
     if not rate0 > 0:
-        raise NoTubeError("no convex apex: R(0) = 0, so κ₀ = (1 − ν) p Φ(0)/R(0) is undefined")
+        raise NoTubeError(
+            "no convex apex: R(0) = 0, so κ₀ = (1 − ν) p Φ(0)/R(0) is undefined",
+            reason="no convex apex",
+        )
     if fluidity_width is None:
         width = profile_width(rate, end)
         extent = end / width + (FRESH_SHANK if fresh else 0.0)
     else:
         width = check_positive("fluidity_width", fluidity_width)
         extent = max(end / width, math.sqrt(2 * math.log(1 / TAIL_FLUIDITY)))
-    samples = np.arange(2 * math.ceil(extent / STEP) + 1) * 0.5 * STEP  # (units of w)
+    samples = (
+        np.arange(2 * math.ceil(extent / resolution.step) + 1) * 0.5 * resolution.step
+    )  # (units of w)
     scaled_rate = rate(samples * width) / rate0
     group = 0.0
     if fresh:
@@ -556,9 +380,9 @@ def shape_from_mechanics(
         shape = np.asarray(fluidity_profile(samples * width), dtype=float)
     else:
         shape = scaled_rate if fluidity_width is None else np.exp(-0.5 * samples**2)
-    problem = _Problem(scaled_rate, shape, _nu(nu)(samples * width), fresh, group)
+    problem = ScaledWall(scaled_rate, shape, _nu(nu)(samples * width), fresh, group, resolution)
     own_end = fluidity_width is None and not fresh  # Φ set by the profile: it ends there
-    far = _far_index(problem, int(end / width / STEP) if own_end else problem.steps)
+    far = _far_index(problem, int(end / width / resolution.step) if own_end else problem.steps)
     eigen, states = _solve(problem, far)
     if fresh:
         scale = _Scale(width, rate0, pressure, hardening_rate=hardening_rate,
@@ -586,7 +410,7 @@ class _Scale:
     yield_stress: float = 0.0
 
 
-def _solve(problem: _Problem, far: int) -> tuple[float, np.ndarray]:
+def _solve(problem: ScaledWall, far: int) -> tuple[float, np.ndarray]:
     """(the eigenvalue, the meridian's scaled states on the grid to the cylinder): the
     bracketed and bisected eigenvalue, Newton's polish of the two shots, the slow
     manifold's tail (module docstring)."""
@@ -693,20 +517,16 @@ def _assemble(problem, states, eigen, scale: _Scale, law: str, num_points) -> Me
     docstring): every quantity is computed on the shots' grid, then interpolated onto
     `num_points` points of the dome."""
     width, rate0, pressure = scale.width, scale.rate0, scale.pressure
-    s = np.arange(len(states)) * STEP
-    phi, r, mass, speed, new = states.T
+    s = np.arange(len(states)) * problem.resolution.step
+    phi, r, mass, speed, _ = states.T
     k = 2 * np.arange(len(states))
     nu, rate = problem.nu[k], problem.rate[k]
-    fluidity, kappa_theta, turn, tau = (np.empty_like(s) for _ in range(4))
-    with np.errstate(divide="ignore", invalid="ignore"):  # the pole: its limits below
-        fluidity[:] = problem.group * new / mass if problem.fresh else eigen * problem.shape[k]
-    kappa_theta[1:] = np.sin(phi[1:]) / r[1:]
-    factor = np.ones_like(s)  # 1 − σy/σe
-    with np.errstate(divide="ignore", invalid="ignore"):  # Φ = 0: rigid, cos φ = 0, x = 0
-        q = 2 * kappa_theta[1:] * np.cos(phi[1:]) * mass[1:] / (fluidity[1:] * r[1:] ** 2)
-        turn[1:], factor[1:] = hoops(q, nu[1:], r[1:] * speed[1:] / (mass[1:] * kappa_theta[1:]),
-                                      0.0 if problem.fresh else problem.group)  # fmt: skip
-    turn[~np.isfinite(turn)] = 0.0
+    # the compiled right-hand side's local laws, on every row (x = κs/κθ, factor = 1 − σy/σe)
+    fluidity, kappa_theta, turn, factor, _ = wall_states(
+        states, eigen, problem.group, problem.fresh, problem.shape, problem.nu
+    )
+    turn[~np.isfinite(turn)] = 0.0  # (Φ = 0: rigid, cos φ = 0, x = 0)
+    tau = np.empty_like(s)
     tau[1:] = mass[1:] / (r[1:] * speed[1:])  # (in R(0) / ε̇₀)
     for values in (fluidity, kappa_theta, turn, tau, factor):  # the pole: even in s
         values[0] = (4 * values[1] - values[2]) / 3
@@ -723,8 +543,9 @@ def _assemble(problem, states, eigen, scale: _Scale, law: str, num_points) -> Me
         pole_rate = growth_rate / (width * speed[-1])
     stress = pressure * pole_rate * width / (2 * tau * rate0 * kappa_theta)  # σs, MPa
     phi_fluid = fluidity * rate0 / (pressure * width)
+    meridional, hoop = flow_law(phi_fluid, factor, 2 * stress, turn, nu)  # ε̇s, ε̇θ in 1/s
     end = s[np.argmax(r >= (1 - DOME_END) * radius)]
-    flowing = (s <= end) & (fluidity >= FAR_FLUIDITY * fluidity[0])
+    flowing = (s <= end) & (fluidity >= problem.resolution.far_fluidity * fluidity[0])
     if factor[flowing].min() < YIELD_FLOOR:
         where = s[flowing][np.argmin(factor[flowing])] * width
         raise NoTubeError(
@@ -738,15 +559,14 @@ def _assemble(problem, states, eigen, scale: _Scale, law: str, num_points) -> Me
     last = min(int(np.searchsorted(s, end)) + SPLINE_MARGIN, len(s))
     columns = np.column_stack([
         phi, r, z, kappa_theta * turn, kappa_theta, nu, rate, phi_fluid, speed, tau,
-        phi_fluid * factor * stress * (1 - nu * (2 - turn)),
-        phi_fluid * factor * stress * (2 - turn - nu),
+        meridional, hoop,
     ])[:last]  # fmt: skip
     (phi, r, z, kappa_s, kappa_theta, nu, rate, phi_fluid, speed, tau, meridional,
      hoop) = interpolate.CubicSpline(s[:last], columns)(grid).T  # fmt: skip
     return MechanicalShape(
         s=grid * width, phi=phi, r=r * width, z=z * width,
         kappa_s=kappa_s / width, kappa_theta=kappa_theta / width,
-        nu=nu, iterations=0, solver_residual=0.0, tube_radius=float(radius * width),
+        nu=nu, tube_radius=float(radius * width),
         deposition=rate * rate0, fluidity=phi_fluid,
         speed=speed * pole_rate * width, thickness=tau * rate0 / pole_rate,
         meridional_strain_rate=meridional, hoop_strain_rate=hoop, pressure=pressure,

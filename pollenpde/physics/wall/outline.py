@@ -19,9 +19,9 @@ from scipy import integrate, interpolate, spatial
 from tqdm.auto import tqdm
 
 from ...core.checks import check_positive
-from ..constants import NUM_POINTS, TIP_RADIUS
+from ..constants import TIP_RADIUS
 from .equator import fit_equator
-from .shape import WallShape, solve_wall_shape
+from .shape import NUM_POINTS, WallShape, solve_wall_shape
 
 #: Fewest points a measured outline may have.
 MIN_CONTOUR_POINTS = 20
@@ -177,8 +177,9 @@ class MeasuredShape(WallShape):
 
 
 def shape_from_contour(
-    r, z, *, smoothing: float | None = None, progress: bool = False
-) -> MeasuredShape:
+    r, z, *, smoothing: float | None = None, progress: bool = False,
+    smoothing_range: tuple[float, float] = SMOOTHING_RANGE, smoothing_grid: int = SMOOTHING_GRID,
+) -> MeasuredShape:  # fmt: skip
     r"""The wall shape that a measured meridian outline implies.
 
     The outline is smoothed by a pair of cubic smoothing splines r(t), z(t)
@@ -214,6 +215,9 @@ def shape_from_contour(
             error of the fit, and λ the largest one whose residual stays
             within it (the discrepancy principle; cross-validation alone
             under-smooths the curvatures).
+        smoothing_range, smoothing_grid: The λ that the scatter's choice tries:
+            `smoothing_grid` values, geometric over `smoothing_range` × the outline's
+            chord length cubed.
         progress: Whether to show a progress bar over the fits (about 2–3 s
             for :data:`FIT_POINTS` points or more).
 
@@ -246,12 +250,13 @@ def shape_from_contour(
         )  # fmt: skip
     t_points, r_points, z_points = _chord_parameter(r, z)
     t, r, z, weights = _binned(t_points, r_points, z_points)
-    fits = NU_BAND_SAMPLES + (SMOOTHING_GRID if smoothing is None else 0)
+    fits = NU_BAND_SAMPLES + (smoothing_grid if smoothing is None else 0)
     with tqdm(total=fits, desc="fitting the outline", unit="fit", disable=not progress,
               leave=False) as bar:  # fmt: skip
         grid_end = None
         if smoothing is None:
-            smoothing, grid_end = _smoothing_from_scatter(t, (r, z), weights, bar.update)
+            lambdas = np.geomspace(*smoothing_range, smoothing_grid)
+            smoothing, grid_end = _smoothing_from_scatter(t, (r, z), weights, lambdas, bar.update)
         else:
             smoothing = check_positive("smoothing", smoothing)
         fit = _symmetric_fit(t, r, z, smoothing, weights, reach=np.abs(t_points).max())
@@ -496,12 +501,15 @@ def _binned(t, r, z, most=FIT_POINTS):
     return mean(t), mean(r), mean(z), counts
 
 
-def _smoothing_from_scatter(t, coordinates, weights, tick, folds=5) -> tuple[float, str | None]:
+def _smoothing_from_scatter(
+    t, coordinates, weights, lambdas, tick, folds=5
+) -> tuple[float, str | None]:
     """λ by the discrepancy principle, with the scatter from cross-validation (each point
-    weighted by `weights`), and "smallest" or "largest" if λ is that end of the grid
-    (else None); `tick()` after each λ of the grid."""
+    weighted by `weights`), from the grid `lambdas` × the chord length cubed, and
+    "smallest" or "largest" if λ is that end of the grid (else None); `tick()` after each
+    λ of the grid."""
     span = t.max() - t.min()
-    grid = span**3 * np.geomspace(*SMOOTHING_RANGE, SMOOTHING_GRID)
+    grid = span**3 * lambdas
     index = np.arange(len(t))
     values = np.stack(coordinates, axis=1)  # (one fit for all coordinates: scipy ≥ 1.16)
 

@@ -6,15 +6,22 @@ import functools
 from dataclasses import dataclass
 
 from ...core.parameters import parameter, validate
-from ..constants import DEFAULT_RADIUS, GROWTH_RATE_PER_MIN, NUM_POINTS
+from ..constants import GROWTH_RATE_PER_MIN
 from .shape import (
     DEFAULT_NU_PROFILE,
+    DEFAULT_RADIUS,
     NU_PROFILES,
+    NUM_POINTS,
     SHAPE_METHODS,
     WallShape,
     read_only,
     solve_wall_shape,
 )
+
+#: The laws of the wall's extensibility under its mechanics (part 6,
+#: :func:`~pollenpde.physics.wall.mechanics.shape_from_mechanics`'s ``law``): the
+#: secretion law Φ = Φ₀ × a profile, or fresh wall hardening as it flows.
+MECHANICS_LAWS = ("secretion", "fresh")
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,13 @@ import numpy as np
 from scipy import integrate, optimize
 
 from ...core.checks import check_choice, check_count, check_non_negative, check_positive
-from ..constants import APEX_AREA, DEFAULT_RADIUS, NUM_POINTS, VESICLE_VOLUME, VESICLES_PER_MIN
+from ..constants import APEX_AREA, VESICLE_VOLUME, VESICLES_PER_MIN
+
+#: Default tube radius a in µm, chosen with the default ν profile so that the
+#: dome area is the SI's S_A = 415 µm² (it gives 414.97 µm², see docs/model.md).
+DEFAULT_RADIUS = 5.65
+#: Default number of points along the meridian (and along the fringe front).
+NUM_POINTS = 401
 
 #: Default flow-coupling profile (name in :data:`NU_PROFILES`).
 DEFAULT_NU_PROFILE = "sine"
@@ -116,9 +122,40 @@ def nu_profile(nu: str | Callable | None) -> Callable:
     return func
 
 
+def membrane_stresses(
+    pressure: float, thickness, kappa_s, kappa_theta
+) -> tuple[np.ndarray, np.ndarray]:
+    r"""Meridional and circumferential stresses of a pressurised shell of revolution (SI
+    eqs. 5, 6 corrected), in MPa.
+
+    .. math::
+        \sigma_s = \frac{p}{2\tau\kappa_\theta}, \qquad
+        \sigma_\theta = \sigma_s \left(2 - \frac{\kappa_s}{\kappa_\theta}\right)
+
+    Args:
+        pressure: Turgor p in MPa.
+        thickness: τ in µm (a number, or τ(s)).
+        kappa_s, kappa_theta: The curvatures in 1/µm.
+    """
+    sigma_s = pressure / (2 * thickness * kappa_theta)
+    return sigma_s, sigma_s * (2 - kappa_s / kappa_theta)
+
+
+def effective_stress(sigma_s, sigma_theta, nu):
+    r"""Effective stress σe of Dumais et al. (2006) (numbers or arrays; compiled in
+    :mod:`~pollenpde.physics.wall.shots`).
+
+    .. math::
+        \sigma_e^2 = \nu(\sigma_\theta - \sigma_s)^2
+            + (1 - \nu)(\sigma_\theta^2 + \sigma_s^2)
+    """
+    return np.sqrt(nu * (sigma_theta - sigma_s) ** 2 + (1 - nu) * (sigma_theta**2 + sigma_s**2))
+
+
 @dataclass(frozen=True)
-class WallShape:
-    """Meridian of the dome from the pole (s = 0) to the equator (s = S).
+class Meridian:
+    """The meridian of a tip from the pole (s = 0): its geometry, which every tip has,
+    whatever built it.
 
     All arrays have the same length and are sampled at equidistant arc length.
 
@@ -129,12 +166,6 @@ class WallShape:
         z: Axial position in µm (0 at the pole, negative towards the shank).
         kappa_s: Meridional curvature κs in µm⁻¹.
         kappa_theta: Circumferential curvature κθ = sin φ / r in µm⁻¹.
-        nu: Flow coupling ν at each point.
-        iterations: Fixed-point iterations (method "iteration") or root-finding
-            steps (method "shooting") that the solve took (0 for a measured shape).
-        solver_residual: Final residual of the solve (max relative change of
-            κs for "iteration", ∣φ(S) − π/2∣ for "shooting"; 0 for a measured
-            shape).
     """
 
     s: np.ndarray
@@ -143,9 +174,6 @@ class WallShape:
     z: np.ndarray
     kappa_s: np.ndarray
     kappa_theta: np.ndarray
-    nu: np.ndarray
-    iterations: int
-    solver_residual: float
 
     @property
     def arc_length(self) -> float:
@@ -176,36 +204,37 @@ class WallShape:
         """Surface area of the dome from pole to equator in µm²."""
         return self.integrate(np.ones_like(self.s))
 
+
+@dataclass(frozen=True)
+class WallShape(Meridian):
+    """A dome grown orthogonally at a constant thickness (part 1): its meridian from the
+    pole to the equator (s = S), with the flow coupling ν(s) that the shape needs.
+
+    Its stresses, strain rates, deposition and extensibility hold for orthogonal growth
+    (v_t = 0) at one thickness τ, given to each method.
+
+    Attributes:
+        nu: Flow coupling ν at each point.
+        iterations: Fixed-point iterations (method "iteration") or root-finding
+            steps (method "shooting") that the solve took (0 for a measured shape).
+        solver_residual: Final residual of the solve (max relative change of
+            κs for "iteration", ∣φ(S) − π/2∣ for "shooting"; 0 for a measured
+            shape).
+    """
+
+    nu: np.ndarray
+    iterations: int
+    solver_residual: float
+
     def stresses(self, pressure: float, thickness: float) -> tuple[np.ndarray, np.ndarray]:
-        r"""Meridional and circumferential wall stresses (SI eqs. 5, 6 corrected).
-
-        .. math::
-            \sigma_s = \frac{p}{2\tau\kappa_\theta}, \qquad
-            \sigma_\theta = \sigma_s \left(2 - \frac{\kappa_s}{\kappa_\theta}\right)
-
-        Args:
-            pressure: Turgor pressure p in MPa.
-            thickness: Wall thickness τ in µm.
-
-        Returns:
-            (σs, σθ) in MPa.
-        """
+        """(σs, σθ) in MPa at turgor p (MPa) and thickness τ (µm): :func:`membrane_stresses`."""
         check_positive("pressure", pressure)
         check_positive("thickness", thickness)
-        sigma_s = pressure / (2 * thickness * self.kappa_theta)
-        sigma_theta = sigma_s * (2 - self.kappa_s / self.kappa_theta)
-        return sigma_s, sigma_theta
+        return membrane_stresses(pressure, thickness, self.kappa_s, self.kappa_theta)
 
     def effective_stress(self, pressure: float, thickness: float) -> np.ndarray:
-        r"""Effective stress σe of Dumais et al. (2006) in MPa.
-
-        .. math::
-            \sigma_e^2 = \nu(\sigma_\theta - \sigma_s)^2
-                + (1 - \nu)(\sigma_\theta^2 + \sigma_s^2)
-        """
-        sigma_s, sigma_theta = self.stresses(pressure, thickness)
-        nu = self.nu
-        return np.sqrt(nu * (sigma_theta - sigma_s) ** 2 + (1 - nu) * (sigma_theta**2 + sigma_s**2))
+        """Effective stress σe in MPa (:func:`effective_stress`)."""
+        return effective_stress(*self.stresses(pressure, thickness), self.nu)
 
     def flow_norm(self, pressure: float, thickness: float) -> np.ndarray:
         r"""Norm K of the flow rule (SI eqs. 2–4) in MPa.

@@ -1,7 +1,7 @@
-"""The models' time runs with py-pde (explicit or backward Euler), health-checked and
+"""The vesicle model's time run with py-pde (explicit or backward Euler), health-checked and
 interruptible.
 
-Every run gets a :class:`~pollenpde.numerics.health.HealthTracker` (NaN, Inf or a
+The run gets a :class:`~pollenpde.numerics.health.HealthTracker` (NaN, Inf or a
 negative density stop it with a message that names the likely cause) and the
 interrupt handling of :func:`~pollenpde.numerics.time_run.solve_euler`: Ctrl-C
 (SIGINT) ends the run at its next frame, after that frame is stored, and raises
@@ -10,46 +10,10 @@ interrupt handling of :func:`~pollenpde.numerics.time_run.solve_euler`: Ctrl-C
 
 from __future__ import annotations
 
-from threadpoolctl import threadpool_limits
+from pde.trackers import SteadyStateTracker
 
-from ..numerics.health import HealthTracker
-from ..numerics.time_run import frame_interrupts, solve_euler
-
-
-@threadpool_limits.wrap(limits=1, user_api="blas")
-def simulate_actin(params, trackers=(), *, progress: bool = True, start=None):
-    """Run the actin model (SI eq. 18) from its initial state or from `start`.
-
-    It runs with one BLAS thread: the right-hand side's two small products
-    (:func:`~pollenpde.physics.actin.model._convolve_pair`) gain nothing from more, and
-    OpenBLAS's own threads collapsed the old dense product to 0.30 of its idle
-    rate under two busy processes.
-
-    Args:
-        params: The :class:`~pollenpde.physics.actin.ActinParameters` (dt, t_end, interval).
-        trackers: Extra py-pde trackers (e.g. a
-            :class:`~pollenpde.physics.trackers.NetworkTracker` and a storage tracker).
-        progress: Whether to show a progress bar.
-        start: (t, state) to continue from (a resumed run), or None for the
-            SI's initial state at t = 0.
-
-    Returns:
-        (final state, info) with the seconds spent compiling (``"compilation"``)
-        and stepping (``"stepping"``), the number of steps and the final time.
-
-    Raises:
-        RunInterrupted: after SIGINT, at the next frame (every `interval`).
-        UnstableRunError: if the state turns NaN, infinite or negative.
-    """
-    t_start, state = (0.0, params.make_initial_state()) if start is None else start
-    health = HealthTracker(
-        frame_interrupts(params.interval, start), dt=params.dt, stable_dt=params.stable_time_step()
-    )
-    return solve_euler(
-        params.make_pde(), state, (t_start, params.t_end), params.dt, [health, *trackers],
-        params.interval, start, progress,
-    )  # fmt: skip
-
+from ...numerics.health import HealthTracker
+from ...numerics.time_run import frame_interrupts, solve_euler
 
 #: The likely cause of a negative vesicle density within the stable time step.
 OVERDRAWN = (
@@ -81,8 +45,6 @@ def simulate_vesicles(model, trackers=(), *, tolerance=1e-9, progress=True, star
         RunInterrupted: after SIGINT, at the next frame (every ``interval`` s).
         UnstableRunError: if the density turns NaN, infinite or negative.
     """
-    from pde.trackers import SteadyStateTracker
-
     params = model.params
     stable = model.stable_time_step()
     dt = model.time_step() if dt is None else dt

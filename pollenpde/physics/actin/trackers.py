@@ -1,8 +1,5 @@
-"""py-pde trackers that record the model while it runs (they draw nothing).
-
-- :class:`NetworkTracker` records the actin network's totals and mean
-  orientation and finds the fringe time t_i.
-- :class:`TubeTracker` records the vesicle budget of a run.
+"""A py-pde tracker that records the actin network while it runs (it draws nothing):
+its totals and mean orientation, and the fringe time t_i.
 
 The trackers that draw live are in :mod:`pollenpde.presentation.views`.
 """
@@ -12,8 +9,7 @@ from __future__ import annotations
 import numpy as np
 from pde.trackers.base import TrackerBase
 
-from .actin import FringeTime, detect_fringe_time, mean_orientation, nematic_order
-from .vesicles import balance
+from .analysis import FringeTime, detect_fringe_time, mean_orientation, nematic_order
 
 
 class NetworkTracker(TrackerBase):
@@ -61,30 +57,3 @@ class NetworkTracker(TrackerBase):
         """Relative change of ∫∫(N + F) from the first to the last record."""
         totals = np.add(self.network_total, self.free_total)
         return float(abs(totals[-1] - totals[0]) / totals[0])
-
-
-class TubeTracker(TrackerBase):
-    """Records the vesicle budget of a run over time.
-
-    `times` holds the recorded times (s) and `data` a list per budget entry
-    (``inflow``, ``outflow``, ``secretion``, ``delivered``, ``retrieved``,
-    ``residual``, ``content``, ``clear_zone_content``, ...), see
-    :func:`~pollenpde.physics.vesicles.balance`.
-    """
-
-    def __init__(self, model, interrupts=10.0):
-        """
-        Args:
-            model: The :class:`~pollenpde.physics.vesicles.VesicleTransportPDE` of the run.
-            interrupts: When to record (a number is the interval in s).
-        """
-        super().__init__(interrupts=interrupts)
-        self.model = model
-        self.times: list[float] = []
-        self.data: dict[str, list[float]] = {}
-
-    def handle(self, field, t: float) -> None:
-        """Record the budget of the density `field` at time t."""
-        self.times.append(float(t))
-        for key, value in balance(self.model, field).items():
-            self.data.setdefault(key, []).append(value)

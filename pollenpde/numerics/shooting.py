@@ -1,0 +1,87 @@
+r"""Two-sided shooting: Newton's method that makes two shots meet.
+
+A boundary-value problem shot from both ends has unknowns x (an amplitude, an
+eigenvalue, the far end's state) and a mismatch m(x) where the shots meet.
+:func:`newton_match` solves m(x) = 0 with a forward-difference Jacobian,
+
+.. math::
+    J_{ij} = \frac{m_i(x + h_j e_j) - m_i(x)}{h_j}, \qquad h_j = \epsilon\,|x_j|,
+    \qquad x \leftarrow x - J^{-1} m(x),
+
+the shift h_j taken as the difference of the floating-point numbers (so each unknown
+must stay away from 0, as an amplitude, a radius or an eigenvalue does). The wall's
+closure (:func:`~pollenpde.physics.wall.deposition.close_dome`) and its mechanics
+(:mod:`~pollenpde.physics.wall.mechanics`) both match their shots with it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+#: The relative shift ε of each unknown in the Jacobian's differences.
+RELATIVE_SHIFT = 1e-7
+
+
+class ShotsLeftTheDomain(RuntimeError):
+    """A shot's mismatch is not finite: the shot left the problem's domain."""
+
+
+class ShotsDidNotMeet(RuntimeError):
+    """Newton's method ran out of steps; `mismatch` is the last max ∣m∣."""
+
+    def __init__(self, message: str, mismatch: float):
+        super().__init__(message)
+        self.mismatch = mismatch
+
+
+def newton_match(
+    mismatch: Callable,
+    start,
+    *,
+    tolerance: float,
+    max_steps: int,
+    accept: Callable | None = None,
+):
+    """Unknowns x at which the two shots meet: max ∣m(x)∣ < `tolerance`.
+
+    Args:
+        mismatch: ``mismatch(x, base) -> (m, shots)``: the scaled mismatch m (an array)
+            at the unknowns x, and the shots (any object, handed back). `base` is None
+            at a Newton point, else ``(j, that point's shots)`` while the Jacobian's
+            column j is differenced, so that a shot that does not depend on x_j can be
+            reused.
+        start: The first unknowns.
+        tolerance: The largest ∣m∣ accepted.
+        max_steps: Mismatch evaluations at Newton points allowed.
+        accept: Called with each new x; raises if x leaves the problem's domain.
+
+    Returns:
+        (x, the shots there, max ∣m(x)∣, the Newton points evaluated).
+
+    Raises:
+        ShotsLeftTheDomain: if a mismatch at a Newton point is not finite.
+        ShotsDidNotMeet: if `max_steps` points pass without a match.
+    """
+    x = np.array(start, dtype=float)
+    size = np.inf
+    for steps in range(1, max_steps + 1):
+        residual, shots = mismatch(x, None)
+        if not np.all(np.isfinite(residual)):
+            raise ShotsLeftTheDomain(f"the shots' mismatch is not finite at {x}")
+        size = float(np.abs(residual).max())
+        if size < tolerance:
+            return x, shots, size, steps
+        jacobian = np.empty((len(residual), len(x)))
+        for j in range(len(x)):
+            shifted = x.copy()
+            shifted[j] += RELATIVE_SHIFT * abs(x[j])
+            moved = mismatch(shifted, (j, shots))[0]
+            jacobian[:, j] = (moved - residual) / (shifted[j] - x[j])
+        x = x - np.linalg.solve(jacobian, residual)
+        if accept is not None:
+            accept(x)
+    raise ShotsDidNotMeet(
+        f"the shots did not meet in {max_steps} Newton steps (mismatch {size:.3g})", size
+    )
