@@ -1,11 +1,6 @@
-"""The vesicle model's time run with py-pde (explicit or backward Euler), health-checked and
-interruptible.
-
-The run gets a :class:`~pollenpde.numerics.health.HealthTracker` (NaN, Inf or a
-negative density stop it with a message that names the likely cause) and the
-interrupt handling of :func:`~pollenpde.numerics.time_run.solve_euler`: Ctrl-C
-(SIGINT) ends the run at its next frame, after that frame is stored, and raises
-:class:`~pollenpde.numerics.time_run.RunInterrupted`.
+"""The vesicle model's time run with py-pde (explicit or backward Euler) towards its
+steady state, health-checked and interruptible as the actin model's is
+(:mod:`~pollenpde.physics.actin.simulation`); a negative density names the supply.
 """
 
 from __future__ import annotations
