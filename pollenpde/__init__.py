@@ -54,7 +54,15 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         synthetic_kymograph,
     )
     from .physics.streaming import BundleLayout, CytoplasmicFlow
-    from .physics.tip import TipNotConverged, TipParameters, TipSolution, solve_tip
+    from .physics.tip import (
+        DynamicTipPDE,
+        TipInTime,
+        TipNotConverged,
+        TipParameters,
+        TipSolution,
+        solve_in_time,
+        solve_tip,
+    )
     from .physics.vesicles import (
         FusionZone,
         VesicleParameters,

@@ -43,6 +43,7 @@ Units: µm, s; ρ in vesicles/µm³; R in µm/s; k in µm/s.
    step
    solve
    summary
+   dynamics
 """
 
 from typing import TYPE_CHECKING
@@ -51,6 +52,7 @@ from ...core.lazy import lazy_exports
 
 if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
     from .delivery import WallDelivery, deliver, tip_transport, transport_on
+    from .dynamics import DynamicTipPDE, TipInTime, WallLaw, frozen_apex, solve_in_time
     from .mechanics import held_radius_shape, mechanical_shape, wall_deposition
     from .parameters import TipParameters
     from .solve import TipSolution, convergence_advice, solve_tip

@@ -1,0 +1,69 @@
+"""Benchmark of the tip in time (part 8): its steady state, its spectrum and its evolution.
+
+Run as ``python benchmarks/dynamics.py [--quick]``. Prints a table of wall-clock times and
+their ratio to part 6's steady tip (``solve_tip`` at 0.4 µm) measured in the same run, so
+the numbers compare across noisy machines; the last row repeats the spectrum while two
+other processes keep the cores busy. ``--quick`` runs 100 nodes and one a/v_g (the CI's
+check that it runs); the full mode runs the issue's 200 nodes and 10 a/v_g.
+"""
+
+import argparse
+import multiprocessing
+import time
+
+from pollenpde import TipInTime, VesicleParameters, WallParameters, solve_in_time, solve_tip
+from pollenpde.physics.tip import TipParameters
+from pollenpde.physics.tip.dynamics import WallLaw
+
+
+def _busy(seconds):
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        pass
+
+
+def timed(function):
+    """(seconds, result) of one call of `function`."""
+    start = time.perf_counter()
+    result = function()
+    return time.perf_counter() - start, result
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="100 nodes, one a/v_g")
+    quick = parser.parse_args().quick
+    nodes, spans = (100, 1) if quick else (200, 10)
+    base, solution = timed(
+        lambda: solve_tip(WallParameters(), VesicleParameters(spacing=0.4), TipParameters())
+    )
+    shape = solution.mechanics
+    tip = TipInTime(WallLaw.of(shape), solution.delivery.deposition,
+                    solution.delivery.wall_end, nodes)  # fmt: skip
+    start = tip.state_of(shape)
+    rows = [("part 6's steady tip (the baseline)", base, None)]
+    seconds, (state, steady) = timed(lambda: tip.steady_state(start))
+    rows.append((f"the discrete steady state, {nodes} nodes", seconds, None))
+    seconds, leading = timed(lambda: steady.leading_eigenvalue(state))
+    rows.append((f"the spectrum, {nodes} nodes", seconds, f"λ₁ = {leading.real:.4g} 1/s"))
+    end = spans * shape.radius / shape.growth_rate
+    seconds, (_, record) = timed(lambda: solve_in_time(steady, start, end, end / 10))
+    rows.append((f"{spans} a/v_g in time ({end:.0f} s), steady profile", seconds,
+                 f"v_g {60 * record.growth_rate[-1]:.4f} µm/min"))  # fmt: skip
+    load = [multiprocessing.Process(target=_busy, args=(60,)) for _ in range(2)]
+    for process in load:
+        process.start()
+    try:
+        seconds, _ = timed(lambda: steady.leading_eigenvalue(state))
+    finally:
+        for process in load:
+            process.terminate()
+    rows.append((f"the spectrum, {nodes} nodes, two busy processes", seconds, None))
+    print(f"{'case':<52} {'time (s)':>9} {'ratio':>7}  result")
+    for name, seconds, result in rows:
+        print(f"{name:<52} {seconds:>9.2f} {seconds / base:>7.2f}  {result or ''}")
+    print("ratio: against part 6's steady tip in the same run")
+
+
+if __name__ == "__main__":
+    main()

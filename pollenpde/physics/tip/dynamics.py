@@ -1,0 +1,430 @@
+r"""The tip in time (part 8): the wall's shape, thickness and fresh material evolving
+together under quasi-static mechanics, in the frame of the moving pole.
+
+The meridian is described by its tangent angle φ(s, t) on the arc length s from the
+pole to a cut at s = L, sampled at nodes s_j = j h that stay at their arc length (an
+arbitrary Lagrangian–Eulerian grid: the nodes move with the wall along its normal and
+slide along it to keep their arc length). At every instant the mechanics is part 6's:
+
+.. math::
+    \sigma_s = \frac{p}{2\tau\kappa_\theta}, \quad \sigma_\theta = \sigma_s (2 - x),
+    \quad x = \kappa_s/\kappa_\theta, \qquad
+    \dot\epsilon_s = \Phi(\sigma_s - \nu\sigma_\theta), \quad
+    \dot\epsilon_\theta = \Phi(\sigma_\theta - \nu\sigma_s),
+
+with Φ = Φ₀ g(s) a fluidity zone that moves with the pole (secretion law) or Φ₁ m/τ
+(fresh law). The material velocity V = V_s t + V_n n has ε̇s = ∂s V_s + κs V_n and
+ε̇θ = V_s cos φ / r + κθ V_n. Eliminating V_n leaves ∂s V_s − x (cos φ/r) V_s =
+ε̇s − x ε̇θ, whose integrating factor is sin φ (d ln sin φ/ds = x cos φ/r), so
+
+.. math::
+    V_s = \sin\varphi \left[\frac{\dot\epsilon_0}{\kappa_0}
+        + \int_0^s \frac{\dot\epsilon_s - x\,\dot\epsilon_\theta}{\sin\varphi}\,ds'\right],
+    \qquad V_n = \frac{\dot\epsilon_\theta - V_s \cos\varphi / r}{\kappa_\theta};
+
+the constant ε̇₀/κ₀ is the rigid translation along z that holds the pole still
+(V_n(0) = 0): this is the pole's frame. The nodes slide at α = −∫₀ˢ κs V_n ds′ so that
+they keep their arc length, and then
+
+.. math::
+    \partial_t\varphi = \alpha\kappa_s - \partial_s V_n, \qquad
+    \partial_t\tau = R - \tau(\dot\epsilon_s + \dot\epsilon_\theta) - (V_s - \alpha)\,
+        \partial_s\tau, \qquad
+    \partial_t m = R - k m - m(\dot\epsilon_s + \dot\epsilon_\theta)
+        - (V_s - \alpha)\,\partial_s m,
+
+the balances D_t τ = R − τ ε̇_A and D_t m = R − km − m ε̇_A of MODEL.md part 8 along
+material points, written at the sliding nodes. The far shank rests in the lab, so the
+pole grows at v_g = V_s sin φ − V_n cos φ at the cut. With ∂t = 0 the equations are
+part 6's: V_n = 0, V_s = W, ε̇θ = W cos φ / r and (1/r) d(r τ W)/ds = R.
+
+The deposition R(s) is carried with the pole (part 6's steady profile: the quick mode
+of the dynamic-tip issue).
+
+Units: µm, s, MPa; R in µm/s.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
+from pde.trackers.base import TrackerBase
+from scipy import integrate, linalg
+
+from ...core.checks import check_count, check_positive
+from ..wall.mechanical_shape import MechanicalShape
+
+#: Relative step of the finite-difference Jacobian of the rates.
+JACOBIAN_STEP = 1e-7
+#: An eigenvector this aligned with (0, τ) is the secretion law's neutral thickness scale.
+NEUTRAL_ALIGNMENT = 0.99
+
+
+@dataclass(frozen=True)
+class WallLaw:
+    """The extensibility of the tip in time: the secretion law's Φ(s) (the fluidity zone,
+    moving with the pole), or the fresh law's Φ₁ and k.
+
+    Attributes:
+        pressure: Turgor p in MPa.
+        nu: The flow coupling ν (a constant).
+        fluidity: Secretion law: Φ(s) in 1/(MPa s), a callable of the arc length from the
+            pole (µm); None under the fresh law.
+        fresh_fluidity: Fresh law: Φ₁ in 1/(MPa s) (0 under the secretion law).
+        hardening_rate: Fresh law: k in 1/s (0 under the secretion law).
+    """
+
+    pressure: float
+    nu: float
+    fluidity: Callable | None = None
+    fresh_fluidity: float = 0.0
+    hardening_rate: float = 0.0
+    #: Secretion law: the factor on Φ(s) (the discrete steady state's eigenvalue Π).
+    fluidity_scale: float = 1.0
+
+    @property
+    def fresh(self) -> bool:
+        """Whether the fresh law sets the extensibility."""
+        return self.fluidity is None
+
+    @classmethod
+    def of(cls, shape: MechanicalShape) -> WallLaw:
+        """The law of part 6's steady `shape`: its Φ₁ and k, or its Φ(s) continued past
+        the meridian's end as the Gaussian of its fluidity zone (w = its width)."""
+        if shape.law == "fresh":
+            return cls(shape.pressure, float(shape.nu[0]), None, float(shape.fresh_fluidity or 0),
+                       float(shape.hardening_rate or 0))  # fmt: skip
+        peak, width = float(shape.fluidity[0]), shape.width
+        s, values = shape.s, shape.fluidity
+
+        def fluidity(points):
+            points = np.asarray(points, dtype=float)
+            inside = np.interp(points, s, values)
+            return np.where(points <= s[-1], inside, peak * np.exp(-0.5 * (points / width) ** 2))
+
+        return cls(shape.pressure, float(shape.nu[0]), fluidity)
+
+
+def frozen_apex(law: WallLaw, deposition: float, apex_curvature: float) -> dict:
+    r"""The apex alone with its shape frozen, under the fresh law (MODEL.md part 8):
+
+    .. math::
+        \dot\tau_0 = R - c\,m_0/\tau_0, \qquad
+        \dot m_0 = R - k m_0 - c\,m_0^2/\tau_0^2, \qquad c = \Phi_1 (1 - \nu) p/\kappa_0,
+
+    steady at τ₀ = (c − R)/k, f₀ = m₀/τ₀ = R/c, with the Jacobian's determinant
+    R k²/(R − c) < 0: a saddle.
+
+    Args:
+        law: The fresh law (Φ₁, k, ν, p).
+        deposition: R(0) in µm/s.
+        apex_curvature: κ₀ in 1/µm.
+
+    Returns:
+        dict with ``thickness`` τ₀ (µm), ``fraction`` f₀, ``jacobian`` (2 × 2, 1/s) and
+        ``eigenvalues`` (1/s, rightmost first).
+    """
+    c = law.fresh_fluidity * (1 - law.nu) * law.pressure / apex_curvature
+    k, rate = law.hardening_rate, deposition
+    tau, fraction = (c - rate) / k, rate / c
+    jacobian = np.array([
+        [c * fraction / tau, -c / tau],
+        [2 * c * fraction**2 / tau, -k - 2 * c * fraction / tau],
+    ])  # fmt: skip
+    values = np.sort(linalg.eigvals(jacobian).real)[::-1]
+    return dict(thickness=tau, fraction=fraction, jacobian=jacobian, eigenvalues=values)
+
+
+class TipInTime:
+    """The tip's rates of change on a grid of N + 1 nodes s_j = j L/N (module docstring).
+
+    The state is one array: φ at the nodes 1 … N (φ(0) = 0), then τ at 0 … N, then
+    (fresh law) m at 0 … N.
+
+    Args:
+        law: The extensibility (:class:`WallLaw`).
+        deposition: R(s) in µm/s, a vectorised callable of the arc length from the pole.
+        length: The cut L, in µm of arc from the pole (beyond the growth zone).
+        nodes: N, the grid's intervals.
+    """
+
+    def __init__(self, law: WallLaw, deposition: Callable, length: float, nodes: int = 200):
+        self.law = law
+        self.nodes = check_count("nodes", nodes, 8)
+        self.length = check_positive("length", length)
+        self.s = np.linspace(0.0, length, nodes + 1)
+        self.step = length / nodes
+        self.deposition = np.asarray(deposition(self.s), dtype=float)
+        self.fields = 3 if law.fresh else 2
+
+    def state_of(self, shape: MechanicalShape) -> np.ndarray:
+        """Part 6's steady `shape` on this grid, continued past its end by its shank (a
+        cylinder at τ∞ whose fresh material hardens at k as it moves at v_g)."""
+        s = self.s
+        phi = np.interp(s, shape.s, shape.phi, right=0.5 * np.pi)
+        tau = np.interp(s, shape.s, shape.thickness, right=shape.shank_thickness)
+        parts = [phi[1:], tau]
+        if self.law.fresh:
+            fraction = shape.fluidity / self.law.fresh_fluidity
+            end = shape.s[-1]
+            beyond = fraction[-1] * np.exp(
+                -self.law.hardening_rate * np.maximum(s - end, 0.0) / shape.growth_rate
+            )
+            parts.append(np.where(s <= end, np.interp(s, shape.s, fraction), beyond) * tau)
+        return np.concatenate(parts)
+
+    def split(self, state: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(φ, τ[, m]) at the nodes 0 … N."""
+        n = self.nodes
+        phi = np.concatenate([[0.0], state[:n]])
+        rest = state[n:].reshape(self.fields - 1, n + 1)
+        return (phi, *rest)
+
+    def _derivative(self, values: np.ndarray, odd: bool) -> np.ndarray:
+        """∂s of nodal values, second order; at the pole by the symmetry (odd: φ, V_s;
+        even: τ, m, V_n), at the cut one-sided."""
+        gradient = np.gradient(values, self.step, edge_order=2)
+        gradient[0] = values[1] / self.step if odd else 0.0
+        return gradient
+
+    def _upwind(self, values: np.ndarray, speed: np.ndarray) -> np.ndarray:
+        """∂s of an even field carried at `speed` along s (τ, m, and V_n, which carries the
+        shape's perturbations on the shank): second-order differences from upwind (the
+        field mirrored at the pole; at the cut from behind), which damp the grid's
+        oscillations that central differences leave undamped."""
+        h = self.step
+        padded = np.concatenate([values[2:0:-1], values, [values[-1]]])  # (f₋₂, f₋₁ mirrored)
+        behind = (3 * padded[2:-1] - 4 * padded[1:-2] + padded[:-3]) / (2 * h)
+        ahead = np.empty_like(values)
+        ahead[:-2] = (-3 * values[:-2] + 4 * values[1:-1] - values[2:]) / (2 * h)
+        ahead[-2:] = behind[-2:]
+        return np.where(speed >= 0, behind, ahead)
+
+    def _integral(self, values: np.ndarray) -> np.ndarray:
+        """∫₀ˢ values ds′ at every node (Simpson)."""
+        return integrate.cumulative_simpson(values, x=self.s, initial=0.0)
+
+    def kinematics(self, state: np.ndarray) -> dict:
+        """The tip at `state`: its meridian (r, z, κs, κθ), stresses, strain rates, the
+        material's velocity (V_s, V_n), the nodes' sliding α and the growth rate v_g."""
+        law = self.law
+        phi, tau, *fresh = self.split(state)
+        r = self._integral(np.cos(phi))
+        z = -self._integral(np.sin(phi))
+        kappa_s = self._derivative(phi, odd=True)
+        kappa_theta = np.empty_like(phi)
+        kappa_theta[1:] = np.sin(phi[1:]) / r[1:]
+        kappa_theta[0] = kappa_s[0]
+        turn = kappa_s / kappa_theta
+        sigma_s = law.pressure / (2 * tau * kappa_theta)
+        sigma_theta = sigma_s * (2 - turn)
+        if law.fluidity is None:
+            fluidity = law.fresh_fluidity * fresh[0] / tau
+        else:
+            fluidity = law.fluidity_scale * law.fluidity(self.s)
+        meridional = fluidity * (sigma_s - law.nu * sigma_theta)
+        hoop = fluidity * (sigma_theta - law.nu * sigma_s)
+        source = np.zeros_like(phi)
+        source[1:] = (meridional[1:] - turn[1:] * hoop[1:]) / np.sin(phi[1:])
+        speed = np.sin(phi) * (hoop[0] / kappa_theta[0] + self._integral(source))
+        normal = np.zeros_like(phi)
+        normal[1:] = (hoop[1:] - speed[1:] * np.cos(phi[1:]) / r[1:]) / kappa_theta[1:]
+        sliding = -self._integral(kappa_s * normal)
+        growth = speed[-1] * np.sin(phi[-1]) - normal[-1] * np.cos(phi[-1])
+        return dict(
+            phi=phi, r=r, z=z, kappa_s=kappa_s, kappa_theta=kappa_theta, thickness=tau,
+            fresh=fresh[0] if fresh else None, fluidity=fluidity, sigma_s=sigma_s,
+            sigma_theta=sigma_theta, meridional_strain_rate=meridional, hoop_strain_rate=hoop,
+            speed=speed, normal_speed=normal, sliding=sliding, growth_rate=float(growth),
+        )  # fmt: skip
+
+    def rates(self, state: np.ndarray) -> np.ndarray:
+        """d(state)/dt (module docstring)."""
+        tip = self.kinematics(state)
+        areal = tip["meridional_strain_rate"] + tip["hoop_strain_rate"]
+        relative = tip["speed"] - tip["sliding"]  # the material's speed past the nodes
+        # (V_n carries the shape on the shank, V_n ≈ V_s δφ: its derivative from upwind)
+        phi_rate = tip["sliding"] * tip["kappa_s"] - self._upwind(tip["normal_speed"], relative)
+        tau = tip["thickness"]
+        tau_rate = self.deposition - tau * areal - relative * self._upwind(tau, relative)
+        parts = [phi_rate[1:], tau_rate]
+        if self.law.fresh:
+            m = tip["fresh"]
+            parts.append(
+                self.deposition - self.law.hardening_rate * m - m * areal
+                - relative * self._upwind(m, relative)
+            )  # fmt: skip
+        return np.concatenate(parts)
+
+    def jacobian(self, state: np.ndarray) -> np.ndarray:
+        """∂(rates)/∂(state) by forward differences (dense, 1/s)."""
+        return _differenced(self.rates, state)
+
+    def with_law(self, law: WallLaw) -> TipInTime:
+        """This grid and deposition under another `law`."""
+        tip = object.__new__(TipInTime)
+        tip.__dict__.update(self.__dict__, law=law)
+        return tip
+
+    def steady_state(self, start: np.ndarray, reduction: float = 1e-9, steps: int = 20):
+        """The discrete steady state (rates = 0) by Newton's method from `start`, and the
+        tip whose law it is steady under.
+
+        Under the secretion law a steady tube exists only at one Π = pΦ₀w/R(0) (part 6's
+        eigenvalue), whose discrete value differs from part 6's by the grid's error: the
+        factor on Φ is solved for too. Its steady states are a family, τ → λτ, V → V/λ (the
+        thickness scale is neutral: τ∞ is the wall's history, an input as in part 6); the
+        one with the start's τ at the cut is taken. The fresh law's steady tip is one.
+
+        Raises:
+            RuntimeError: if the rates do not fall by `reduction` in `steps` steps.
+        """
+        law, cut = self.law, 2 * self.nodes  # (τ at the cut: φ takes N entries, τ N + 1)
+        if law.fresh:
+            unknowns, equations = np.array(start, dtype=float), self.rates
+        else:
+            unknowns = np.append(start, law.fluidity_scale)
+
+            def equations(x):
+                tip = self.with_law(dataclasses.replace(law, fluidity_scale=x[-1]))
+                return np.append(tip.rates(x[:-1]), first * (x[cut] / start[cut] - 1))
+
+        first = np.abs(self.rates(np.asarray(start, dtype=float))).max()
+        residual = equations(unknowns)
+        for _ in range(steps):
+            if np.abs(residual).max() <= reduction * first:
+                break
+            unknowns = unknowns - linalg.solve(_differenced(equations, unknowns), residual)
+            residual = equations(unknowns)
+        else:
+            raise RuntimeError(
+                f"the tip in time has no steady state near its start: its rates fell from "
+                f"{first:.3g} to {np.abs(residual).max():.3g} in {steps} Newton steps"
+            )
+        if law.fresh:
+            return unknowns, self
+        return unknowns[:-1], self.with_law(dataclasses.replace(law, fluidity_scale=unknowns[-1]))
+
+    def spectrum(self, state: np.ndarray) -> np.ndarray:
+        """The eigenvalues (1/s) of the linearised rates at `state`, rightmost first (the
+        pole's frame and the arc-length grid leave no translation or relabelling mode)."""
+        values = linalg.eigvals(self.jacobian(state))
+        return values[np.argsort(-values.real)]
+
+    def leading_eigenvalue(self, state: np.ndarray) -> complex:
+        """The rightmost eigenvalue (1/s) at the steady `state`, the neutral thickness
+        scale of the secretion law (the eigenvector (0, τ), eigenvalue 0) left out."""
+        values, vectors = linalg.eig(self.jacobian(state))
+        if not self.law.fresh:
+            scale = np.concatenate([np.zeros(self.nodes), self.split(state)[1]])
+            along = np.abs(scale @ vectors) / (
+                np.linalg.norm(scale) * np.linalg.norm(vectors, axis=0)
+            )
+            values = values[along < NEUTRAL_ALIGNMENT]
+        return complex(values[np.argmax(values.real)])
+
+    def frozen_spectrum(self, state: np.ndarray) -> np.ndarray:
+        """The eigenvalues (1/s) of τ (and m) with the shape frozen, rightmost first."""
+        block = self.jacobian(state)[self.nodes :, self.nodes :]
+        values = linalg.eigvals(block)
+        return values[np.argsort(-values.real)]
+
+
+def _differenced(function: Callable, x: np.ndarray) -> np.ndarray:
+    """∂ function/∂x by forward differences (dense)."""
+    base = function(x)
+    matrix = np.empty((len(base), len(x)))
+    for j in range(len(x)):
+        shift = JACOBIAN_STEP * max(abs(x[j]), 1e-3)
+        moved = x.copy()
+        moved[j] += shift
+        matrix[:, j] = (function(moved) - base) / shift
+    return matrix
+
+
+class DynamicTipPDE(PDEBase):
+    """The tip in time (:class:`TipInTime`) as a py-pde PDE: the state is a
+    :class:`~pde.FieldCollection` of φ, τ (and m) on a grid whose cells are centred on the
+    nodes s_j (φ(0) stays 0). It is solved with an implicit method of lines, py-pde's
+    ``solver="scipy"`` with ``method="BDF"`` and the rates' Jacobian (:meth:`solve_in_time`).
+    """
+
+    check_implementation = False
+
+    def __init__(self, tip: TipInTime):
+        super().__init__()
+        self.tip = tip
+        half = 0.5 * tip.step
+        self.grid = CartesianGrid([(-half, tip.length + half)], tip.nodes + 1)
+
+    def state_of(self, vector: np.ndarray) -> FieldCollection:
+        """The state vector of :class:`TipInTime` as fields (φ, τ[, m])."""
+        labels: list[str | None] = [*("phi", "thickness", "fresh")[: self.tip.fields]]
+        return FieldCollection(
+            [ScalarField(self.grid, values) for values in self.tip.split(vector)], labels=labels
+        )
+
+    def vector_of(self, state: FieldCollection) -> np.ndarray:
+        """The fields' state vector (φ without the pole's 0)."""
+        return np.concatenate([state[0].data[1:], *(field.data for field in state[1:])])
+
+    def evolution_rate(self, state: FieldCollection, t: float = 0) -> FieldCollection:  # type: ignore[override]
+        """The rates of the fields (numpy: the reference and the only implementation)."""
+        return self.state_of(self.tip.rates(self.vector_of(state)))
+
+    def flat_jacobian(self, state_flat: np.ndarray) -> np.ndarray:
+        """The rates' Jacobian on the fields' flat data (the pole's φ a fixed 0), for
+        :func:`scipy.integrate.solve_ivp`."""
+        keep = np.ones(len(state_flat), dtype=bool)
+        keep[0] = False
+        matrix = np.zeros((len(state_flat), len(state_flat)))
+        matrix[np.ix_(keep, keep)] = self.tip.jacobian(state_flat[keep])
+        return matrix
+
+
+class TipTracker(TrackerBase):
+    """Records the tip in time (it draws nothing): `times` (s), `growth_rate` (µm/s),
+    `pole_thickness` (µm), `radius` (a = r at the cut, µm) and `apex_curvature` (1/µm)."""
+
+    def __init__(self, pde: DynamicTipPDE, interrupts=10.0):
+        super().__init__(interrupts=interrupts)
+        self.pde = pde
+        self.times: list[float] = []
+        self.growth_rate: list[float] = []
+        self.pole_thickness: list[float] = []
+        self.radius: list[float] = []
+        self.apex_curvature: list[float] = []
+
+    def handle(self, field, t: float) -> None:
+        """Record the tip of the state `field` at time t."""
+        tip = self.pde.tip.kinematics(self.pde.vector_of(field))
+        self.times.append(float(t))
+        self.growth_rate.append(tip["growth_rate"])
+        self.pole_thickness.append(float(tip["thickness"][0]))
+        self.radius.append(float(tip["r"][-1]))
+        self.apex_curvature.append(float(tip["kappa_s"][0]))
+
+
+def solve_in_time(
+    tip: TipInTime, start: np.ndarray, t_end: float, interval: float, tolerance: float = 1e-8
+) -> tuple[np.ndarray, TipTracker]:
+    """Evolve `tip` from the state vector `start` to `t_end` (s) by the implicit method of
+    lines (py-pde's scipy solver, BDF, with the rates' Jacobian; relative and absolute
+    error `tolerance`), recording every `interval` s.
+
+    Returns:
+        (the state vector at `t_end`, the :class:`TipTracker`).
+    """
+    check_positive("t_end", t_end)
+    pde = DynamicTipPDE(tip)
+    tracker = TipTracker(pde, interrupts=check_positive("interval", interval))
+    final = pde.solve(  # (a FieldCollection: the state's kind)
+        pde.state_of(np.asarray(start, dtype=float)), t_range=t_end, solver="scipy",
+        method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
+        atol=tolerance, tracker=[tracker], backend="numpy",
+    )  # fmt: skip
+    return pde.vector_of(final), tracker  # type: ignore[arg-type]

@@ -1,0 +1,175 @@
+"""Tests of the tip in time (part 8, pollenpde.physics.tip.dynamics): its steady limit is
+part 6's, its symmetries are exact, the frozen apex is the pole formula's saddle, and
+its spectrum says how the tip departs."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy import linalg
+
+from pollenpde import VesicleParameters, WallParameters
+from pollenpde.physics.tip import TipParameters, solve_tip
+from pollenpde.physics.tip.dynamics import TipInTime, WallLaw, frozen_apex, solve_in_time
+
+COARSE = VesicleParameters(spacing=0.4)
+#: The fresh law's tip of part 6 (its radius held: the law's predicted one is unstable).
+FRESH = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
+
+
+def _grid(solution, nodes):
+    """The tip in time on `nodes` intervals to the modelled wall's cut, and part 6's
+    steady state on it."""
+    tip = TipInTime(WallLaw.of(solution.mechanics), solution.delivery.deposition,
+                    solution.delivery.wall_end, nodes)  # fmt: skip
+    return tip, tip.state_of(solution.mechanics)
+
+
+@pytest.fixture(scope="module")
+def secretion():
+    """Part 6's default tip (the secretion law with a fluidity zone)."""
+    return solve_tip(WallParameters(), COARSE, TipParameters())
+
+
+@pytest.fixture(scope="module")
+def fresh():
+    """Part 6's tip under the fresh law, on the apex zone of 2 µm."""
+    return solve_tip(WallParameters(), COARSE, FRESH)
+
+
+def test_the_steady_limit_is_part_6s_tip_at_second_order(secretion):
+    """∂t = 0 gives back part 6: the discrete steady state's radius and the factor on Φ
+    (the discrete eigenvalue Π) approach part 6's at order 1.7–1.9 (measured: a off by
+    2.1e-4, 6.6e-5 and 2.2e-5 relative at N = 100, 200 and 400; the factor by 8.6e-4,
+    2.3e-4 and 5.9e-5)."""
+    shape = secretion.mechanics
+    errors, factors = [], []
+    for nodes in (100, 200):
+        tip, start = _grid(secretion, nodes)
+        state, steady = tip.steady_state(start)
+        assert np.abs(steady.rates(state)).max() < 1e-8 * np.abs(tip.rates(start)).max()
+        moving = steady.kinematics(state)
+        errors.append(abs(moving["r"][-1] / shape.radius - 1))
+        factors.append(abs(steady.law.fluidity_scale - 1))
+        assert moving["growth_rate"] == pytest.approx(shape.growth_rate, rel=1e-3)
+        # a steady tip's wall does not move along its normal: part 6's V_n = 0, W = V_s
+        assert np.abs(moving["normal_speed"]).max() < 1e-9 * shape.growth_rate
+    assert errors[1] < 1e-4 and factors[1] < 3e-4
+    assert np.log2(errors[0] / errors[1]) > 1.5 and np.log2(factors[0] / factors[1]) > 1.5
+
+
+def test_the_secretion_laws_thickness_scale_is_an_exact_neutral_mode(secretion):
+    """τ → λτ, V → V/λ: the rates of φ scale by 1/λ, those of τ not at all; the spectrum
+    has the eigenvalue 0 there, with the eigenvector (0, τ)."""
+    tip, start = _grid(secretion, 100)
+    state, steady = tip.steady_state(start)
+    scaled = state.copy()
+    scaled[tip.nodes :] *= 1.5
+    base, moved = steady.rates(start), steady.rates(np.where(np.arange(len(start)) < tip.nodes,
+                                                             start, 1.5 * start))  # fmt: skip
+    np.testing.assert_allclose(moved[: tip.nodes], base[: tip.nodes] / 1.5, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(moved[tip.nodes :], base[tip.nodes :], rtol=1e-9, atol=1e-15)
+    assert np.abs(steady.rates(scaled)).max() < 1e-8 * np.abs(tip.rates(start)).max()
+    values, vectors = linalg.eig(steady.jacobian(state))
+    neutral = np.argmin(np.abs(values))
+    assert abs(values[neutral]) < 1e-8
+    direction = np.concatenate([np.zeros(tip.nodes), state[tip.nodes :]])
+    cosine = abs(direction @ vectors[:, neutral]) / np.linalg.norm(direction)
+    assert cosine == pytest.approx(1.0, abs=1e-6)
+
+
+def test_the_fresh_laws_symmetry_is_exact(fresh):
+    """(t, k, V, τ, m) → (t/α, αk, αV, τ/α, m/α): at k → 2k and (φ, τ/2, m/2) the rates of
+    φ double and those of τ and m stay, so T·k and λ = v̄T do not depend on k."""
+    tip, start = _grid(fresh, 100)
+    faster = tip.with_law(dataclasses.replace(tip.law, hardening_rate=2 * tip.law.hardening_rate))
+    halved = np.concatenate([start[: tip.nodes], 0.5 * start[tip.nodes :]])
+    base, moved = tip.rates(start), faster.rates(halved)
+    np.testing.assert_allclose(moved[: tip.nodes], 2 * base[: tip.nodes], rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(moved[tip.nodes :], base[tip.nodes :], rtol=1e-9, atol=1e-15)
+    assert faster.kinematics(halved)["growth_rate"] == pytest.approx(
+        2 * tip.kinematics(start)["growth_rate"], rel=1e-12
+    )
+
+
+def test_the_frozen_apex_is_the_pole_formulas_saddle(fresh):
+    """With the shape frozen, the rightmost eigenvalue of τ, m is the pole formula's
+    (MODEL.md part 8; measured: equal to 1e-10): the pole's equations do not see the rest
+    of the wall (nothing is carried past the pole). Its determinant R k²/(R − c) < 0."""
+    tip, start = _grid(fresh, 100)
+    state, steady = tip.steady_state(start)
+    moving = steady.kinematics(state)
+    apex = frozen_apex(steady.law, steady.deposition[0], moving["kappa_s"][0])
+    assert apex["thickness"] == pytest.approx(moving["thickness"][0], rel=1e-9)
+    assert apex["fraction"] == pytest.approx(moving["fresh"][0] / moving["thickness"][0], rel=1e-9)
+    rate, k = steady.deposition[0], steady.law.hardening_rate
+    c = rate / apex["fraction"]
+    assert np.linalg.det(apex["jacobian"]) == pytest.approx(rate * k**2 / (rate - c), rel=1e-9)
+    assert apex["eigenvalues"][0] > 0 > apex["eigenvalues"][1]  # a saddle
+    rightmost = steady.frozen_spectrum(state)[0]
+    assert rightmost.real == pytest.approx(apex["eigenvalues"][0], rel=1e-3)
+    assert rightmost.imag == 0
+
+
+def test_the_default_tip_is_stable_and_its_spectrum_converges_in_the_nodes(secretion):
+    """The secretion law's steady tip: its rightmost eigenvalue (the neutral thickness scale
+    left out) is real and negative, −5.74e-3 1/s at 100 and 200 nodes (to 0.3 %): the tip
+    relaxes in 175 s, without oscillating."""
+    leading = []
+    for nodes in (100, 200):
+        tip, start = _grid(secretion, nodes)
+        state, steady = tip.steady_state(start)
+        leading.append(steady.leading_eigenvalue(state))
+    assert leading[1].real < 0 and leading[1].imag == 0
+    assert leading[1].real == pytest.approx(leading[0].real, rel=5e-3)
+    assert leading[1].real == pytest.approx(-5.74e-3, rel=0.02)
+
+
+def test_the_fresh_tip_is_a_saddle_of_its_own(fresh):
+    """Under the fresh law the whole tip is unstable, faster than its frozen apex: the
+    shape's response does not stabilise the saddle (leading 0.0150 against 0.0132 1/s at
+    200 nodes), and the eigenvalue is real: the tip departs without pulsing."""
+    tip, start = _grid(fresh, 200)
+    state, steady = tip.steady_state(start)
+    leading = steady.leading_eigenvalue(state)
+    frozen = steady.frozen_spectrum(state)[0].real
+    assert leading.imag == 0 and leading.real > frozen > 0
+    assert leading.real == pytest.approx(0.0150, rel=0.03)
+
+
+@pytest.mark.slow
+def test_an_unstable_tip_departs_at_its_leading_eigenvalue(fresh):
+    """Perturbed along its leading eigenvector by 1e-6, the fresh law's tip departs at
+    the eigenvalue's rate to 5 % (measured: 0.015 %), in time, by the implicit method of
+    lines with error control."""
+    tip, start = _grid(fresh, 100)
+    state, steady = tip.steady_state(start)
+    values, vectors = linalg.eig(steady.jacobian(state))
+    lead = np.argmax(values.real)
+    direction = vectors[:, lead].real / np.abs(vectors[:, lead].real).max()
+    rate = values[lead].real
+    end = 3 / rate
+    _, record = solve_in_time(steady, state + 1e-6 * np.abs(state).max() * direction, end,
+                              end / 30, tolerance=1e-10)  # fmt: skip
+    pole = steady.kinematics(state)["thickness"][0]
+    departure = np.abs(np.array(record.pole_thickness) - pole)
+    measured = np.polyfit(record.times[5:], np.log(departure[5:]), 1)[0]
+    assert measured == pytest.approx(rate, rel=0.05)
+
+
+@pytest.mark.slow
+def test_started_on_part_6s_tip_the_stable_tip_stays(secretion):
+    """Started on part 6's tip (interpolated on 400 nodes), over 10 a/v_g the radius stays
+    within 1e-4 of part 6's and τ∞ v_g (what the neutral thickness scale leaves set: part
+    6's thickness × growth rate) within 1e-4 (measured: 9.7e-5 and 6.2e-6). v_g itself
+    settles 1.06e-4 off: the start's τ is 1e-4 off part 6's at the meridian's end, and
+    the thickness scale keeps what it is given."""
+    shape = secretion.mechanics
+    tip, start = _grid(secretion, 400)
+    _, steady = tip.steady_state(start)  # (the law's discrete Π)
+    end = 10 * shape.radius / shape.growth_rate
+    final, record = solve_in_time(steady, start, end, end / 20)
+    assert np.max(np.abs(np.array(record.radius) / shape.radius - 1)) < 1e-4
+    moving = steady.kinematics(final)
+    flux = moving["thickness"][-1] * moving["growth_rate"]
+    assert flux == pytest.approx(shape.mass_flux, rel=1e-4)
