@@ -127,9 +127,10 @@ def test_the_default_tip_is_stable_and_its_spectrum_converges_in_the_nodes(secre
 
 def test_the_fresh_tip_is_a_saddle_of_its_own(fresh):
     """Under the fresh law the whole tip is unstable, faster than its frozen apex: the
-    shape's response does not stabilise the saddle (leading 0.0150 against 0.0132 1/s at
-    200 nodes), and the eigenvalue is real: the tip departs without pulsing."""
-    tip, start = _grid(fresh, 200)
+    shape's response does not stabilise the saddle (leading 0.0152 against 0.0134 1/s at
+    100 nodes, 0.0150 against 0.0132 at 200 and 400), and the eigenvalue is real: the tip
+    departs without pulsing."""
+    tip, start = _grid(fresh, 100)
     state, steady = tip.steady_state(start)
     leading = steady.leading_eigenvalue(state)
     frozen = steady.frozen_spectrum(state)[0].real
