@@ -10,7 +10,14 @@ from scipy import linalg
 
 from pollenpde import VesicleParameters, WallParameters
 from pollenpde.physics.tip import TipParameters, solve_tip
-from pollenpde.physics.tip.dynamics import TipInTime, WallLaw, frozen_apex, solve_in_time
+from pollenpde.physics.tip.dynamics import (
+    TipInTime,
+    WallLaw,
+    differenced,
+    frozen_apex,
+    solve_in_time,
+)
+from pollenpde.physics.tip.regulator import RegulatedTip, Regulator, hopf_point
 
 COARSE = VesicleParameters(spacing=0.4)
 #: The fresh law's tip of part 6 (its radius held: the law's predicted one is unstable).
@@ -174,3 +181,52 @@ def test_started_on_part_6s_tip_the_stable_tip_stays(secretion):
     moving = steady.kinematics(final)
     flux = moving["thickness"][-1] * moving["growth_rate"]
     assert flux == pytest.approx(shape.mass_flux, rel=1e-4)
+
+
+def test_a_regulator_without_gain_adds_only_its_own_relaxation(fresh):
+    """χ = 0: the calcium follows the growth but changes nothing, so the regulated
+    spectrum is the tip's and −1/τ_C (exactly: the calcium's column is zero)."""
+    tip, start = _grid(fresh, 100)
+    state, steady = tip.steady_state(start)
+    regulated, augmented = RegulatedTip.at_steady(steady, state, Regulator(gain=0.0))
+    assert np.abs(regulated.rates(augmented)).max() < 1e-8 * np.abs(tip.rates(start)).max()
+    values = linalg.eigvals(differenced(regulated.rates, augmented))
+    assert values.real.max() == pytest.approx(steady.leading_eigenvalue(state).real, rel=1e-6)
+    assert np.min(np.abs(values + 1 / 7.0)) < 1e-9
+
+
+def test_calcium_hardening_stabilises_the_fresh_saddle(fresh):
+    """χ = 3, τ_C = 7 s, δ = 0.1: a faster pole raises the calcium, which hardens the wall
+    and slows it; the fresh law's saddle (+0.0152 1/s at 100 nodes) becomes a stable node
+    (measured −3.3e-3 1/s), without a pulse."""
+    tip, start = _grid(fresh, 100)
+    state, steady = tip.steady_state(start)
+    regulated, augmented = RegulatedTip.at_steady(steady, state, Regulator())
+    leading = regulated.leading_eigenvalue(augmented)
+    assert leading.imag == 0 and leading.real == pytest.approx(-3.3e-3, rel=0.05)
+
+
+def test_bad_regulators_are_refused(secretion):
+    tip, _ = _grid(secretion, 20)
+    with pytest.raises(ValueError, match="the secretion law has none"):
+        RegulatedTip(tip, Regulator("calcium-hardening"), 0.01)
+    with pytest.raises(ValueError, match="relaxation_time must be"):
+        Regulator(relaxation_time=-4.0)
+    with pytest.raises(ValueError, match="gain must be > -1"):
+        Regulator(gain=-1.0)
+    with pytest.raises(ValueError, match="kind must be one of"):
+        Regulator(kind="calcium")
+
+
+@pytest.mark.slow
+def test_the_fresh_tip_with_slow_calcium_has_a_hopf_point(fresh):
+    """χ = 10, δ = 0.1: a complex pair crosses the axis at τ_C = 156 s (159 s at 200 nodes)
+    with the period 510 s at onset (509 s): the wall and its calcium pulse only with a
+    calcium 15 times slower than measured, and then with λ = v̄T = 35 µm a cycle."""
+    tip, start = _grid(fresh, 100)
+    state, steady = tip.steady_state(start)
+    time, crossing = hopf_point(steady, state, Regulator(gain=10.0), 60.0, 200.0, 14)
+    assert time == pytest.approx(156.0, rel=0.03)
+    assert 2 * np.pi / abs(crossing.imag) == pytest.approx(510.0, rel=0.02)
+    with pytest.raises(ValueError, match="no crossing"):
+        hopf_point(steady, state, Regulator(gain=10.0), 2.0, 60.0)

@@ -44,6 +44,7 @@ Units: µm, s; ρ in vesicles/µm³; R in µm/s; k in µm/s.
    solve
    summary
    dynamics
+   regulator
 """
 
 from typing import TYPE_CHECKING
@@ -55,6 +56,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
     from .dynamics import DynamicTipPDE, TipInTime, WallLaw, frozen_apex, solve_in_time
     from .mechanics import held_radius_shape, mechanical_shape, wall_deposition
     from .parameters import TipParameters
+    from .regulator import REGULATORS, RegulatedTip, Regulator
     from .solve import TipSolution, convergence_advice, solve_tip
     from .step import (
         ShapeStep,

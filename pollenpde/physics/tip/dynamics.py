@@ -262,7 +262,7 @@ class TipInTime:
 
     def jacobian(self, state: np.ndarray) -> np.ndarray:
         """∂(rates)/∂(state) by forward differences (dense, 1/s)."""
-        return _differenced(self.rates, state)
+        return differenced(self.rates, state)
 
     def with_law(self, law: WallLaw) -> TipInTime:
         """This grid and deposition under another `law`."""
@@ -298,7 +298,7 @@ class TipInTime:
         for _ in range(steps):
             if np.abs(residual).max() <= reduction * first:
                 break
-            unknowns = unknowns - linalg.solve(_differenced(equations, unknowns), residual)
+            unknowns = unknowns - linalg.solve(differenced(equations, unknowns), residual)
             residual = equations(unknowns)
         else:
             raise RuntimeError(
@@ -334,7 +334,7 @@ class TipInTime:
         return values[np.argsort(-values.real)]
 
 
-def _differenced(function: Callable, x: np.ndarray) -> np.ndarray:
+def differenced(function: Callable, x: np.ndarray) -> np.ndarray:
     """∂ function/∂x by forward differences (dense)."""
     base = function(x)
     matrix = np.empty((len(base), len(x)))

@@ -1,0 +1,178 @@
+r"""A lumped apical calcium that regulates the tip in time (MODEL.md part 8; Kroeger,
+Geitmann & Grant 2008): growth opens stretch-activated channels, and calcium hardens the
+wall or sets the exocytosis.
+
+With c = C/K_C the calcium in units of its half-saturation, and the influx J₀ = 0,
+
+.. math::
+    \frac{dc}{dt} = \frac{2\,S\!\left((\dot\epsilon_A/\dot\epsilon^* - 1)/\delta\right)
+        - c}{\tau_C}, \qquad S(x) = \frac{1}{1 + e^{-x}},
+
+so that at the steady tip's areal strain rate of the pole, ε̇_A = ε̇*, the calcium is
+c* = 1 = K_C (where its effect is most sensitive). Its effect is
+
+.. math::
+    h(c) = \frac{1 + \chi\,c/(1 + c)}{1 + \chi/2}, \qquad h(1) = 1:
+
+under ``"calcium-hardening"`` the fresh law's k = k₀ h(c) (calcium cross-links the
+de-esterified pectin), under ``"calcium-exocytosis"`` the deposition R(s) h(c). The
+steady tip of part 6 is then the regulated one's, with c = 1, and the regulator acts on
+its perturbations only: its gain is χ/δ.
+
+Units: s; c is dimensionless.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import linalg
+
+from ...core.checks import check_choice, check_positive
+from .dynamics import TipInTime, differenced
+
+#: The regulators: none, calcium that hardens the wall, calcium that sets the exocytosis.
+REGULATORS = ("none", "calcium-hardening", "calcium-exocytosis")
+
+
+@dataclass(frozen=True)
+class Regulator:
+    """The calcium regulator (module docstring).
+
+    Attributes:
+        kind: One of :data:`REGULATORS`.
+        gain: χ, the largest relative change of k (or of R) that calcium makes; > −1.
+        relaxation_time: τ_C in s (4–11 s: the lag of intracellular calcium behind growth,
+            Messerli et al. 2000; the influx lags by ≈ 11 s).
+        switch_width: δ, the width of the channels' switch as a part of ε̇*.
+    """
+
+    kind: str = "calcium-hardening"
+    gain: float = 3.0
+    relaxation_time: float = 7.0
+    switch_width: float = 0.1
+
+    def __post_init__(self):
+        check_choice("kind", self.kind, REGULATORS)
+        check_positive("relaxation_time", self.relaxation_time)
+        check_positive("switch_width", self.switch_width)
+        if not self.gain > -1:
+            raise ValueError(f"gain must be > -1 (k or R stays positive), got {self.gain}")
+
+    def effect(self, calcium: float) -> float:
+        """h(c): the factor on k or on R, 1 at c = 1."""
+        return (1 + self.gain * calcium / (1 + calcium)) / (1 + self.gain / 2)
+
+    def calcium_rate(self, calcium: float, strain_rate: float, reference: float) -> float:
+        """dc/dt in 1/s at the pole's areal strain rate `strain_rate` (1/s), the steady
+        tip's being `reference`."""
+        switch = 1 / (1 + np.exp(-(strain_rate / reference - 1) / self.switch_width))
+        return (2 * switch - calcium) / self.relaxation_time
+
+
+class RegulatedTip:
+    """The tip in time with its calcium: the state is the wall's (:class:`TipInTime`) and
+    then c.
+
+    Args:
+        tip: The tip in time.
+        regulator: The calcium regulator (``"calcium-hardening"`` needs the fresh law).
+        reference_strain_rate: ε̇*, the steady tip's areal strain rate at the pole (1/s).
+    """
+
+    def __init__(self, tip: TipInTime, regulator: Regulator, reference_strain_rate: float):
+        if regulator.kind == "none":
+            raise ValueError("a regulated tip needs a regulator: kind = 'none' is the tip itself")
+        if regulator.kind == "calcium-hardening" and not tip.law.fresh:
+            raise ValueError(
+                "calcium-hardening changes the fresh law's hardening rate k: the secretion "
+                "law has none (use calcium-exocytosis, or the fresh law)"
+            )
+        self.tip, self.regulator = tip, regulator
+        self.reference = check_positive("reference_strain_rate", reference_strain_rate)
+
+    @classmethod
+    def at_steady(cls, tip: TipInTime, state: np.ndarray, regulator: Regulator):
+        """(the regulated tip whose steady state is the steady `state` of `tip`, with c = 1,
+        and that state)."""
+        moving = tip.kinematics(state)
+        areal = moving["meridional_strain_rate"][0] + moving["hoop_strain_rate"][0]
+        return cls(tip, regulator, float(areal)), np.append(state, 1.0)
+
+    def wall(self, calcium: float) -> TipInTime:
+        """The tip in time at the calcium `calcium`: its k or its R scaled by h(c)."""
+        factor, tip = self.regulator.effect(calcium), self.tip
+        if self.regulator.kind == "calcium-hardening":
+            hardening = tip.law.hardening_rate * factor
+            return tip.with_law(dataclasses.replace(tip.law, hardening_rate=hardening))
+        scaled = tip.with_law(tip.law)
+        scaled.deposition = tip.deposition * factor
+        return scaled
+
+    def rates(self, state: np.ndarray) -> np.ndarray:
+        """d(wall state, c)/dt."""
+        calcium = state[-1]
+        wall = self.wall(calcium)
+        moving = wall.kinematics(state[:-1])
+        areal = moving["meridional_strain_rate"][0] + moving["hoop_strain_rate"][0]
+        rate = self.regulator.calcium_rate(calcium, areal, self.reference)
+        return np.append(wall.rates(state[:-1]), rate)
+
+    def leading_eigenvalue(self, state: np.ndarray) -> complex:
+        """The rightmost eigenvalue (1/s) of the linearised rates at `state`."""
+        values = linalg.eigvals(differenced(self.rates, state))
+        return complex(values[np.argmax(values.real)])
+
+
+def stability_map(
+    tip: TipInTime, state: np.ndarray, regulator: Regulator, gains, relaxation_times
+) -> np.ndarray:
+    """The rightmost eigenvalue (1/s) of the regulated steady tip (:class:`RegulatedTip`
+    at the steady `state` of `tip`) at each τ_C of `relaxation_times` (rows) and χ of
+    `gains` (columns): where a complex pair crosses the axis lies a Hopf point."""
+    values = np.empty((len(relaxation_times), len(gains)), dtype=complex)
+    for i, time in enumerate(relaxation_times):
+        for j, gain in enumerate(gains):
+            setting = dataclasses.replace(regulator, gain=gain, relaxation_time=time)
+            regulated, start = RegulatedTip.at_steady(tip, state, setting)
+            values[i, j] = regulated.leading_eigenvalue(start)
+    return values
+
+
+def hopf_point(
+    tip: TipInTime, state: np.ndarray, regulator: Regulator, low: float, high: float,
+    bisections: int = 30,
+) -> tuple[float, complex]:  # fmt: skip
+    """The relaxation time τ_C (s) between `low` and `high` at which the regulated steady
+    tip's rightmost eigenvalue crosses the imaginary axis, by bisection, and that
+    eigenvalue (its 2π/Im λ the period at onset).
+
+    Raises:
+        ValueError: if the rightmost eigenvalue's real part has one sign at both ends, or
+            is real where it crosses (no Hopf point: a real eigenvalue crosses).
+    """
+
+    def leading(time):
+        setting = dataclasses.replace(regulator, relaxation_time=time)
+        regulated, start = RegulatedTip.at_steady(tip, state, setting)
+        return regulated.leading_eigenvalue(start)
+
+    below, above = leading(low), leading(high)
+    if (below.real < 0) == (above.real < 0):
+        raise ValueError(
+            f"the rightmost eigenvalue's real part has one sign from τ_C = {low:g} s "
+            f"({below.real:.3g} 1/s) to {high:g} s ({above.real:.3g} 1/s): no crossing"
+        )
+    for _ in range(bisections):
+        middle = 0.5 * (low + high)
+        value = leading(middle)
+        if (value.real < 0) == (below.real < 0):
+            low, below = middle, value
+        else:
+            high, above = middle, value
+    crossing = above if abs(above.real) < abs(below.real) else below
+    if crossing.imag == 0:
+        raise ValueError(f"a real eigenvalue crosses the axis at τ_C = {high:.4g} s: no Hopf point")
+    return 0.5 * (low + high), crossing
