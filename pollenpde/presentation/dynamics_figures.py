@@ -1,0 +1,51 @@
+"""Figures of the tip in time (part 8): the spectrum of a steady tip, and the stability
+map of a regulated one. Each draws into axes (new ones when none are given) and returns
+them; the physics comes in as arrays (:mod:`pollenpde.physics.tip.dynamics`,
+:mod:`pollenpde.physics.tip.regulator`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .figures import _axes
+
+
+def plot_spectrum(eigenvalues: dict, ax=None, shown: int = 12):
+    """The `shown` rightmost eigenvalues (1/s) of each steady tip of `eigenvalues`
+    (label → array) in the complex plane, the imaginary axis dashed."""
+    ax = _axes(ax)
+    for index, (label, values) in enumerate(eigenvalues.items()):
+        rightmost = np.asarray(values)[np.argsort(-np.real(values))][:shown]
+        ax.plot(rightmost.real, rightmost.imag, "o", ms=4, color=f"C{index}", label=label)
+    ax.axvline(0.0, color="0.5", ls="--", lw=1)
+    ax.set_xlabel("Re λ (1/s)")
+    ax.set_ylabel("Im λ (1/s)")
+    ax.legend(fontsize=7)
+    return ax
+
+
+def plot_stability_map(values: np.ndarray, gains, relaxation_times, ax=None):
+    """Re λ₁ (1/s) of a regulated tip over the regulator's gain χ (columns of `values`)
+    and τ_C (rows), the line Re λ₁ = 0 drawn, and the points whose λ₁ is complex ringed
+    and labelled with the period 2π/Im λ₁ (s)."""
+    ax = _axes(ax)
+    gains, times = np.asarray(gains), np.asarray(relaxation_times)
+    real = np.real(values)
+    limit = np.abs(real).max()
+    mesh = ax.pcolormesh(gains, times, real, shading="nearest", cmap="RdBu_r",
+                         vmin=-limit, vmax=limit)  # fmt: skip
+    if real.min() < 0 < real.max():
+        ax.contour(gains, times, real, levels=[0.0], colors="k", linewidths=1)
+    for i, time in enumerate(times):
+        for j, gain in enumerate(gains):
+            if abs(values[i, j].imag) > 0:
+                ax.plot(gain, time, "o", mfc="none", mec="k", ms=8)
+                period = 2 * np.pi / abs(values[i, j].imag)
+                ax.annotate(f"{period:.0f} s", (gain, time), fontsize=6, ha="center",
+                            va="bottom", xytext=(0, 5), textcoords="offset points")  # fmt: skip
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("gain χ")
+    ax.set_ylabel("τ_C (s)")
+    ax.figure.colorbar(mesh, ax=ax, label="Re λ₁ (1/s)")
+    return ax
