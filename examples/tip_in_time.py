@@ -43,4 +43,4 @@ plot_stability_map(values, gains, times, axes[1])
 axes[1].set_title("fresh law with calcium hardening: Re λ₁")
 print("periods at the complex points (s):",
       np.round(2 * np.pi / np.abs(values.imag[values.imag != 0]), 0))  # fmt: skip
-plt.show()
+fig.savefig("tip_in_time.png", dpi=110)
