@@ -20,8 +20,8 @@ vesicles    ``[wall]``, ``[vesicles]`` (geometry, scenario,  measured Θ(x)
 reproduce   all sections (part 5 the tip's)
 tip         ``[wall]`` (a, τ, the SI's ν), ``[vesicles]``       measured outline
             (transport; always the 3-D tube, fusion law),
-            ``[tip]`` (keys it does not read at their
-            defaults)
+            ``[tip]`` (fingerprinted without the keys it
+            does not read: ``runs.unread``)
 =========== =============================================== =====================
 """
 
@@ -378,8 +378,8 @@ class ReproduceRun(RunDefinition):
         tip = self.tip
         if shape_builder is not None:
             tip = dataclasses.replace(tip, shape_builder=shape_builder)
-        walls, vesicles = self.growth_inputs()
-        return TipRun(walls, vesicles, tip, self.contour, self.measured_growth)
+        wall, vesicles = self.growth_inputs()
+        return TipRun(wall, vesicles, tip, self.contour, self.measured_growth)
 
     def parts(self, actin_profile=None, source: str | None = None) -> dict[str, RunDefinition]:
         """The definitions of the four parts; the actin profile feeds parts 3 and 4.

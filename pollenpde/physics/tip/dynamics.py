@@ -12,8 +12,9 @@ slide along it to keep their arc length). At every instant the mechanics is part
     \dot\epsilon_s = \Phi(\sigma_s - \nu\sigma_\theta), \quad
     \dot\epsilon_\theta = \Phi(\sigma_\theta - \nu\sigma_s),
 
-with Φ = Φ₀ g(s) a fluidity zone that moves with the pole (secretion law) or Φ₁ m/τ
-(fresh law). The material velocity V = V_s t + V_n n has ε̇s = ∂s V_s + κs V_n and
+(part 6's laws, evaluated by :func:`~pollenpde.physics.wall.shape.membrane_stresses` and
+:func:`~pollenpde.physics.wall.shots.flow_law`), with Φ = Φ₀ g(s) a fluidity zone that
+moves with the pole (secretion law) or Φ₁ m/τ (fresh law). The material velocity V = V_s t + V_n n has ε̇s = ∂s V_s + κs V_n and
 ε̇θ = V_s cos φ / r + κθ V_n. Eliminating V_n leaves ∂s V_s − x (cos φ/r) V_s =
 ε̇s − x ε̇θ, whose integrating factor is sin φ (d ln sin φ/ds = x cos φ/r), so
 
@@ -57,6 +58,8 @@ from scipy import integrate, linalg
 
 from ...core.checks import check_count, check_positive
 from ..wall.mechanical_shape import MechanicalShape
+from ..wall.shape import membrane_stresses
+from ..wall.shots import flow_law
 
 #: Relative step of the finite-difference Jacobian of the rates.
 JACOBIAN_STEP = 1e-7
@@ -184,11 +187,11 @@ class TipInTime:
         rest = state[n:].reshape(self.fields - 1, n + 1)
         return (phi, *rest)
 
-    def _derivative(self, values: np.ndarray, odd: bool) -> np.ndarray:
-        """∂s of nodal values, second order; at the pole by the symmetry (odd: φ, V_s;
-        even: τ, m, V_n), at the cut one-sided."""
+    def _odd_derivative(self, values: np.ndarray) -> np.ndarray:
+        """∂s of an odd field (φ), central to second order; at the pole by the symmetry
+        (f₋₁ = −f₁), at the cut one-sided."""
         gradient = np.gradient(values, self.step, edge_order=2)
-        gradient[0] = values[1] / self.step if odd else 0.0
+        gradient[0] = values[1] / self.step
         return gradient
 
     def _upwind(self, values: np.ndarray, speed: np.ndarray) -> np.ndarray:
@@ -215,19 +218,17 @@ class TipInTime:
         phi, tau, *fresh = self.split(state)
         r = self._integral(np.cos(phi))
         z = -self._integral(np.sin(phi))
-        kappa_s = self._derivative(phi, odd=True)
+        kappa_s = self._odd_derivative(phi)
         kappa_theta = np.empty_like(phi)
         kappa_theta[1:] = np.sin(phi[1:]) / r[1:]
         kappa_theta[0] = kappa_s[0]
         turn = kappa_s / kappa_theta
-        sigma_s = law.pressure / (2 * tau * kappa_theta)
-        sigma_theta = sigma_s * (2 - turn)
+        sigma_s, sigma_theta = membrane_stresses(law.pressure, tau, kappa_s, kappa_theta)
         if law.fluidity is None:
             fluidity = law.fresh_fluidity * fresh[0] / tau
         else:
             fluidity = law.fluidity_scale * law.fluidity(self.s)
-        meridional = fluidity * (sigma_s - law.nu * sigma_theta)
-        hoop = fluidity * (sigma_theta - law.nu * sigma_s)
+        meridional, hoop = flow_law(fluidity, 1.0, 2 * sigma_s, turn, law.nu)  # (σy = 0)
         source = np.zeros_like(phi)
         source[1:] = (meridional[1:] - turn[1:] * hoop[1:]) / np.sin(phi[1:])
         speed = np.sin(phi) * (hoop[0] / kappa_theta[0] + self._integral(source))
