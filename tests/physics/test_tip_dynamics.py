@@ -17,7 +17,7 @@ from pollenpde.physics.tip.dynamics import (
     frozen_apex,
     solve_in_time,
 )
-from pollenpde.physics.tip.regulator import RegulatedTip, Regulator, hopf_point
+from pollenpde.physics.tip.regulator import RegulatedTip, Regulator, hopf_point, onset_phases
 
 COARSE = VesicleParameters(spacing=0.4)
 #: The fresh law's tip of part 6 (its radius held: the law's predicted one is unstable).
@@ -230,3 +230,23 @@ def test_the_fresh_tip_with_slow_calcium_has_a_hopf_point(fresh):
     assert 2 * np.pi / abs(crossing.imag) == pytest.approx(510.0, rel=0.02)
     with pytest.raises(ValueError, match="no crossing"):
         hopf_point(steady, state, Regulator(gain=10.0), 2.0, 60.0)
+
+
+def test_the_oscillations_phases_follow_from_its_eigenvector(fresh):
+    """At χ = 10, τ_C = 200 s the leading pair λ = σ + iω is complex: the calcium relaxes to
+    the pole's areal strain rate at τ_C, so along the mode it lags it by exactly
+    arg(1 + λτ_C)/ω (arctan(ωτ_C)/ω at onset), and the pole's thickness leads the growth
+    (measured at the Hopf point τ_C = 156 s: calcium 107 s behind growth, the pole's
+    thickness 190 s ahead, T = 510 s)."""
+    tip, start = _grid(fresh, 100)
+    state, steady = tip.steady_state(start)
+    setting = Regulator(gain=10.0, relaxation_time=200.0)
+    regulated, augmented = RegulatedTip.at_steady(steady, state, setting)
+    phases = onset_phases(regulated, augmented)
+    omega = 2 * np.pi / phases["period"]
+    mode = phases["growth_rate_of_eigenvalue"] + 1j * omega
+    behind = phases["calcium"] - phases["areal_strain_rate"]
+    assert behind == pytest.approx(np.angle(1 + mode * 200.0) / omega, rel=1e-3)
+    assert phases["calcium"] > 0 > phases["pole_thickness"]
+    with pytest.raises(ValueError, match="is real: no oscillation"):
+        onset_phases(*RegulatedTip.at_steady(steady, state, Regulator()))

@@ -56,7 +56,14 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
     from .dynamics import DynamicTipPDE, TipInTime, WallLaw, frozen_apex, solve_in_time
     from .mechanics import held_radius_shape, mechanical_shape, wall_deposition
     from .parameters import TipParameters
-    from .regulator import REGULATORS, RegulatedTip, Regulator
+    from .regulator import (
+        REGULATORS,
+        RegulatedTip,
+        Regulator,
+        hopf_point,
+        onset_phases,
+        stability_map,
+    )
     from .solve import TipSolution, convergence_advice, solve_tip
     from .step import (
         ShapeStep,

@@ -14,9 +14,10 @@ slide along it to keep their arc length). At every instant the mechanics is part
 
 (part 6's laws, evaluated by :func:`~pollenpde.physics.wall.shape.membrane_stresses` and
 :func:`~pollenpde.physics.wall.shots.flow_law`), with Φ = Φ₀ g(s) a fluidity zone that
-moves with the pole (secretion law) or Φ₁ m/τ (fresh law). The material velocity V = V_s t + V_n n has ε̇s = ∂s V_s + κs V_n and
-ε̇θ = V_s cos φ / r + κθ V_n. Eliminating V_n leaves ∂s V_s − x (cos φ/r) V_s =
-ε̇s − x ε̇θ, whose integrating factor is sin φ (d ln sin φ/ds = x cos φ/r), so
+moves with the pole (secretion law) or Φ₁ m/τ (fresh law). The material velocity
+V = V_s t + V_n n has ε̇s = ∂s V_s + κs V_n and ε̇θ = V_s cos φ / r + κθ V_n. Eliminating
+V_n leaves ∂s V_s − x (cos φ/r) V_s = ε̇s − x ε̇θ, whose integrating factor is sin φ
+(d ln sin φ/ds = x cos φ/r), so
 
 .. math::
     V_s = \sin\varphi \left[\frac{\dot\epsilon_0}{\kappa_0}

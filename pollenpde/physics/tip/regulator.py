@@ -176,3 +176,48 @@ def hopf_point(
     if crossing.imag == 0:
         raise ValueError(f"a real eigenvalue crosses the axis at τ_C = {high:.4g} s: no Hopf point")
     return 0.5 * (low + high), crossing
+
+
+def onset_phases(regulated: RegulatedTip, state: np.ndarray) -> dict:
+    """The phases of the regulated tip's leading oscillation at `state` (its steady state
+    near a Hopf point): of its eigenvector, each quantity q = Re(q̂ e^{iωt}) lags the growth
+    rate by Δt = −arg(q̂/v̂_g)/ω, taken in (−T/2, T/2].
+
+    Returns:
+        dict with ``period`` (2π/ω, s), ``growth_rate_of_eigenvalue`` (Re λ, 1/s), and the
+        lags behind v_g (s) of ``calcium``, of the pole's ``areal_strain_rate`` and of its
+        ``pole_thickness`` (a negative lag leads).
+
+    Raises:
+        ValueError: if the leading eigenvalue is real (no oscillation).
+    """
+    values, vectors = linalg.eig(differenced(regulated.rates, state))
+    lead = int(np.argmax(values.real))
+    value, vector = values[lead], vectors[:, lead]
+    if value.imag == 0:
+        raise ValueError(f"the leading eigenvalue {value.real:.3g} 1/s is real: no oscillation")
+    omega = abs(value.imag)
+    vector = vector if value.imag > 0 else vector.conj()  # (the e^{+iωt} branch)
+
+    def along(quantity):  # the complex amplitude of a scalar of the state along the mode
+        step = 1e-6 / np.abs(vector).max() * np.abs(state).max()
+        return (quantity(state + step * vector.real) - quantity(state)) / step + 1j * (
+            quantity(state + step * vector.imag) - quantity(state)
+        ) / step
+
+    def pole_areal(x):
+        moving = regulated.wall(x[-1]).kinematics(x[:-1])
+        return moving["meridional_strain_rate"][0] + moving["hoop_strain_rate"][0]
+
+    growth = along(lambda x: regulated.wall(x[-1]).kinematics(x[:-1])["growth_rate"])
+    tau_index = regulated.tip.nodes  # (τ at the pole follows φ's N entries)
+    amplitudes = {
+        "calcium": vector[-1], "areal_strain_rate": along(pole_areal),
+        "pole_thickness": vector[tau_index],
+    }  # fmt: skip
+    period = 2 * np.pi / omega
+    lags = {
+        name: float((-np.angle(amplitude / growth) / omega + period / 2) % period - period / 2)
+        for name, amplitude in amplitudes.items()
+    }
+    return dict(period=period, growth_rate_of_eigenvalue=float(value.real), **lags)
