@@ -45,6 +45,7 @@ Units: µm, s; ρ in vesicles/µm³; R in µm/s; k in µm/s.
    summary
    dynamics
    regulator
+   time_run
 """
 
 from typing import TYPE_CHECKING
@@ -53,7 +54,7 @@ from ...core.lazy import lazy_exports
 
 if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
     from .delivery import WallDelivery, deliver, tip_transport, transport_on
-    from .dynamics import DynamicTipPDE, TipInTime, WallLaw, frozen_apex, solve_in_time
+    from .dynamics import TipInTime, WallLaw, frozen_apex
     from .mechanics import held_radius_shape, mechanical_shape, wall_deposition
     from .parameters import TipParameters
     from .regulator import (
@@ -81,5 +82,6 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         meridian_distance,
         tip_summary,
     )
+    from .time_run import DynamicTipPDE, TipTracker, solve_in_time
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

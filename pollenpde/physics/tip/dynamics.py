@@ -53,8 +53,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
-from pde.trackers.base import TrackerBase
 from scipy import integrate, linalg
 
 from ...core.checks import check_count, check_positive
@@ -346,87 +344,3 @@ def differenced(function: Callable, x: np.ndarray) -> np.ndarray:
         moved[j] += shift
         matrix[:, j] = (function(moved) - base) / shift
     return matrix
-
-
-class DynamicTipPDE(PDEBase):
-    """The tip in time (:class:`TipInTime`) as a py-pde PDE: the state is a
-    :class:`~pde.FieldCollection` of φ, τ (and m) on a grid whose cells are centred on the
-    nodes s_j (φ(0) stays 0). It is solved with an implicit method of lines, py-pde's
-    ``solver="scipy"`` with ``method="BDF"`` and the rates' Jacobian (:meth:`solve_in_time`).
-    """
-
-    check_implementation = False
-
-    def __init__(self, tip: TipInTime):
-        super().__init__()
-        self.tip = tip
-        half = 0.5 * tip.step
-        self.grid = CartesianGrid([(-half, tip.length + half)], tip.nodes + 1)
-
-    def state_of(self, vector: np.ndarray) -> FieldCollection:
-        """The state vector of :class:`TipInTime` as fields (φ, τ[, m])."""
-        labels: list[str | None] = [*("phi", "thickness", "fresh")[: self.tip.fields]]
-        return FieldCollection(
-            [ScalarField(self.grid, values) for values in self.tip.split(vector)], labels=labels
-        )
-
-    def vector_of(self, state: FieldCollection) -> np.ndarray:
-        """The fields' state vector (φ without the pole's 0)."""
-        return np.concatenate([state[0].data[1:], *(field.data for field in state[1:])])
-
-    def evolution_rate(self, state: FieldCollection, t: float = 0) -> FieldCollection:  # type: ignore[override]
-        """The rates of the fields (numpy: the reference and the only implementation)."""
-        return self.state_of(self.tip.rates(self.vector_of(state)))
-
-    def flat_jacobian(self, state_flat: np.ndarray) -> np.ndarray:
-        """The rates' Jacobian on the fields' flat data (the pole's φ a fixed 0), for
-        :func:`scipy.integrate.solve_ivp`."""
-        keep = np.ones(len(state_flat), dtype=bool)
-        keep[0] = False
-        matrix = np.zeros((len(state_flat), len(state_flat)))
-        matrix[np.ix_(keep, keep)] = self.tip.jacobian(state_flat[keep])
-        return matrix
-
-
-class TipTracker(TrackerBase):
-    """Records the tip in time (it draws nothing): `times` (s), `growth_rate` (µm/s),
-    `pole_thickness` (µm), `radius` (a = r at the cut, µm) and `apex_curvature` (1/µm)."""
-
-    def __init__(self, pde: DynamicTipPDE, interrupts=10.0):
-        super().__init__(interrupts=interrupts)
-        self.pde = pde
-        self.times: list[float] = []
-        self.growth_rate: list[float] = []
-        self.pole_thickness: list[float] = []
-        self.radius: list[float] = []
-        self.apex_curvature: list[float] = []
-
-    def handle(self, field, t: float) -> None:
-        """Record the tip of the state `field` at time t."""
-        tip = self.pde.tip.kinematics(self.pde.vector_of(field))
-        self.times.append(float(t))
-        self.growth_rate.append(tip["growth_rate"])
-        self.pole_thickness.append(float(tip["thickness"][0]))
-        self.radius.append(float(tip["r"][-1]))
-        self.apex_curvature.append(float(tip["kappa_s"][0]))
-
-
-def solve_in_time(
-    tip: TipInTime, start: np.ndarray, t_end: float, interval: float, tolerance: float = 1e-8
-) -> tuple[np.ndarray, TipTracker]:
-    """Evolve `tip` from the state vector `start` to `t_end` (s) by the implicit method of
-    lines (py-pde's scipy solver, BDF, with the rates' Jacobian; relative and absolute
-    error `tolerance`), recording every `interval` s.
-
-    Returns:
-        (the state vector at `t_end`, the :class:`TipTracker`).
-    """
-    check_positive("t_end", t_end)
-    pde = DynamicTipPDE(tip)
-    tracker = TipTracker(pde, interrupts=check_positive("interval", interval))
-    final = pde.solve(  # (a FieldCollection: the state's kind)
-        pde.state_of(np.asarray(start, dtype=float)), t_range=t_end, solver="scipy",
-        method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
-        atol=tolerance, tracker=[tracker], backend="numpy",
-    )  # fmt: skip
-    return pde.vector_of(final), tracker  # type: ignore[arg-type]

@@ -1,0 +1,135 @@
+"""The tip in time as a py-pde PDE (part 8): the state is a :class:`~pde.FieldCollection`
+of φ, τ (and m, and a regulator's calcium c as a uniform field) on a grid whose cells are
+centred on the nodes s_j of :class:`~pollenpde.physics.tip.dynamics.TipInTime` (φ(0) stays
+0), solved by an implicit method of lines: py-pde's ``solver="scipy"`` with
+``method="BDF"``, error control, and the rates' Jacobian.
+
+Units: µm, s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
+from pde.trackers.base import TrackerBase
+
+from ...core.checks import check_positive
+from .dynamics import TipInTime, differenced
+from .regulator import RegulatedTip
+
+
+class DynamicTipPDE(PDEBase):
+    """The tip in time, regulated or not, as a py-pde PDE (module docstring).
+
+    Args:
+        tip: The tip in time.
+        regulated: Its calcium regulator (:class:`~pollenpde.physics.tip.regulator.
+            RegulatedTip` of `tip`), or None.
+    """
+
+    check_implementation = False
+
+    def __init__(self, tip: TipInTime, regulated: RegulatedTip | None = None):
+        super().__init__()
+        self.tip, self.regulated = tip, regulated
+        half = 0.5 * tip.step
+        self.grid = CartesianGrid([(-half, tip.length + half)], tip.nodes + 1)
+
+    def state_of(self, vector: np.ndarray) -> FieldCollection:
+        """The state vector (the wall's, then c if regulated) as fields."""
+        wall = vector[:-1] if self.regulated else vector
+        fields = [ScalarField(self.grid, values) for values in self.tip.split(wall)]
+        labels: list[str | None] = [*("phi", "thickness", "fresh")[: self.tip.fields]]
+        if self.regulated:
+            fields.append(ScalarField(self.grid, vector[-1]))
+            labels.append("calcium")
+        return FieldCollection(fields, labels=labels)
+
+    def vector_of(self, state: FieldCollection) -> np.ndarray:
+        """The fields' state vector (φ without the pole's 0; c from the first cell)."""
+        count = self.tip.fields
+        parts = [state[0].data[1:], *(field.data for field in state[1:count])]
+        if self.regulated:
+            parts.append(state[count].data[:1])
+        return np.concatenate(parts)
+
+    def wall(self, vector: np.ndarray) -> tuple[TipInTime, np.ndarray]:
+        """(the tip at the state's calcium, the wall's state vector)."""
+        if self.regulated is None:
+            return self.tip, vector
+        return self.regulated.wall(vector[-1]), vector[:-1]
+
+    def rates(self, vector: np.ndarray) -> np.ndarray:
+        """d(state vector)/dt."""
+        return (self.regulated or self.tip).rates(vector)
+
+    def evolution_rate(self, state: FieldCollection, t: float = 0) -> FieldCollection:  # type: ignore[override]
+        """The rates of the fields (numpy: the reference and the only implementation)."""
+        return self.state_of(self.rates(self.vector_of(state)))
+
+    def flat_jacobian(self, state_flat: np.ndarray) -> np.ndarray:
+        """The rates' Jacobian on the fields' flat data, for :func:`scipy.integrate.solve_ivp`:
+        the pole's φ a fixed 0, the calcium's other cells copies of its first."""
+        size = self.tip.nodes + 1
+        keep = np.ones(len(state_flat), dtype=bool)
+        keep[0] = False
+        if self.regulated:
+            keep[-size + 1 :] = False
+        matrix = np.zeros((len(state_flat), len(state_flat)))
+        inner = differenced(self.rates, state_flat[keep])
+        matrix[np.ix_(keep, keep)] = inner
+        if self.regulated:
+            matrix[-size + 1 :, keep] = inner[-1]
+        return matrix
+
+
+class TipTracker(TrackerBase):
+    """Records the tip in time (it draws nothing): `times` (s), `growth_rate` (µm/s),
+    `pole_thickness` (µm), `radius` (a = r at the cut, µm), `apex_curvature` (1/µm) and
+    `calcium` (c, if regulated)."""
+
+    def __init__(self, pde: DynamicTipPDE, interrupts=10.0):
+        super().__init__(interrupts=interrupts)
+        self.pde = pde
+        self.times: list[float] = []
+        self.growth_rate: list[float] = []
+        self.pole_thickness: list[float] = []
+        self.radius: list[float] = []
+        self.apex_curvature: list[float] = []
+        self.calcium: list[float] = []
+
+    def handle(self, field, t: float) -> None:
+        """Record the tip of the state `field` at time t."""
+        vector = self.pde.vector_of(field)
+        tip, wall = self.pde.wall(vector)
+        moving = tip.kinematics(wall)
+        self.times.append(float(t))
+        self.growth_rate.append(moving["growth_rate"])
+        self.pole_thickness.append(float(moving["thickness"][0]))
+        self.radius.append(float(moving["r"][-1]))
+        self.apex_curvature.append(float(moving["kappa_s"][0]))
+        if self.pde.regulated:
+            self.calcium.append(float(vector[-1]))
+
+
+def solve_in_time(
+    tip: TipInTime, start: np.ndarray, t_end: float, interval: float, tolerance: float = 1e-8,
+    regulated: RegulatedTip | None = None,
+) -> tuple[np.ndarray, TipTracker]:  # fmt: skip
+    """Evolve `tip` (with its calcium if `regulated`) from the state vector `start` to
+    `t_end` (s) by the implicit method of lines (py-pde's scipy solver, BDF, with the
+    rates' Jacobian; relative and absolute error `tolerance`), recording every
+    `interval` s.
+
+    Returns:
+        (the state vector at `t_end`, the :class:`TipTracker`).
+    """
+    check_positive("t_end", t_end)
+    pde = DynamicTipPDE(tip, regulated)
+    tracker = TipTracker(pde, interrupts=check_positive("interval", interval))
+    final = pde.solve(  # (a FieldCollection: the state's kind)
+        pde.state_of(np.asarray(start, dtype=float)), t_range=t_end, solver="scipy",
+        method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
+        atol=tolerance, tracker=[tracker], backend="numpy",
+    )  # fmt: skip
+    return pde.vector_of(final), tracker  # type: ignore[arg-type]
