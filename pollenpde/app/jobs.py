@@ -28,13 +28,14 @@ from ..physics.constants import PACKING_LIMIT
 from ..physics.fringe import front_summary
 from ..physics.growth import growth_summary
 from ..physics.tip import TipNotConverged, solve_tip, tip_summary
+from ..physics.tip.growing import grow_tip, growing_summary
 from ..physics.vesicles import SCALED_LENGTHS, JammedTubeWarning, balance, transport_summary
 from ..physics.vesicles.simulation import simulate_vesicles
 from ..physics.vesicles.trackers import TubeTracker
 from ..physics.wall import NoTipError, WallParameters, shape_summary
 from ..physics.wall.shape import DEFAULT_RADIUS
+from ..presentation import dynamics_figures, flow_figures, growth_figures, tip_figures
 from ..presentation import figures as plotting
-from ..presentation import flow_figures, growth_figures, tip_figures
 from ..presentation.report import write_report
 from ..presentation.views import write_actin_movie, write_vesicle_movie
 from ..runs import definitions
@@ -563,12 +564,31 @@ def run_growth(
     return JobResult("growth record", values, units, figures)
 
 
+def run_grow(
+    run: definitions.GrowRun, out: Path, resume: bool = False, draw: bool = True
+) -> JobResult:
+    """Part 6's tip in time (part 8): its steady tip (as the tip job), its spectrum, a run
+    from the perturbation, and what became of it; draw v_g(t), the pole's thickness (and
+    the calcium) and the spectrum (unless not `draw`), and summarise."""
+    started = time.perf_counter()
+    print("grow: the steady tip (part 6) ...", flush=True)
+    solution = solve_tip(run.wall, run.vesicles, run.tip)
+    print(f"grow: the tip in time to t = {run.dynamics.t_end:g} s ...", flush=True)
+    growing = grow_tip(solution, run.dynamics)
+    values, units = growing_summary(growing, run.dynamics)
+    values["time_run"] = time.perf_counter() - started
+    units["time_run"] = "s"
+    figures = [dynamics_figures.save_time_course(out, growing.record)] if draw else []
+    return JobResult("the tip in time (part 8)", values, units, figures)
+
+
 #: The run function of each job, by name: ``run(definition, out, resume, draw) ->
 #: JobResult`` (its definition class is :data:`~pollenpde.runs.definitions.DEFINITIONS`
 #: [name]).
 RUNNERS: dict[str, Callable[..., JobResult]] = {
     "wall": run_wall, "fringe": run_fringe, "actin": run_actin, "vesicles": run_vesicles,
     "reproduce": run_reproduce, "flow": run_flow, "tip": run_tip, "growth": run_growth,
+    "grow": run_grow,
 }  # fmt: skip
 #: The jobs whose run function writes its own summary.json (reproduce gathers its parts').
 OWN_SUMMARY = ("reproduce",)

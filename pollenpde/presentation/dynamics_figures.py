@@ -49,3 +49,36 @@ def plot_stability_map(values: np.ndarray, gains, relaxation_times, ax=None):
     ax.set_ylabel("τ_C (s)")
     ax.figure.colorbar(mesh, ax=ax, label="Re λ₁ (1/s)")
     return ax
+
+
+def plot_time_course(record, axes=None):
+    """The tip in time's growth rate v_g (µm/min), its pole's thickness τ₀ (µm) and, if it
+    is regulated, its calcium c, against time (s) (a
+    :class:`~pollenpde.physics.tip.time_run.TipTracker`)."""
+    rows = 3 if record.calcium else 2
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(rows, 1, figsize=(6, 2 + 1.6 * rows), sharex=True,
+                               layout="constrained")  # fmt: skip
+    times = np.asarray(record.times)
+    axes[0].plot(times, 60 * np.asarray(record.growth_rate), color="C0")
+    axes[0].set_ylabel("v_g (µm/min)")
+    axes[1].plot(times, record.pole_thickness, color="C1")
+    axes[1].set_ylabel("τ₀ at the pole (µm)")
+    if record.calcium:
+        axes[2].plot(times, record.calcium, color="C2")
+        axes[2].set_ylabel("calcium c = C/K_C")
+    axes[-1].set_xlabel("time (s)")
+    return axes
+
+
+def save_time_course(out, record) -> str:
+    """Save :func:`plot_time_course` of `record` as ``grow_time_course.png`` in the folder
+    `out`; its file name."""
+    import matplotlib.pyplot as plt
+
+    figure = plot_time_course(record)[0].figure
+    figure.savefig(out / "grow_time_course.png", dpi=120)
+    plt.close(figure)
+    return "grow_time_course.png"

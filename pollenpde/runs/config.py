@@ -25,6 +25,7 @@ from ..core.parameters import NONE, describe, parameter, validate
 from ..physics.actin import ActinParameters
 from ..physics.fringe import FringeParameters
 from ..physics.growth.parameters import GrowthParameters
+from ..physics.tip.dynamics_parameters import DynamicsParameters
 from ..physics.tip.parameters import RENAMED_KEYS as RENAMED_TIP_KEYS
 from ..physics.tip.parameters import TipParameters
 from ..physics.vesicles import VesicleParameters
@@ -68,6 +69,7 @@ class Config:
     actin_claims: ActinClaimTargets = ActinClaimTargets()
     tip: TipParameters = TipParameters()
     growth: GrowthParameters = GrowthParameters()
+    dynamics: DynamicsParameters = DynamicsParameters()
 
     def updated(self, changes: dict, where: str = "") -> Config:
         """A copy with ``{"section.key": value}`` or ``{section: {key: value}}`` changes.

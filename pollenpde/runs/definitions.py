@@ -57,6 +57,7 @@ from ..physics.tip import (
     tip_transport,
     transport_on,
 )
+from ..physics.tip.dynamics_parameters import DynamicsParameters
 from ..physics.tube import TubeGeometry, grid_shape
 from ..physics.vesicles import (
     CALIBRATIONS,
@@ -415,6 +416,42 @@ class ReproduceRun(RunDefinition):
 
 
 @dataclasses.dataclass(frozen=True)
+class GrowRun(RunDefinition):
+    """The grow job: part 6's tip in time (part 8), from the steady tip of ``[wall]``,
+    ``[vesicles]`` and ``[tip]`` (as the tip job solves it), perturbed and regulated as
+    ``[dynamics]`` says."""
+
+    job: ClassVar[str] = "grow"
+    wall: WallParameters = WallParameters()
+    vesicles: VesicleParameters = VesicleParameters()
+    tip: TipParameters = TipParameters()
+    dynamics: DynamicsParameters = DynamicsParameters()
+
+    def __post_init__(self):
+        self.tip_run()  # (refuses a tip that cannot be, before anything runs)
+        if not self.tip.mechanical:
+            raise ValueError(
+                "[tip] shape_builder = 'orthogonal' builds no wall mechanics to evolve: the "
+                "grow job needs 'mechanics'"
+            )
+        fresh = self.tip.extensibility_law == "fresh"
+        if self.dynamics.regulator == "calcium-hardening" and not fresh:
+            raise ValueError(
+                "[dynamics] regulator = 'calcium-hardening' changes the fresh law's k: set "
+                "[tip] extensibility_law = 'fresh', or regulator = 'calcium-exocytosis'"
+            )
+
+    def tip_run(self) -> TipRun:
+        """The steady tip the run starts from (the tip job's definition)."""
+        return TipRun(self.wall, self.vesicles, self.tip)
+
+    def read_dict(self) -> dict:
+        """:meth:`to_dict` with the tip's unread keys at their defaults (:class:`TipRun`)."""
+        return {**self.tip_run().read_dict(), "job": self.job,
+                "dynamics": self.to_dict()["dynamics"]}  # fmt: skip
+
+
+@dataclasses.dataclass(frozen=True)
 class FlowRun(RunDefinition):
     """The flow job: the streaming that myosin drives along the bundles (part 7), in the
     tube of part 4 (the measured outline's, if there is one)."""
@@ -544,7 +581,17 @@ def scorecard_runs(run: VesicleRun) -> dict[str, VesicleRun]:
 #: The run definition of each job, by name.
 DEFINITIONS: dict[str, type[RunDefinition]] = {
     cls.job: cls
-    for cls in (WallRun, FringeRun, ActinRun, VesicleRun, FlowRun, ReproduceRun, TipRun, GrowthRun)
+    for cls in (
+        WallRun,
+        FringeRun,
+        ActinRun,
+        VesicleRun,
+        FlowRun,
+        ReproduceRun,
+        TipRun,
+        GrowthRun,
+        GrowRun,
+    )
 }
 
 

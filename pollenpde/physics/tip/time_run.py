@@ -114,22 +114,23 @@ class TipTracker(TrackerBase):
 
 def solve_in_time(
     tip: TipInTime, start: np.ndarray, t_end: float, interval: float, tolerance: float = 1e-8,
-    regulated: RegulatedTip | None = None,
+    regulated: RegulatedTip | None = None, trackers=(), record: TipTracker | None = None,
 ) -> tuple[np.ndarray, TipTracker]:  # fmt: skip
     """Evolve `tip` (with its calcium if `regulated`) from the state vector `start` to
     `t_end` (s) by the implicit method of lines (py-pde's scipy solver, BDF, with the
     rates' Jacobian; relative and absolute error `tolerance`), recording every
-    `interval` s.
+    `interval` s into `record` (default: a new :class:`TipTracker`; and with any other
+    py-pde `trackers`, which may end the run).
 
     Returns:
-        (the state vector at `t_end`, the :class:`TipTracker`).
+        (the state vector at the end, the :class:`TipTracker`).
     """
     check_positive("t_end", t_end)
     pde = DynamicTipPDE(tip, regulated)
-    tracker = TipTracker(pde, interrupts=check_positive("interval", interval))
+    tracker = record or TipTracker(pde, interrupts=check_positive("interval", interval))
     final = pde.solve(  # (a FieldCollection: the state's kind)
         pde.state_of(np.asarray(start, dtype=float)), t_range=t_end, solver="scipy",
         method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
-        atol=tolerance, tracker=[tracker], backend="numpy",
+        atol=tolerance, tracker=[tracker, *trackers], backend="numpy",
     )  # fmt: skip
     return pde.vector_of(final), tracker  # type: ignore[arg-type]
