@@ -55,10 +55,10 @@ from ...core.lazy import lazy_exports
 if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.lazy)
     from .delivery import WallDelivery, deliver, tip_transport, transport_on
     from .dynamics import TipInTime, WallLaw, frozen_apex
+    from .dynamics_parameters import REGULATORS, DynamicsParameters
     from .mechanics import held_radius_shape, mechanical_shape, wall_deposition
     from .parameters import TipParameters
     from .regulator import (
-        REGULATORS,
         RegulatedTip,
         Regulator,
         hopf_point,

@@ -7,7 +7,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ...core.parameters import parameter, validate
-from .regulator import REGULATORS, Regulator
+
+#: The regulators: none, calcium that hardens the wall, calcium that sets the exocytosis
+#: (:mod:`pollenpde.physics.tip.regulator`).
+REGULATORS = ("none", "calcium-hardening", "calcium-exocytosis")
 
 #: What the tip in time starts from: part 6's steady tip, or that tip with a pulse of
 #: exocytosis (τ + size × R × interval), a step of turgor (p × (1 + size)) or a step of
@@ -73,9 +76,3 @@ class DynamicsParameters:
             )
         if self.perturbation == "calcium-step" and self.regulator == "none":
             raise ValueError("perturbation = 'calcium-step' needs a regulator")
-
-    def make_regulator(self) -> Regulator | None:
-        """The :class:`~pollenpde.physics.tip.regulator.Regulator`, or None."""
-        if self.regulator == "none":
-            return None
-        return Regulator(self.regulator, self.gain, self.relaxation_time, self.switch_width)

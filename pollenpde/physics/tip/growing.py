@@ -16,7 +16,7 @@ from pde.trackers.base import FinishedSimulation, TrackerBase
 
 from .dynamics import TipInTime, WallLaw
 from .dynamics_parameters import DynamicsParameters
-from .regulator import RegulatedTip, onset_phases
+from .regulator import RegulatedTip, Regulator, onset_phases
 from .solve import TipSolution
 from .time_run import DynamicTipPDE, TipTracker, solve_in_time
 
@@ -100,7 +100,7 @@ def grow_tip(solution: TipSolution, dynamics: DynamicsParameters) -> GrowingTip:
     delivery = solution.delivery
     grid = TipInTime(WallLaw.of(shape), delivery.deposition, delivery.wall_end, dynamics.nodes)
     state, tip = grid.steady_state(grid.state_of(shape))
-    regulator = dynamics.make_regulator()
+    regulator = Regulator.of(dynamics)
     regulated, steady = None, state
     if regulator is not None:
         regulated, steady = RegulatedTip.at_steady(tip, state, regulator)

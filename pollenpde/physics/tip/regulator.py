@@ -32,9 +32,7 @@ from scipy import linalg
 
 from ...core.checks import check_choice, check_positive
 from .dynamics import TipInTime, differenced
-
-#: The regulators: none, calcium that hardens the wall, calcium that sets the exocytosis.
-REGULATORS = ("none", "calcium-hardening", "calcium-exocytosis")
+from .dynamics_parameters import REGULATORS, DynamicsParameters
 
 
 @dataclass(frozen=True)
@@ -60,6 +58,14 @@ class Regulator:
         check_positive("switch_width", self.switch_width)
         if not self.gain > -1:
             raise ValueError(f"gain must be > -1 (k or R stays positive), got {self.gain}")
+
+    @classmethod
+    def of(cls, dynamics: DynamicsParameters) -> Regulator | None:
+        """The regulator that ``[dynamics]`` sets, or None."""
+        if dynamics.regulator == "none":
+            return None
+        return cls(dynamics.regulator, dynamics.gain, dynamics.relaxation_time,
+                   dynamics.switch_width)  # fmt: skip
 
     def effect(self, calcium: float) -> float:
         """h(c): the factor on k or on R, 1 at c = 1."""
