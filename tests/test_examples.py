@@ -16,6 +16,9 @@ SHORTER = {
                           "num_x=16, num_theta=18, dt=0.02, t_end=240.0")],
     "vesicle_flow.py": [("spacing=0.3", "spacing=0.6")],
     "growth_arrest.py": [("spacing=0.2", "spacing=0.6")],
+    "tip_in_time.py": [("nodes=100", "nodes=40"),
+                       ("gains, times = [1.0, 3.0, 10.0, 30.0], [7.0, 60.0, 200.0]",
+                        "gains, times = [3.0, 10.0], [7.0, 200.0]")],
 }  # fmt: skip
 
 

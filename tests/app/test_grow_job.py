@@ -9,6 +9,7 @@ from pollenpde.app import cli
 QUICK = "[vesicles]\nspacing = 0.4\n[dynamics]\nnodes = 40\nt_end = 600.0\ninterval = 50.0\n"
 
 
+@pytest.mark.slow
 def test_the_default_tip_grows_back_to_steady(tmp_path):
     """A pulse of exocytosis on the default tip relaxes (its spectrum says so: the rightmost
     eigenvalue real and negative), and the summary and the time course say so."""

@@ -45,6 +45,7 @@ def fresh():
     return solve_tip(WallParameters(), COARSE, FRESH)
 
 
+@pytest.mark.slow
 def test_the_steady_limit_is_part_6s_tip_at_second_order(secretion):
     """∂t = 0 gives back part 6: the discrete steady state's radius and the factor on Φ
     (the discrete eigenvalue Π) approach part 6's at order 1.7–1.9 (measured: a off by
@@ -119,6 +120,7 @@ def test_the_frozen_apex_is_the_pole_formulas_saddle(fresh):
     assert rightmost.imag == 0
 
 
+@pytest.mark.slow
 def test_the_default_tip_is_stable_and_its_spectrum_converges_in_the_nodes(secretion):
     """The secretion law's steady tip: its rightmost eigenvalue (the neutral thickness scale
     left out) is real and negative, −5.74e-3 1/s at 100 and 200 nodes (to 0.3 %): the tip
@@ -233,6 +235,7 @@ def test_the_fresh_tip_with_slow_calcium_has_a_hopf_point(fresh):
         hopf_point(steady, state, Regulator(gain=10.0), 2.0, 60.0)
 
 
+@pytest.mark.slow
 def test_the_oscillations_phases_follow_from_its_eigenvector(fresh):
     """At χ = 10, τ_C = 200 s the leading pair λ = σ + iω is complex: the calcium relaxes to
     the pole's areal strain rate at τ_C, so along the mode it lags it by exactly
