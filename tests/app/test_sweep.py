@@ -346,6 +346,7 @@ fusion_width = [4.0, 5.0]
 """
 
 
+@pytest.mark.slow
 def test_a_tip_sweep_over_the_zone_width_alone_draws_its_map(tmp_path, dask_scheduler):
     """Issue 28: a tip sweep that did not sweep vesicles.fringe_distance ended with
     "None is not in list" (exit 1) and no map, and exited 1 instead of 130 when

@@ -17,6 +17,7 @@ def _solve(pde, state, t_range, dt, **method):
     return final, (pde.diagnostics["solver"]["steps"], pde.diagnostics["controller"]["t_final"])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["actin", "vesicles"])
 def test_the_kernel_steps_as_py_pde_does(model):
     """Same steps, same end time, and the same state to round-off (the kernel's update

@@ -61,6 +61,7 @@ def test_the_pole_identity_and_mass_balance():
     assert total == pytest.approx(tip.radius * tip.mass_flux, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_the_orthogonal_limit_gives_back_the_si_dome():
     """Part 1's sine ν(s), the Φ(s) its dome needs (ε̇θ/(σθ − νσs)) and R = τ v_g cos φ
     (κs + κθ): the mechanics builds that dome (to 1e-4 a), with τ constant and

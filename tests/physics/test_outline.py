@@ -62,6 +62,7 @@ def test_round_trip_gives_back_nu_radius_and_arc_length(nu, num_points):
     assert measured.outline.exponent == EXPONENTS[nu]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("nu", SMOOTH_PROFILES)
 def test_equator_window_widens_with_noise_and_coarser_points(nu):
     def window(num_points, noise=0.0, seed=0):

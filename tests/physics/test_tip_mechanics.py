@@ -133,6 +133,7 @@ def test_the_mechanical_tip_converges_under_refinement():
     assert abs(fine[2] / middle[2] - 1) <= abs(middle[2] / coarse[2] - 1) + 1e-3
 
 
+@pytest.mark.slow
 def test_a_mechanical_wall_that_part_1_cannot_build_warns():
     """The annulus at s₀ = 6 µm, w = 4 µm with w_Φ = 4.1 µm and d_F = 8 µm compresses its
     wall somewhere (a strain rate below 0, 0.4 µm grid): the summary warns and flags it."""

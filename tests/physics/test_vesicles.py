@@ -48,6 +48,7 @@ def test_wall_faces_cover_the_dome():
         assert effective == pytest.approx(exact, rel=5e-3)
 
 
+@pytest.mark.slow
 def test_time_stepping_converges_to_direct_steady_state(coarse):
     model, steady = coarse
     h = min(model.grid.discretization)

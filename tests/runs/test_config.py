@@ -148,6 +148,7 @@ def test_bad_config_stops_the_command_before_it_runs(tmp_path, capsys, job, text
     assert not out.exists()  # refused before anything ran or was written
 
 
+@pytest.mark.slow
 def test_bad_config_files_exit_2_without_traceback(tmp_path):
     binary = tmp_path / "binary.toml"
     binary.write_bytes(b"\xff\xfe")

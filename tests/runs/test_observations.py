@@ -14,6 +14,7 @@ from pollenpde.runs.observations import calibrate_vesicles, scorecard, tip_score
 COARSE = VesicleRun(vesicles=VesicleParameters(spacing=0.4))
 
 
+@pytest.mark.slow
 def test_calibration_meets_its_target_and_is_reproducible():
     start = dataclasses.replace(
         COARSE, vesicles=dataclasses.replace(COARSE.vesicles, inflow_density=40.0)
