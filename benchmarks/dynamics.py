@@ -8,18 +8,13 @@ check that it runs); the full mode runs the issue's 200 nodes and 10 a/v_g.
 """
 
 import argparse
-import multiprocessing
 import time
+
+from load import busy
 
 from pollenpde import TipInTime, VesicleParameters, WallParameters, solve_in_time, solve_tip
 from pollenpde.physics.tip import TipParameters
 from pollenpde.physics.tip.dynamics import WallLaw
-
-
-def _busy(seconds):
-    end = time.perf_counter() + seconds
-    while time.perf_counter() < end:
-        pass
 
 
 def timed(function):
@@ -50,9 +45,7 @@ def main():
     seconds, (_, record) = timed(lambda: solve_in_time(steady, start, end, end / 10))
     rows.append((f"{spans} a/v_g in time ({end:.0f} s), steady profile", seconds,
                  f"v_g {60 * record.growth_rate[-1]:.4f} µm/min"))  # fmt: skip
-    load = [multiprocessing.Process(target=_busy, args=(60,)) for _ in range(2)]
-    for process in load:
-        process.start()
+    load = [busy(60) for _ in range(2)]
     try:
         seconds, _ = timed(lambda: steady.leading_eigenvalue(state))
     finally:
