@@ -1,4 +1,15 @@
-r"""Two-sided shooting: Newton's method that makes two shots meet.
+r"""Two-sided shooting: fixed-step RK4 over sampled coefficients, and Newton's method
+that makes two shots meet.
+
+A shot integrates dy/ds = f(y, k, c) with the classical RK4 step of length h,
+
+.. math::
+    y_{n+1} = y_n + \frac{h}{6}(a + 2b + 2c + e),
+
+its stages evaluated at the coefficients' samples k (the start), k + d (the middle)
+and k + 2d (the end), so that a coefficient sampled at half steps (a deposition
+profile, a shape) is read, never interpolated, inside the step
+(:func:`fixed_step_rk4`).
 
 A boundary-value problem shot from both ends has unknowns x (an amplitude, an
 eigenvalue, the far end's state) and a mismatch m(x) where the shots meet.
@@ -18,10 +29,36 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import numba
 import numpy as np
 
 #: The relative shift ε of each unknown in the Jacobian's differences.
 RELATIVE_SHIFT = 1e-7
+
+
+def fixed_step_rk4(derivative: Callable, along: Callable) -> Callable:
+    """The compiled RK4 step ``step(y, k, d, h, coefficients)`` of dy/ds = f.
+
+    Args:
+        derivative: A compiled ``derivative(y, k, *coefficients)``, dy/ds at the state y
+            and the coefficients' sample k.
+        along: A compiled ``along(y, h, a)``, the state y + h a (for a tuple state, so
+            that a step allocates nothing, or an array).
+
+    Returns:
+        The compiled step from the sample k (middle k + d, end k + 2d; d = ±1) by h (in
+        the units of s; negative backwards), cached by numba per `derivative`.
+    """
+
+    @numba.njit(cache=True)
+    def step(y, k, d, h, coefficients):  # pragma: no cover (compiled)
+        a = derivative(y, k, *coefficients)
+        b = derivative(along(y, 0.5 * h, a), k + d, *coefficients)
+        c = derivative(along(y, 0.5 * h, b), k + d, *coefficients)
+        e = derivative(along(y, h, c), k + 2 * d, *coefficients)
+        return along(y, h / 6.0, along(along(along(a, 2.0, b), 2.0, c), 1.0, e))
+
+    return step
 
 
 class ShotsLeftTheDomain(RuntimeError):

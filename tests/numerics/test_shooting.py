@@ -1,11 +1,78 @@
-"""Tests of the Newton match of two shots (pollenpde.numerics.shooting)."""
+"""Tests of the shots' RK4 and their Newton match (pollenpde.numerics.shooting)."""
 
 import math
 
+import numba
 import numpy as np
 import pytest
 
-from pollenpde.numerics.shooting import ShotsDidNotMeet, ShotsLeftTheDomain, newton_match
+from pollenpde.numerics.shooting import (
+    ShotsDidNotMeet,
+    ShotsLeftTheDomain,
+    fixed_step_rk4,
+    newton_match,
+)
+
+
+@numba.njit
+def _growth(y, k, c):
+    """dy/ds = c(s) y of a 2-tuple, c sampled at half steps."""
+    return (c[k] * y[0], c[k] * y[1])
+
+
+@numba.njit
+def _along_pair(y, h, a):
+    return (y[0] + h * a[0], y[1] + h * a[1])
+
+
+@numba.njit
+def _growth_array(y, k, c):
+    return c[k] * y
+
+
+@numba.njit
+def _along_array(y, h, a):
+    return y + h * a
+
+
+_pair_step = fixed_step_rk4(_growth, _along_pair)
+_array_step = fixed_step_rk4(_growth_array, _along_array)
+
+
+def _shoot(step, y, steps, h, first=0, d=1):
+    """`steps` RK4 steps of dy/ds = s y by h, from sample `first`, c(s) = s at half steps."""
+    c = 0.5 * h * np.arange(2 * steps + 1) * d
+    for n in range(steps):
+        y = step(y, first + 2 * d * n, d, h, (c,))
+    return y, c
+
+
+def test_rk4_over_sampled_coefficients_converges_at_fourth_order():
+    """dy/ds = s y, y(0) = 1: y(1) = e^{1/2}. Halving h divides the error by 2⁴ (within
+    5 %), so the stages read the half-step samples, never a coefficient frozen over a
+    step (which would be first order)."""
+    errors = []
+    for steps in (20, 40, 80):
+        y, _ = _shoot(_pair_step, (1.0, 2.0), steps, 1.0 / steps)
+        assert y[1] == pytest.approx(2 * y[0], rel=1e-15)
+        errors.append(abs(y[0] - math.exp(0.5)))
+    assert errors[0] / errors[1] == pytest.approx(16, rel=0.05)
+    assert errors[1] / errors[2] == pytest.approx(16, rel=0.05)
+    assert errors[2] < 1e-8
+
+
+def test_a_tuple_and_an_array_state_step_alike_and_a_backward_shot_returns():
+    """The same step for a tuple state (nothing allocated) and an array state, to the bit;
+    shooting back from s = 1 (d = −1, h < 0) over the same samples returns to y(0) = 1 to
+    the method's error."""
+    forward, c = _shoot(_pair_step, (1.0, 1.0), 20, 0.05)
+    array, _ = _shoot(_array_step, np.ones(2), 20, 0.05)
+    assert tuple(array) == forward
+    y = forward
+    for n in range(20):
+        y = _pair_step(y, len(c) - 1 - 2 * n, -1, -0.05, (c,))
+    assert y[0] == pytest.approx(1.0, abs=1e-6)
+
 
 #: The far end of the sine's problem, and where its shots meet.
 FAR, MEET = math.pi / 3, math.pi / 6

@@ -45,7 +45,12 @@ from scipy import interpolate
 
 from ...core.checks import check_count, check_positive
 from ...core.failures import Failure
-from ...numerics.shooting import ShotsDidNotMeet, ShotsLeftTheDomain, newton_match
+from ...numerics.shooting import (
+    ShotsDidNotMeet,
+    ShotsLeftTheDomain,
+    fixed_step_rk4,
+    newton_match,
+)
 from .shape import NUM_POINTS, WallShape
 
 #: Largest ∣c τ v_g − 1∣ that :func:`shape_from_deposition` accepts: how far the
@@ -357,28 +362,35 @@ def _mismatch(rate, step, meet, x):
 
 
 @numba.njit(cache=True)
+def _rates(y, k, rate, amplitude):  # pragma: no cover (compiled)
+    """(dr/ds, dM/ds, dz/ds) at y = (r, M, z) for the deposition rate[k]."""
+    r, m = y[0], y[1]
+    q = min(amplitude * m / r, 1.0) if r > 0 else 0.0
+    return math.sqrt(1 - q * q), r * rate[k], -q
+
+
+@numba.njit(cache=True)
+def _along(y, h, a):  # pragma: no cover (compiled)
+    """y + h a of two 3-tuples."""
+    return (y[0] + h * a[0], y[1] + h * a[1], y[2] + h * a[2])
+
+
+#: One RK4 step of (r, M, z) from the half-step sample k of R.
+_rk4_step = fixed_step_rk4(_rates, _along)
+
+
+@numba.njit(cache=True)
 def _rk4(rate, step, amplitude, r0, m0):  # pragma: no cover (compiled)
     """Fixed-step RK4 of (r, M, z) over the samples `rate` (R at every step, midpoints
     linearly interpolated), from (r0, M0, 0); q = c M / r, capped at 1."""
     count = len(rate)
-    r, m, z = np.empty(count), np.empty(count), np.empty(count)
-    r[0], m[0], z[0] = r0, m0, 0.0
-    half = 0.5 * step
+    samples = np.empty(2 * count - 1)
+    samples[::2] = rate
+    samples[1::2] = 0.5 * (rate[:-1] + rate[1:])
+    path = np.empty((3, count))
+    y = (r0, m0, 0.0)
+    path[0, 0], path[1, 0], path[2, 0] = y
     for k in range(count - 1):
-        mid = 0.5 * (rate[k] + rate[k + 1])
-        r1, m1 = r[k], m[k]
-        dr1, dm1, dz1 = _rates(r1, m1, rate[k], amplitude)
-        dr2, dm2, dz2 = _rates(r1 + half * dr1, m1 + half * dm1, mid, amplitude)
-        dr3, dm3, dz3 = _rates(r1 + half * dr2, m1 + half * dm2, mid, amplitude)
-        dr4, dm4, dz4 = _rates(r1 + step * dr3, m1 + step * dm3, rate[k + 1], amplitude)
-        r[k + 1] = r1 + (dr1 + 2 * dr2 + 2 * dr3 + dr4) * (step / 6)
-        m[k + 1] = m1 + (dm1 + 2 * dm2 + 2 * dm3 + dm4) * (step / 6)
-        z[k + 1] = z[k] + (dz1 + 2 * dz2 + 2 * dz3 + dz4) * (step / 6)
-    return r, m, z
-
-
-@numba.njit(cache=True)
-def _rates(r, m, rate, amplitude):  # pragma: no cover (compiled)
-    """(dr/ds, dM/ds, dz/ds) at (r, M) for the deposition `rate`."""
-    q = min(amplitude * m / r, 1.0) if r > 0 else 0.0
-    return math.sqrt(1 - q * q), r * rate, -q
+        y = _rk4_step(y, 2 * k, 1, step, (samples, amplitude))
+        path[0, k + 1], path[1, k + 1], path[2, k + 1] = y
+    return path[0], path[1], path[2]

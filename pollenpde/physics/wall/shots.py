@@ -1,9 +1,10 @@
 """The compiled shots of the wall's mechanics (:mod:`~pollenpde.physics.wall.mechanics`):
-fixed-step RK4 of the scaled state (φ, r, M, W, N) as 5-tuples, so that a step allocates
-nothing; the wall's local laws, each written once (:func:`wall_state`: the fluidity, the
-hoop law with its yield factor; :func:`flow_law`), which the right-hand side, the slow
-manifold and the assembled shape (:func:`wall_states`) all evaluate; the slow manifold's
-tail; the geometric steps from the pole; and the scaled problem that they solve
+the shared fixed-step RK4 (:func:`~pollenpde.numerics.shooting.fixed_step_rk4`) of the
+scaled state (φ, r, M, W, N) as 5-tuples, so that a step allocates nothing; the wall's
+local laws, each written once (:func:`wall_state`: the fluidity, the hoop law with its
+yield factor; :func:`flow_law`), which the right-hand side, the slow manifold and the
+assembled shape (:func:`wall_states`) all evaluate; the slow manifold's tail; the
+geometric steps from the pole; and the scaled problem that they solve
 (:class:`ScaledWall`, whose fields are their arguments) at a resolution
 (:class:`MechanicsResolution`).
 """
@@ -18,6 +19,7 @@ import numba
 import numpy as np
 from scipy import interpolate
 
+from ...numerics.shooting import fixed_step_rk4
 from .shape import effective_stress
 
 #: The slow manifold's tail beyond the far end runs until sin 2φ is this small.
@@ -107,22 +109,9 @@ def _along(y, h, a):  # pragma: no cover (compiled)
     return (y[0] + h * a[0], y[1] + h * a[1], y[2] + h * a[2], y[3] + h * a[3], y[4] + h * a[4])
 
 
-@numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
-def _rk4_step(y, k, d, h, eigen, group, fresh, rate, shape, nu):  # pragma: no cover (compiled)
-    """One RK4 step of length h from the sample k, its middle at k + d and its end at
-    k + 2d, of the state as a 5-tuple."""
-    a = _derivative(y, k, eigen, group, fresh, rate, shape, nu)
-    b = _derivative(_along(y, 0.5 * h, a), k + d, eigen, group, fresh, rate, shape, nu)
-    c = _derivative(_along(y, 0.5 * h, b), k + d, eigen, group, fresh, rate, shape, nu)
-    e = _derivative(_along(y, h, c), k + 2 * d, eigen, group, fresh, rate, shape, nu)
-    w = h / 6.0
-    return (
-        y[0] + w * (a[0] + 2.0 * b[0] + 2.0 * c[0] + e[0]),
-        y[1] + w * (a[1] + 2.0 * b[1] + 2.0 * c[1] + e[1]),
-        y[2] + w * (a[2] + 2.0 * b[2] + 2.0 * c[2] + e[2]),
-        y[3] + w * (a[3] + 2.0 * b[3] + 2.0 * c[3] + e[3]),
-        y[4] + w * (a[4] + 2.0 * b[4] + 2.0 * c[4] + e[4]),
-    )
+#: One RK4 step of the state as a 5-tuple from the sample k, its middle at k + d and its
+#: end at k + 2d: ``_rk4_step(y, k, d, h, (eigen, group, fresh, rate, shape, nu))``.
+_rk4_step = fixed_step_rk4(_derivative, _along)
 
 
 @numba.njit(cache=True)
@@ -158,7 +147,7 @@ def shoot(
     y = (y0[0], y0[1], y0[2], y0[3], y0[4])
     for n in range(steps):
         k = 2 * (first + direction * n)
-        y = _rk4_step(y, k, direction, h, eigen, group, fresh, rate, shape, nu)
+        y = _rk4_step(y, k, direction, h, (eigen, group, fresh, rate, shape, nu))
         if not _finite(y) or y[1] <= 0.0:
             return path, -1, first + direction * n
         if record:
@@ -193,6 +182,22 @@ def on_manifold(y, k, eigen, group, fresh, rate, shape, nu):  # pragma: no cover
 
 
 @numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
+def _manifold_rate(y, k, eigen, group, fresh, rate, shape, nu):  # pragma: no cover (compiled)
+    """d(r, M, W, N)/ds on the slow manifold (:func:`on_manifold`), an array of 5."""
+    return on_manifold(y, k, eigen, group, fresh, rate, shape, nu)[2]
+
+
+@numba.njit(cache=True)
+def _along_array(y, h, a):  # pragma: no cover (compiled)
+    """y + h a of two arrays."""
+    return y + h * a
+
+
+#: One RK4 step on the slow manifold, the state an array (φ is set after the step).
+_manifold_step = fixed_step_rk4(_manifold_rate, _along_array)
+
+
+@numba.njit(cache=True, error_model="numpy")  # (x/0: inf, a shot leaving the tube)
 def manifold_tail(y0, first, last, step, eigen, group, fresh, rate, shape, nu):  # pragma: no cover
     """RK4 of (r, M, W, N) with φ on the slow manifold x = 0, from grid index `first` on,
     until sin 2φ < TAIL_FLUIDITY (the cylinder) or `last`; the trajectory, φ included."""
@@ -201,11 +206,7 @@ def manifold_tail(y0, first, last, step, eigen, group, fresh, rate, shape, nu): 
     y = y0.copy()
     for n in range(last - first):
         k = 2 * (first + n)
-        a = on_manifold(y, k, eigen, group, fresh, rate, shape, nu)[2]
-        b = on_manifold(y + 0.5 * step * a, k + 1, eigen, group, fresh, rate, shape, nu)[2]
-        c = on_manifold(y + 0.5 * step * b, k + 1, eigen, group, fresh, rate, shape, nu)[2]
-        d = on_manifold(y + step * c, k + 2, eigen, group, fresh, rate, shape, nu)[2]
-        y = y + step / 6.0 * (a + 2.0 * b + 2.0 * c + d)
+        y = _manifold_step(y, k, 1, step, (eigen, group, fresh, rate, shape, nu))
         phi, sine, _ = on_manifold(y, k + 2, eigen, group, fresh, rate, shape, nu)
         y[0] = phi
         path[n + 1] = y
@@ -222,7 +223,7 @@ def pole_rk4(y0, sizes, rate3, shape3, nu3, eigen, group, fresh):  # pragma: no 
     y = (y0[0], y0[1], y0[2], y0[3], y0[4])
     path = np.empty((len(sizes), 5))
     for n in range(len(sizes)):
-        y = _rk4_step(y, 0, 1, sizes[n], eigen, group, fresh, rate3[n], shape3[n], nu3[n])
+        y = _rk4_step(y, 0, 1, sizes[n], (eigen, group, fresh, rate3[n], shape3[n], nu3[n]))
         _store(path, n, y)
     return path
 
