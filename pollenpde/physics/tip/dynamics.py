@@ -145,7 +145,9 @@ class TipInTime:
     """The tip's rates of change on a grid of N + 1 nodes s_j = j L/N (module docstring).
 
     The state is one array: φ at the nodes 1 … N (φ(0) = 0), then τ at 0 … N, then
-    (fresh law) m at 0 … N.
+    (fresh law) m at 0 … N; :meth:`kinematics` and :meth:`rates` also take a stack of
+    states (their last axis the state), so that the Jacobian's differences are one
+    evaluation.
 
     Args:
         law: The extensibility (:class:`WallLaw`).
@@ -162,6 +164,10 @@ class TipInTime:
         self.step = length / nodes
         self.deposition = np.asarray(deposition(self.s), dtype=float)
         self.fields = 3 if law.fresh else 2
+        # ∫₀ˢ f ds′ = the cumulative Simpson rule, a linear map of f: its matrix
+        self._cumulative = integrate.cumulative_simpson(
+            np.eye(nodes + 1), x=self.s, axis=0, initial=0.0
+        )
 
     def state_of(self, shape: MechanicalShape) -> np.ndarray:
         """Part 6's steady `shape` on this grid, continued past its end by its shank (a
@@ -180,17 +186,17 @@ class TipInTime:
         return np.concatenate(parts)
 
     def split(self, state: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(φ, τ[, m]) at the nodes 0 … N."""
-        n = self.nodes
-        phi = np.concatenate([[0.0], state[:n]])
-        rest = state[n:].reshape(self.fields - 1, n + 1)
-        return (phi, *rest)
+        """(φ, τ[, m]) at the nodes 0 … N (of each state of a stack: the last axis)."""
+        n, state = self.nodes, np.asarray(state)
+        phi = np.concatenate([np.zeros((*state.shape[:-1], 1)), state[..., :n]], axis=-1)
+        rest = state[..., n:].reshape(*state.shape[:-1], self.fields - 1, n + 1)
+        return (phi, *np.moveaxis(rest, -2, 0))
 
     def _odd_derivative(self, values: np.ndarray) -> np.ndarray:
         """∂s of an odd field (φ), central to second order; at the pole by the symmetry
         (f₋₁ = −f₁), at the cut one-sided."""
-        gradient = np.gradient(values, self.step, edge_order=2)
-        gradient[0] = values[1] / self.step
+        gradient = np.gradient(values, self.step, axis=-1, edge_order=2)
+        gradient[..., 0] = values[..., 1] / self.step
         return gradient
 
     def _upwind(self, values: np.ndarray, speed: np.ndarray) -> np.ndarray:
@@ -199,70 +205,83 @@ class TipInTime:
         field mirrored at the pole; at the cut from behind), which damp the grid's
         oscillations that central differences leave undamped."""
         h = self.step
-        padded = np.concatenate([values[2:0:-1], values, [values[-1]]])  # (f₋₂, f₋₁ mirrored)
-        behind = (3 * padded[2:-1] - 4 * padded[1:-2] + padded[:-3]) / (2 * h)
+        # (f₋₂, f₋₁ mirrored at the pole, f_N repeated past the cut)
+        padded = np.concatenate([values[..., 2:0:-1], values, values[..., -1:]], axis=-1)
+        behind = (3 * padded[..., 2:-1] - 4 * padded[..., 1:-2] + padded[..., :-3]) / (2 * h)
         ahead = np.empty_like(values)
-        ahead[:-2] = (-3 * values[:-2] + 4 * values[1:-1] - values[2:]) / (2 * h)
-        ahead[-2:] = behind[-2:]
+        ahead[..., :-2] = (-3 * values[..., :-2] + 4 * values[..., 1:-1] - values[..., 2:]) / (
+            2 * h
+        )
+        ahead[..., -2:] = behind[..., -2:]
         return np.where(speed >= 0, behind, ahead)
 
     def _integral(self, values: np.ndarray) -> np.ndarray:
-        """∫₀ˢ values ds′ at every node (Simpson)."""
-        return integrate.cumulative_simpson(values, x=self.s, initial=0.0)
+        """∫₀ˢ values ds′ at every node (the cumulative Simpson rule)."""
+        return values @ self._cumulative.T
 
     def kinematics(self, state: np.ndarray) -> dict:
-        """The tip at `state`: its meridian (r, z, κs, κθ), stresses, strain rates, the
-        material's velocity (V_s, V_n), the nodes' sliding α and the growth rate v_g."""
+        """The tip at `state` (or at each of a stack of states): its meridian (r, z, κs,
+        κθ), stresses, strain rates, the material's velocity (V_s, V_n), the nodes'
+        sliding α and the growth rate v_g."""
         law = self.law
         phi, tau, *fresh = self.split(state)
         r = self._integral(np.cos(phi))
         z = -self._integral(np.sin(phi))
         kappa_s = self._odd_derivative(phi)
         kappa_theta = np.empty_like(phi)
-        kappa_theta[1:] = np.sin(phi[1:]) / r[1:]
-        kappa_theta[0] = kappa_s[0]
+        kappa_theta[..., 1:] = np.sin(phi[..., 1:]) / r[..., 1:]
+        kappa_theta[..., 0] = kappa_s[..., 0]
         turn = kappa_s / kappa_theta
         sigma_s, sigma_theta = membrane_stresses(law.pressure, tau, kappa_s, kappa_theta)
         if law.fluidity is None:
             fluidity = law.fresh_fluidity * fresh[0] / tau
         else:
             fluidity = law.fluidity_scale * law.fluidity(self.s)
-        meridional, hoop = flow_law(fluidity, 1.0, 2 * sigma_s, turn, law.nu)  # (σy = 0)
+        # (σy = 0; the law's Python form, for any stack of states)
+        meridional, hoop = flow_law.py_func(fluidity, 1.0, 2 * sigma_s, turn, law.nu)
+        inner = (..., slice(1, None))
         source = np.zeros_like(phi)
-        source[1:] = (meridional[1:] - turn[1:] * hoop[1:]) / np.sin(phi[1:])
-        speed = np.sin(phi) * (hoop[0] / kappa_theta[0] + self._integral(source))
+        source[inner] = (meridional[inner] - turn[inner] * hoop[inner]) / np.sin(phi[inner])
+        start = hoop[..., :1] / kappa_theta[..., :1]
+        speed = np.sin(phi) * (start + self._integral(source))
         normal = np.zeros_like(phi)
-        normal[1:] = (hoop[1:] - speed[1:] * np.cos(phi[1:]) / r[1:]) / kappa_theta[1:]
+        normal[inner] = (hoop[inner] - speed[inner] * np.cos(phi[inner]) / r[inner]) / (
+            kappa_theta[inner]
+        )
         sliding = -self._integral(kappa_s * normal)
-        growth = speed[-1] * np.sin(phi[-1]) - normal[-1] * np.cos(phi[-1])
+        growth = speed[..., -1] * np.sin(phi[..., -1]) - normal[..., -1] * np.cos(phi[..., -1])
         return dict(
             phi=phi, r=r, z=z, kappa_s=kappa_s, kappa_theta=kappa_theta, thickness=tau,
             fresh=fresh[0] if fresh else None, fluidity=fluidity, sigma_s=sigma_s,
             sigma_theta=sigma_theta, meridional_strain_rate=meridional, hoop_strain_rate=hoop,
-            speed=speed, normal_speed=normal, sliding=sliding, growth_rate=float(growth),
+            speed=speed, normal_speed=normal, sliding=sliding,
+            growth_rate=growth if growth.ndim else float(growth),
         )  # fmt: skip
 
     def rates(self, state: np.ndarray) -> np.ndarray:
-        """d(state)/dt (module docstring)."""
-        tip = self.kinematics(state)
+        """d(state)/dt (module docstring), of a state or of each of a stack."""
+        return self.rates_of(self.kinematics(state))
+
+    def rates_of(self, tip: dict) -> np.ndarray:
+        """d(state)/dt of the tip whose :meth:`kinematics` are `tip`."""
         areal = tip["meridional_strain_rate"] + tip["hoop_strain_rate"]
         relative = tip["speed"] - tip["sliding"]  # the material's speed past the nodes
         # (V_n carries the shape on the shank, V_n ≈ V_s δφ: its derivative from upwind)
         phi_rate = tip["sliding"] * tip["kappa_s"] - self._upwind(tip["normal_speed"], relative)
         tau = tip["thickness"]
         tau_rate = self.deposition - tau * areal - relative * self._upwind(tau, relative)
-        parts = [phi_rate[1:], tau_rate]
+        parts = [phi_rate[..., 1:], tau_rate]
         if self.law.fresh:
             m = tip["fresh"]
             parts.append(
                 self.deposition - self.law.hardening_rate * m - m * areal
                 - relative * self._upwind(m, relative)
             )  # fmt: skip
-        return np.concatenate(parts)
+        return np.concatenate(parts, axis=-1)
 
     def jacobian(self, state: np.ndarray) -> np.ndarray:
         """∂(rates)/∂(state) by forward differences (dense, 1/s)."""
-        return differenced(self.rates, state)
+        return differenced(self.rates, state, stacked=True)
 
     def with_law(self, law: WallLaw) -> TipInTime:
         """This grid and deposition under another `law`."""
@@ -289,16 +308,18 @@ class TipInTime:
         else:
             unknowns = np.append(start, law.fluidity_scale)
 
-            def equations(x):
-                tip = self.with_law(dataclasses.replace(law, fluidity_scale=x[-1]))
-                return np.append(tip.rates(x[:-1]), first * (x[cut] / start[cut] - 1))
+            def equations(x):  # (of a stack of unknowns too: one factor on Φ each)
+                tip = self.with_law(dataclasses.replace(law, fluidity_scale=x[..., -1:]))
+                held = first * (x[..., cut : cut + 1] / start[cut] - 1)
+                return np.concatenate([tip.rates(x[..., :-1]), held], axis=-1)
 
         first = np.abs(self.rates(np.asarray(start, dtype=float))).max()
         residual = equations(unknowns)
         for _ in range(steps):
             if np.abs(residual).max() <= reduction * first:
                 break
-            unknowns = unknowns - linalg.solve(differenced(equations, unknowns), residual)
+            jacobian = differenced(equations, unknowns, stacked=True)
+            unknowns = unknowns - linalg.solve(jacobian, residual)
             residual = equations(unknowns)
         else:
             raise RuntimeError(
@@ -307,7 +328,8 @@ class TipInTime:
             )
         if law.fresh:
             return unknowns, self
-        return unknowns[:-1], self.with_law(dataclasses.replace(law, fluidity_scale=unknowns[-1]))
+        scale = float(unknowns[-1])
+        return unknowns[:-1], self.with_law(dataclasses.replace(law, fluidity_scale=scale))
 
     def spectrum(self, state: np.ndarray) -> np.ndarray:
         """The eigenvalues (1/s) of the linearised rates at `state`, rightmost first (the
@@ -334,13 +356,14 @@ class TipInTime:
         return values[np.argsort(-values.real)]
 
 
-def differenced(function: Callable, x: np.ndarray) -> np.ndarray:
-    """∂ function/∂x by forward differences (dense)."""
+def differenced(function: Callable, x: np.ndarray, stacked: bool = False) -> np.ndarray:
+    """∂ function/∂x by forward differences (dense); a `stacked` function takes a stack of
+    points (its last axis the point) and is evaluated once on all the shifted ones."""
+    x = np.asarray(x, dtype=float)
+    shifts = JACOBIAN_STEP * np.maximum(np.abs(x), 1e-3)
+    moved = x + np.diag(shifts)  # (row j: x shifted in x_j)
+    if stacked:
+        stack = function(np.vstack([x, moved]))
+        return ((stack[1:] - stack[0]) / shifts[:, None]).T
     base = function(x)
-    matrix = np.empty((len(base), len(x)))
-    for j in range(len(x)):
-        shift = JACOBIAN_STEP * max(abs(x[j]), 1e-3)
-        moved = x.copy()
-        moved[j] += shift
-        matrix[:, j] = (function(moved) - base) / shift
-    return matrix
+    return np.column_stack([(function(row) - base) / shift for row, shift in zip(moved, shifts)])

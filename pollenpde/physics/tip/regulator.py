@@ -107,9 +107,12 @@ class RegulatedTip:
         areal = moving["meridional_strain_rate"][0] + moving["hoop_strain_rate"][0]
         return cls(tip, regulator, float(areal)), np.append(state, 1.0)
 
-    def wall(self, calcium: float) -> TipInTime:
-        """The tip in time at the calcium `calcium`: its k or its R scaled by h(c)."""
+    def wall(self, calcium) -> TipInTime:
+        """The tip in time at the calcium `calcium`: its k or its R scaled by h(c) (at each
+        calcium of an array, for a stack of states)."""
         factor, tip = self.regulator.effect(calcium), self.tip
+        if np.ndim(factor):
+            factor = factor[..., None]  # (one factor per state of the stack)
         if self.regulator.kind == "calcium-hardening":
             hardening = tip.law.hardening_rate * factor
             return tip.with_law(dataclasses.replace(tip.law, hardening_rate=hardening))
@@ -118,17 +121,21 @@ class RegulatedTip:
         return scaled
 
     def rates(self, state: np.ndarray) -> np.ndarray:
-        """d(wall state, c)/dt."""
-        calcium = state[-1]
+        """d(wall state, c)/dt, of a state or of each of a stack."""
+        calcium = state[..., -1]
         wall = self.wall(calcium)
-        moving = wall.kinematics(state[:-1])
-        areal = moving["meridional_strain_rate"][0] + moving["hoop_strain_rate"][0]
+        moving = wall.kinematics(state[..., :-1])
+        areal = moving["meridional_strain_rate"][..., 0] + moving["hoop_strain_rate"][..., 0]
         rate = self.regulator.calcium_rate(calcium, areal, self.reference)
-        return np.append(wall.rates(state[:-1]), rate)
+        return np.concatenate([wall.rates_of(moving), np.asarray(rate)[..., None]], axis=-1)
+
+    def jacobian(self, state: np.ndarray) -> np.ndarray:
+        """∂(rates)/∂(state) by forward differences (dense, 1/s)."""
+        return differenced(self.rates, state, stacked=True)
 
     def leading_eigenvalue(self, state: np.ndarray) -> complex:
         """The rightmost eigenvalue (1/s) of the linearised rates at `state`."""
-        values = linalg.eigvals(differenced(self.rates, state))
+        values = linalg.eigvals(self.jacobian(state))
         return complex(values[np.argmax(values.real)])
 
 
@@ -197,7 +204,7 @@ def onset_phases(regulated: RegulatedTip, state: np.ndarray) -> dict:
     Raises:
         ValueError: if the leading eigenvalue is real (no oscillation).
     """
-    values, vectors = linalg.eig(differenced(regulated.rates, state))
+    values, vectors = linalg.eig(regulated.jacobian(state))
     lead = int(np.argmax(values.real))
     value, vector = values[lead], vectors[:, lead]
     if value.imag == 0:

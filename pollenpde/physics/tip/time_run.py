@@ -76,7 +76,7 @@ class DynamicTipPDE(PDEBase):
         if self.regulated:
             keep[-size + 1 :] = False
         matrix = np.zeros((len(state_flat), len(state_flat)))
-        inner = differenced(self.rates, state_flat[keep])
+        inner = differenced(self.rates, state_flat[keep], stacked=True)
         matrix[np.ix_(keep, keep)] = inner
         if self.regulated:
             matrix[-size + 1 :, keep] = inner[-1]
