@@ -67,13 +67,13 @@ class Regulator:
         return cls(dynamics.regulator, dynamics.gain, dynamics.relaxation_time,
                    dynamics.switch_width)  # fmt: skip
 
-    def effect(self, calcium: float) -> float:
-        """h(c): the factor on k or on R, 1 at c = 1."""
+    def effect(self, calcium):
+        """h(c): the factor on k or on R, 1 at c = 1 (of a number or an array)."""
         return (1 + self.gain * calcium / (1 + calcium)) / (1 + self.gain / 2)
 
-    def calcium_rate(self, calcium: float, strain_rate: float, reference: float) -> float:
+    def calcium_rate(self, calcium, strain_rate, reference: float):
         """dc/dt in 1/s at the pole's areal strain rate `strain_rate` (1/s), the steady
-        tip's being `reference`."""
+        tip's being `reference` (numbers, or arrays of one per state)."""
         switch = 1 / (1 + np.exp(-(strain_rate / reference - 1) / self.switch_width))
         return (2 * switch - calcium) / self.relaxation_time
 
