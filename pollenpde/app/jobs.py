@@ -27,8 +27,10 @@ from ..physics.actin.trackers import NetworkTracker
 from ..physics.constants import PACKING_LIMIT
 from ..physics.fringe import front_summary
 from ..physics.growth import growth_summary
+from ..physics.growth.parameters import GrowthParameters
 from ..physics.tip import TipNotConverged, solve_tip, tip_summary
-from ..physics.tip.growing import grow_tip, growing_summary
+from ..physics.tip.growing import GrowingTip, grow_tip, growing_summary, steady_tip_in_time
+from ..physics.tip.microscope import Microscope
 from ..physics.vesicles import SCALED_LENGTHS, JammedTubeWarning, balance, transport_summary
 from ..physics.vesicles.simulation import simulate_vesicles
 from ..physics.vesicles.trackers import TubeTracker
@@ -37,7 +39,7 @@ from ..physics.wall.shape import DEFAULT_RADIUS
 from ..presentation import dynamics_figures, flow_figures, growth_figures, tip_figures
 from ..presentation import figures as plotting
 from ..presentation.report import write_report
-from ..presentation.views import write_actin_movie, write_vesicle_movie
+from ..presentation.views import write_actin_movie, write_tip_movie, write_vesicle_movie
 from ..runs import definitions
 from ..runs.config import ORIENTATION_SOURCES, ConfigError
 from ..runs.definitions import (
@@ -56,6 +58,7 @@ from ..runs.observations import (
     scorecard,
     tip_scorecard,
 )
+from ..runs.records import KymographRecord
 from ..runs.storage import (
     RunFileError,
     UnfinishedRunWarning,
@@ -323,9 +326,16 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
         result = JobResult("vesicle run (replayed, last frame)", values, {}, figures)
         if movie is not None:
             write_vesicle_movie(model, storage, movie)
+    elif isinstance(definition, definitions.GrowRun):
+        setting = _steady_tip_in_time(definition)
+        ended = storage.info.get("ended") or (None, None)
+        result, growing = _grow_report(definition, setting, storage, out, ended, draw=True)
+        result.title = "the tip in time (part 8, replayed)"
+        if movie is not None:
+            write_tip_movie(growing.record, movie)
     else:
         raise RunFileError(
-            f"{path} holds a {definition.job} run; replay reads actin and vesicle runs"
+            f"{path} holds a {definition.job} run; replay reads actin, vesicle and grow runs"
         )
     if movie is not None:
         print(f"movie written to {movie}")
@@ -564,22 +574,86 @@ def run_growth(
     return JobResult("growth record", values, units, figures)
 
 
+#: The outcomes that end the tip in time before its t_end.
+ENDINGS = ("burst", "arrest")
+#: The microscope's record of the tip in time, as ``pollenpde growth`` reads it.
+RECORD_FILE = "kymograph.txt"
+#: The tip in time's frames.
+GROW_FILE = "grow.h5"
+
+
 def run_grow(
     run: definitions.GrowRun, out: Path, resume: bool = False, draw: bool = True
 ) -> JobResult:
-    """Part 6's tip in time (part 8): its steady tip (as the tip job), its spectrum, a run
-    from the perturbation, and what became of it; draw v_g(t), the pole's thickness (and
-    the calcium) and the spectrum (unless not `draw`), and summarise."""
+    """Part 6's tip in time (part 8) into ``grow.h5`` (or continue it, `resume`): its
+    steady tip (as the tip job), its spectrum, a run from the perturbation, what became
+    of it, and the record a microscope would make of it; draw them (unless not `draw`)
+    and summarise."""
     started = time.perf_counter()
-    print("grow: the steady tip (part 6) ...", flush=True)
-    solution = solve_tip(run.wall, run.vesicles, run.tip)
+    path = out / GROW_FILE
+    storage, start = start_time_run(path, run, resume)
+    setting = _steady_tip_in_time(run)
     print(f"grow: the tip in time to t = {run.dynamics.t_end:g} s ...", flush=True)
-    growing = grow_tip(solution, run.dynamics)
+    frames = frame_interrupts(run.dynamics.interval, start)
+    ran = grow_tip(setting, run.dynamics, [storage.tracker(frames)], start, progress=True)
+    ended = (ran.outcome, ran.outcome_time) if ran.outcome in ENDINGS else (None, None)
+    storage.annotate(ended=list(ended))
+    _, stored = read_run(path, probe=False)  # (written by this job)
+    result, _ = _grow_report(run, setting, stored, out, ended, draw)
+    result.values["time_run"] = time.perf_counter() - started
+    result.units["time_run"] = "s"
+    return result
+
+
+def _steady_tip_in_time(run: definitions.GrowRun):
+    """Part 6's steady tip of `run` on the grid of the tip in time, perturbed."""
+    print("grow: the steady tip (part 6) ...", flush=True)
+    try:
+        return steady_tip_in_time(solve_tip(run.wall, run.vesicles, run.tip), run.dynamics)
+    except RuntimeError as err:  # (no discrete steady state near part 6's tip)
+        raise TipNotConverged(str(err)) from err
+
+
+def _grow_report(run, setting, stored, out: Path, ended, draw: bool):
+    """The tip in time's numbers, its microscope record and its figures, from its
+    `stored` frames (a burst or an arrest `ended` it: (outcome, time), else Nones); (the
+    job's result, the run)."""
+    growing = GrowingTip.of_frames(setting, stored, tuple(ended))
     values, units = growing_summary(growing, run.dynamics)
-    values["time_run"] = time.perf_counter() - started
-    units["time_run"] = "s"
-    figures = [dynamics_figures.save_time_course(out, growing.record)] if draw else []
-    return JobResult("the tip in time (part 8)", values, units, figures)
+    record, analysis = _microscope_record(growing, out)
+    values.update(record=record, storage=GROW_FILE)
+    units.update(
+        record="the growth job's numbers of kymograph.txt (the run as a microscope records it)",
+        storage="the run's frames (pollenpde replay draws them)",
+    )
+    figures = (
+        dynamics_figures.save_grow_figures(out, growing.record, setting.spectrum,
+                                           values["period_s"], analysis)
+        if draw else []
+    )  # fmt: skip
+    return JobResult("the tip in time (part 8)", values, units, figures), growing
+
+
+def _microscope_record(growing, out: Path):
+    """Write the run as a microscope records it (``kymograph.txt``) and analyse it as the
+    growth job does; (its numbers, or the reason it has none; the analysis or None)."""
+    scope = Microscope()
+    try:
+        record = growing.record
+        image = scope.kymograph(record.times, record.advance, record.growth_rate)
+    except ValueError as err:
+        return {"reason": str(err)}, None
+    np.savetxt(out / RECORD_FILE, image, fmt="%.0f", delimiter="\t")
+    scale = GrowthParameters(pixel_size=scope.pixel_size, frame_interval=scope.frame_interval)
+    command = (f"pollenpde growth {RECORD_FILE} --pixel-size {scope.pixel_size:g} "
+               f"--frame-interval {scope.frame_interval:g}")  # fmt: skip
+    try:
+        growth = definitions.GrowthRun(scale, KymographRecord.read(out / RECORD_FILE))
+        analysis = growth.analyse()
+    except ValueError as err:  # (too short a run, a tip that does not move)
+        return {"reason": str(err), "command": command}, None
+    numbers, _ = growth_summary(analysis)
+    return {**numbers, "command": command}, analysis
 
 
 #: The run function of each job, by name: ``run(definition, out, resume, draw) ->

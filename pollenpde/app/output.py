@@ -170,20 +170,28 @@ def write_summary(out: Path, values, units, figures, definition=None) -> Path:
     return path
 
 
+def _shown(value) -> str:
+    """A table's cell of `value`."""
+    return f"{value:.6g}" if isinstance(value, float) else "–" if value is None else str(value)
+
+
 def print_table(title: str, values: dict, units: dict, file=None) -> None:
-    """Print `values` as a two-column table with units."""
+    """Print `values` as a two-column table with units; a dict of claims (name →
+    {value, target, holds}) as their verdicts, another dict (a record's numbers) as its
+    numbers and words, indented."""
     file = sys.stdout if file is None else file
-    rows = [
-        (key, f"{value:.6g}" if isinstance(value, float) else "–" if value is None else str(value))
-        for key, value in values.items()
-        if not isinstance(value, dict)
-    ]
+    rows = [(key, _shown(value)) for key, value in values.items() if not isinstance(value, dict)]
     width = max(len(key) for key, _ in rows)
     print(title, file=file)
     for key, text in rows:
         print(f"  {key:<{width}}  {text:>14}  {units.get(key, '')}", file=file)
     for key, claims in values.items():  # name → {value, target, holds}
-        if isinstance(claims, dict):
+        if isinstance(claims, dict) and not all(isinstance(row, dict) for row in claims.values()):
+            print(f"  {key}: {units.get(key, '')}", file=file)
+            for name, value in claims.items():
+                if not isinstance(value, list | dict):
+                    print(f"    {name:<{width - 2}}  {_shown(value):>14}", file=file)
+        elif isinstance(claims, dict):
             print(f"  {key}:", file=file)
             for name, row in claims.items():
                 verdict = "holds" if row["holds"] else "does not hold"

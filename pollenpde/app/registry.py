@@ -181,7 +181,7 @@ JOBS: dict[str, Job] = {
         Job("tip", "the self-consistent tip: the wall grows where the vesicles fuse (part 5)",
             inputs=(CONTOUR, TIP_GROWTH)),
         Job("grow", "the tip in time: part 6's tip, perturbed, its spectrum and its run "
-            "(part 8)"),
+            "(part 8)", resumable=True),
         Job("growth", "a lab's growth record (a kymograph or a tip track): the tip, the "
             "growth rate and its oscillation", record=KYMOGRAPH,
             options=(Option("--pixel-size", "growth.pixel_size", "µm per pixel (overrides "

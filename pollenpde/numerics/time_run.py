@@ -15,6 +15,7 @@ import contextlib
 import signal
 import threading
 
+from pde.trackers import ProgressTracker
 from pde.trackers.base import TrackerBase
 from pde.trackers.interrupts import ConstantInterrupts
 
@@ -97,46 +98,60 @@ def _end_storage(trackers) -> None:
         storage.end_writing()
 
 
-def _finish_storage(trackers) -> None:
-    """Record in each storage that can say so that its run reached its end."""
+def finish_storage(trackers) -> None:
+    """Record in each storage that can say so that its run reached its end (or ended as
+    an outcome of the model, which a resumed run would reach again)."""
     for storage in _storages(trackers):
         if hasattr(storage, "mark_finished"):
             storage.mark_finished()
 
 
 def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, implicit=False):
-    """eq.solve with the interrupt tracker last and SIGINT handled; (final, diagnostics).
-
-    Explicit Euler with the fixed step `dt` and the PDE's cached kernel
-    (:class:`~pollenpde.numerics.compiled_euler.CompiledEulerSolver`), or, if
-    `implicit`, backward Euler with adaptive steps
+    """A time run (:func:`solve_tracked`) by explicit Euler with the fixed step `dt` and
+    the PDE's cached kernel (:class:`~pollenpde.numerics.compiled_euler.CompiledEulerSolver`),
+    or, if `implicit`, backward Euler with adaptive steps
     (:class:`~pollenpde.numerics.backward_euler.BackwardEulerSolver`, numpy), which
-    is given no `dt`: py-pde fires a tracker within half the solver's dt of its time,
-    and with the explicit step there a progress bar's interrupt (on wall-clock time)
-    just before a frame stored the frame at that earlier time.
-    Diagnostics: ``compilation`` (s: building the stepper, the kernel loaded from
-    numba's cache or compiled), ``stepping`` (s), ``steps`` and ``t_final``.
+    is given no `dt`: py-pde fires a tracker within half the solver's dt of its time.
     """
-    stop = InterruptTracker(frame_interrupts(interval, start))
-    trackers = [*trackers, stop] + (["progress"] if progress else [])
     if implicit:
         method: dict = dict(solver=BackwardEulerSolver, backend="numpy", interval=interval)
         dt = None
     else:
         method = dict(solver=CompiledEulerSolver, backend="numpy")
+    return solve_tracked(eq, state, t_range, trackers, interval, start, progress,
+                         dict(dt=dt, **method))  # fmt: skip
+
+
+def solve_tracked(eq, state, t_range, trackers, interval, start, progress, method: dict):
+    """eq.solve(state, t_range, **method) with the interrupt tracker last (its frames at
+    the multiples of `interval` after the frame `start`, or None) and SIGINT handled, and
+    a progress bar at those frames if `progress` (so that every interrupt falls on a
+    frame, and a run's steps do not depend on the wall clock); (final, diagnostics).
+
+    Diagnostics: ``compilation`` (s: building the stepper, the kernel loaded from
+    numba's cache or compiled), ``stepping`` (s), ``steps`` (where the solver counts
+    them) and ``t_final``.
+
+    Raises:
+        RunInterrupted: after SIGINT, at the next frame (once it is stored).
+    """
+    stop = InterruptTracker(frame_interrupts(interval, start))
+    trackers = [*trackers, stop]
+    if progress:  # (at the frames, not every second: an interrupt splits the solver's steps)
+        trackers.append(ProgressTracker(frame_interrupts(interval, start)))
     with handle_sigint(stop):
         try:
-            final = eq.solve(state, t_range=t_range, dt=dt, tracker=trackers, **method)
+            final = eq.solve(state, t_range=t_range, tracker=trackers, **method)
         except Exception:  # py-pde finalizes its trackers only when a run ends or stops
             _end_storage(trackers)
             raise
     if stop.stopped_at is not None:
         raise RunInterrupted(stop.stopped_at)
-    _finish_storage(trackers)
+    finish_storage(trackers)
     controller = eq.diagnostics["controller"]
     return final, {
         "compilation": float(controller["profiler"].get("compilation", 0.0)),
         "stepping": float(controller["profiler"]["solver"]),
-        "steps": int(eq.diagnostics["solver"]["steps"]),
+        "steps": int(eq.diagnostics["solver"].get("steps", 0)),
         "t_final": float(controller["t_final"]),
     }

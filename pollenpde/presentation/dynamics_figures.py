@@ -1,13 +1,15 @@
-"""Figures of the tip in time (part 8): the spectrum of a steady tip, and the stability
-map of a regulated one. Each draws into axes (new ones when none are given) and returns
-them; the physics comes in as arrays (:mod:`pollenpde.physics.tip.dynamics`,
-:mod:`pollenpde.physics.tip.regulator`)."""
+"""Figures of the tip in time (part 8): the spectrum of a steady tip, the stability map
+of a regulated one, a run's time course and its shapes. Each draws into axes (new ones
+when none are given) and returns them; the physics comes in as arrays or as a run's
+record (:mod:`pollenpde.physics.tip.dynamics`, :mod:`pollenpde.physics.tip.regulator`,
+:class:`~pollenpde.physics.tip.time_run.TipTracker`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .figures import _axes
+from .figures import _axes, save_figure
+from .growth_figures import plot_kymograph
 
 
 def plot_spectrum(eigenvalues: dict, ax=None, shown: int = 12):
@@ -73,6 +75,30 @@ def plot_time_course(record, axes=None):
     return axes
 
 
+def plot_shapes(record, period: float | None = None, ax=None, shown: int = 8):
+    """The meridians (µm) of `shown` records in the lab (the far shank at rest, the pole
+    at z_p(t)), coloured by time: over the run's last `period` (s), or over the whole
+    run; mirrored about the axis."""
+    import matplotlib as mpl
+
+    ax = _axes(ax)
+    times, advance = np.asarray(record.times), record.advance
+    first = times[-1] - period if period else times[0]
+    picks = np.unique(np.searchsorted(times, np.linspace(first, times[-1], shown)))
+    picks = picks[picks < len(times)]
+    colours = mpl.colormaps["viridis"](np.linspace(0, 1, len(picks)))
+    for colour, k in zip(colours, picks):
+        r, z = record.outlines[k]
+        ax.plot(np.concatenate([-r[::-1], r]), advance[k] + np.concatenate([z[::-1], z]),
+                color=colour, lw=1, label=f"t = {times[k]:.0f} s")  # fmt: skip
+    ax.set_aspect("equal")
+    ax.set_xlabel("r (µm)")
+    ax.set_ylabel("z in the lab (µm)")
+    ax.set_title("one cycle" if period else "the run", fontsize=9)
+    ax.legend(fontsize=6, loc="lower right")
+    return ax
+
+
 def save_time_course(out, record) -> str:
     """Save :func:`plot_time_course` of `record` as ``grow_time_course.png`` in the folder
     `out`; its file name."""
@@ -82,3 +108,19 @@ def save_time_course(out, record) -> str:
     figure.savefig(out / "grow_time_course.png", dpi=120)
     plt.close(figure)
     return "grow_time_course.png"
+
+
+def save_grow_figures(out, record, spectrum, period=None, analysis=None) -> list[str]:
+    """Save a run's figures in the folder `out`: its time course, its steady tip's
+    `spectrum` (1/s), its shapes (over one `period`, s, if it oscillates) and, given the
+    growth analysis of its microscope record, that kymograph; their file names."""
+    names = [
+        save_time_course(out, record),
+        save_figure(out / "grow_spectrum.png", plot_spectrum, {"the steady tip": spectrum},
+                    size=(5, 4)),
+        save_figure(out / "grow_shapes.png", plot_shapes, record, period, size=(5, 6)),
+    ]  # fmt: skip
+    if analysis is not None:
+        names.append(save_figure(out / "grow_kymograph.png", plot_kymograph, analysis,
+                                 size=(6, 5)))  # fmt: skip
+    return names

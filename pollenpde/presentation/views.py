@@ -5,9 +5,9 @@
   show them live, update an image file or write a movie.
 - :class:`TubePlotTracker` draws the vesicle density with the wall, the front
   and flux arrows the same way.
-- :func:`write_actin_movie` and :func:`write_vesicle_movie` turn stored frames
-  into GIFs, on the scales of the whole run (:class:`MovieScales`), so that the
-  frames compare.
+- :func:`write_actin_movie`, :func:`write_vesicle_movie` and :func:`write_tip_movie`
+  turn stored frames into GIFs, on the scales of the whole run
+  (:class:`MovieScales`), so that the frames compare.
 
 Each is a tracker in the tracker list, beside the recording trackers of
 :mod:`pollenpde.physics.actin.trackers`.
@@ -39,9 +39,10 @@ from .figures import (
 @dataclasses.dataclass(frozen=True)
 class MovieScales:
     """What every frame of a movie keeps, so that the frames compare: the colour range
-    of the density; for actin, the ranges of Θ̄(x) (rad) and of ∫∫N(t) (time, and its
-    range); for vesicles, the ∣J∣^½ of the longest flux arrow
-    (:func:`~pollenpde.presentation.figures.plot_vesicles`)."""
+    of the density (of the tip in time: of its wall's thickness, µm); for actin, the
+    ranges of Θ̄(x) (rad) and of ∫∫N(t) (time, and its range); for vesicles, the ∣J∣^½
+    of the longest flux arrow (:func:`~pollenpde.presentation.figures.plot_vesicles`);
+    for the tip in time, the times and the range of v_g (`totals`, µm/min)."""
 
     density: tuple[float, float]
     longest_arrow: float | None = None
@@ -306,3 +307,76 @@ def vesicle_movie_views(model, storage) -> list[TubeView]:
     longest = max(np.max(np.hypot(*flux_arrows(model, field)[2:])) for _, field in frames)
     scales = MovieScales(density=(0.0, largest), longest_arrow=longest or None)  # (no flux: 0)
     return [TubeView(model, field, t, scales) for t, field in frames]
+
+
+class TipView:
+    """One record of the tip in time for drawing, on a movie's `scales`: its meridian in
+    the pole's frame coloured by the wall's thickness τ (µm), and v_g(t) (µm/min) up to
+    it (a :class:`~pollenpde.physics.tip.time_run.TipTracker`'s record k)."""
+
+    def __init__(self, record, k: int, scales: MovieScales):
+        self.record, self.k, self.scales = record, k, scales
+        self.time = record.times[k]
+
+    def _segments(self):
+        """The meridian's segments (both halves) and their thicknesses."""
+        r, z = self.record.outlines[self.k]
+        tau = self.record.thickness[self.k]
+        points = np.column_stack([np.concatenate([-r[::-1], r]), np.concatenate([z[::-1], z])])
+        middles = np.concatenate([tau[::-1], tau])
+        return np.stack([points[:-1], points[1:]], axis=1), 0.5 * (middles[:-1] + middles[1:])
+
+    @plot_on_figure(update_method="_update_plot")
+    def plot(self, fig, **kwargs):
+        """Draw the meridian and v_g(t); returns the artists :meth:`_update_plot` changes."""
+        from matplotlib.collections import LineCollection
+
+        fig.set_size_inches(9, 4.5)
+        fig.set_layout_engine("constrained")
+        shape, course = fig.subplots(1, 2, width_ratios=(1, 1.6))
+        segments, tau = self._segments()
+        wall = LineCollection(segments, array=tau, cmap="viridis", linewidths=3)
+        wall.set_clim(*self.scales.density)
+        shape.add_collection(wall)
+        radius = max(np.abs(self.record.outlines[0][0]).max(), 1e-9)
+        shape.set_xlim(-1.3 * radius, 1.3 * radius)
+        shape.set_ylim(-3 * radius, 0.5 * radius)
+        shape.set_aspect("equal")
+        shape.set_xlabel("r (µm)")
+        shape.set_ylabel("z from the pole (µm)")
+        fig.colorbar(wall, ax=shape, label="τ (µm)")
+        times, rates = np.asarray(self.record.times), 60 * np.asarray(self.record.growth_rate)
+        (line,) = course.plot(times[: self.k + 1], rates[: self.k + 1], color="C0")
+        course.set_xlim(self.scales.times)
+        course.set_ylim(self.scales.totals)
+        course.set_xlabel("time (s)")
+        course.set_ylabel("v_g (µm/min)")
+        course.set_title(f"t = {self.time:g} s")
+        return wall, line
+
+    def _update_plot(self, reference):
+        """Show this record in the artists of an earlier one's plot (py-pde's protocol)."""
+        wall, line = reference
+        segments, tau = self._segments()
+        wall.set_segments(segments)
+        wall.set_array(tau)
+        times, rates = np.asarray(self.record.times), 60 * np.asarray(self.record.growth_rate)
+        line.set_data(times[: self.k + 1], rates[: self.k + 1])
+        line.axes.set_title(f"t = {self.time:g} s")
+
+
+def write_tip_movie(record, path, fps: int = 10):
+    """The records of a run of the tip in time as a GIF (:func:`tip_movie_views`)."""
+    return write_movie(tip_movie_views(record), path, (9, 4.5), fps)
+
+
+def tip_movie_views(record) -> list[TipView]:
+    """The frames of a movie of the tip in time on the run's scales: τ's colours over its
+    range in all records, v_g(t) over the whole run."""
+    thickness = np.concatenate(record.thickness)
+    scales = MovieScales(
+        density=(float(thickness.min()), float(thickness.max())),
+        times=(record.times[0], record.times[-1]),
+        totals=_padded(60 * np.asarray(record.growth_rate)),
+    )
+    return [TipView(record, k, scales) for k in range(len(record.times))]

@@ -136,6 +136,16 @@ class RunStorage(FileStorage):
         ):
             file.attrs["finished"] = json.dumps(True)
 
+    def annotate(self, **values) -> None:
+        """Write `values` (JSON) into the finished file's attributes, under the lock: what
+        the run came to (the tip in time's outcome), which its frames alone do not say."""
+        with (
+            frame_lock(self.filename, exclusive=True, remove=True),
+            h5py.File(self.filename, "a") as file,
+        ):
+            for key, value in values.items():
+                file.attrs[key] = json.dumps(value)
+
     def _append_data(self, data, time: float) -> None:
         """Keep the frame, and write the kept ones once the first has waited WRITE_SECONDS."""
         now = monotonic()

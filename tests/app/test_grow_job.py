@@ -9,20 +9,65 @@ from pollenpde.app import cli
 QUICK = "[vesicles]\nspacing = 0.4\n[dynamics]\nnodes = 40\nt_end = 600.0\ninterval = 50.0\n"
 
 
-@pytest.mark.slow
-def test_the_default_tip_grows_back_to_steady(tmp_path):
-    """A pulse of exocytosis on the default tip relaxes (its spectrum says so: the rightmost
-    eigenvalue real and negative), and the summary and the time course say so."""
-    config, out = tmp_path / "grow.toml", tmp_path / "out"
+@pytest.fixture(scope="module")
+def grown(tmp_path_factory):
+    """(the output folder, its summary) of a quick grow run at the defaults."""
+    folder = tmp_path_factory.mktemp("grow")
+    config, out = folder / "grow.toml", folder / "out"
     config.write_text(QUICK)
     assert cli.main(["grow", "--config", str(config), "--out", str(out)]) == 0
-    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    return out, json.loads((out / "summary.json").read_text(encoding="utf-8"))
+
+
+def test_the_default_tip_grows_back_to_steady(grown):
+    """A pulse of exocytosis on the default tip relaxes (its spectrum says so: the rightmost
+    eigenvalue real and negative), and the summary, its storage and its figures say so."""
+    out, summary = grown
     assert summary["outcome"] == "steady" and not summary["oscillating"]
     assert summary["leading_eigenvalue_real"] == pytest.approx(-5.8e-3, rel=0.05)
     assert summary["leading_eigenvalue_imag"] == 0 and summary["period_s"] is None
-    assert summary["mean_growth_rate_per_min"] == pytest.approx(1.26, rel=0.1)
+    assert summary["mean_growth_rate_per_min"] == pytest.approx(1.20, rel=0.05)
     assert summary["definition"]["dynamics"]["nodes"] == 40
-    assert (out / "grow_time_course.png").stat().st_size > 10_000
+    assert summary["storage"] == "grow.h5" and (out / "grow.h5").is_file()
+    for name in ("time_course", "spectrum", "shapes", "kymograph"):
+        assert (out / f"grow_{name}.png").stat().st_size > 10_000
+
+
+def test_the_microscope_record_reads_as_a_labs(grown, tmp_path):
+    """kymograph.txt, read by the growth job with the command the summary prints, gives
+    the numbers under `record`, and its mean rate is the run's own to 2 %."""
+    out, summary = grown
+    record = summary["record"]
+    assert record["mean_growth_rate_per_min"] == pytest.approx(
+        summary["mean_growth_rate_per_min"], rel=0.02
+    )
+    assert record["pixel_size"] == 0.216 and record["frame_interval"] == 4
+    assert record["frames"] == 600 / 4 + 1
+    words = record["command"].split()
+    assert words[:3] == ["pollenpde", "growth", "kymograph.txt"]
+    again = tmp_path / "growth"
+    assert cli.main([words[1], str(out / words[2]), *words[3:], "--out", str(again)]) == 0
+    analysed = json.loads((again / "summary.json").read_text(encoding="utf-8"))
+    for key in ("mean_growth_rate_per_min", "median_growth_rate_per_min", "oscillating"):
+        assert analysed[key] == record[key]
+
+
+def test_a_grow_run_replays_from_its_storage(grown, tmp_path):
+    """pollenpde replay grow.h5 gives the run's numbers back (the model rebuilt from the
+    stored definition, the record from the stored frames) and a movie of its records."""
+    out, summary = grown
+    again = tmp_path / "replay"
+    movie = again / "tip.gif"
+    assert (
+        cli.main(["replay", str(out / "grow.h5"), "--out", str(again), "--movie", str(movie)]) == 0
+    )
+    replayed = json.loads((again / "summary.json").read_text(encoding="utf-8"))
+    for key in ("outcome", "mean_growth_rate_per_min", "leading_eigenvalue_real", "record"):
+        assert replayed[key] == summary[key]
+    from PIL import Image
+
+    with Image.open(movie) as frames:
+        assert frames.n_frames == 600 / 50 + 1
 
 
 @pytest.mark.parametrize(

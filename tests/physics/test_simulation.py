@@ -29,6 +29,7 @@ from pollenpde.runs.definitions import DEFINITIONS
 
 SMALL_ACTIN = "[actin]\nnum_x = 16\nnum_theta = 18\ndt = 0.02\nt_end = {t_end}\n"
 SMALL_VESICLES = "[vesicles]\nspacing = 0.5\ninterval = 100.0\n"
+SMALL_GROW = "[vesicles]\nspacing = 0.4\n[dynamics]\nnodes = 40\nt_end = 600.0\n"
 
 
 def test_unstable_time_step_stops_the_run():
@@ -81,7 +82,8 @@ def _frames(path):
     [("actin", SMALL_ACTIN.format(t_end=40.0), SMALL_ACTIN.format(t_end=10.0), 21.0, 2.0,
       "actin.h5"),
      ("vesicles", SMALL_VESICLES, SMALL_VESICLES + "diffusivity = 0.3\n", 700.0, 100.0,
-      "vesicles.h5")],
+      "vesicles.h5"),
+     ("grow", SMALL_GROW, SMALL_GROW + "perturbation_size = 0.2\n", 300.0, 50.0, "grow.h5")],
 )  # fmt: skip
 def test_sigint_stops_at_a_frame_and_the_printed_command_resumes(
     tmp_path, monkeypatch, capsys, job, text, other, at, interval, name

@@ -14,6 +14,7 @@ import numpy as np
 from pde.solvers.scipy import ScipySolverError
 from pde.trackers.base import FinishedSimulation, TrackerBase
 
+from ...numerics.time_run import finish_storage, frame_interrupts
 from .dynamics import TipInTime, WallLaw
 from .dynamics_parameters import DynamicsParameters
 from .regulator import RegulatedTip, Regulator, onset_phases
@@ -57,36 +58,42 @@ class FateTracker(TrackerBase):
 
 
 @dataclass(frozen=True)
-class GrowingTip:
-    """A run of the tip in time (:func:`grow_tip`).
+class SteadyTip:
+    """Part 6's tip on the grid of the tip in time, and the run it starts
+    (:func:`steady_tip_in_time`).
 
     Attributes:
         steady: The steady state vector (with c = 1 if regulated).
         tip: The tip in time whose steady state it is.
         regulated: Its regulator, or None.
-        leading_eigenvalue: The rightmost eigenvalue at the steady state (1/s; the
-            secretion law's neutral thickness scale left out).
-        record: The :class:`~pollenpde.physics.tip.time_run.TipTracker` of the run.
-        outcome: ``"steady"``, ``"oscillating"``, ``"departing"``, ``"burst"`` or
-            ``"arrest"``.
-        outcome_time: When a burst or an arrest ended the run (s), else None.
+        spectrum: The eigenvalues of the linearised rates at the steady state (1/s,
+            rightmost first; the regulator's among them).
+        leading_eigenvalue: The rightmost (1/s; the secretion law's neutral thickness
+            scale left out).
         phases: The leading oscillation's phases at the steady state
             (:func:`~pollenpde.physics.tip.regulator.onset_phases`), or None.
+        start: The perturbed state the run starts from.
+        run: The PDE that runs (the tip as perturbed: a turgor step changes its law).
+        pole_thickness: τ₀ of the steady state (µm).
+        growth_rate: v_g of the steady state (µm/s).
     """
 
     steady: np.ndarray
     tip: TipInTime
     regulated: RegulatedTip | None
+    spectrum: np.ndarray
     leading_eigenvalue: complex
-    record: TipTracker
-    outcome: str
-    outcome_time: float | None
     phases: dict | None
+    start: np.ndarray
+    run: DynamicTipPDE
+    pole_thickness: float
+    growth_rate: float
 
 
-def grow_tip(solution: TipSolution, dynamics: DynamicsParameters) -> GrowingTip:
-    """Part 6's tip (`solution`, its wall the mechanics') in time, perturbed as `dynamics`
-    says, with its regulator if it has one.
+def steady_tip_in_time(solution: TipSolution, dynamics: DynamicsParameters) -> SteadyTip:
+    """Part 6's tip (`solution`, its wall the mechanics') on the grid of the tip in time,
+    its spectrum, and the perturbed start of its run (as `dynamics` says, with its
+    regulator if it has one).
 
     Raises:
         ValueError: for a tip the orthogonal step built (it has no mechanics to evolve),
@@ -104,22 +111,78 @@ def grow_tip(solution: TipSolution, dynamics: DynamicsParameters) -> GrowingTip:
     regulated, steady = None, state
     if regulator is not None:
         regulated, steady = RegulatedTip.at_steady(tip, state, regulator)
-    leading = regulated.leading_eigenvalue(steady) if regulated else tip.leading_eigenvalue(state)
+    spectrum = (regulated or tip).spectrum(steady)
+    leading = complex(spectrum[0]) if regulated else tip.leading_eigenvalue(state)
     phases = onset_phases(regulated, steady) if regulated and leading.imag else None
     start, run_tip, run_regulated = _perturbed(tip, regulated, steady, dynamics)
     moving = tip.kinematics(state)
-    pde = DynamicTipPDE(run_tip, run_regulated)
-    pole, growth = float(moving["thickness"][0]), moving["growth_rate"]
-    fate = FateTracker(pde, pole, growth, dynamics.interval)
-    record = TipTracker(pde, interrupts=dynamics.interval)
-    try:
-        solve_in_time(run_tip, start, dynamics.t_end, dynamics.interval, dynamics.tolerance,
-                      run_regulated, [fate], record)  # fmt: skip
-    except ScipySolverError:  # the steps shrank to nothing between two records: it ran away
-        thinner = record.pole_thickness[-1] < pole
-        fate.outcome, fate.time = ("burst" if thinner else "arrest"), record.times[-1]
-    outcome = fate.outcome or _course(record, growth)
-    return GrowingTip(steady, tip, regulated, leading, record, outcome, fate.time, phases)
+    return SteadyTip(steady, tip, regulated, spectrum, leading, phases, start,
+                     DynamicTipPDE(run_tip, run_regulated), float(moving["thickness"][0]),
+                     moving["growth_rate"])  # fmt: skip
+
+
+@dataclass(frozen=True)
+class GrowingTip:
+    """A run of the tip in time (:func:`grow_tip`).
+
+    Attributes:
+        setting: The steady tip it started from, perturbed (:class:`SteadyTip`).
+        record: The :class:`~pollenpde.physics.tip.time_run.TipTracker` of the run.
+        outcome: ``"steady"``, ``"oscillating"``, ``"departing"``, ``"burst"`` or
+            ``"arrest"``.
+        outcome_time: When a burst or an arrest ended the run (s), else None.
+    """
+
+    setting: SteadyTip
+    record: TipTracker
+    outcome: str
+    outcome_time: float | None = None
+
+    @classmethod
+    def of_frames(cls, setting: SteadyTip, frames, ended: tuple = (None, None)) -> GrowingTip:
+        """The run of `setting` recorded from stored `frames` (a py-pde storage of its
+        states: all of a resumed run's, not only those since it resumed), its course
+        judged on them unless it `ended` = (outcome, time) as a burst or an arrest."""
+        record = TipTracker(setting.run)
+        for time, field in frames.items():
+            record.handle(field, time)
+        outcome = ended[0] or _course(record, setting.growth_rate)
+        return cls(setting, record, outcome, ended[1])
+
+
+def grow_tip(
+    setting: SteadyTip, dynamics: DynamicsParameters, trackers=(), start=None,
+    progress: bool = False,
+) -> GrowingTip:  # fmt: skip
+    """Run the tip in time of `setting` to `dynamics`' t_end, recorded by py-pde
+    `trackers` too (a storage), from its perturbed start or from the stored frame
+    `start` = (t, state) of a resumed run. A burst or an arrest ends the run as its
+    outcome (:class:`FateTracker`).
+
+    Raises:
+        RunInterrupted: after SIGINT, at the next frame.
+    """
+    pde = setting.run
+    t_start = None if start is None else float(start[0])
+    begin = setting.start if start is None else pde.vector_of(start[1])
+    fate = FateTracker(pde, setting.pole_thickness, setting.growth_rate,
+                       frame_interrupts(dynamics.interval, start))  # fmt: skip
+    record = TipTracker(pde, interrupts=frame_interrupts(dynamics.interval, start))
+    if t_start is not None:  # (the stored frame it resumes from, recorded again)
+        record.handle(start[1], t_start)
+    if t_start is None or t_start < dynamics.t_end - 0.5 * dynamics.interval:
+        try:
+            solve_in_time(pde.tip, begin, dynamics.t_end, dynamics.interval,
+                          dynamics.tolerance, pde.regulated, [fate, *trackers], record,
+                          t_start, progress)  # fmt: skip
+        except ScipySolverError:  # the steps shrank to nothing between two records: it ran away
+            finish_storage(trackers)  # (an outcome: a resumed run would run away again)
+            thinner = record.pole_thickness[-1] < setting.pole_thickness
+            fate.outcome, fate.time = ("burst" if thinner else "arrest"), record.times[-1]
+    else:  # (resumed at its end)
+        finish_storage(trackers)
+    outcome = fate.outcome or _course(record, setting.growth_rate)
+    return GrowingTip(setting, record, outcome, fate.time)
 
 
 def _perturbed(tip: TipInTime, regulated, steady: np.ndarray, dynamics: DynamicsParameters):
@@ -154,14 +217,14 @@ def _course(record: TipTracker, growth_rate: float) -> str:
 def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[dict, dict]:
     """The numbers of a run of the tip in time, with units (the keys of the dynamic-tip
     issue; every parameter is in the run's definition, beside them in the summary)."""
-    record, leading = growing.record, growing.leading_eigenvalue
+    record, leading = growing.record, growing.setting.leading_eigenvalue
     times, rates = np.array(record.times), np.array(record.growth_rate)
     radius = float(record.radius[0])
     period = _period(times, rates) if growing.outcome == "oscillating" else None
     mean = (
         float(np.trapezoid(rates, times) / (times[-1] - times[0])) if len(times) > 1 else rates[0]
     )
-    phases = growing.phases or {}
+    phases = growing.setting.phases or {}
     values = {
         "outcome": growing.outcome,
         "outcome_time_s": growing.outcome_time,
@@ -176,7 +239,7 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "leading_eigenvalue_real": leading.real,
         "leading_eigenvalue_imag": abs(leading.imag),
         "hopf_period_s": 2 * np.pi / abs(leading.imag) if leading.imag else None,
-        "hardening_rate": growing.tip.law.hardening_rate or None,
+        "hardening_rate": growing.setting.tip.law.hardening_rate or None,
         "regulator": dynamics.regulator,
         "perturbation": dynamics.perturbation,
     }

@@ -133,10 +133,14 @@ class RegulatedTip:
         """∂(rates)/∂(state) by forward differences (dense, 1/s)."""
         return differenced(self.rates, state, stacked=True)
 
+    def spectrum(self, state: np.ndarray) -> np.ndarray:
+        """The eigenvalues (1/s) of the linearised rates at `state`, rightmost first."""
+        values = linalg.eigvals(self.jacobian(state))
+        return values[np.argsort(-values.real)]
+
     def leading_eigenvalue(self, state: np.ndarray) -> complex:
         """The rightmost eigenvalue (1/s) of the linearised rates at `state`."""
-        values = linalg.eigvals(self.jacobian(state))
-        return complex(values[np.argmax(values.real)])
+        return complex(self.spectrum(state)[0])
 
 
 def stability_map(

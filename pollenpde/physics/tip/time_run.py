@@ -12,8 +12,10 @@ from __future__ import annotations
 import numpy as np
 from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
 from pde.trackers.base import TrackerBase
+from scipy import integrate
 
 from ...core.checks import check_positive
+from ...numerics.time_run import frame_interrupts, solve_tracked
 from .dynamics import TipInTime, differenced
 from .regulator import RegulatedTip
 
@@ -85,18 +87,28 @@ class DynamicTipPDE(PDEBase):
 
 class TipTracker(TrackerBase):
     """Records the tip in time (it draws nothing): `times` (s), `growth_rate` (µm/s),
-    `pole_thickness` (µm), `radius` (a = r at the cut, µm), `apex_curvature` (1/µm) and
-    `calcium` (c, if regulated)."""
+    `pole_thickness` (µm), `radius` (a = r at the cut, µm), `apex_curvature` (1/µm),
+    `calcium` (c, if regulated), and each record's meridian in the pole's frame,
+    `outlines` ((r, z) in µm) with its `thickness` τ(s) (µm) on the arc length `s`."""
 
     def __init__(self, pde: DynamicTipPDE, interrupts=10.0):
         super().__init__(interrupts=interrupts)
         self.pde = pde
+        self.s = pde.tip.s
         self.times: list[float] = []
         self.growth_rate: list[float] = []
         self.pole_thickness: list[float] = []
         self.radius: list[float] = []
         self.apex_curvature: list[float] = []
         self.calcium: list[float] = []
+        self.outlines: list[tuple[np.ndarray, np.ndarray]] = []
+        self.thickness: list[np.ndarray] = []
+
+    @property
+    def advance(self) -> np.ndarray:
+        """z_p(t) = ∫₀ᵗ v_g dt′ at the records (µm; Simpson's rule): how far the pole has
+        moved in the lab (the far shank at rest)."""
+        return integrate.cumulative_simpson(self.growth_rate, x=self.times, initial=0.0)
 
     def handle(self, field, t: float) -> None:
         """Record the tip of the state `field` at time t."""
@@ -108,6 +120,8 @@ class TipTracker(TrackerBase):
         self.pole_thickness.append(float(moving["thickness"][0]))
         self.radius.append(float(moving["r"][-1]))
         self.apex_curvature.append(float(moving["kappa_s"][0]))
+        self.outlines.append((moving["r"], moving["z"]))
+        self.thickness.append(moving["thickness"])
         if self.pde.regulated:
             self.calcium.append(float(vector[-1]))
 
@@ -115,22 +129,30 @@ class TipTracker(TrackerBase):
 def solve_in_time(
     tip: TipInTime, start: np.ndarray, t_end: float, interval: float, tolerance: float = 1e-8,
     regulated: RegulatedTip | None = None, trackers=(), record: TipTracker | None = None,
+    t_start: float | None = None, progress: bool = False,
 ) -> tuple[np.ndarray, TipTracker]:  # fmt: skip
-    """Evolve `tip` (with its calcium if `regulated`) from the state vector `start` to
-    `t_end` (s) by the implicit method of lines (py-pde's scipy solver, BDF, with the
-    rates' Jacobian; relative and absolute error `tolerance`), recording every
-    `interval` s into `record` (default: a new :class:`TipTracker`; and with any other
-    py-pde `trackers`, which may end the run).
+    """Evolve `tip` (with its calcium if `regulated`) from the state vector `start` (at 0,
+    or at `t_start` for a resumed run) to `t_end` (s) by the implicit method of lines
+    (py-pde's scipy solver, BDF, with the rates' Jacobian; relative and absolute error
+    `tolerance`), recording every `interval` s into `record` (default: a new
+    :class:`TipTracker`) and any other py-pde `trackers` (which may end the run, or store
+    it), with a progress bar if `progress`.
 
     Returns:
         (the state vector at the end, the :class:`TipTracker`).
+
+    Raises:
+        RunInterrupted: after SIGINT, at the next frame (once the trackers have it).
     """
     check_positive("t_end", t_end)
+    check_positive("interval", interval)
+    resumed = None if t_start is None else (t_start, None)
     pde = DynamicTipPDE(tip, regulated)
-    tracker = record or TipTracker(pde, interrupts=check_positive("interval", interval))
-    final = pde.solve(  # (a FieldCollection: the state's kind)
-        pde.state_of(np.asarray(start, dtype=float)), t_range=t_end, solver="scipy",
-        method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
-        atol=tolerance, tracker=[tracker, *trackers], backend="numpy",
+    tracker = record or TipTracker(pde, interrupts=frame_interrupts(interval, resumed))
+    final, _ = solve_tracked(  # (a FieldCollection: the state's kind)
+        pde, pde.state_of(np.asarray(start, dtype=float)), (t_start or 0.0, t_end),
+        [tracker, *trackers], interval, resumed, progress,
+        dict(solver="scipy", method="BDF", jac=lambda _t, y: pde.flat_jacobian(y),
+             rtol=tolerance, atol=tolerance, backend="numpy"),
     )  # fmt: skip
     return pde.vector_of(final), tracker  # type: ignore[arg-type]
