@@ -591,6 +591,7 @@ def run_grow(
     and summarise."""
     started = time.perf_counter()
     path = out / GROW_FILE
+    lab = _analysed(run.comparison()) if run.compared is not None else None  # (before the run)
     storage, start = start_time_run(path, run, resume)
     setting = _steady_tip_in_time(run)
     print(f"grow: the tip in time to t = {run.dynamics.t_end:g} s ...", flush=True)
@@ -599,7 +600,7 @@ def run_grow(
     ended = (ran.outcome, ran.outcome_time) if ran.outcome in ENDINGS else (None, None)
     storage.annotate(ended=list(ended))
     _, stored = read_run(path, probe=False)  # (written by this job)
-    result, _ = _grow_report(run, setting, stored, out, ended, draw)
+    result, _ = _grow_report(run, setting, stored, out, ended, draw, lab)
     result.values["time_run"] = time.perf_counter() - started
     result.units["time_run"] = "s"
     return result
@@ -614,10 +615,11 @@ def _steady_tip_in_time(run: definitions.GrowRun):
         raise TipNotConverged(str(err)) from err
 
 
-def _grow_report(run, setting, stored, out: Path, ended, draw: bool):
-    """The tip in time's numbers, its microscope record and its figures, from its
-    `stored` frames (a burst or an arrest `ended` it: (outcome, time), else Nones); (the
-    job's result, the run)."""
+def _grow_report(run, setting, stored, out: Path, ended, draw: bool, lab=None):
+    """The tip in time's numbers, its microscope record (beside the growth `lab`'s
+    analysis of a lab's record, if given) and its figures, from its `stored` frames (a
+    burst or an arrest `ended` it: (outcome, time), else Nones); (the job's result, the
+    run)."""
     growing = GrowingTip.of_frames(setting, stored, tuple(ended))
     values, units = growing_summary(growing, run.dynamics)
     record, analysis = _microscope_record(growing, out)
@@ -626,12 +628,43 @@ def _grow_report(run, setting, stored, out: Path, ended, draw: bool):
         record="the growth job's numbers of kymograph.txt (the run as a microscope records it)",
         storage="the run's frames (pollenpde replay draws them)",
     )
-    figures = (
-        dynamics_figures.save_grow_figures(out, growing.record, setting.spectrum,
-                                           values["period_s"], analysis)
-        if draw else []
-    )  # fmt: skip
-    return JobResult("the tip in time (part 8)", values, units, figures), growing
+    files = [RECORD_FILE] if (out / RECORD_FILE).is_file() else []
+    if lab is not None:
+        values["compared"] = _compared(record, lab)
+        units["compared"] = "the growth job's analysis of the model's record and of the lab's"
+    if draw:
+        files += dynamics_figures.save_grow_figures(out, growing.record, setting.spectrum,
+                                                    values["period_s"], analysis)  # fmt: skip
+        if lab is not None and analysis is not None:
+            files.append(growth_figures.save_compared(out / "grow_compare.png", analysis, lab))
+    return JobResult("the tip in time (part 8)", values, units, files), growing
+
+
+def _analysed(growth: definitions.GrowthRun):
+    """The growth job's analysis of a lab's record (ValueError: bad input, exit 2)."""
+    try:
+        return growth.analyse()
+    except ValueError as err:
+        raise ConfigError(f"--compare: {err}") from err
+
+
+#: The growth job's numbers that the model's record and a lab's are compared by.
+COMPARED = ("mean_growth_rate_per_min", "period_min", "periodogram_period_min", "amplitude_per_min")
+
+
+def _compared(record: dict, lab) -> dict:
+    """The model's record (its growth numbers) and the lab's `lab` analysis side by side:
+    mean rate, period, amplitude, and the advance per cycle λ = v̄ T (µm)."""
+    theirs, _ = growth_summary(lab)
+    table = {}
+    for side, numbers in (("model", record), ("record", theirs)):
+        for key in COMPARED:
+            table[f"{side}_{key}"] = numbers.get(key)
+        period = numbers.get("period_min")
+        mean = numbers.get("mean_growth_rate_per_min")
+        table[f"{side}_advance_per_cycle_um"] = None if period is None else mean * period
+    table["record"] = theirs["record"]
+    return table
 
 
 def _microscope_record(growing, out: Path):

@@ -157,6 +157,21 @@ KYMOGRAPH = DataInput(
     "y, distance or growth rate, units in the header or [growth] time_unit, length_unit)",
 )  # fmt: skip
 
+#: ``--compare RECORD``: a lab's record set beside the tip in time.
+COMPARE = dataclasses.replace(
+    KYMOGRAPH, flag="--compare", field="compared",
+    help="a lab's growth record (as pollenpde growth reads it) set beside the run: the "
+    "growth job's analysis of both (mean rate, period, amplitude, advance per cycle)",
+)  # fmt: skip
+
+#: ``--pixel-size``, ``--frame-interval``: a record's scale.
+RECORD_SCALE = (
+    Option("--pixel-size", "growth.pixel_size", "µm per pixel (overrides [growth] "
+           "pixel_size)", kind=float),
+    Option("--frame-interval", "growth.frame_interval", "s between frames (overrides "
+           "[growth] frame_interval)", kind=float),
+)  # fmt: skip
+
 #: Every job of the command line, by name.
 JOBS: dict[str, Job] = {
     job.name: job
@@ -181,12 +196,8 @@ JOBS: dict[str, Job] = {
         Job("tip", "the self-consistent tip: the wall grows where the vesicles fuse (part 5)",
             inputs=(CONTOUR, TIP_GROWTH)),
         Job("grow", "the tip in time: part 6's tip, perturbed, its spectrum and its run "
-            "(part 8)", resumable=True),
+            "(part 8)", resumable=True, options=RECORD_SCALE, inputs=(COMPARE,)),
         Job("growth", "a lab's growth record (a kymograph or a tip track): the tip, the "
-            "growth rate and its oscillation", record=KYMOGRAPH,
-            options=(Option("--pixel-size", "growth.pixel_size", "µm per pixel (overrides "
-                            "[growth] pixel_size)", kind=float),
-                     Option("--frame-interval", "growth.frame_interval", "s between frames "
-                            "(overrides [growth] frame_interval)", kind=float))),
+            "growth rate and its oscillation", record=KYMOGRAPH, options=RECORD_SCALE),
     )
 }  # fmt: skip

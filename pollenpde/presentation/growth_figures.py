@@ -88,3 +88,21 @@ def save_growth_figures(out, analysis) -> list[str]:
         names.append(save_figure(out / "growth_kymograph.png", plot_kymograph, analysis,
                                  size=(6, 5)))  # fmt: skip
     return names
+
+
+def save_compared(path, model, lab) -> str:
+    """Two growth analyses side by side, the model's record (`model`) and a lab's (`lab`):
+    their kymographs with the detected tips over their growth rates; the file's name."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8), layout="constrained")
+    for column, (analysis, label) in enumerate(((model, "the model"), (lab, "the record"))):
+        if analysis.kymograph is not None:
+            plot_kymograph(analysis, ax=axes[0, column])
+        else:
+            axes[0, column].set_axis_off()
+        plot_growth_rate(analysis, ax=axes[1, column])
+        axes[0, column].set_title(f"{label}: {analysis.source}", fontsize=9)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name

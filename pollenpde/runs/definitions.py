@@ -426,8 +426,14 @@ class GrowRun(RunDefinition):
     vesicles: VesicleParameters = VesicleParameters()
     tip: TipParameters = TipParameters()
     dynamics: DynamicsParameters = DynamicsParameters()
+    #: The scale of a lab's record set beside the run (``--compare``).
+    growth: GrowthParameters = GrowthParameters()
+    #: A lab's record set beside the run (``--compare``), analysed as the growth job does.
+    compared: KymographRecord | TipTrackRecord | None = None
 
     def __post_init__(self):
+        if self.compared is not None:
+            self.comparison()  # (refuses a record without its scale, before anything runs)
         self.tip_run()  # (refuses a tip that cannot be, before anything runs)
         if not self.tip.mechanical:
             raise ValueError(
@@ -445,10 +451,21 @@ class GrowRun(RunDefinition):
         """The steady tip the run starts from (the tip job's definition)."""
         return TipRun(self.wall, self.vesicles, self.tip)
 
+    def comparison(self) -> GrowthRun:
+        """The growth job's definition of the compared record."""
+        return GrowthRun(self.growth, self.compared)
+
     def read_dict(self) -> dict:
-        """:meth:`to_dict` with the tip's unread keys at their defaults (:class:`TipRun`)."""
+        """:meth:`to_dict` with the tip's unread keys at their defaults (:class:`TipRun`),
+        without the compared record and its scale: the run does not depend on them."""
         return {**self.tip_run().read_dict(), "job": self.job,
                 "dynamics": self.to_dict()["dynamics"]}  # fmt: skip
+
+    @classmethod
+    def from_dict(cls, data: dict):
+        """:meth:`RunDefinition.from_dict` without the compared record, which a stored
+        definition holds by its digest only (the frames do not depend on it)."""
+        return super().from_dict({**data, "compared": None})
 
 
 @dataclasses.dataclass(frozen=True)

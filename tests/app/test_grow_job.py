@@ -70,6 +70,42 @@ def test_a_grow_run_replays_from_its_storage(grown, tmp_path):
         assert frames.n_frames == 600 / 50 + 1
 
 
+def test_a_labs_record_is_set_beside_the_run(tmp_path, public_data):
+    """grow --compare RECORD: the growth job's analysis of the lab's record beside the
+    model's (Damineli et al. 2017's 190815-A: 3.235 µm/min, a periodogram period of
+    0.778 min, λ = v̄T = 2.66 µm on the wavelet's 0.82 min), and one figure of both."""
+    config, out = tmp_path / "grow.toml", tmp_path / "out"
+    config.write_text(QUICK)
+    record = public_data("kymograph-190815-A")
+    command = ["grow", "--config", str(config), "--out", str(out), "--compare", str(record),
+               "--pixel-size", "0.216", "--frame-interval", "4"]  # fmt: skip
+    assert cli.main(command) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    compared = summary["compared"]
+    assert compared["record_mean_growth_rate_per_min"] == pytest.approx(3.235, rel=1e-3)
+    assert compared["record_periodogram_period_min"] == pytest.approx(0.778, rel=1e-3)
+    assert compared["record_advance_per_cycle_um"] == pytest.approx(
+        compared["record_mean_growth_rate_per_min"] * compared["record_period_min"], rel=1e-12
+    )
+    assert (
+        compared["model_mean_growth_rate_per_min"] == summary["record"]["mean_growth_rate_per_min"]
+    )
+    assert (out / "grow_compare.png").stat().st_size > 10_000
+    assert "grow_compare.png" in summary["figures"] and "kymograph.txt" in summary["figures"]
+    # the stored run holds no record (its definition rebuilds without it): it replays
+    assert cli.main(["replay", str(out / "grow.h5"), "--out", str(tmp_path / "replay")]) == 0
+
+
+def test_a_record_to_compare_without_its_scale_exits_2_before_the_run(tmp_path, capsys):
+    record = tmp_path / "kymo.txt"
+    record.write_text("\n".join("\t".join(["1"] * 20) for _ in range(20)) + "\n")
+    out = tmp_path / "out"
+    assert cli.main(["grow", "--out", str(out), "--compare", str(record)]) == 2
+    err = capsys.readouterr().err
+    assert "give the record's pixel size" in err and "Traceback" not in err
+    assert not out.exists() or not any(out.iterdir())
+
+
 @pytest.mark.parametrize(
     "section, message",
     [("[dynamics]\nt_end = 0.0\n", "t_end must be"),

@@ -221,6 +221,47 @@ def test_bad_regulators_are_refused(secretion):
         Regulator(kind="calcium")
 
 
+def test_the_fresh_laws_symmetry_holds_with_its_calcium(fresh):
+    """With the calcium's relaxation τ_C → τ_C/α as well (its switch reads ε̇_A/ε̇*, both
+    scaled by α), the regulated tip at αk and (φ, τ/α, m/α) has α times the spectrum: T·k
+    and λ stay under any regulator (α = 2; exocytosis, χ = 10, τ_C = 2 s)."""
+    tip, start = _grid(fresh, 60)
+    state, steady = tip.steady_state(start)
+    faster = steady.with_law(
+        dataclasses.replace(steady.law, hardening_rate=2 * steady.law.hardening_rate)
+    )
+    halved, doubled = faster.steady_state(
+        np.concatenate([state[: tip.nodes], 0.5 * state[tip.nodes :]])
+    )
+    np.testing.assert_allclose(halved[tip.nodes :], 0.5 * state[tip.nodes :], rtol=1e-8)
+    setting = Regulator("calcium-exocytosis", gain=10.0, relaxation_time=2.0)
+    slow = RegulatedTip.at_steady(steady, state, setting)
+    fast = RegulatedTip.at_steady(
+        doubled, halved, dataclasses.replace(setting, relaxation_time=1.0)
+    )
+    base, scaled = slow[0].spectrum(slow[1])[:4], fast[0].spectrum(fast[1])[:4]
+    np.testing.assert_allclose(np.sort_complex(scaled), 2 * np.sort_complex(base), rtol=1e-5)
+
+
+def test_calcium_driven_exocytosis_makes_the_fresh_tip_pulse(fresh):
+    """τ_C = 2 s, δ = 0.1: calcium that sets the exocytosis stabilises the fresh saddle at
+    χ = 5, and at χ_H = 7.15 (7.05 at 200 nodes) a complex pair crosses the axis with the
+    period 200 s (203 s) at onset; there the calcium leads growth by 17 s and the pole's
+    thickness lags it by 18 s (observed: calcium a few s behind, the wall ahead)."""
+    tip, start = _grid(fresh, 100)
+    state, steady = tip.steady_state(start)
+    setting = Regulator("calcium-exocytosis", relaxation_time=2.0)
+    stable = RegulatedTip.at_steady(steady, state, dataclasses.replace(setting, gain=5.0))
+    assert stable[0].leading_eigenvalue(stable[1]).real < 0
+    gain, crossing = hopf_point(steady, state, setting, 5.0, 10.0, 16, along="gain")
+    assert gain == pytest.approx(7.15, rel=0.01)
+    assert 2 * np.pi / abs(crossing.imag) == pytest.approx(200.0, rel=0.01)
+    onset = dataclasses.replace(setting, gain=gain)
+    phases = onset_phases(*RegulatedTip.at_steady(steady, state, onset))
+    assert phases["calcium"] == pytest.approx(-16.7, abs=0.5)
+    assert phases["pole_thickness"] == pytest.approx(18.2, abs=0.5)
+
+
 @pytest.mark.slow
 def test_the_fresh_tip_with_slow_calcium_has_a_hopf_point(fresh):
     """χ = 10, δ = 0.1: a complex pair crosses the axis at τ_C = 156 s (159 s at 200 nodes)

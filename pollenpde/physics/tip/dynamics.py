@@ -62,6 +62,8 @@ from ..wall.shots import flow_law
 
 #: Relative step of the finite-difference Jacobian of the rates.
 JACOBIAN_STEP = 1e-7
+#: Rates this small a part of the largest deposition R are round-off: a steady state.
+STEADY_ROUND_OFF = 1e-12
 #: An eigenvector this aligned with (0, τ) is the secretion law's neutral thickness scale.
 NEUTRAL_ALIGNMENT = 0.99
 
@@ -300,7 +302,9 @@ class TipInTime:
         one with the start's τ at the cut is taken. The fresh law's steady tip is one.
 
         Raises:
-            RuntimeError: if the rates do not fall by `reduction` in `steps` steps.
+            RuntimeError: if the rates do not fall by `reduction` (or to
+                :data:`STEADY_ROUND_OFF` of max R, for a start that is steady already) in
+                `steps` steps.
         """
         law, cut = self.law, 2 * self.nodes  # (τ at the cut: φ takes N entries, τ N + 1)
         if law.fresh:
@@ -314,9 +318,10 @@ class TipInTime:
                 return np.concatenate([tip.rates(x[..., :-1]), held], axis=-1)
 
         first = np.abs(self.rates(np.asarray(start, dtype=float))).max()
+        scale = np.abs(self.deposition).max()  # (µm/s: the rates' own size)
         residual = equations(unknowns)
         for _ in range(steps):
-            if np.abs(residual).max() <= reduction * first:
+            if np.abs(residual).max() <= max(reduction * first, STEADY_ROUND_OFF * scale):
                 break
             jacobian = differenced(equations, unknowns, stacked=True)
             unknowns = unknowns - linalg.solve(jacobian, residual)

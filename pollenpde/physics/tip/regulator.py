@@ -160,27 +160,29 @@ def stability_map(
 
 def hopf_point(
     tip: TipInTime, state: np.ndarray, regulator: Regulator, low: float, high: float,
-    bisections: int = 30,
+    bisections: int = 30, along: str = "relaxation_time",
 ) -> tuple[float, complex]:  # fmt: skip
-    """The relaxation time τ_C (s) between `low` and `high` at which the regulated steady
-    tip's rightmost eigenvalue crosses the imaginary axis, by bisection, and that
-    eigenvalue (its 2π/Im λ the period at onset).
+    """The value of the regulator's parameter `along` (``"relaxation_time"``, τ_C in s, or
+    ``"gain"``, χ) between `low` and `high` at which the regulated steady tip's rightmost
+    eigenvalue crosses the imaginary axis, by bisection, and that eigenvalue (its
+    2π/Im λ the period at onset).
 
     Raises:
         ValueError: if the rightmost eigenvalue's real part has one sign at both ends, or
             is real where it crosses (no Hopf point: a real eigenvalue crosses).
     """
+    name = {"relaxation_time": "τ_C", "gain": "χ"}[along]
 
-    def leading(time):
-        setting = dataclasses.replace(regulator, relaxation_time=time)
+    def leading(value):
+        setting = dataclasses.replace(regulator, **{along: value})
         regulated, start = RegulatedTip.at_steady(tip, state, setting)
         return regulated.leading_eigenvalue(start)
 
     below, above = leading(low), leading(high)
     if (below.real < 0) == (above.real < 0):
         raise ValueError(
-            f"the rightmost eigenvalue's real part has one sign from τ_C = {low:g} s "
-            f"({below.real:.3g} 1/s) to {high:g} s ({above.real:.3g} 1/s): no crossing"
+            f"the rightmost eigenvalue's real part has one sign from {name} = {low:g} "
+            f"({below.real:.3g} 1/s) to {high:g} ({above.real:.3g} 1/s): no crossing"
         )
     for _ in range(bisections):
         middle = 0.5 * (low + high)
@@ -191,7 +193,9 @@ def hopf_point(
             high, above = middle, value
     crossing = above if abs(above.real) < abs(below.real) else below
     if crossing.imag == 0:
-        raise ValueError(f"a real eigenvalue crosses the axis at τ_C = {high:.4g} s: no Hopf point")
+        raise ValueError(
+            f"a real eigenvalue crosses the axis at {name} = {high:.4g}: no Hopf point"
+        )
     return 0.5 * (low + high), crossing
 
 
