@@ -10,6 +10,7 @@ import pytest
 from scipy import linalg
 
 from pollenpde import VesicleParameters, WallParameters
+from pollenpde.physics.growth import Kymograph, analyse_growth, growth_summary
 from pollenpde.physics.tip import TipParameters, solve_tip
 from pollenpde.physics.tip.dynamics import (
     TipInTime,
@@ -17,6 +18,9 @@ from pollenpde.physics.tip.dynamics import (
     differenced,
     frozen_apex,
 )
+from pollenpde.physics.tip.dynamics_parameters import DynamicsParameters
+from pollenpde.physics.tip.growing import grow_tip, growing_summary, steady_tip_in_time
+from pollenpde.physics.tip.microscope import Microscope
 from pollenpde.physics.tip.regulator import RegulatedTip, Regulator, hopf_point, onset_phases
 from pollenpde.physics.tip.time_run import solve_in_time
 
@@ -321,3 +325,58 @@ def test_a_regulated_tip_oscillates_in_time_as_its_spectrum_says(fresh):
              for a, b in itertools.pairwise(crossings)]  # fmt: skip
     growth = np.log(peaks[-1] / peaks[0]) / (crossings[-2] - crossings[0])
     assert growth == pytest.approx(values[lead].real, rel=0.01)
+
+
+#: The fresh tip whose calcium sets the exocytosis, past its Hopf point (χ_H = 7.15).
+PULSING = DynamicsParameters(
+    nodes=100, t_end=6000.0, interval=10.0, regulator="calcium-exocytosis", gain=9.0,
+    relaxation_time=2.0, perturbation="calcium-step", perturbation_size=0.05,
+)  # fmt: skip
+
+
+@pytest.mark.slow
+def test_the_pulsing_tip_is_seen_by_a_microscope_as_it_pulses(fresh):
+    """χ = 9, τ_C = 2 s on 100 nodes: the tip pulses for 6000 s without bursting, v_g
+    varying by 15 % with the period 202 s (the onset's 198 s) and λ = v̄T = 14.2 µm; the
+    growth job's analysis of its microscope record (0.216-µm pixels, 4-s frames) finds it
+    oscillating with that period and that mean rate, each to 2 % (measured: the
+    periodogram's 200.0 s, the wavelet's 203.2 s; 4.224 µm/min against 4.222)."""
+    run = grow_tip(steady_tip_in_time(fresh, PULSING), PULSING)
+    values, _ = growing_summary(run, PULSING)
+    assert values["outcome"] == "oscillating"
+    assert values["period_s"] == pytest.approx(202.0, rel=0.02)
+    assert 1.1 < values["growth_ratio_max_min"] < 1.2
+    record, scope = run.record, Microscope()
+    image = scope.kymograph(record.times, record.advance, record.growth_rate)
+    seen, _ = growth_summary(analyse_growth(Kymograph(image, 0.216, 4.0)))
+    assert seen["oscillating"]
+    assert 60 * seen["periodogram_period_min"] == pytest.approx(values["period_s"], rel=0.02)
+    assert 60 * seen["period_min"] == pytest.approx(values["period_s"], rel=0.02)
+    assert seen["mean_growth_rate_per_min"] == pytest.approx(
+        values["mean_growth_rate_per_min"], rel=0.02
+    )
+
+
+@pytest.mark.slow
+def test_the_pulse_at_twice_k_is_twice_as_fast_and_as_long(fresh):
+    """The fresh law's symmetry in time: with k → 2k and τ_C → τ_C/2 the pulsing tip (60
+    nodes, from the same calcium step) has half the period and twice the mean rate, and
+    the same advance per cycle λ = v̄T, each to 1 %."""
+    slow = dataclasses.replace(PULSING, nodes=60, t_end=4000.0)
+    fast = dataclasses.replace(slow, t_end=2000.0, interval=5.0, relaxation_time=1.0)
+    shape = fresh.mechanics  # (its scaled image: twice k, half τ, twice the speeds)
+    twice = dataclasses.replace(
+        shape, hardening_rate=2 * shape.hardening_rate, thickness=shape.thickness / 2,
+        shank_thickness=shape.shank_thickness / 2, growth_rate=2 * shape.growth_rate,
+    )  # fmt: skip
+    results = []
+    for dynamics, solution in ((slow, fresh), (fast, dataclasses.replace(fresh, mechanics=twice))):
+        setting = steady_tip_in_time(solution, dynamics)
+        results.append(growing_summary(grow_tip(setting, dynamics), dynamics)[0])
+    base, doubled = results
+    assert base["outcome"] == doubled["outcome"] == "oscillating"
+    assert doubled["period_s"] == pytest.approx(base["period_s"] / 2, rel=0.01)
+    assert doubled["mean_growth_rate_per_min"] == pytest.approx(
+        2 * base["mean_growth_rate_per_min"], rel=0.01
+    )
+    assert doubled["advance_per_cycle_um"] == pytest.approx(base["advance_per_cycle_um"], rel=0.01)

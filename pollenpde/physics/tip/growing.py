@@ -247,7 +247,7 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "outcome": "steady, oscillating, departing, burst or arrest",
         "outcome_time_s": "s (when a burst or an arrest ended the run)",
         "oscillating": "v_g crosses its mean ≥ 4 times in the run's second half",
-        "period_s": "s (from v_g's crossings of its mean)",
+        "period_s": "s (the peak of v_g's periodogram over the run's second half)",
         "mean_growth_rate_per_min": "µm/min (v̄ over the run)",
         "growth_ratio_max_min": "max v_g / min v_g",
         "advance_per_cycle_um": "µm (λ = v̄ T)",
@@ -265,11 +265,21 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
 
 
 def _period(times: np.ndarray, rates: np.ndarray) -> float | None:
-    """Twice the mean time between v_g's crossings of its mean over the second half."""
+    """The period (s) of v_g's strongest oscillation over the run's second half: the peak
+    of its periodogram (the records are evenly spaced; zero-padded :data:`PADDING` times,
+    the peak refined by a parabola through its three bins), or None for a run too short
+    to hold two periods of it."""
     half = len(times) // 2
-    t, v = times[half:], rates[half:] - rates[half:].mean()
-    turns = np.flatnonzero(np.diff(np.sign(v)))
-    if len(turns) < 2:
-        return None
-    crossings = t[turns] - v[turns] * np.diff(t)[turns] / np.diff(v)[turns]
-    return float(2 * np.mean(np.diff(crossings)))
+    values = rates[half:] - rates[half:].mean()
+    step = float(np.median(np.diff(times)))
+    size = PADDING * len(values)
+    power = np.abs(np.fft.rfft(values, size)) ** 2
+    peak = 1 + int(np.argmax(power[1:-1]))
+    low, middle, high = np.log(power[peak - 1 : peak + 2] + 1e-300)
+    shift = 0.5 * (low - high) / (low - 2 * middle + high)
+    period = size * step / (peak + shift)
+    return float(period) if 2 * period <= times[-1] - times[half] else None
+
+
+#: Zero-padding of v_g's periodogram (:func:`_period`).
+PADDING = 16
