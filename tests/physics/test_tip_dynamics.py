@@ -91,6 +91,22 @@ def test_the_secretion_laws_thickness_scale_is_an_exact_neutral_mode(secretion):
     assert cosine == pytest.approx(1.0, abs=1e-6)
 
 
+def test_the_wall_budget_closes_to_the_grids_second_order_error(secretion):
+    """d/dt ∫τ dA = ∫R dA − the cut's outflow, evaluated on the rates at part 6's steady
+    tip: the balances are differenced (upwind), not conserved, so the budget misses by
+    the grid's error, 3.4e-4, 9.4e-5, 2.4e-5 of the deposition at 100, 200, 400 nodes
+    (order 1.9–2.0); the issue's 1e-8 needs a conservative scheme (docs/model.md)."""
+    errors = []
+    for nodes in (100, 200):
+        tip, start = _grid(secretion, nodes)
+        state, steady = tip.steady_state(start)
+        wall, fresh = steady.budget_errors(state)
+        assert fresh is None
+        errors.append(wall)
+    assert errors[0] == pytest.approx(3.4e-4, rel=0.1)
+    assert errors[0] / errors[1] > 3.4  # (order ≥ 1.75)
+
+
 def test_the_fresh_laws_symmetry_is_exact(fresh):
     """(t, k, V, τ, m) → (t/α, αk, αV, τ/α, m/α): at k → 2k and (φ, τ/2, m/2) the rates of
     φ double and those of τ and m stay, so T·k and λ = v̄T do not depend on k."""

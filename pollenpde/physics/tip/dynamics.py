@@ -281,6 +281,34 @@ class TipInTime:
             )  # fmt: skip
         return np.concatenate(parts, axis=-1)
 
+    def budget_errors(self, state: np.ndarray) -> tuple[float, float | None]:
+        r"""How far the balances at `state` are from conserving the wall: the residual of
+
+        .. math::
+            \frac{d}{dt}\int_0^L \tau\,dA = \int_0^L R\,dA - 2\pi r\tau(V_s - \alpha)
+            \Big|_L,
+
+        d/dt at the nodes (∂t r = −∫₀ˢ sin φ ∂t φ ds′ with ∂t τ from the rates), over
+        ∫R dA; and the same of the fresh material (its hardening ∫km dA a sink; None
+        under the secretion law). Exactly 0 for the equations; the balances are
+        differenced, not conserved, so this is the grid's error (Simpson's rule)."""
+        tip = self.kinematics(state)
+        phi_rate, tau_rate, *fresh_rate = self.split(self.rates(state))
+        ring = 2 * np.pi * tip["r"]
+        ring_rate = -2 * np.pi * self._integral(np.sin(tip["phi"]) * phi_rate)
+        through = ring[-1] * (tip["speed"][-1] - tip["sliding"][-1])
+        total = lambda values: float(integrate.simpson(values, x=self.s))  # noqa: E731
+        deposited = total(ring * self.deposition)
+        tau = tip["thickness"]
+        change = total(ring_rate * tau + ring * tau_rate)
+        wall = abs(change - deposited + through * tau[-1]) / deposited
+        if not self.law.fresh:
+            return wall, None
+        m = tip["fresh"]
+        change = total(ring_rate * m + ring * fresh_rate[0])
+        lost = total(ring * self.law.hardening_rate * m) + through * m[-1]
+        return wall, abs(change - deposited + lost) / deposited
+
     def jacobian(self, state: np.ndarray) -> np.ndarray:
         """∂(rates)/∂(state) by forward differences (dense, 1/s)."""
         return differenced(self.rates, state, stacked=True)

@@ -218,6 +218,7 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
     """The numbers of a run of the tip in time, with units (the keys of the dynamic-tip
     issue; every parameter is in the run's definition, beside them in the summary)."""
     record, leading = growing.record, growing.setting.leading_eigenvalue
+    fresh = growing.setting.tip.law.fresh
     times, rates = np.array(record.times), np.array(record.growth_rate)
     radius = float(record.radius[0])
     period = _period(times, rates) if growing.outcome == "oscillating" else None
@@ -239,6 +240,8 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "leading_eigenvalue_real": leading.real,
         "leading_eigenvalue_imag": abs(leading.imag),
         "hopf_period_s": 2 * np.pi / abs(leading.imag) if leading.imag else None,
+        "wall_budget_error": record.budget_error(),
+        "fresh_budget_error": record.budget_error(fresh=True) if fresh else None,
         "hardening_rate": growing.setting.tip.law.hardening_rate or None,
         "regulator": dynamics.regulator,
         "perturbation": dynamics.perturbation,
@@ -257,6 +260,9 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "leading_eigenvalue_real": "1/s (the steady tip's rightmost)",
         "leading_eigenvalue_imag": "1/s",
         "hopf_period_s": "s (2π/Im λ₁, where λ₁ is complex)",
+        "wall_budget_error": "max over the records of |d/dt ∫τ dA − ∫R dA + the cut's "
+        "outflow| / ∫R dA (the balances are differenced, not conserved: the grid's error)",
+        "fresh_budget_error": "the same of the fresh material ∫m dA, its hardening a sink",
         "hardening_rate": "1/s (k of the fresh law)",
         "regulator": "[dynamics] regulator (its parameters: the definition's)",
         "perturbation": "[dynamics] perturbation (its size: the definition's)",

@@ -89,8 +89,9 @@ class DynamicTipPDE(PDEBase):
 class TipTracker(TrackerBase):
     """Records the tip in time (it draws nothing): `times` (s), `growth_rate` (µm/s),
     `pole_thickness` (µm), `radius` (a = r at the cut, µm), `apex_curvature` (1/µm),
-    `calcium` (c, if regulated), and each record's meridian in the pole's frame,
-    `outlines` ((r, z) in µm) with its `thickness` τ(s) (µm) on the arc length `s`."""
+    `calcium` (c, if regulated), each record's meridian in the pole's frame, `outlines`
+    ((r, z) in µm) with its `thickness` τ(s) (µm) on the arc length `s`, and the errors
+    of its `budgets` (:meth:`~pollenpde.physics.tip.dynamics.TipInTime.budget_errors`)."""
 
     def __init__(self, pde: DynamicTipPDE, interrupts=10.0):
         super().__init__(interrupts=interrupts)
@@ -104,6 +105,15 @@ class TipTracker(TrackerBase):
         self.calcium: list[float] = []
         self.outlines: list[tuple[np.ndarray, np.ndarray]] = []
         self.thickness: list[np.ndarray] = []
+        self.budgets: list[tuple[float, float | None]] = []
+
+    def budget_error(self, fresh: bool = False) -> float | None:
+        """The largest budget error of the wall (or, if `fresh`, of the fresh material)
+        over the records (:meth:`~pollenpde.physics.tip.dynamics.TipInTime.budget_errors`),
+        or None (none recorded, or no fresh material)."""
+        errors = [row[1 if fresh else 0] for row in self.budgets]
+        known = [error for error in errors if error is not None]
+        return float(max(known)) if known else None
 
     @property
     def advance(self) -> np.ndarray:
@@ -123,6 +133,7 @@ class TipTracker(TrackerBase):
         self.apex_curvature.append(float(moving["kappa_s"][0]))
         self.outlines.append((moving["r"], moving["z"]))
         self.thickness.append(moving["thickness"])
+        self.budgets.append(tip.budget_errors(wall))
         if self.pde.regulated:
             self.calcium.append(float(vector[-1]))
 
