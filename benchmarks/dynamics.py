@@ -3,8 +3,10 @@
 Run as ``python benchmarks/dynamics.py [--quick]``. Prints a table of wall-clock times and
 their ratio to part 6's steady tip (``solve_tip`` at 0.4 µm) measured in the same run, so
 the numbers compare across noisy machines; the last row repeats the spectrum while two
-other processes keep the cores busy. ``--quick`` runs 100 nodes and one a/v_g (the CI's
-check that it runs); the full mode runs the issue's 200 nodes and 10 a/v_g.
+other processes keep the cores busy. ``--quick`` runs 100 nodes, one a/v_g and one
+cycle of the pulsing tip (the CI's check that it runs); the full mode runs the issue's
+200 nodes, 10 a/v_g and 10 cycles (the fresh tip whose calcium sets the exocytosis, χ = 9,
+τ_C = 2 s: T ≈ 202 s, on 100 nodes, recorded every 10 s).
 """
 
 import argparse
@@ -15,6 +17,13 @@ from load import busy
 from pollenpde import TipInTime, VesicleParameters, WallParameters, solve_in_time, solve_tip
 from pollenpde.physics.tip import TipParameters
 from pollenpde.physics.tip.dynamics import WallLaw
+from pollenpde.physics.tip.dynamics_parameters import DynamicsParameters
+from pollenpde.physics.tip.growing import grow_tip, growing_summary, steady_tip_in_time
+
+#: The pulsing tip: the fresh law on the apex zone, calcium setting the exocytosis.
+PULSING_TIP = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
+#: Its period (s), measured (tests/physics/test_tip_dynamics.py).
+PULSING_PERIOD = 202.0
 
 
 def timed(function):
@@ -45,6 +54,7 @@ def main():
     seconds, (_, record) = timed(lambda: solve_in_time(steady, start, end, end / 10))
     rows.append((f"{spans} a/v_g in time ({end:.0f} s), steady profile", seconds,
                  f"v_g {60 * record.growth_rate[-1]:.4f} µm/min"))  # fmt: skip
+    rows.append(_pulsing(1 if quick else 10))
     load = [busy(60) for _ in range(2)]
     try:
         seconds, _ = timed(lambda: steady.leading_eigenvalue(state))
@@ -56,6 +66,20 @@ def main():
     for name, seconds, result in rows:
         print(f"{name:<52} {seconds:>9.2f} {seconds / base:>7.2f}  {result or ''}")
     print("ratio: against part 6's steady tip in the same run")
+
+
+def _pulsing(cycles: int):
+    """The row of `cycles` periods of the pulsing tip in time (its steady tip not timed)."""
+    solution = solve_tip(WallParameters(), VesicleParameters(spacing=0.4), PULSING_TIP)
+    dynamics = DynamicsParameters(
+        nodes=100, t_end=cycles * PULSING_PERIOD, interval=10.0, regulator="calcium-exocytosis",
+        gain=9.0, relaxation_time=2.0, perturbation="calcium-step", perturbation_size=0.05,
+    )  # fmt: skip
+    setting = steady_tip_in_time(solution, dynamics)
+    seconds, run = timed(lambda: grow_tip(setting, dynamics))
+    values, _ = growing_summary(run, dynamics)
+    name = f"{cycles} cycle{'s' if cycles > 1 else ''} of the pulsing tip, steady profile"
+    return name, seconds, f"{values['outcome']}, v̄ {values['mean_growth_rate_per_min']:.3f} µm/min"
 
 
 if __name__ == "__main__":
