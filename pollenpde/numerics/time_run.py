@@ -123,7 +123,7 @@ def solve_euler(eq, state, t_range, dt, trackers, interval, start, progress, imp
 
 
 def solve_tracked(eq, state, t_range, trackers, interval, start, progress, method: dict):
-    """eq.solve(state, t_range, **method) with the interrupt tracker last (its frames at
+    """``eq.solve(state, t_range, **method)`` with the interrupt tracker last (its frames at
     the multiples of `interval` after the frame `start`, or None) and SIGINT handled, and
     a progress bar at those frames if `progress` (so that every interrupt falls on a
     frame, and a run's steps do not depend on the wall clock); (final, diagnostics).
