@@ -19,7 +19,7 @@ from pollenpde.physics.tip.dynamics import (
     frozen_apex,
 )
 from pollenpde.physics.tip.dynamics_parameters import DynamicsParameters
-from pollenpde.physics.tip.growing import grow_tip, growing_summary, steady_tip_in_time
+from pollenpde.physics.tip.growing import _lag, grow_tip, growing_summary, steady_tip_in_time
 from pollenpde.physics.tip.microscope import Microscope
 from pollenpde.physics.tip.regulator import RegulatedTip, Regulator, hopf_point, onset_phases
 from pollenpde.physics.tip.time_run import solve_in_time
@@ -350,10 +350,21 @@ PULSING = DynamicsParameters(
 )  # fmt: skip
 
 
+@pytest.mark.parametrize("delay", [13.0, -27.0, 0.0])
+def test_a_runs_lag_is_its_cross_correlations_peak(delay):
+    """The lag of one oscillation behind another (s), recorded every 10 s: the peak of
+    their cross-correlation within half a period, refined by a parabola, to 0.5 s."""
+    times, period = np.arange(0.0, 6000.0 + 1e-9, 10.0), 200.0
+    growth = 1 + 0.1 * np.sin(2 * np.pi * times / period)
+    behind = 2 + np.sin(2 * np.pi * (times - delay) / period)
+    assert _lag(times, growth, behind, period) == pytest.approx(delay, abs=0.5)
+
+
 @pytest.mark.slow
 def test_the_pulsing_tip_is_seen_by_a_microscope_as_it_pulses(fresh):
     """χ = 9, τ_C = 2 s on 100 nodes: the tip pulses for 6000 s without bursting, v_g
-    varying by 15 % with the period 202 s (the onset's 198 s) and λ = v̄T = 14.2 µm; the
+    varying by 15 % with the period 202 s (the onset's 198 s) and λ = v̄T = 14.2 µm, the
+    calcium 16 s ahead of growth and the pole's thickness 17 s behind it; the
     growth job's analysis of its microscope record (0.216-µm pixels, 4-s frames) finds it
     oscillating with that period and that mean rate, each to 2 % (measured: the
     periodogram's 200.0 s, the wavelet's 203.2 s; 4.224 µm/min against 4.222)."""
@@ -362,6 +373,9 @@ def test_the_pulsing_tip_is_seen_by_a_microscope_as_it_pulses(fresh):
     assert values["outcome"] == "oscillating"
     assert values["period_s"] == pytest.approx(202.0, rel=0.02)
     assert 1.1 < values["growth_ratio_max_min"] < 1.2
+    # of the run itself: the calcium leads growth by 16.2 s, the pole's thickness lags it
+    assert values["calcium_lag_s"] == pytest.approx(-16.2, abs=1.0)
+    assert values["pole_thickness_lead_s"] == pytest.approx(-16.8, abs=1.0)
     record, scope = run.record, Microscope()
     image = scope.kymograph(record.times, record.advance, record.growth_rate)
     seen, _ = growth_summary(analyse_growth(Kymograph(image, 0.216, 4.0)))

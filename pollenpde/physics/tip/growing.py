@@ -225,7 +225,7 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
     mean = (
         float(np.trapezoid(rates, times) / (times[-1] - times[0])) if len(times) > 1 else rates[0]
     )
-    phases = growing.setting.phases or {}
+    phases = _run_lags(record, period) if period else growing.setting.phases or {}
     values = {
         "outcome": growing.outcome,
         "outcome_time_s": growing.outcome_time,
@@ -255,8 +255,9 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "growth_ratio_max_min": "max v_g / min v_g",
         "advance_per_cycle_um": "µm (λ = v̄ T)",
         "advance_per_cycle_over_radius": "λ / a",
-        "calcium_lag_s": "s (> 0: calcium behind growth; the leading pair's eigenvector)",
-        "pole_thickness_lead_s": "s (> 0: the pole's thickness ahead of growth)",
+        "calcium_lag_s": "s (> 0: calcium behind growth; of the run if it oscillates, else "
+        "of the leading pair's eigenvector)",
+        "pole_thickness_lead_s": "s (> 0: the pole's thickness ahead of growth; as the calcium's)",
         "leading_eigenvalue_real": "1/s (the steady tip's rightmost)",
         "leading_eigenvalue_imag": "1/s",
         "hopf_period_s": "s (2π/Im λ₁, where λ₁ is complex)",
@@ -285,6 +286,38 @@ def _period(times: np.ndarray, rates: np.ndarray) -> float | None:
     shift = 0.5 * (low - high) / (low - 2 * middle + high)
     period = size * step / (peak + shift)
     return float(period) if 2 * period <= times[-1] - times[half] else None
+
+
+def _run_lags(record: TipTracker, period: float) -> dict:
+    """The lags (s) behind v_g of the calcium (if regulated) and of the pole's thickness
+    over an oscillating run's second half (:func:`_lag`), as
+    :func:`~pollenpde.physics.tip.regulator.onset_phases` names them."""
+    times, rates = np.array(record.times), np.array(record.growth_rate)
+    lags = {"pole_thickness": _lag(times, rates, np.array(record.pole_thickness), period)}
+    if record.calcium:
+        lags["calcium"] = _lag(times, rates, np.array(record.calcium), period)
+    return lags
+
+
+def _lag(times: np.ndarray, reference: np.ndarray, other: np.ndarray, period: float) -> float:
+    """How long `other` lags `reference` (s; < 0: it leads) over the second half of the
+    evenly spaced `times`: the peak of their cross-correlation within half a `period`,
+    refined by a parabola through its three samples."""
+    half = len(times) // 2
+    a, b = reference[half:] - reference[half:].mean(), other[half:] - other[half:].mean()
+    step = float(np.median(np.diff(times)))
+    reach = max(1, int(0.5 * period / step))
+    shifts = range(-reach, reach + 1)
+    size = len(a)
+    correlation = np.array([
+        np.dot(a[max(0, -k) : size - max(0, k)], b[max(0, k) : size - max(0, -k)])
+        for k in shifts
+    ])  # fmt: skip
+    peak = int(np.clip(np.argmax(correlation), 1, len(shifts) - 2))
+    low, middle, high = correlation[peak - 1 : peak + 2]
+    curvature = low - 2 * middle + high
+    shift = 0.5 * (low - high) / curvature if curvature < 0 else 0.0
+    return float((shifts[peak] + shift) * step)
 
 
 #: Zero-padding of v_g's periodogram (:func:`_period`).
