@@ -1,6 +1,6 @@
 """Benchmark of the computed streaming (part 7): one calibrated flow solve.
 
-Run as ``python benchmarks/flow.py``. For the 2-D section and the 3-D tube at mesh sizes
+Run as ``python benchmarks/flow.py [--quick]``. For the 2-D section and the 3-D tube at mesh sizes
 0.8, 0.6, 0.4 (the default) and 0.3 µm it prints the triangles, the time of one flow
 (mesh, assembly and factorisation, the driven and the wall-driven solve, the stream
 function, the calibration: the best of three), its ratio to the prescribed field's
@@ -9,11 +9,13 @@ and the corridor width and f₀/μ, so that the table also shows the mesh conver
 Then the time to build the vesicle model on the computed flow (the flow, and its face
 fluxes on the 0.2 µm grid), and a row under load: the default 3-D flow while two busy
 processes run, as a ratio to its idle time measured in the same run. Goal (issue 31):
-one flow at the default resolution ≤ 2 s on 2 cores.
+one flow at the default resolution ≤ 2 s on 2 cores. ``--quick`` (the CI's check that it
+runs) times each case once, at 0.8 and 0.4 µm only.
 """
 
 from __future__ import annotations
 
+import argparse
 import time
 
 from load import busy
@@ -36,23 +38,29 @@ def best_of(count: int, work) -> tuple[float, object]:
 
 
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="once each, at 0.8 and 0.4 µm")
+    quick = parser.parse_args().quick
+    sizes, repeats = ((0.8, 0.4), 1) if quick else (SIZES, 3)
     wall = solve_wall_shape()
     print(f"{'geometry':<13}{'h (µm)':>7}{'triangles':>10}{'flow (s)':>10}{'× base':>8}"
           f"{'corridor (µm)':>15}{'f₀/μ (1/µm s)':>15}")  # fmt: skip
     idle = {}
     for geometry in ("cartesian", "axisymmetric"):
-        baseline, _ = best_of(3, lambda g=geometry: build_vesicle_model(
+        baseline, _ = best_of(repeats, lambda g=geometry: build_vesicle_model(
             VesicleParameters(geometry=g), wall=wall))  # fmt: skip
-        for size in SIZES:
+        for size in sizes:
             params = VesicleParameters(flow="computed", geometry=geometry, mesh_size=size)
             tube, theta = tube_geometry(wall, params)
-            elapsed, flow = best_of(3, lambda p=params, t=tube, th=theta: computed_flow(p, t, th))
+            elapsed, flow = best_of(
+                repeats, lambda p=params, t=tube, th=theta: computed_flow(p, t, th)
+            )
             idle[(geometry, size)] = elapsed
             print(f"{geometry:<13}{size:>7.2f}{flow.summary()[0]['flow_elements']:>10d}"
                   f"{elapsed:>10.3f}{elapsed / baseline:>8.1f}{flow.corridor_width():>15.5f}"
                   f"{flow.force_per_viscosity:>15.6f}")  # fmt: skip
         print(f"{geometry:<13} baseline (prescribed vesicle model): {baseline:.3f} s")
-        model_time, _ = best_of(3, lambda g=geometry: build_vesicle_model(
+        model_time, _ = best_of(repeats, lambda g=geometry: build_vesicle_model(
             VesicleParameters(geometry=g, flow="computed"), wall=wall))  # fmt: skip
         print(
             f"{geometry:<13} vesicle model on the computed flow: {model_time:.3f} s "
@@ -62,7 +70,7 @@ def main():
     tube, theta = tube_geometry(wall, params)
     load = [busy(60.0) for _ in range(2)]
     try:
-        loaded, _ = best_of(3, lambda: computed_flow(params, tube, theta))
+        loaded, _ = best_of(repeats, lambda: computed_flow(params, tube, theta))
     finally:
         for process in load:
             process.terminate()

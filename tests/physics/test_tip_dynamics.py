@@ -350,6 +350,22 @@ PULSING = DynamicsParameters(
 )  # fmt: skip
 
 
+def test_the_runs_error_falls_in_proportion_to_its_tolerance(secretion):
+    """From part 6's default tip with a pulse of exocytosis, 600 s on 100 nodes: the pole's
+    thickness is off a run at rtol = atol = 1e-11 by about five times the tolerance
+    (measured 4.6e-6 at 1e-6, 4.9e-8 at 1e-8): order 1.0 in the tolerance."""
+    pole = {}
+    for tolerance in (1e-11, 1e-6, 1e-8):
+        dynamics = DynamicsParameters(nodes=100, t_end=600.0, interval=50.0, tolerance=tolerance)
+        run = grow_tip(steady_tip_in_time(secretion, dynamics), dynamics)
+        pole[tolerance] = np.array(run.record.pole_thickness)
+    errors = {
+        tol: np.abs(pole[tol] - pole[1e-11]).max() / pole[1e-11].max() for tol in (1e-6, 1e-8)
+    }
+    assert 1e-6 < errors[1e-6] < 1e-5 and 1e-8 < errors[1e-8] < 1e-7
+    assert np.log10(errors[1e-6] / errors[1e-8]) / 2 == pytest.approx(1.0, abs=0.15)
+
+
 @pytest.mark.parametrize("delay", [13.0, -27.0, 0.0])
 def test_a_runs_lag_is_its_cross_correlations_peak(delay):
     """The lag of one oscillation behind another (s), recorded every 10 s: the peak of

@@ -283,7 +283,8 @@ def _period(times: np.ndarray, rates: np.ndarray) -> float | None:
     power = np.abs(np.fft.rfft(values, size)) ** 2
     peak = 1 + int(np.argmax(power[1:-1]))
     low, middle, high = np.log(power[peak - 1 : peak + 2] + 1e-300)
-    shift = 0.5 * (low - high) / (low - 2 * middle + high)
+    curvature = low - 2 * middle + high
+    shift = 0.5 * (low - high) / curvature if curvature < 0 else 0.0
     period = size * step / (peak + shift)
     return float(period) if 2 * period <= times[-1] - times[half] else None
 
