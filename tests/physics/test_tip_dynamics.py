@@ -155,6 +155,19 @@ def test_the_default_tip_is_stable_and_its_spectrum_converges_in_the_nodes(secre
     assert leading[1].real == pytest.approx(-5.74e-3, rel=0.02)
 
 
+@pytest.mark.parametrize("width, leading", [(3.0, -7.97e-3), (6.0, -1.122e-2)])
+def test_the_secretion_laws_tip_is_stable_at_other_fluidity_zones(width, leading):
+    """w_Φ = 3 and 6 µm (a = 4.04 and 8.71 µm): part 6's tip relaxes, its rightmost
+    eigenvalue real and negative, as at the default 4.1 µm (−5.75e-3 1/s); the map over
+    w_Φ = 2.5–6 µm in docs/model.md has no pulse either."""
+    parameters = dataclasses.replace(TipParameters(), fluidity_width=width)
+    solution = solve_tip(WallParameters(), COARSE, parameters)
+    tip, start = _grid(solution, 100)
+    state, steady = tip.steady_state(start)
+    value = steady.leading_eigenvalue(state)
+    assert value.imag == 0 and value.real == pytest.approx(leading, rel=0.02)
+
+
 def test_the_fresh_tip_is_a_saddle_of_its_own(fresh):
     """Under the fresh law the whole tip is unstable, faster than its frozen apex: the
     shape's response does not stabilise the saddle (leading 0.0152 against 0.0134 1/s at
