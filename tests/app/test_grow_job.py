@@ -106,6 +106,42 @@ def test_a_record_to_compare_without_its_scale_exits_2_before_the_run(tmp_path, 
     assert not out.exists() or not any(out.iterdir())
 
 
+RUNAWAY = """[vesicles]
+spacing = 0.4
+[tip]
+extensibility_law = "fresh"
+fusion_zone = "apex"
+fusion_width = 2.0
+[dynamics]
+nodes = 40
+t_end = 600.0
+interval = 50.0
+regulator = "calcium-exocytosis"
+gain = 10000.0
+relaxation_time = 0.5
+perturbation = "calcium-step"
+perturbation_size = 0.9
+"""
+
+
+def test_a_gain_that_runs_the_tip_away_ends_it_as_an_outcome(tmp_path):
+    """χ = 10⁴ with a 90 % calcium step: the tip runs away (measured: an arrest at 450 s);
+    the run ends as that outcome with its time, exit 0, its frames and summary written,
+    and its replay says the same (the storage records how it ended)."""
+    config, out = tmp_path / "grow.toml", tmp_path / "out"
+    config.write_text(RUNAWAY)
+    assert cli.main(["grow", "--config", str(config), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["outcome"] in ("burst", "arrest")
+    assert 0 < summary["outcome_time_s"] < 600
+    again = tmp_path / "replay"
+    assert cli.main(["replay", str(out / "grow.h5"), "--out", str(again)]) == 0
+    replayed = json.loads((again / "summary.json").read_text(encoding="utf-8"))
+    assert (replayed["outcome"], replayed["outcome_time_s"]) == (
+        summary["outcome"], summary["outcome_time_s"]
+    )  # fmt: skip
+
+
 @pytest.mark.parametrize(
     "section, message",
     [("[dynamics]\nt_end = 0.0\n", "t_end must be"),
