@@ -574,8 +574,6 @@ def run_growth(
     return JobResult("growth record", values, units, figures)
 
 
-#: The outcomes that end the tip in time before its t_end.
-ENDINGS = ("burst", "arrest")
 #: The microscope's record of the tip in time, as ``pollenpde growth`` reads it.
 RECORD_FILE = "kymograph.txt"
 #: The tip in time's frames.
@@ -597,10 +595,9 @@ def run_grow(
     print(f"grow: the tip in time to t = {run.dynamics.t_end:g} s ...", flush=True)
     frames = frame_interrupts(run.dynamics.interval, start)
     ran = grow_tip(setting, run.dynamics, [storage.tracker(frames)], start, progress=True)
-    ended = (ran.outcome, ran.outcome_time) if ran.outcome in ENDINGS else (None, None)
-    storage.annotate(ended=list(ended))
+    storage.annotate(ended=list(ran.ending))
     _, stored = read_run(path, probe=False)  # (written by this job)
-    result, _ = _grow_report(run, setting, stored, out, ended, draw, lab)
+    result, _ = _grow_report(run, setting, stored, out, ran.ending, draw, lab)
     result.values["time_run"] = time.perf_counter() - started
     result.units["time_run"] = "s"
     return result

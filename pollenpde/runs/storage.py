@@ -130,15 +130,12 @@ class RunStorage(FileStorage):
     def mark_finished(self) -> None:
         """Record that the run reached its end (t_end, or a steady state): a file whose
         ``finished`` is false is still being written, or was interrupted or killed."""
-        with (
-            frame_lock(self.filename, exclusive=True, remove=True),
-            h5py.File(self.filename, "a") as file,
-        ):
-            file.attrs["finished"] = json.dumps(True)
+        self.annotate(finished=True)
 
     def annotate(self, **values) -> None:
-        """Write `values` (JSON) into the finished file's attributes, under the lock: what
-        the run came to (the tip in time's outcome), which its frames alone do not say."""
+        """Write `values` (JSON) into the file's attributes under its lock, which it then
+        removes (the run has ended): that it finished, what it came to (the tip in
+        time's outcome), what its frames alone do not say."""
         with (
             frame_lock(self.filename, exclusive=True, remove=True),
             h5py.File(self.filename, "a") as file,

@@ -100,7 +100,7 @@ def test_the_wall_budget_closes_to_the_grids_second_order_error(secretion):
     for nodes in (100, 200):
         tip, start = _grid(secretion, nodes)
         state, steady = tip.steady_state(start)
-        wall, fresh = steady.budget_errors(state)
+        wall, fresh = steady.budget_errors(steady.kinematics(state))
         assert fresh is None
         errors.append(wall)
     assert errors[0] == pytest.approx(3.4e-4, rel=0.1)

@@ -281,8 +281,9 @@ class TipInTime:
             )  # fmt: skip
         return np.concatenate(parts, axis=-1)
 
-    def budget_errors(self, state: np.ndarray) -> tuple[float, float | None]:
-        r"""How far the balances at `state` are from conserving the wall: the residual of
+    def budget_errors(self, tip: dict) -> tuple[float, float | None]:
+        r"""How far the balances of the tip whose :meth:`kinematics` are `tip` are from
+        conserving the wall: the residual of
 
         .. math::
             \frac{d}{dt}\int_0^L \tau\,dA = \int_0^L R\,dA - 2\pi r\tau(V_s - \alpha)
@@ -292,8 +293,7 @@ class TipInTime:
         ∫R dA; and the same of the fresh material (its hardening ∫km dA a sink; None
         under the secretion law). Exactly 0 for the equations; the balances are
         differenced, not conserved, so this is the grid's error (Simpson's rule)."""
-        tip = self.kinematics(state)
-        phi_rate, tau_rate, *fresh_rate = self.split(self.rates(state))
+        phi_rate, tau_rate, *fresh_rate = self.split(self.rates_of(tip))
         ring = 2 * np.pi * tip["r"]
         ring_rate = -2 * np.pi * self._integral(np.sin(tip["phi"]) * phi_rate)
         through = ring[-1] * (tip["speed"][-1] - tip["sliding"][-1])
@@ -367,8 +367,7 @@ class TipInTime:
     def spectrum(self, state: np.ndarray) -> np.ndarray:
         """The eigenvalues (1/s) of the linearised rates at `state`, rightmost first (the
         pole's frame and the arc-length grid leave no translation or relabelling mode)."""
-        values = linalg.eigvals(self.jacobian(state))
-        return values[np.argsort(-values.real)]
+        return rightmost_first(self.jacobian(state))
 
     def leading_eigenvalue(self, state: np.ndarray) -> complex:
         """The rightmost eigenvalue (1/s) at the steady `state`, the neutral thickness
@@ -385,8 +384,13 @@ class TipInTime:
     def frozen_spectrum(self, state: np.ndarray) -> np.ndarray:
         """The eigenvalues (1/s) of τ (and m) with the shape frozen, rightmost first."""
         block = self.jacobian(state)[self.nodes :, self.nodes :]
-        values = linalg.eigvals(block)
-        return values[np.argsort(-values.real)]
+        return rightmost_first(block)
+
+
+def rightmost_first(matrix: np.ndarray) -> np.ndarray:
+    """The eigenvalues of `matrix`, rightmost (largest real part) first."""
+    values = linalg.eigvals(matrix)
+    return values[np.argsort(-values.real)]
 
 
 def differenced(function: Callable, x: np.ndarray, stacked: bool = False) -> np.ndarray:

@@ -36,21 +36,21 @@ STEADY_GROWTH = 1e-3
 class FateTracker(TrackerBase):
     """Ends a run whose pole has burst (τ₀ below :data:`BURST_THICKNESS` of the steady) or
     whose growth has arrested (v_g below :data:`ARREST_GROWTH` of the steady); `outcome`
-    and `time` say which and when (None: neither)."""
+    and `time` say which and when (None: neither). It reads the run's `record` (a
+    :class:`~pollenpde.physics.tip.time_run.TipTracker` with the same interrupts, listed
+    before it), so the tip is evaluated once a frame."""
 
-    def __init__(self, pde: DynamicTipPDE, thickness: float, growth_rate: float, interrupts):
+    def __init__(self, record: TipTracker, thickness: float, growth_rate: float, interrupts):
         super().__init__(interrupts=interrupts)
-        self.pde, self.thickness, self.growth_rate = pde, thickness, growth_rate  # (µm, µm/s)
+        self.record, self.thickness, self.growth_rate = record, thickness, growth_rate  # µm, µm/s
         self.outcome: str | None = None
         self.time: float | None = None
 
     def handle(self, field, t: float) -> None:
-        """Stop the run if the tip of `field` has burst or arrested."""
-        tip, wall = self.pde.wall(self.pde.vector_of(field))
-        moving = tip.kinematics(wall)
-        if moving["thickness"][0] < BURST_THICKNESS * self.thickness:
+        """Stop the run if the tip recorded at t has burst or arrested."""
+        if self.record.pole_thickness[-1] < BURST_THICKNESS * self.thickness:
             self.outcome, self.time = "burst", float(t)
-        elif moving["growth_rate"] < ARREST_GROWTH * self.growth_rate:
+        elif self.record.growth_rate[-1] < ARREST_GROWTH * self.growth_rate:
             self.outcome, self.time = "arrest", float(t)
         else:
             return
@@ -138,6 +138,11 @@ class GrowingTip:
     outcome: str
     outcome_time: float | None = None
 
+    @property
+    def ending(self) -> tuple[str | None, float | None]:
+        """(outcome, time) of a run that a burst or an arrest ended, else (None, None)."""
+        return (self.outcome, self.outcome_time) if self.outcome_time is not None else (None, None)
+
     @classmethod
     def of_frames(cls, setting: SteadyTip, frames, ended: tuple = (None, None)) -> GrowingTip:
         """The run of `setting` recorded from stored `frames` (a py-pde storage of its
@@ -165,9 +170,9 @@ def grow_tip(
     pde = setting.run
     t_start = None if start is None else float(start[0])
     begin = setting.start if start is None else pde.vector_of(start[1])
-    fate = FateTracker(pde, setting.pole_thickness, setting.growth_rate,
-                       frame_interrupts(dynamics.interval, start))  # fmt: skip
     record = TipTracker(pde, interrupts=frame_interrupts(dynamics.interval, start))
+    fate = FateTracker(record, setting.pole_thickness, setting.growth_rate,
+                       frame_interrupts(dynamics.interval, start))  # fmt: skip
     if t_start is not None:  # (the stored frame it resumes from, recorded again)
         record.handle(start[1], t_start)
     if t_start is None or t_start < dynamics.t_end - 0.5 * dynamics.interval:
@@ -282,10 +287,7 @@ def _period(times: np.ndarray, rates: np.ndarray) -> float | None:
     size = PADDING * len(values)
     power = np.abs(np.fft.rfft(values, size)) ** 2
     peak = 1 + int(np.argmax(power[1:-1]))
-    low, middle, high = np.log(power[peak - 1 : peak + 2] + 1e-300)
-    curvature = low - 2 * middle + high
-    shift = 0.5 * (low - high) / curvature if curvature < 0 else 0.0
-    period = size * step / (peak + shift)
+    period = size * step / (peak + _vertex(*np.log(power[peak - 1 : peak + 2] + 1e-300)))
     return float(period) if 2 * period <= times[-1] - times[half] else None
 
 
@@ -315,10 +317,14 @@ def _lag(times: np.ndarray, reference: np.ndarray, other: np.ndarray, period: fl
         for k in shifts
     ])  # fmt: skip
     peak = int(np.clip(np.argmax(correlation), 1, len(shifts) - 2))
-    low, middle, high = correlation[peak - 1 : peak + 2]
+    return float((shifts[peak] + _vertex(*correlation[peak - 1 : peak + 2])) * step)
+
+
+def _vertex(low: float, middle: float, high: float) -> float:
+    """Where the parabola through three equally spaced samples, the middle one the
+    largest, peaks, in samples from the middle (0 where they make no peak)."""
     curvature = low - 2 * middle + high
-    shift = 0.5 * (low - high) / curvature if curvature < 0 else 0.0
-    return float((shifts[peak] + shift) * step)
+    return 0.5 * (low - high) / curvature if curvature < 0 else 0.0
 
 
 #: Zero-padding of v_g's periodogram (:func:`_period`).

@@ -31,7 +31,7 @@ import numpy as np
 from scipy import linalg
 
 from ...core.checks import check_choice, check_positive
-from .dynamics import TipInTime, differenced
+from .dynamics import TipInTime, differenced, rightmost_first
 from .dynamics_parameters import REGULATORS, DynamicsParameters
 
 
@@ -135,8 +135,7 @@ class RegulatedTip:
 
     def spectrum(self, state: np.ndarray) -> np.ndarray:
         """The eigenvalues (1/s) of the linearised rates at `state`, rightmost first."""
-        values = linalg.eigvals(self.jacobian(state))
-        return values[np.argsort(-values.real)]
+        return rightmost_first(self.jacobian(state))
 
     def leading_eigenvalue(self, state: np.ndarray) -> complex:
         """The rightmost eigenvalue (1/s) of the linearised rates at `state`."""

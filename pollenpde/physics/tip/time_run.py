@@ -90,13 +90,12 @@ class TipTracker(TrackerBase):
     """Records the tip in time (it draws nothing): `times` (s), `growth_rate` (µm/s),
     `pole_thickness` (µm), `radius` (a = r at the cut, µm), `apex_curvature` (1/µm),
     `calcium` (c, if regulated), each record's meridian in the pole's frame, `outlines`
-    ((r, z) in µm) with its `thickness` τ(s) (µm) on the arc length `s`, and the errors
-    of its `budgets` (:meth:`~pollenpde.physics.tip.dynamics.TipInTime.budget_errors`)."""
+    ((r, z) in µm) with its `thickness` τ (µm) at the tip's nodes, and the errors of its
+    `budgets` (:meth:`~pollenpde.physics.tip.dynamics.TipInTime.budget_errors`)."""
 
     def __init__(self, pde: DynamicTipPDE, interrupts=10.0):
         super().__init__(interrupts=interrupts)
         self.pde = pde
-        self.s = pde.tip.s
         self.times: list[float] = []
         self.growth_rate: list[float] = []
         self.pole_thickness: list[float] = []
@@ -133,7 +132,7 @@ class TipTracker(TrackerBase):
         self.apex_curvature.append(float(moving["kappa_s"][0]))
         self.outlines.append((moving["r"], moving["z"]))
         self.thickness.append(moving["thickness"])
-        self.budgets.append(tip.budget_errors(wall))
+        self.budgets.append(tip.budget_errors(moving))
         if self.pde.regulated:
             self.calcium.append(float(vector[-1]))
 
