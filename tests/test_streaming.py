@@ -13,7 +13,7 @@ from pollenpde.physics.streaming import BundleLayout, developed_profile, zero_cr
 from pollenpde.physics.streaming.flow import _calibrate
 from pollenpde.physics.vesicles import VesicleParameters, build_vesicle_model, tube_geometry
 from pollenpde.physics.vesicles.analysis import balance, transport_summary
-from pollenpde.physics.vesicles.model import computed_flow
+from pollenpde.physics.vesicles.build import computed_flow
 from pollenpde.physics.wall import solve_wall_shape
 
 CHANNEL = BoundaryVelocity((0,))  # the axis, and a developed cut: u_r = 0

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
 import sys
 import time
 import warnings
@@ -54,6 +55,7 @@ from ..runs.definitions import (
 )
 from ..runs.observations import (
     actin_claims,
+    calibrated_supply,
     flow_scorecard,
     fringe_time_scales,
     scorecard,
@@ -190,21 +192,35 @@ def run_actin(run: ActinRun, out: Path, resume: bool = False, draw: bool = True)
 def run_vesicles(run: VesicleRun, out: Path, resume: bool = False, draw: bool = True) -> JobResult:
     """Steady state, the SI's comparison scenario and, unless ``time_run`` is off, a time
     run into ``vesicles.h5`` (continued, `resume`) checked against the steady state; the
-    figures unless not `draw`."""
-    model = run.make_model()
+    figures unless not `draw`. ρ_s is calibrated for the run unless given
+    (:func:`~pollenpde.runs.observations.calibrated_supply`): the run's definition
+    determines it, the storage and the summary are keyed on that definition, and the
+    storage records the ρ_s it ran with, which a replay checks."""
+    supply = calibrated_supply(run)
+    calibrated: VesicleRun = supply.run  # type: ignore[assignment]
+    model = calibrated.make_model()
     if run.vesicles.time_run:
         _check_time_run(model)
     clock = time.perf_counter()
     steady = model.steady_state()
     direct_time = time.perf_counter() - clock
-    other = run.make_model(run.comparison_scenario())
+    other = calibrated.make_model(run.comparison_scenario())
     normal, arrest = (model, steady), (other, other.steady_state())
     if model.scenario != "normal":
         normal, arrest = arrest, normal
     values, units = transport_summary(model, steady, normal, arrest)
     values["time_direct_solve"] = direct_time
     units["time_direct_solve"] = "s"
-    values["observations"] = observation_rows(run)
+    values.update(inflow_density=model.params.inflow_density, supply_calibration=supply.how,
+                  supply_evaluations=supply.evaluations)  # fmt: skip
+    units.update(
+        inflow_density="vesicles/µm³ (ρ_s at the cut)",
+        supply_calibration="given; table: the geometry's ρ_s meets delivered = 10 × secretion; "
+        "run: calibrated to it for this run's flow, binding and orientation; nearest: no "
+        "supply meets it, the nearest tried",
+        supply_evaluations="steady states of the calibration",
+    )
+    values["observations"] = observation_rows(calibrated)
     if run.contour is not None:
         values["contour"] = run.contour.source
     values["length_scale"] = model.geometry.radius / DEFAULT_RADIUS
@@ -281,12 +297,13 @@ def _vesicle_time_run(run, model, steady, out: Path, resume: bool, values, units
     storage, start = start_time_run(path, run, resume)
     frames = frame_interrupts(run.vesicles.interval, start)
     final, timing = simulate_vesicles(model, [storage.tracker(frames)], start=start)
+    storage.annotate(inflow_density=model.params.inflow_density)
     _, stored = read_run(path, probe=False)  # (written by this job)
     history = _history(TubeTracker(model), stored)
-    mask = model.domain_mask
+    final_values, steady_values = model.domain_values(final), model.domain_values(steady)
     values.update(
         time_run_difference=float(
-            np.linalg.norm(final.data[mask] - steady.data[mask]) / np.linalg.norm(steady.data[mask])
+            np.linalg.norm(final_values - steady_values) / np.linalg.norm(steady_values)
         ),
         **{f"time_{key}": value for key, value in timing.items()},
         storage=path.name,
@@ -315,7 +332,7 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
         if movie is not None:
             write_actin_movie(storage, history, movie)
     elif isinstance(definition, VesicleRun):
-        model = definition.make_model()
+        model = _replayed_vesicles(definition, storage.info.get("inflow_density"), path)
         history = _history(TubeTracker(model), storage)
         title = f"t = {storage.times[-1]:g} s"
         figures = [
@@ -345,6 +362,19 @@ def run_replay(path: Path, out: Path, movie: Path | None = None) -> JobResult:
     )
     result.units["finished"] = "whether the stored run reached its end (none: not recorded)"
     return result
+
+
+def _replayed_vesicles(run: VesicleRun, stored: float | None, path: Path):
+    """The model of a stored vesicle run, at the ρ_s its definition calibrates to, which
+    must be the one the run recorded (None: an interrupted run, which recorded none)."""
+    model = calibrated_supply(run).run.make_model()  # type: ignore[attr-defined]
+    supply = model.params.inflow_density
+    if stored is not None and not math.isclose(supply, stored, rel_tol=1e-9):
+        raise RunFileError(
+            f"{path} ran with ρ_s = {stored:.10g} vesicles/µm³, and its definition now "
+            f"calibrates to {supply:.10g} (another pollenpde version): rerun it"
+        )
+    return model
 
 
 def _warn_unfinished(path: Path, definition, storage) -> None:

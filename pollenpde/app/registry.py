@@ -83,6 +83,11 @@ class Job:
 FLOW = Option("--flow", "vesicles.flow", "the vesicles' velocity: the motors' prescribed "
               "field or the Stokes flow they drive (overrides [vesicles] flow)")  # fmt: skip
 
+#: ``--binding``: one population of vesicles, or cargo bound to the actin and free.
+BINDING = Option("--binding", "vesicles.binding", "the cargo: one population, or bound to "
+                 "the actin and free in the cytoplasm (part 9; overrides [vesicles] "
+                 "binding)")  # fmt: skip
+
 #: ``--geometry``: the 2-D section or the 3-D tube.
 GEOMETRY = Option("--geometry", "vesicles.geometry",
                   "2-D section or 3-D tube (overrides [vesicles] geometry)")  # fmt: skip
@@ -93,6 +98,7 @@ def _vesicle_options() -> tuple[Option, ...]:
         Option("--scenario", "vesicles.scenario", "SI scenario (overrides [vesicles] scenario)"),
         GEOMETRY,
         FLOW,
+        BINDING,
     )
 
 
@@ -188,7 +194,7 @@ JOBS: dict[str, Job] = {
                             "feed the actin run's Θ̄(x) into the fringe front and the vesicle "
                             "flow: the line fitted to it (the default, as the SI did) or "
                             "Θ̄(x) itself (overrides [reproduce] actin_orientation)",
-                            const="fitted"), FLOW),
+                            const="fitted"), FLOW, BINDING),
             inputs=(CONTOUR, GROWTH)),
         Job("flow", "the cytoplasmic streaming that myosin drives along the actin bundles "
             "(part 7): stream lines, speed and the shank's profile against vSTICS",

@@ -18,8 +18,9 @@ handling are those of any py-pde run, and within a frame the LU of each step
 size is reused while Newton's method converges with it. Its steady state is the
 fixed point f(ρ) = 0 itself, with no time-step error.
 
-The PDE must have ``raster`` (its :class:`~pollenpde.numerics.raster.Raster`) and
-``transport`` (with ``rate(values)`` and ``jacobian(values)``).
+The PDE must have ``transport`` (with ``rate(values)`` and ``jacobian(values)`` of a
+state vector) and ``domain_values(state)`` and ``grid_data(values)``, which turn a state
+into its vector and back (one or more populations on the domain cells of a raster).
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ class BackwardEulerSolver(SolverBase):
     ):
         """
         Args:
-            pde: The py-pde PDE (with ``raster`` and ``transport``).
+            pde: The py-pde PDE (with ``transport``, ``domain_values`` and ``grid_data``).
             interval: The frame interval (model time): every step is interval / 2^m and
                 every multiple of it is a step's end.
             backend: Ignored (the steps are numpy and SuperLU).
@@ -70,21 +71,21 @@ class BackwardEulerSolver(SolverBase):
         continues from its own last step, so that how py-pde's trackers cut the run
         (a progress bar fires on wall-clock time) does not change the result.
         """
-        model: Any = self.pde  # a PDE with a raster and a transport (module docstring)
-        raster, transport = model.raster, model.transport
+        model: Any = self.pde  # a PDE with a transport and a state vector (module docstring)
+        transport = model.transport
         self.info.update(dt=dt, steps=0, stochastic=False, factorizations=0, rejected=0)
         factors: dict = {}  # step → the LU of I − h J, reused while Newton converges fast
         run: dict = {"returned": None}
 
         def stepper(state, t_start: float, t_end: float) -> float:
             if run["returned"] is None or not np.isclose(t_start, run["returned"]):
-                values = raster.to_domain(state.data)
+                values = model.domain_values(state)
                 run.update(t=t_start, values=values, before=(t_start, values), m=0)
             while run["t"] < t_end - 1e-9 * self.interval:
                 self._advance(run, transport, factors)
             (t0, v0), t1 = run["before"], run["t"]
             weight = 1.0 if t1 - t0 <= 0 else (t_end - t0) / (t1 - t0)
-            state.data[...] = raster.to_grid(v0 + min(weight, 1.0) * (run["values"] - v0))
+            state.data[...] = model.grid_data(v0 + min(weight, 1.0) * (run["values"] - v0))
             run["returned"] = t_end
             return t_end
 

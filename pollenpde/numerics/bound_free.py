@@ -21,11 +21,13 @@ total,
         - a_p^-\rho_{p,j}\left(1 - \frac{\rho_i}{\rho_{max}}\right),
 
 its advective coefficients a±_p, cut outflow, inflow (its share of ρ_s, into free room)
-and wall law those of its own :class:`~pollenpde.numerics.finite_volume.
-TransportOperator`. The exchange moves cargo between the populations of one cell, so the
-total is conserved apart from the cut and the wall. With k_on = 0 and no bound inflow
-this is the free population's crowded transport exactly, with k_off = 0 and no free
-inflow the bound one's.
+and first-order wall law those of its own :class:`~pollenpde.numerics.finite_volume.
+TransportOperator`. A prescribed secretion S of a wall face (vesicles/s, the wall's need)
+is taken from both populations of the cell behind it in proportion to their densities,
+S ρ_p/ρ: the wall fuses the cargo it finds. The exchange moves cargo between the
+populations of one cell, so the total is conserved apart from the cut and the wall. With
+k_on = 0 and no bound inflow this is the free population's crowded transport exactly,
+with k_off = 0 and no free inflow the bound one's.
 
 The state is one vector: ρ_b in the domain cells, then ρ_f. Units: µm, s, vesicles; ρ in
 vesicles/µm³, k in 1/s.
@@ -53,6 +55,8 @@ class BoundFreeTransport:
         binding: k_on of each domain cell (1/s).
         unbinding: k_off (1/s).
         capacity: ρ_max (vesicles/µm³).
+        secretion: The prescribed secretion S of each wall face (vesicles/s), shared by
+            the populations (module docstring); the operators' own is none.
     """
 
     bound: TransportOperator
@@ -60,12 +64,15 @@ class BoundFreeTransport:
     binding: np.ndarray
     unbinding: float
     capacity: float
+    secretion: np.ndarray
 
     def __post_init__(self):
         if self.bound.raster is not self.free.raster:
             raise ValueError("the bound and the free cargo must share one raster")
         if np.any(self.binding < 0) or self.unbinding < 0:
             raise ValueError("the binding and unbinding rates must be ≥ 0")
+        if np.any(self.bound.wall_fixed) or np.any(self.free.wall_fixed):
+            raise ValueError("the prescribed secretion is the cargo's, not one population's")
 
     @property
     def cells(self) -> int:
@@ -100,6 +107,19 @@ class BoundFreeTransport:
         room = 1 - total[cut.cell] / self.capacity
         return self.bound.cut_inflow * room, self.free.cut_inflow * room
 
+    def _shares(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(ρ_b, ρ_f, ρ) in the cell behind each wall face (ρ floored at 1e-300: an empty
+        cell gives no share)."""
+        bound, free = self.split(values)
+        behind = self.bound.raster.wall.cell
+        return bound[behind], free[behind], np.maximum(bound[behind] + free[behind], 1e-300)
+
+    def shared_secretion(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """S ρ_b/ρ and S ρ_f/ρ of each wall face: the prescribed secretion taken from the
+        bound and the free cargo (vesicles/s)."""
+        bound, free, total = self._shares(values)
+        return self.secretion * bound / total, self.secretion * free / total
+
     def exchange(self, values: np.ndarray) -> np.ndarray:
         """k_on ρ_f − k_off ρ_b in each cell: the cargo that binds (vesicles µm⁻³ s⁻¹)."""
         bound, free = self.split(values)
@@ -109,14 +129,16 @@ class BoundFreeTransport:
         """d(ρ_b, ρ_f)/dt in the domain cells (vesicles µm⁻³ s⁻¹)."""
         populations, _ = self._populations(values)
         cut, volume = self.bound.raster.cut, self.bound.raster.cell_volume
-        binds = self.exchange(values)
+        binds, wall = self.exchange(values), self.bound.raster.wall
         rates = []
-        for (op, own), flux, entering, sign in zip(
-            populations, self.face_flux(values), self.inflow(values), (1, -1)
-        ):
+        for (op, own), flux, entering, secreted, sign in zip(
+            populations, self.face_flux(values), self.inflow(values),
+            self.shared_secretion(values), (1, -1),
+        ):  # fmt: skip
             blocked = np.bincount(cut.cell, op.cut_inflow - entering, self.cells)
+            taken = np.bincount(wall.cell, secreted, self.cells)
             rates.append(op.divergence @ flux + op.boundary @ own + op.source
-                         - blocked / volume + sign * binds)  # fmt: skip
+                         - (blocked + taken) / volume + sign * binds)  # fmt: skip
         return np.concatenate(rates)
 
     def jacobian(self, values: np.ndarray) -> sparse.csr_matrix:
@@ -142,10 +164,23 @@ class BoundFreeTransport:
             blocks.append((op.divergence @ own_face + op.boundary + shared, shared))
         (bound_own, bound_shared), (free_own, free_shared) = blocks
         on, off = sparse.diags(self.binding), sparse.identity(n) * self.unbinding
+        (bb, bf), (fb, ff) = self._secretion_jacobian(values)
         return sparse.bmat([
-            [bound_own - off, bound_shared + on],
-            [free_shared + off, free_own - on],
+            [bound_own - off - bb, bound_shared + on - bf],
+            [free_shared + off - fb, free_own - on - ff],
         ]).tocsr()  # fmt: skip
+
+    def _secretion_jacobian(self, values: np.ndarray):
+        """The blocks ∂(S ρ_p/ρ / V)/∂ρ_q of the shared secretion, [[bb, bf], [fb, ff]]:
+        ∂(ρ_b/ρ)/∂ρ_b = ρ_f/ρ², ∂(ρ_b/ρ)/∂ρ_f = −ρ_b/ρ², and so for ρ_f."""
+        bound, free, total = self._shares(values)
+        wall, volume = self.bound.raster.wall, self.bound.raster.cell_volume
+        scale = self.secretion / total**2
+
+        def block(weight):
+            return sparse.diags(np.bincount(wall.cell, scale * weight, self.cells) / volume)
+
+        return (block(free), block(-bound)), (block(-free), block(bound))
 
     def gross_rate(self, values: np.ndarray) -> np.ndarray:
         """Σ ∣face flux∣ / volume of each cell and population: the scale of its budget."""
@@ -157,7 +192,8 @@ class BoundFreeTransport:
     def wall_flux(self, values: np.ndarray) -> np.ndarray:
         """Vesicles/s secreted through each wall face, bound and free together."""
         bound, free = self.split(values)
-        return self.bound.wall_flux(bound) + self.free.wall_flux(free)
+        shared = self.shared_secretion(values)
+        return self.bound.wall_flux(bound) + self.free.wall_flux(free) + shared[0] + shared[1]
 
     def outflow(self, values: np.ndarray) -> np.ndarray:
         """Vesicles/s leaving through each cut face, bound and free together."""

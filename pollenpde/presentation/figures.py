@@ -332,7 +332,7 @@ def density_image(model, state):
     """(ρ on the grid, NaN outside the tube, mirrored to both sides on the axisymmetric
     grid; its extent (x0, x1, y0, y1) in µm) for ``imshow``."""
     (x0, x1), (y0, y1) = model.grid.axes_bounds
-    density = np.where(model.domain_mask, state.data, np.nan)
+    density = np.where(model.domain_mask, model.density(state).data, np.nan)
     if _mirrored(model.grid):
         density, x0 = np.concatenate([density[::-1], density]), -x1
     return density, (x0, x1, y0, y1)
@@ -393,7 +393,7 @@ def save_vesicle_panels(path, panels) -> str:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 8), layout="constrained")
-    top = max(state.data.max() for _, state, _ in panels)
+    top = max(model.density(state).data.max() for model, state, _ in panels)
     for ax, (model, state, title) in zip(np.atleast_1d(axes), panels):
         plot_vesicles(model, state, ax=ax, title=title, vmax=top)
         ax.set_ylim(-25, 0.5)

@@ -303,7 +303,7 @@ def vesicle_movie_views(model, storage) -> list[TubeView]:
     density in the tube over all frames, the longest flux arrow of all frames one
     arrow spacing long."""
     frames = list(storage.items())  # (read once)
-    largest = max(np.max(field.data[model.domain_mask]) for _, field in frames)
+    largest = max(np.max(model.density(field).data[model.domain_mask]) for _, field in frames)
     longest = max(np.max(np.hypot(*flux_arrows(model, field)[2:])) for _, field in frames)
     scales = MovieScales(density=(0.0, largest), longest_arrow=longest or None)  # (no flux: 0)
     return [TubeView(model, field, t, scales) for t, field in frames]

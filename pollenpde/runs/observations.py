@@ -10,7 +10,8 @@ tube), one row per claim: its value, its target and whether it holds. Every
 value is computed from steady states of the model; thresholds are written in
 :data:`TARGETS` with the observation they come from (docs/model.md, part 4).
 :func:`calibrate_vesicles` picks free parameters (by default the supply ρ_s)
-so that named outputs meet their targets, with scipy.optimize.
+so that named outputs meet their targets, with scipy.optimize; :func:`calibrated_supply`
+calibrates a run's ρ_s at run time, on whichever flow, binding and orientation it has.
 
 Sources of the targets:
 
@@ -30,6 +31,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 from scipy import optimize
@@ -93,10 +95,12 @@ def scorecard(run) -> dict[str, Row]:
     """Every claim for one vesicle run definition (its geometry), computed.
 
     Args:
-        run: A :class:`~pollenpde.runs.definitions.VesicleRun`; its scenario is replaced
-            by normal growth, growth arrest and blocked secretion, and its
-            secretion profile by the shoulder profile, as each claim needs.
+        run: A :class:`~pollenpde.runs.definitions.VesicleRun` (its ρ_s calibrated for
+            its geometry, flow and binding unless given, :func:`calibrated_supply`); its
+            scenario is replaced by normal growth, growth arrest and blocked secretion,
+            and its secretion profile by the shoulder profile, as each claim needs.
     """
+    run = calibrated_supply(run).run
     params = run.vesicles.calibrated()
 
     def steady(**changes):
@@ -118,7 +122,7 @@ def scorecard(run) -> dict[str, Row]:
     moved = pattern_difference(*normal, *shoulder)
     flows, apex = streaming(model, state), apex_profile(model, state)
     cone = region_density(model, state, "clear_zone") / region_density(model, state, "shank")
-    fraction = float(state.data.max() * params.vesicle_volume)
+    fraction = float(model.density(state).data.max() * params.vesicle_volume)
     limit_l2, limit_angle = SAME_PATTERN
     low, high = SUPPLY_RATIO[1:]
     width_low, width_high = CORRIDOR_WIDTH[1:]
@@ -196,6 +200,104 @@ class Calibration:
     run: object
 
 
+#: Largest relative miss of delivered/secretion = 10 that the run-time calibration of ρ_s
+#: accepts (:func:`calibrated_supply`), and the most steady states it may take.
+SUPPLY_TOLERANCE, SUPPLY_EVALUATIONS = 1e-3, 12
+
+
+@dataclasses.dataclass(frozen=True)
+class SupplyCalibration:
+    """A run's ρ_s, calibrated (:func:`calibrated_supply`).
+
+    Attributes:
+        run: The run with ``inflow_density`` set.
+        ratio: delivered/secretion at that ρ_s (None: given, not computed).
+        evaluations: Steady states computed (1: the geometry's tabled ρ_s holds).
+        how: ``"given"`` (the run's own ρ_s); ``"table"`` (the geometry's, which meets
+            the target, or where the dome secretes nothing to calibrate against); ``"run"``
+            (calibrated for this run); or ``"nearest"`` (no supply meets the target: the
+            one tried whose ratio was nearest, with a :class:`SupplyWarning`).
+    """
+
+    run: object
+    ratio: float | None
+    evaluations: int
+    how: str
+
+
+class SupplyWarning(UserWarning):
+    """No supply ρ_s meets delivered = 10 × secretion on a run's tube."""
+
+
+def calibrated_supply(run, target: float = SUPPLY_RATIO[0]) -> SupplyCalibration:
+    """`run` with ρ_s calibrated so that delivered = `target` × secretion in normal growth,
+    on its own flow, binding, orientation and geometry; a run whose ``inflow_density`` is
+    given keeps it, and one with no secretion (R̄ = 0) takes the table's.
+
+    Secant steps in ln ρ_s against ln(delivered/secretion) from the geometry's tabled ρ_s
+    (:data:`~pollenpde.physics.vesicles.CALIBRATIONS`, calibrated on the motors' field),
+    kept inside the bracket of supplies known to give too little and too much (a supply
+    that cannot meet a prescribed secretion gives too little), to
+    :data:`SUPPLY_TOLERANCE`, and below packing. Where the ratio cannot reach the target
+    (on the computed 2-D flow the least supply that still feeds the prescribed secretion
+    delivers 10.4 × it) the bracket closes on that edge, and the supply tried whose ratio
+    was nearest the target is taken, with a :class:`SupplyWarning` naming both.
+    """
+    params = run.vesicles
+    if params.inflow_density is not None:
+        return SupplyCalibration(run, None, 0, "given")
+
+    def at(supply, **changes):
+        changed = dataclasses.replace(params, inflow_density=supply, **changes)
+        return dataclasses.replace(run, vesicles=changed)
+
+    if params.mean_fusion_rate <= 0:  # no secretion to calibrate against
+        return SupplyCalibration(at(params.supply), None, 0, "table")
+
+    low, high = 0.0, 0.95 * params.capacity  # (a supply at packing cannot enter)
+    supply, points, tried = params.supply, [], {}
+    for evaluation in range(1, SUPPLY_EVALUATIONS + 1):
+        normal = at(supply, scenario="normal")  # (a property of the supply, whatever the scenario)
+        ratio = tried[supply] = _outputs(normal).get("delivered_over_secretion", 0.0)
+        if abs(ratio / target - 1) <= SUPPLY_TOLERANCE:
+            return SupplyCalibration(
+                at(supply), ratio, evaluation, "table" if evaluation == 1 else "run"
+            )
+        if ratio > 0:
+            points.append((math.log(supply), math.log(ratio)))
+        low, high = (supply, high) if ratio < target else (low, supply)
+        supply = _next_supply(points, target, low, high)
+        # the bracket closed; 1 % wide on the edge of the supplies that feed the wall
+        width = SUPPLY_TOLERANCE if tried.get(low, 0.0) > 0 else 10 * SUPPLY_TOLERANCE
+        if high / max(low, 1e-300) < 1 + width:
+            break
+    fed = {supply: ratio for supply, ratio in tried.items() if ratio > 0}
+    if not fed:
+        raise ValueError("[vesicles] inflow_density: no supply below packing feeds the wall's "
+                         "secretion on this tube; lower mean_fusion_rate_per_min")  # fmt: skip
+    supply = min(fed, key=lambda value: abs(math.log(fed[value] / target)))
+    warnings.warn(
+        f"[vesicles] inflow_density: no supply below packing meets delivered = {target:g} × "
+        f"secretion on this tube ({params.flow} flow, binding {params.binding!r}); the "
+        f"nearest, {fed[supply]:.3g} ×, at ρ_s = {supply:.4g} vesicles/µm³",
+        SupplyWarning, stacklevel=2,
+    )  # fmt: skip
+    return SupplyCalibration(at(supply), fed[supply], len(tried), "nearest")
+
+
+def _next_supply(points, target: float, low: float, high: float) -> float:
+    """The secant step of the last two (ln ρ_s, ln ratio) `points` (slope 1 from one),
+    or the bracket's geometric middle where the step leaves (low, high)."""
+    x1, y1 = points[-1] if points else (math.log(high), 0.0)
+    slope = 1.0
+    if len(points) > 1 and points[-2][0] != x1:
+        slope = (y1 - points[-2][1]) / (x1 - points[-2][0])
+    step = math.exp(x1 + (math.log(target) - y1) / (slope if slope > 0.05 else 1.0))
+    if low < step < high and points:
+        return step
+    return math.sqrt(max(low, high / 64) * high)
+
+
 def _outputs(run) -> dict:
     """The outputs a calibration can target, of one steady state (or NaN if none exists)."""
     model = run.make_model()
@@ -208,7 +310,7 @@ def _outputs(run) -> dict:
         "delivered_over_secretion": budget["delivered"] / budget["secretion"],
         "clear_zone_over_shank": region_density(model, state, "clear_zone")
         / region_density(model, state, "shank"),
-        "max_volume_fraction": float(state.data.max() * model.params.vesicle_volume),
+        "max_volume_fraction": float(model.density(state).data.max() * model.params.vesicle_volume),
     }
 
 

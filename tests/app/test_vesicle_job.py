@@ -21,15 +21,17 @@ from pollenpde import (
 from pollenpde.app import cli, jobs
 from pollenpde.presentation.figures import flux_arrows
 from pollenpde.presentation.views import vesicle_movie_views
+from pollenpde.runs.observations import calibrated_supply
 from pollenpde.runs.storage import RunStorage
 
 
 @pytest.fixture(scope="module")
 def time_run(tmp_path_factory):
-    """A coarse axisymmetric time run with a budget tracker, a live plot and storage."""
+    """A coarse axisymmetric time run with a budget tracker, a live plot and storage, at
+    the ρ_s the run's definition calibrates to (as the job runs it)."""
     out = tmp_path_factory.mktemp("vesicles")
     run = VesicleRun(vesicles=VesicleParameters(geometry="axisymmetric", spacing=0.5))
-    model = run.make_model()
+    model = calibrated_supply(run).run.make_model()
     storage = RunStorage(out / "run.h5", run, "truncate")
     history = TubeTracker(model, 100.0)
     # (a live frame costs 0.14 s: four of them, the first drawn and three updates)
@@ -72,7 +74,7 @@ def test_time_run_reaches_the_direct_steady_state(time_run):
 def test_storage_round_trip_and_replay(time_run, tmp_path):
     model, history, _final, _, out = time_run
     definition, storage = read_run(out / "run.h5")
-    replayed_model = definition.make_model()
+    replayed_model = calibrated_supply(definition).run.make_model()
     assert replayed_model.params == model.params
     replayed = TubeTracker(replayed_model)
     for t, field in storage.items():

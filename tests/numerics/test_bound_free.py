@@ -28,15 +28,17 @@ def _operator(model, factor: float, inflow_density: float) -> TransportOperator:
     )  # fmt: skip
 
 
-def _cargo(model, binding: float, unbinding: float, bound_share: float) -> BoundFreeTransport:
+def _cargo(model, binding: float, unbinding: float, bound_share: float,
+           secretion: float = 0.0) -> BoundFreeTransport:  # fmt: skip
     """Bound cargo on the motors, free cargo on a field of −0.3 times theirs, the inflow
-    split `bound_share` : 1 − `bound_share`."""
+    split `bound_share` : 1 − `bound_share`, and `secretion` vesicles/s prescribed at
+    each wall face besides the first-order law."""
     supply = model.params.inflow_density
-    cells = len(model.raster.cell_volume)
+    cells, faces = len(model.raster.cell_volume), len(model.raster.wall)
     bound = _operator(model, 1.0, bound_share * supply)
     free = _operator(model, -0.3, (1 - bound_share) * supply)
     return BoundFreeTransport(bound, free, np.full(cells, binding), unbinding,
-                              model.params.capacity)  # fmt: skip
+                              model.params.capacity, np.full(faces, secretion))  # fmt: skip
 
 
 def _steady(cargo: BoundFreeTransport) -> np.ndarray:
@@ -70,8 +72,8 @@ def test_each_limit_is_one_populations_crowded_transport(model, population, rng)
 
 def test_cargo_is_conserved_apart_from_the_cut_and_the_wall(model, rng):
     """Σ V dρ/dt over both populations = what enters at the cut − what leaves there −
-    what fuses, to round-off: binding moves cargo, it makes none."""
-    cargo = _cargo(model, 0.3, 0.1, 0.6)
+    what fuses (by both laws), to round-off: binding moves cargo, it makes none."""
+    cargo = _cargo(model, 0.3, 0.1, 0.6, secretion=0.01)
     state = rng.uniform(0.05, 0.45, 2 * cargo.cells) * cargo.capacity
     bound, free = cargo.split(cargo.rate(state))
     volume = model.raster.cell_volume
@@ -84,7 +86,8 @@ def test_cargo_is_conserved_apart_from_the_cut_and_the_wall(model, rng):
 
 
 def test_the_jacobian_is_the_rates_derivative(model, rng, assert_jacobian):
-    cargo = _cargo(model, 0.3, 0.1, 0.6)
+    """With both wall laws: the shared prescribed secretion's S ρ_p/ρ included."""
+    cargo = _cargo(model, 0.3, 0.1, 0.6, secretion=0.01)
     state = rng.uniform(0.05, 0.45, 2 * cargo.cells) * cargo.capacity
     assert_jacobian(cargo, state, columns=16)
 
@@ -95,6 +98,17 @@ def test_the_cargos_velocity_is_the_density_weighted_mean():
     fluid = np.array([[-2.0, 1.0, 1.0], [4.0, 0.0, 0.0]])
     mean = cargo_velocity(bound, free, motors, fluid)
     np.testing.assert_allclose(mean, [[1.0, 0.0, 0.5], [1.0, 0.0, 1.0]])
+
+
+def test_a_prescribed_secretion_is_shared_by_the_densities(model, rng):
+    """Each population gives S ρ_p/ρ of a wall face's prescribed S: together exactly S."""
+    cargo = _cargo(model, 0.3, 0.1, 0.6, secretion=0.01)
+    state = rng.uniform(0.05, 0.45, 2 * cargo.cells) * cargo.capacity
+    bound, free = cargo.shared_secretion(state)
+    np.testing.assert_allclose(bound + free, 0.01, rtol=1e-14)
+    behind = model.raster.wall.cell
+    ratio = cargo.split(state)[0][behind] / cargo.split(state)[1][behind]
+    np.testing.assert_allclose(bound / free, ratio, rtol=1e-12)
 
 
 def test_negative_rates_are_refused(model):

@@ -9,7 +9,12 @@ from pollenpde import ActinRun, VesicleParameters, VesicleRun, balance
 from pollenpde.physics.vesicles import CALIBRATIONS
 from pollenpde.physics.vesicles.analysis import region_density
 from pollenpde.runs import observations
-from pollenpde.runs.observations import calibrate_vesicles, scorecard, tip_scorecard
+from pollenpde.runs.observations import (
+    calibrate_vesicles,
+    calibrated_supply,
+    scorecard,
+    tip_scorecard,
+)
 
 COARSE = VesicleRun(vesicles=VesicleParameters(spacing=0.4))
 
@@ -64,8 +69,11 @@ def test_each_geometry_runs_at_its_calibrated_values_unless_set():
 
 
 def test_scorecard_rows_are_computed():
+    """The rows are the calibrated run's numbers: delivered = 10 × secretion to 1e-3."""
     card = scorecard(COARSE)
-    model = COARSE.make_model()
+    calibration = calibrated_supply(COARSE)
+    assert calibration.how == "run" and calibration.ratio == pytest.approx(10, rel=1e-3)
+    model = calibration.run.make_model()
     steady = model.steady_state()
     budget = balance(model, steady)
     row = card["delivered / secretion"]
@@ -75,11 +83,15 @@ def test_scorecard_rows_are_computed():
     assert card["largest volume fraction"].value <= 0.64
     for claim, entry in card.items():
         assert isinstance(entry.holds, bool) and entry.target, claim
-    # the same claims respond to the model: a larger supply delivers more
-    richer = dataclasses.replace(
-        COARSE, vesicles=dataclasses.replace(COARSE.vesicles, inflow_density=90.0)
-    )
-    assert scorecard(richer)["delivered / secretion"].value > 1.2 * row.value
+
+    # the same claims respond to the model: a given supply is kept, and a larger one
+    # delivers more (on either side of the calibrated one)
+    def delivered(supply):
+        given = dataclasses.replace(COARSE.vesicles, inflow_density=supply)
+        return scorecard(dataclasses.replace(COARSE, vesicles=given))["delivered / secretion"]
+
+    supply = calibration.run.vesicles.inflow_density
+    assert delivered(0.8 * supply).value < row.value < delivered(1.25 * supply).value
     slow_core = dataclasses.replace(COARSE.vesicles, geometry="axisymmetric")
     tube = scorecard(dataclasses.replace(COARSE, vesicles=slow_core))
     assert tube["backward corridor faster: backward / forward speed"].value > 2

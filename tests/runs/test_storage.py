@@ -1,9 +1,11 @@
 """Tests of runs on disk: complete definitions, replay, resume, one writer per folder."""
 
 import json
+import shutil
 import subprocess
 import sys
 
+import h5py
 import numpy as np
 import pde
 import pytest
@@ -42,6 +44,24 @@ def test_replay_rebuilds_the_stored_model(quadratic_run, tmp_path):
     assert replayed["secretion"] == pytest.approx(summary["secretion"], rel=1e-9)
     default = VesicleRun(vesicles=VesicleParameters(spacing=0.8)).make_model()
     assert balance(default, default.steady_state())["secretion"] > 1.2 * replayed["secretion"]
+
+
+def test_replay_checks_the_supply_the_run_ran_with(quadratic_run, tmp_path, capsys):
+    """The file records the ρ_s its definition calibrated to; a replay whose calibration
+    gives another (another pollenpde version) refuses, naming both, and draws nothing."""
+    _, out = quadratic_run
+    with h5py.File(out / "vesicles.h5") as file:
+        supply = json.loads(file.attrs["inflow_density"])
+    summary = json.loads((out / "summary.json").read_text())
+    assert supply == summary["inflow_density"] and summary["supply_calibration"] == "run"
+    copy = tmp_path / "copy.h5"
+    shutil.copy(out / "vesicles.h5", copy)
+    with h5py.File(copy, "a") as file:
+        file.attrs["inflow_density"] = json.dumps(1.5 * supply)
+    assert cli.main(["replay", str(copy), "--out", str(tmp_path / "replay")]) == 2
+    err = capsys.readouterr().err
+    assert f"{1.5 * supply:.10g}" in err and f"{supply:.10g}" in err and "Traceback" not in err
+    assert not (tmp_path / "replay" / "summary.json").exists()
 
 
 def test_replay_takes_no_config(quadratic_run, tmp_path):

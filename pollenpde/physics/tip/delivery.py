@@ -138,12 +138,13 @@ def deliver(
 
     model = build_vesicle_model(params, wall=wall, fusion=fusion)
     state = model.steady_state()
-    values = model.raster.to_domain(state.data)
+    values = model.domain_values(state)
+    cargo = model.total(values)  # (both populations, where the cargo is bound and free)
     packing = params.max_volume_fraction or math.inf  # (the tip's transport is crowded)
-    if values.max() * params.vesicle_volume >= JAMMED * packing:
+    if cargo.max() * params.vesicle_volume >= JAMMED * packing:
         raise NoTipError(
             f"the transport is jammed on this dome: the volume fraction reaches "
-            f"{values.max() * params.vesicle_volume:.3g}, the packing limit is "
+            f"{cargo.max() * params.vesicle_volume:.3g}, the packing limit is "
             f"{params.max_volume_fraction}",
             reason="jammed",
         )
@@ -154,7 +155,7 @@ def deliver(
     # areas vanish, weighs as much as the shoulder
     weight = raster.wall_projection[used] * faces.area[used] / np.abs(faces.lateral[used])
     s_faces = raster.wall_arc_length[used]
-    rho_faces = values[faces.cell[used]]
+    rho_faces = cargo[faces.cell[used]]
     end = float(s_faces.max()) if whole else wall.arc_length
     density = _smoothed_density(s_faces, rho_faces, weight, KERNEL_CELLS * params.spacing, end)
     return WallDelivery(

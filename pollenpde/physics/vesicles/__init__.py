@@ -3,7 +3,7 @@
 .. autosummary::
    :nosignatures:
 
-   ~model.build_vesicle_model
+   ~build.build_vesicle_model
    ~model.VesicleTransportPDE
    ~parameters.VesicleParameters
    ~fusion.FusionZone
@@ -12,7 +12,7 @@
    ~analysis.transport_summary
    ~simulation.simulate_vesicles
    ~trackers.TubeTracker
-   ~cargo.steady_cargo
+   ~cargo.CargoTransportPDE
 """
 
 from typing import TYPE_CHECKING
@@ -31,24 +31,12 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         streaming,
         transport_summary,
     )
-    from .cargo import (
-        CargoSteadyState,
-        cargo_flux,
-        cargo_streaming,
-        cargo_transport,
-        steady_cargo,
-    )
+    from .build import build_vesicle_model, check_streaming_speed, computed_flow, tube_geometry
+    from .cargo import CargoTransportPDE, cargo_transport
     from .fusion import FUSION_ZONES, FusionZone
-    from .model import (
-        PackingWarning,
-        VesicleTransportPDE,
-        build_vesicle_model,
-        check_streaming_speed,
-        computed_flow,
-        dome_total,
-        tube_geometry,
-    )
+    from .model import PackingWarning, VesicleTransportPDE, dome_total
     from .parameters import (
+        BINDINGS,
         CALIBRATIONS,
         FLOWS,
         SCALED_LENGTHS,

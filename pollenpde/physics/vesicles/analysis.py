@@ -18,16 +18,17 @@ from ..constants import PACKING_LIMIT
 from .model import VesicleTransportPDE
 
 
-def flux(model: VesicleTransportPDE, state: ScalarField) -> VectorField:
-    """Vesicle flux J = −D∇ρ + ρv at the cell centres (vesicles µm⁻² s⁻¹).
+def flux(model: VesicleTransportPDE, state) -> VectorField:
+    """Vesicle flux J = −D∇ρ + ρv at the cell centres (vesicles µm⁻² s⁻¹), of all the
+    model's populations together.
 
     Each component is the mean of the flux densities through the cell's two
     faces along that axis (boundary faces with their boundary flux).
     """
-    transport = model.transport
-    values = model._domain_values(state)
-    cut = model.operator.cut_outflow @ values - transport.inflow(values)
-    return face_flux_field(model, transport.face_flux(values), cut, transport.wall_flux(values))
+    values = model.domain_values(state)
+    entering, leaving = model.cut_flux(values)
+    wall = model.transport.wall_flux(values)
+    return face_flux_field(model, model.face_flux(values), leaving - entering, wall)
 
 
 def face_flux_field(model, interior, cut, wall) -> VectorField:
@@ -64,16 +65,17 @@ def balance(model: VesicleTransportPDE, state: ScalarField) -> dict:
         ``clear_zone_content`` (vesicles).
     """
     transport, raster = model.transport, model.raster
-    values = model._domain_values(state)
-    inflow = float(transport.inflow(values).sum())
-    outflow = float((model.operator.cut_outflow @ values).sum())
+    values = model.domain_values(state)
+    entering, leaving = model.cut_flux(values)
+    inflow, outflow = float(entering.sum()), float(leaving.sum())
     through_wall = transport.wall_flux(values)
     secretion = float(through_wall.sum())
-    rate_of_content = float(raster.cell_volume @ transport.rate(values))
+    rate_of_content = float(raster.cell_volume @ model.total(transport.rate(values)))
+    density = model.total(values)
     clear = raster.to_domain(model.regions["clear_zone"])
     faces = raster.interior
     crossing = clear[faces.cell] != clear[faces.neighbor]
-    into_clear = transport.face_flux(values) * np.where(clear[faces.neighbor], 1.0, -1.0)
+    into_clear = model.face_flux(values) * np.where(clear[faces.neighbor], 1.0, -1.0)
     into_clear = into_clear[crossing]
     return {
         "inflow": inflow,
@@ -84,8 +86,8 @@ def balance(model: VesicleTransportPDE, state: ScalarField) -> dict:
         "retrieved": float(-into_clear[into_clear < 0].sum()),
         "rate_of_content": rate_of_content,
         "residual": inflow - outflow - secretion - rate_of_content,
-        "content": float(raster.cell_volume @ values),
-        "clear_zone_content": float(raster.cell_volume[clear] @ values[clear]),
+        "content": float(raster.cell_volume @ density),
+        "clear_zone_content": float(raster.cell_volume[clear] @ density[clear]),
     }
 
 
@@ -101,7 +103,7 @@ def pattern_difference(model_a, state_a, model_b, state_b) -> dict:
         raise ValueError("the two patterns must live on the same grid")
     mask = model_a.domain_mask & model_b.domain_mask
     volume = np.broadcast_to(model_a.grid.cell_volumes, mask.shape)[mask]
-    a, b = state_a.data[mask], state_b.data[mask]
+    a, b = model_a.density(state_a).data[mask], model_b.density(state_b).data[mask]
     a = a / np.average(a, weights=volume)
     b = b / np.average(b, weights=volume)
     density_l2 = math.sqrt(np.sum(volume * (a - b) ** 2) / np.sum(volume * a**2))
@@ -121,7 +123,7 @@ def region_density(model: VesicleTransportPDE, state: ScalarField, region: str) 
     """Volume-weighted mean density of a region (vesicles/µm³)."""
     volume = np.broadcast_to(model.grid.cell_volumes, model.grid.shape)
     mask = model.regions[region]
-    return float(np.average(state.data[mask], weights=volume[mask]))
+    return float(np.average(model.density(state).data[mask], weights=volume[mask]))
 
 
 def _shank_section(model) -> int:
@@ -130,9 +132,9 @@ def _shank_section(model) -> int:
     return int(np.argmin(np.abs(model.grid.axes_coords[1] - middle)))
 
 
-def streaming(model, state, vesicle_flux: VectorField | None = None) -> dict:
-    """The reverse fountain at the shank's mid cross-section (of the flux `vesicle_flux`,
-    default the model's :func:`flux` of `state`).
+def streaming(model, state) -> dict:
+    """The reverse fountain of the vesicles' :func:`flux` (all populations) at the shank's
+    mid cross-section.
 
     Returns:
         dict with ``cortex_flux`` and ``axis_flux`` (axial flux density at the
@@ -144,9 +146,9 @@ def streaming(model, state, vesicle_flux: VectorField | None = None) -> dict:
     row = _shank_section(model)
     inside = model.domain_mask[:, row]
     lateral = model.grid.axes_coords[0][inside]
-    field = flux(model, state) if vesicle_flux is None else vesicle_flux
+    field = flux(model, state)
     axial_flux = field.data[1][inside, row]
-    density = state.data[inside, row]
+    density = model.density(state).data[inside, row]
     spacing = model.grid.discretization[0]
     cartesian = isinstance(model.grid, CartesianGrid)
     weight = np.full(len(lateral), spacing) if cartesian else 2 * np.pi * lateral * spacing
@@ -180,12 +182,13 @@ def apex_profile(model, state) -> dict:
     """
     lateral, axial = np.meshgrid(*model.grid.axes_coords, indexing="ij")
     dome = model.domain_mask & (axial > -model.wall.length)
-    values = np.where(dome, state.data, -np.inf)
+    density = model.density(state).data
+    values = np.where(dome, density, -np.inf)
     peak = np.unravel_index(np.argmax(values), values.shape)
     pole = np.where(dome, np.abs(lateral) + np.abs(axial), np.inf)
     apex = np.unravel_index(np.argmin(pole), pole.shape)
     return {
-        "apex_over_peak": float(state.data[apex] / state.data[peak]),
+        "apex_over_peak": float(density[apex] / density[peak]),
         "peak_distance": float(abs(lateral[peak])),
     }
 
@@ -233,7 +236,7 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         arrest_density_l2=difference["density_l2"],
         arrest_flux_angle=difference["flux_angle"],
         secretion_continuous=model.total_secretion_capacity(),
-        max_volume_fraction=float(steady.data.max() * params.vesicle_volume),
+        max_volume_fraction=float(model.density(steady).data.max() * params.vesicle_volume),
         clear_zone_volume_fraction=region_density(model, steady, "clear_zone")
         * params.vesicle_volume,
         peclet=params.forward_speed * model.wall.radius / params.diffusivity,
@@ -249,6 +252,9 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
     )
     values["jammed"] = values["max_volume_fraction"] > JAMMED * PACKING_LIMIT
     values["flow"] = params.flow
+    values["binding"] = params.binding
+    values["cargo_corridor_width"] = values["corridor_width"]
+    values["bound_fraction"] = model.bound_fraction(steady) if params.binding == "actin" else None
     per = "per µm depth" if isinstance(model.grid, CartesianGrid) else "3-D"
     rates = ("inflow", "outflow", "secretion", "secretion_clear_zone", "delivered", "retrieved",
              "rate_of_content", "residual", "secretion_continuous")  # fmt: skip
@@ -270,6 +276,10 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         apex_over_peak="ρ at the pole / largest ρ in the dome", peak_distance="µm from the axis",
         steady_iterations="Newton iterations", steady_residual="‖dρ/dt‖ / ‖Σ|F|/V‖",
         backward_over_forward_speed="ratio", flow="prescribed (motors) or computed (Stokes)",
+        binding="none (one population) or actin (bound and free cargo, part 9)",
+        cargo_corridor_width="µm, where the cargo's flux (bound and free) points backward "
+        "(what vSTICS measures; the fluid's is flow_corridor_width)",
+        bound_fraction="Σ V ρ_b / Σ V ρ (none without binding)",
     )  # fmt: skip
     if model.flow is not None:
         flow_values, flow_units = model.flow.summary()

@@ -44,10 +44,12 @@ from functools import cached_property
 
 import numpy as np
 from pde import CartesianGrid, PDEBase, ScalarField
+from pde.fields.base import FieldBase
 from scipy import integrate
 from scipy.sparse import linalg as sparse_linalg
 from threadpoolctl import threadpool_limits
 
+from ...numerics.bound_free import BoundFreeTransport
 from ...numerics.finite_volume import (
     FAR_START_STEP,
     NEAR_START_STEP,
@@ -60,12 +62,9 @@ from ...numerics.finite_volume import (
 )
 from ...numerics.grid_stencil import GridStencil, stencil_euler, stencil_rate
 from ...numerics.raster import Raster
-from ..constants import GROWTH_RATE_PER_MIN, PACKING_LIMIT
-from ..fringe import fringe_front, orientation_profile
-from ..streaming.mesh_budget import flow_mesh_triangles
+from ..constants import PACKING_LIMIT
 from ..tube import TubeGeometry
-from ..wall import WallShape, solve_wall_shape
-from .parameters import VesicleParameters
+from ..wall import WallShape
 
 #: Domain cells above which the crowded steady solve starts from the steady
 #: state at twice the spacing (docs/model.md, "Solving for the steady state").
@@ -112,7 +111,7 @@ class VesicleTransportPDE(PDEBase):
     with the boundary fluxes of the module docstring, as a
     :class:`~pollenpde.numerics.finite_volume.TransportOperator` (and, with crowding, a
     :class:`~pollenpde.numerics.finite_volume.CrowdedTransport`) on the domain cells of
-    a :class:`~pollenpde.numerics.raster.Raster`. Use :func:`build_vesicle_model` to
+    a :class:`~pollenpde.numerics.raster.Raster`. Use :func:`~.build.build_vesicle_model` to
     make one.
 
     Attributes:
@@ -174,7 +173,7 @@ class VesicleTransportPDE(PDEBase):
             wall_uptake=uptake,
         )
         self.steady_info: dict = {}
-        self.crowding = (
+        self.crowding: CrowdedTransport | BoundFreeTransport | None = (
             None
             if params.max_volume_fraction is None
             else CrowdedTransport.build(self.operator, params.capacity)
@@ -260,20 +259,51 @@ class VesicleTransportPDE(PDEBase):
             return none, rate / self.params.inflow_density
         return rate, none
 
-    def _domain_values(self, state: ScalarField) -> np.ndarray:
+    def domain_values(self, state: FieldBase) -> np.ndarray:
+        """The state vector of `state` on the domain cells (what the transport takes)."""
         if state.grid != self.grid:
             raise ValueError("the state must live on the model's grid")
         return self.raster.to_domain(state.data)
+
+    def grid_data(self, values: np.ndarray) -> np.ndarray:
+        """A state vector as the data of a state on the grid (0 outside the tube)."""
+        return self.raster.to_grid(values)
+
+    def state_of(self, values: np.ndarray) -> FieldBase:
+        """The state (vesicles/µm³) of a state vector, floored at 0."""
+        return ScalarField(self.grid, self.grid_data(np.maximum(values, 0)), label="ρ")
+
+    def density(self, state: FieldBase) -> ScalarField:
+        """ρ, the vesicles' density of `state` (what the observations see)."""
+        assert isinstance(state, ScalarField)  # (one population)
+        return state
+
+    def total(self, values: np.ndarray) -> np.ndarray:
+        """ρ in each domain cell of a state vector (vesicles/µm³)."""
+        return values
+
+    def face_flux(self, values: np.ndarray) -> np.ndarray:
+        """The vesicles' flux through each interior face, low → high (vesicles/s)."""
+        return self.transport.face_flux(values)
+
+    def cut_flux(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(in, out): vesicles/s entering and leaving through each cut face."""
+        return self.transport.inflow(values), self.operator.cut_outflow @ values
+
+    def resampled(self, coarse: VesicleTransportPDE, values: np.ndarray) -> np.ndarray:
+        """A state vector of the `coarse` model carried onto this model's cells."""
+        return coarse.raster.resample(values, self.raster)
 
     @property
     def transport(self):
         """What gives dρ/dt: the crowded transport, or the linear operator."""
         return self.operator if self.crowding is None else self.crowding
 
-    def evolution_rate(self, state: ScalarField, t: float = 0) -> ScalarField:  # type: ignore[override]
-        """dρ/dt in the domain cells, 0 outside (numpy)."""
-        rate = self.transport.rate(self._domain_values(state))
-        return ScalarField(self.grid, self.raster.to_grid(rate), label="evolution rate")
+    def evolution_rate(self, state: FieldBase, t: float = 0) -> FieldBase:  # type: ignore[override]
+        """dρ/dt in the domain cells (of each population), 0 outside (numpy)."""
+        rate = state.copy()
+        rate.data[...] = self.grid_data(self.transport.rate(self.domain_values(state)))
+        return rate
 
     def make_evolution_rate(self, state: ScalarField, backend):
         """Compiled dρ/dt for py-pde's numba backend: the transport as a
@@ -311,7 +341,7 @@ class VesicleTransportPDE(PDEBase):
         """The time step of a time run in s: ``time_step_fraction`` × :meth:`stable_time_step`."""
         return self.params.time_step_fraction * self.stable_time_step()
 
-    def initial_state(self) -> ScalarField:
+    def initial_state(self) -> FieldBase:
         """A tube filled at the inflow density, ρ = ρ_s inside the wall (vesicles/µm³).
 
         (An empty tube would go negative at the dome under prescribed secretion
@@ -321,7 +351,7 @@ class VesicleTransportPDE(PDEBase):
         return ScalarField(self.grid, density.astype(float), label="vesicle density")
 
     @threadpool_limits.wrap(limits=1, user_api="blas")
-    def steady_state(self, nested: bool = True) -> ScalarField:
+    def steady_state(self, nested: bool = True) -> FieldBase:
         """The steady density (vesicles/µm³); `nested`: a large grid may start from the
         steady state at twice the spacing (below), else from the filled tube.
 
@@ -354,13 +384,13 @@ class VesicleTransportPDE(PDEBase):
             coarse = self._coarsened() if nested else None
             if coarse is None:
                 start, step, source = (
-                    self._domain_values(self.initial_state()),
+                    self.domain_values(self.initial_state()),
                     FAR_START_STEP,
                     None,
                 )
             else:
-                guess = coarse._domain_values(coarse.steady_state())
-                start = coarse.raster.resample(guess, self.raster)
+                guess = coarse.domain_values(coarse.steady_state())
+                start = self.resampled(coarse, guess)
                 step, source = NEAR_START_STEP, coarse.params.spacing
             try:
                 solution = solve_crowded(self.crowding, start, initial_step=step)
@@ -383,7 +413,7 @@ class VesicleTransportPDE(PDEBase):
         lowest = values.min()
         if lowest < -1e-9 * max(abs(values).max(), 1e-300):
             raise ValueError(self._overdrawn(lowest))
-        fraction = values.max() * self.params.vesicle_volume
+        fraction = self.total(values).max() * self.params.vesicle_volume
         if fraction > PACKING_LIMIT:
             warnings.warn(
                 f"the linear model's steady state reaches a vesicle volume fraction of "
@@ -391,7 +421,7 @@ class VesicleTransportPDE(PDEBase):
                 f"physical. Set max_volume_fraction for crowding.",
                 PackingWarning, stacklevel=2,
             )  # fmt: skip
-        return ScalarField(self.grid, self.raster.to_grid(np.maximum(values, 0)), label="ρ")
+        return self.state_of(values)
 
     def _coarsened(self) -> VesicleTransportPDE | None:
         """This model at twice the spacing, if this grid is large enough to need it."""
@@ -403,7 +433,7 @@ class VesicleTransportPDE(PDEBase):
         except ValueError:  # fewer than four cells across the radius
             return None
         raster = self.geometry.rasterize(grid)
-        return VesicleTransportPDE(
+        return type(self)(
             params, self.geometry, raster, self.orientation, self.deposition_rate, self.fusion,
             self.flow,
         )  # fmt: skip
@@ -416,9 +446,9 @@ class VesicleTransportPDE(PDEBase):
             f"lower mean_fusion_rate_per_min, or use secretion='first-order'"
         )
 
-    def stationarity(self, state: ScalarField) -> float:
+    def stationarity(self, state: FieldBase) -> float:
         """‖dρ/dt‖₂ / ‖Σ∣F∣/V‖₂ of `state` (relative imbalance of the cells): 0 when steady."""
-        return relative_residual(self.transport, self._domain_values(state))
+        return relative_residual(self.transport, self.domain_values(state))
 
     def total_secretion_capacity(self) -> float:
         """∫ R dA / V_ves over the dome, the secretion of the continuous wall (vesicles/s).
@@ -439,168 +469,3 @@ def dome_total(wall: WallShape, values, cartesian: bool) -> float:
 
 class PackingWarning(UserWarning):
     """A density whose vesicle volume fraction exceeds random close packing."""
-
-
-def tube_geometry(
-    wall: WallShape, params: VesicleParameters, profile: Callable | None = None
-) -> tuple[TubeGeometry, Callable]:
-    """The tube of `params` in the dome `wall`, and the orientation Θ(∣x∣) of its band.
-
-    Every geometric impossibility is found here, before a grid exists, and
-    named by the key that causes it.
-
-    Raises:
-        ValueError: if the dome and the fringe band do not fit above the shank cut,
-            the core is not inside the tube, the tube is narrower
-            than the capillary length at d_F, the fringe band reaches beyond
-            the shank cut, or the computed flow's mesh is too coarse or too
-            large. (The front may meet the wall on the dome or, d_F behind a
-            short dome, on the shank, where L = a.)
-    """
-    params = params.at_radius(wall.radius)
-    radius, distance = wall.radius, params.fringe_distance
-    for key in ("core_radius", "cortex_width"):
-        value = getattr(params, key)
-        if value is not None and value >= radius:
-            raise ValueError(
-                f"{key} = {value} µm must be smaller than the tube radius a = {radius:.4g} µm"
-            )
-    if params.flow == "computed":
-        flow_mesh_triangles(radius, params.shank_length, params.mesh_size)
-    half_width = TubeGeometry.fringe_half_width(wall, distance)
-    if half_width <= params.capillary_length:
-        raise ValueError(
-            f"fringe_distance = {distance} µm puts the front where the dome's radius is "
-            f"{half_width:.3g} µm, not above capillary_length = {params.capillary_length} µm; "
-            f"raise fringe_distance or lower capillary_length"
-        )
-    theta = orientation_profile(params.orientation if profile is None else profile, half_width)
-    front = fringe_front(theta, half_width, capillary_length=params.capillary_length)
-    reach = distance + front.depth + params.band_width
-    if params.shank_length <= reach:
-        raise ValueError(
-            f"band_width = {params.band_width} µm with fringe_distance = {distance} µm and "
-            f"the front's depth {front.depth:.3g} µm reaches {reach:.4g} µm behind the tip, "
-            f"beyond shank_length = {params.shank_length} µm; lower band_width or "
-            f"fringe_distance, or raise shank_length"
-        )
-    depth = float(-np.min(wall.z))
-    if depth + params.band_width >= params.shank_length:
-        raise ValueError(
-            f"the dome (a = {radius:.4g} µm) is {depth:.4g} µm deep: with band_width = "
-            f"{params.band_width} µm it does not fit the modelled tube, shank_length = "
-            f"{params.shank_length} µm; raise shank_length above "
-            f"{depth + params.band_width:.4g} µm"
-        )
-    tube = TubeGeometry(
-        wall, front, fringe_distance=distance, band_width=params.band_width,
-        shank_length=params.shank_length,
-    )  # fmt: skip
-    return tube, theta
-
-
-def check_streaming_speed(params: VesicleParameters, growth_rate: float) -> None:
-    """Refuse a computed flow whose ``streaming_speed`` the wall's own speed reaches: in
-    the tip frame the wall moves backwards at v_g, so the flow's fastest backward speed
-    is at least v_g without any motor, and no force can be calibrated to a slower one.
-
-    Args:
-        params: The vesicle parameters (checked only where ``flow = "computed"``).
-        growth_rate: v_g in µm/s (0 where the tube does not grow).
-
-    Raises:
-        ValueError: naming both speeds and the keys to change.
-    """
-    wall_speed = growth_rate if params.scenario == "normal" else 0.0
-    if params.flow == "computed" and params.streaming_speed <= wall_speed:
-        raise ValueError(
-            f"streaming_speed = {params.streaming_speed} µm/s is not faster than the wall "
-            f"itself moves in the tip frame ([wall] growth_rate_per_min = "
-            f"{60 * wall_speed:.4g} µm/min = {wall_speed:.4g} µm/s): the motors must drive "
-            f"the cytoplasm faster than the wall; raise streaming_speed (STICS: 1–3 µm/s)"
-        )
-
-
-def computed_flow(
-    params: VesicleParameters, tube: TubeGeometry, theta: Callable, growth_rate: float | None = None
-):
-    """The streaming that the bundles of `params` drive in `tube` (docs/model.md, part 7),
-    the fringe's force along Θ(∣x∣) = `theta`, calibrated to ``streaming_speed``: a
-    :class:`~pollenpde.physics.streaming.flow.CytoplasmicFlow` (not annotated, so that
-    the documentation reads the signature without loading scikit-fem).
-
-    Args:
-        params, tube, theta: The vesicle parameters, the tube and its band's Θ(∣x∣).
-        growth_rate: v_g in µm/s, the wall's backward speed in the tip frame (None: the
-            SI's 7 µm/min); 0 unless the tube grows (growth arrest, and blocked
-            secretion, which leaves the wall no material).
-
-    Raises:
-        ValueError: for a layout that drives no backward flow, or a streaming speed
-            that the wall's own speed reaches (:func:`check_streaming_speed`).
-    """
-    from ..streaming import CytoplasmicFlow  # lazy: scikit-fem only where a flow is computed
-
-    growth_rate = GROWTH_RATE_PER_MIN / 60 if growth_rate is None else growth_rate
-    params = params.at_radius(tube.radius)
-    check_streaming_speed(params, growth_rate)
-    return CytoplasmicFlow(
-        tube, theta, params.bundle_layout(tube.radius),
-        planar=params.geometry == "cartesian", mesh_size=params.mesh_size,
-        backward_speed=params.streaming_speed,
-        wall_speed=growth_rate if params.scenario == "normal" else 0.0,
-    )  # fmt: skip
-
-
-def build_vesicle_model(
-    params: VesicleParameters | None = None,
-    *,
-    wall: WallShape | None = None,
-    profile: Callable | None = None,
-    fusion: Callable | None = None,
-    growth_rate: float | None = None,
-) -> VesicleTransportPDE:
-    """Build the vesicle transport model of the default tube (or of a given wall).
-
-    Example:
-        >>> model = build_vesicle_model(VesicleParameters(spacing=0.4, scenario="arrest"))
-
-    Args:
-        params: The :class:`VesicleParameters` (default: the defaults), among them
-            ``geometry`` (``"cartesian"``, the paper's 2-D section, or
-            ``"axisymmetric"``) and ``scenario``: ``"normal"``; ``"arrest"``
-            (growth arrest, SI Fig. 2: R = 0, the front does not advance,
-            delivery and retrieval kept); or ``"no-secretion"`` (exocytosis
-            blocked, streaming kept). In this reconstruction the tip frame
-            carries no bulk flow, so both perturbations set R = 0 and give the
-            same transport.
-        wall: The dome's shape (default: :func:`~pollenpde.physics.wall.solve_wall_shape`).
-        profile: A measured Θ(∣x∣) in the fringe band, a callable of the
-            distance from the axis in µm (e.g. Θ̄(x) of an actin run scaled to
-            the half-width L), instead of the named ``params.orientation``.
-        fusion: k(s) in µm/s of ``params.secretion = "fusion"`` (part 5), a callable of
-            the wall's arc length s (µm).
-        growth_rate: v_g in µm/s of the computed flow's wall (:func:`computed_flow`;
-            None: the SI's 7 µm/min).
-
-    Raises:
-        ValueError: for a tube that cannot exist (:func:`tube_geometry`).
-
-    The tube's lengths follow the dome's radius (``params.size_scaling``,
-    :meth:`~pollenpde.physics.vesicles.VesicleParameters.at_radius`).
-    """
-    wall = solve_wall_shape() if wall is None else wall
-    params = (VesicleParameters() if params is None else params).calibrated().at_radius(wall.radius)
-    tube, theta = tube_geometry(wall, params, profile)
-    raster = tube.rasterize(tube.make_grid(params.geometry, params.spacing))
-    flow = computed_flow(params, tube, theta, growth_rate) if params.flow == "computed" else None
-    deposition = np.zeros_like(wall.s)
-    if params.scenario == "normal":
-        deposition = wall.calibrated_deposition_rate(params.mean_fusion_rate)
-    if params.secretion_profile == "shoulder":  # the same total, mirrored to the equator
-        cartesian = params.geometry == "cartesian"
-        mirrored = np.interp(wall.arc_length - wall.s, wall.s, deposition)
-        total = dome_total(wall, mirrored, cartesian)
-        if total > 0:
-            deposition = mirrored * dome_total(wall, deposition, cartesian) / total
-    return VesicleTransportPDE(params, tube, raster, theta, deposition, fusion, flow)

@@ -45,6 +45,14 @@ SCALED_LENGTHS = (
 STICS_BACKWARD_SPEED = 3.0
 
 
+#: The cargo: one population on the vesicles' velocity (part 4, part 7), or bound to the
+#: actin and free in the cytoplasm (part 9, :mod:`~pollenpde.physics.vesicles.cargo`).
+BINDINGS = ("none", "actin")
+#: k_on and k_off in 1/s: co-localisations of myosin XIa and vesicles last a few seconds
+#: and half of myosin XIa is vesicle-bound at the tip (Bibeau et al. 2020, J Cell Sci
+#: 133:jcs234682, moss caulonemata): k_off = 0.5 1/s, and k_on = k_off for a bound half.
+BINDING_RATES = (0.5, 0.5)
+
 #: Time stepping of the vesicle time run.
 TIME_STEPPING = ("implicit", "explicit")
 
@@ -207,6 +215,28 @@ class VesicleParameters:
         low=0.0,
         low_open=True,
     )
+    binding: str = parameter(
+        "none",
+        "The cargo: one population on the vesicles' velocity, or bound to the actin (on "
+        "the motors' field) and free in the cytoplasm (on the flow), exchanging at k_on "
+        "where the filaments are and k_off",
+        source="docs/model.md, part 9",
+        choices=BINDINGS,
+    )
+    binding_rate: float = parameter(
+        BINDING_RATES[0],
+        "k_on, the free cargo's binding rate where the filaments are (none in the clear zone)",
+        unit="1/s",
+        source="[R] k_on = k_off: half of myosin XIa vesicle-bound (Bibeau et al. 2020)",
+        low=0.0,
+    )
+    unbinding_rate: float = parameter(
+        BINDING_RATES[1],
+        "k_off, the bound cargo's unbinding rate",
+        unit="1/s",
+        source="myosin XIa–vesicle co-localisations of a few seconds (Bibeau et al. 2020)",
+        low=0.0,
+    )
     streaming_speed: float = positive(
         STICS_BACKWARD_SPEED,
         "Fastest backward speed max(−u_z) of the computed flow, to which f₀/μ is calibrated",
@@ -304,12 +334,30 @@ class VesicleParameters:
             raise ValueError(
                 f"interval must not exceed t_end = {self.t_end} s, got {self.interval} s"
             )
+        if self.binding == "actin":
+            self._check_binding()
         if self.inflow_volume_fraction >= (self.max_volume_fraction or math.inf):
             raise ValueError(
                 f"inflow_density = {self.supply} vesicles/µm³ is a volume fraction "
                 f"{self.inflow_volume_fraction:.3g}, at or above max_volume_fraction = "
                 f"{self.max_volume_fraction}"
             )
+
+    def _check_binding(self) -> None:
+        """Refuse bound and free cargo that cannot exist or cannot be run."""
+        if self.binding_rate + self.unbinding_rate <= 0:
+            raise ValueError("binding_rate and unbinding_rate cannot both be 0: no cargo exchanges")
+        if self.max_volume_fraction is None:
+            raise ValueError("bound and free cargo exclude each other: set max_volume_fraction")
+        if self.time_stepping != "implicit":
+            raise ValueError("bound and free cargo step in time implicitly: set "
+                             "time_stepping = 'implicit'")  # fmt: skip
+
+    @property
+    def bound_share(self) -> float:
+        """k_on/(k_on + k_off): the bound part of the cargo at equilibrium where the
+        filaments are (the shank's, where the supply enters)."""
+        return self.binding_rate / (self.binding_rate + self.unbinding_rate)
 
     def calibrated(self) -> VesicleParameters:
         """These parameters with the geometry's calibrated ρ_s, v_b and D

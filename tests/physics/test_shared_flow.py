@@ -1,0 +1,55 @@
+"""The computed flow is built once for each distinct key (pollenpde.physics.vesicles.build):
+models that differ only in what the flow does not depend on share it, and any change of
+what it depends on builds another."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pollenpde import VesicleParameters, build_vesicle_model
+from pollenpde.physics.vesicles import build
+
+#: A coarse 3-D tube on the computed flow.
+TUBE = VesicleParameters(geometry="axisymmetric", spacing=0.5, flow="computed", mesh_size=0.8)
+
+
+@pytest.fixture
+def empty(monkeypatch):
+    """No flow built before the test."""
+    monkeypatch.setattr(build, "_FLOWS", type(build._FLOWS)())
+
+
+def _flow(**changes):
+    return build_vesicle_model(dataclasses.replace(TUBE, **changes)).flow
+
+
+def test_what_the_flow_does_not_depend_on_shares_it(empty):
+    first = _flow()
+    for changes in (dict(inflow_density=20.0), dict(secretion_profile="shoulder"),
+                    dict(scenario="no-secretion", inflow_density=30.0)):  # fmt: skip
+        shared = _flow(**changes)
+        assert (shared is first) == (changes.get("scenario") is None)
+    assert _flow(scenario="arrest") is _flow(scenario="no-secretion")  # (both: a wall at rest)
+
+
+@pytest.mark.parametrize(
+    "changes", [dict(streaming_speed=2.0), dict(mesh_size=0.7), dict(core_radius=2.0),
+                dict(fringe_distance=4.0), dict(bundles="cortex")],
+)  # fmt: skip
+def test_what_the_flow_depends_on_builds_another(empty, changes):
+    assert _flow(**changes) is not _flow()
+
+
+def test_a_shared_flow_is_the_flow_built_anew(empty, monkeypatch):
+    shared = build_vesicle_model(TUBE)
+    monkeypatch.setattr(build, "_FLOWS", type(build._FLOWS)())
+    fresh = build_vesicle_model(TUBE)
+    assert fresh.flow is not shared.flow
+    np.testing.assert_array_equal(fresh.operator.velocity, shared.operator.velocity)
+
+
+def test_the_flows_kept_are_bounded(empty):
+    for speed in np.linspace(1.5, 3.0, build.FLOWS_KEPT + 2):
+        _flow(streaming_speed=float(speed))
+    assert len(build._FLOWS) == build.FLOWS_KEPT
