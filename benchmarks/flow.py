@@ -9,19 +9,29 @@ and the corridor width and f₀/μ, so that the table also shows the mesh conver
 Then the time to build the vesicle model on the computed flow (the flow, and its face
 fluxes on the 0.2 µm grid), and a row under load: the default 3-D flow while two busy
 processes run, as a ratio to its idle time measured in the same run. Goal (issue 31):
-one flow at the default resolution ≤ 2 s on 2 cores. ``--quick`` (the CI's check that it
-runs) times each case once, at 0.8 and 0.4 µm only.
+one flow at the default resolution ≤ 2 s on 2 cores.
+
+Then part 9 (issue 39): the steady state of bound and free cargo against the single
+population's on the same computed flow (goal ≤ 2×), in both geometries; and, unless
+``--quick``, ``pollenpde reproduce --flow computed`` (with and without ``--binding
+actin``) against ``pollenpde reproduce``, each a fresh process into its own folder
+(goal ≤ 1.6×). Every model here is built with the process's shared flows cleared, so
+that each times its own flow. ``--quick`` (the CI's check that it runs) times each case
+once, at 0.8 and 0.4 µm only.
 """
 
 from __future__ import annotations
 
 import argparse
+import subprocess
+import sys
+import tempfile
 import time
 
 from load import busy
 
 from pollenpde import VesicleParameters
-from pollenpde.physics.vesicles import build_vesicle_model, computed_flow, tube_geometry
+from pollenpde.physics.vesicles import build, computed_flow, tube_geometry
 from pollenpde.physics.wall import solve_wall_shape
 
 SIZES = (0.8, 0.6, 0.4, 0.3)
@@ -35,6 +45,42 @@ def best_of(count: int, work) -> tuple[float, object]:
         result = work()
         times.append(time.perf_counter() - start)
     return min(times), result
+
+
+def build_vesicle_model(params, **kwargs):
+    """The vesicle model with its own flow: the process's shared flows cleared first."""
+    build._FLOWS.clear()
+    return build.build_vesicle_model(params, **kwargs)
+
+
+def cargo_rows(wall, repeats: int) -> None:
+    """The bound and free cargo's steady state against the single population's, on the
+    same computed flow (the default grid)."""
+    for geometry in ("cartesian", "axisymmetric"):
+        times = {}
+        for binding in ("none", "actin"):
+            params = VesicleParameters(geometry=geometry, flow="computed", binding=binding)
+            model = build_vesicle_model(params, wall=wall)
+            times[binding], _ = best_of(repeats, model.steady_state)
+        print(f"{geometry:<13} steady state, one population {times['none']:.3f} s, bound and "
+              f"free {times['actin']:.3f} s ({times['actin'] / times['none']:.2f} ×)")  # fmt: skip
+
+
+def reproduce_rows() -> None:
+    """``pollenpde reproduce`` with the prescribed field, then on the computed flow (with
+    and without binding), each a fresh process (figures and tip included)."""
+    cases = {"prescribed": [], "computed": ["--flow", "computed"],
+             "computed, bound and free": ["--flow", "computed", "--binding", "actin"]}  # fmt: skip
+    times = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for name, options in cases.items():
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "pollenpde", "reproduce", *options, "--out",
+                            f"{folder}/{len(times)}"], check=True, capture_output=True)  # fmt: skip
+            times[name] = time.perf_counter() - start
+    base = times["prescribed"]
+    for name, elapsed in times.items():
+        print(f"reproduce, {name:<26}{elapsed:>8.1f} s ({elapsed / base:.2f} × prescribed)")
 
 
 def main():
@@ -79,6 +125,9 @@ def main():
         f"under load (2 busy processes), 3-D at {params.mesh_size} µm: {loaded:.3f} s "
         f"({loaded / reference:.2f} × idle)"
     )
+    cargo_rows(wall, repeats)
+    if not quick:
+        reproduce_rows()
 
 
 if __name__ == "__main__":

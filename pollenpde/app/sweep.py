@@ -33,7 +33,13 @@ from pathlib import Path
 from threadpoolctl import threadpool_limits
 
 from ..core.failures import failure_reason
-from ..presentation.sweep_maps import plot_sweep, save_claims_map, save_regime_map, save_tip_map
+from ..presentation.sweep_maps import (
+    plot_sweep,
+    save_cargo_map,
+    save_claims_map,
+    save_regime_map,
+    save_tip_map,
+)
 from ..runs.config import ConfigError
 from ..runs.definitions import definition_from_dict
 from ..runs.results import result_row, write_table
@@ -191,6 +197,8 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
     plot_sweep(out, spec.parameters, rows)
     if any("peclet" in row for row in rows):
         save_regime_map(out / "sweep_regime_map.png", rows)
+    if any("bound_fraction" in row for row in rows):
+        save_cargo_map(out / "sweep_cargo_map.png", rows)
     if any("claims_held" in row for row in rows):
         save_claims_map(out / "sweep_claims.png", rows)
     if spec.job == "tip":

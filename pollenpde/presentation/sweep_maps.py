@@ -58,7 +58,9 @@ def _panels(parameter: str, rows: list[dict], outputs: list[str]):
     fig.subplots_adjust(left=0.6 / width, right=1 - 0.15 / width, bottom=0.45 / height,
                         top=1 - 0.3 / height, wspace=0.4, hspace=0.55)  # fmt: skip
     for ax, output in zip(axes.flat, outputs):
-        ax.plot(*zip(*[(row[parameter], row[output]) for row in rows if output in row]), "o-", ms=4)
+        points = [(row[parameter], row[output]) for row in rows
+                  if isinstance(row.get(output), (int, float))]  # fmt: skip
+        ax.plot(*zip(*points), "o-", ms=4)
         ax.locator_params(nbins=4)
         ax.set_xlabel(parameter)
         ax.set_title(output)
@@ -287,5 +289,75 @@ def save_tip_map(path, rows) -> str:
     fig.suptitle(f"the self-consistent tip by fusion zone ({hollow}red: points without a tip)",
                  fontsize="small")  # fmt: skip
     fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path.name
+
+
+#: The cargo map's panels: a sweep row's key, its label, and the observed range (low,
+#: high; None: open) that the panel shades (:func:`save_cargo_map`).
+CARGO_PANELS = {
+    "cargo_corridor_width": ("cargo's backward corridor (µm)", (1.0, 3.0)),
+    "clear_zone_over_shank": ("V: clear zone / shank density", (1.0, None)),
+    "apex_over_peak": ("apex / peak density in the dome", (None, 0.8)),
+    "bound_fraction": ("bound fraction of the cargo", (None, None)),
+}
+
+
+def cargo_setting(row) -> str:
+    """A cargo sweep's layout of one row: the core radius r_c and the cortex's width w_c
+    as swept (``a/2`` and ``a − r_c``: none, their defaults)."""
+    core, cortex = row.get("vesicles.core_radius"), row.get("vesicles.cortex_width")
+    core_label = "a/2" if core is None else value_label(core)
+    cortex_label = "a − r_c" if cortex is None else value_label(cortex)
+    return f"r_c = {core_label}, w_c = {cortex_label}"
+
+
+def save_cargo_map(path, rows) -> str:
+    """The cargo's corridor, V, apex and bound fraction of a bound-and-free sweep against
+    k_on/k_off, one line per bundle layout (r_c, w_c), the observed ranges shaded (the
+    corridor of vSTICS, a V, a depleted apex). A jammed tube (largest φ within 1 % of
+    packing: its numbers are those of a tube that cannot carry its supply) is hollow.
+
+    Args:
+        path: PNG file to write.
+        rows: Rows of a vesicle sweep with ``binding = "actin"`` (``results.csv``), with
+            ``vesicles.binding_rate`` and ``vesicles.unbinding_rate`` swept or not.
+    """
+    import matplotlib.pyplot as plt
+
+    from ..physics.vesicles.parameters import BINDING_RATES
+
+    done = [row for row in rows if row["status"] in FINISHED and "bound_fraction" in row]
+
+    def ratio(row):
+        on = row.get("vesicles.binding_rate", BINDING_RATES[0])
+        return on / row.get("vesicles.unbinding_rate", BINDING_RATES[1])
+
+    settings = list(dict.fromkeys(cargo_setting(row) for row in done))
+    fig, axes = plt.subplots(1, len(CARGO_PANELS), figsize=(3.6 * len(CARGO_PANELS), 3.4),
+                             layout="constrained")  # fmt: skip
+    for ax, (key, (label, (low, high))) in zip(axes, CARGO_PANELS.items()):
+        for setting, colour in zip(settings, plt.get_cmap("tab10").colors):
+            line = sorted((ratio(row), row[key], row.get("jammed", 0) == 1) for row in done
+                          if cargo_setting(row) == setting and key in row)  # fmt: skip
+            if not line:
+                continue
+            x, y, jammed = map(np.array, zip(*line))
+            ax.plot(x, y, "-", color=colour, label=setting)
+            ax.scatter(x, y, s=22, edgecolors=colour, zorder=3,
+                       facecolors=[("none" if j else colour) for j in jammed])  # fmt: skip
+        bottom, top = ax.get_ylim()
+        if low is not None or high is not None:  # (shaded without rescaling the axis)
+            ax.axhspan(bottom if low is None else low, top if high is None else high,
+                       color="tab:green", alpha=0.15, lw=0)  # fmt: skip
+            ax.set_ylim(min(bottom, low or bottom), max(top, high or top))
+        ax.set_xscale("log")
+        ax.set_xlabel("k_on / k_off")
+        ax.set_title(label, fontsize="small")
+    failed = sum(row["status"] == "failed" for row in rows)
+    axes[0].legend(fontsize=6)
+    fig.suptitle("bound and free cargo (part 9): green, the observed range; hollow, jammed"
+                 + (f"; {failed} points failed" if failed else ""), fontsize="small")  # fmt: skip
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path.name

@@ -8,9 +8,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from pollenpde import VesicleParameters, build_vesicle_model, simulate_vesicles
-from pollenpde.physics.vesicles import balance, flux, streaming
+from pollenpde import VesicleParameters, VesicleRun, build_vesicle_model, simulate_vesicles
+from pollenpde.physics.constants import PACKING_LIMIT
+from pollenpde.physics.vesicles import JAMMED, balance, flux, streaming
 from pollenpde.physics.vesicles.cargo import CargoTransportPDE
+from pollenpde.runs.observations import SupplyWarning, calibrated_supply
 
 #: A coarse 3-D tube.
 TUBE = VesicleParameters(geometry="axisymmetric", spacing=0.5)
@@ -131,3 +133,24 @@ def test_a_time_run_reaches_the_cargo_steady_state(shared):
 def test_what_cannot_bind_is_refused(changes, message):
     with pytest.raises(ValueError, match=message):
         VesicleParameters(binding="actin", **changes)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("core, jams", [(2.0, True), (2.7, False)])
+def test_bound_cargo_jams_a_core_too_narrow_to_bring_it_back(core, jams):
+    """Bound cargo (k_on/k_off = 10) goes forward in the cortex at v_f and back in the
+    core at v_b, so the core must hold v_b r_c² ≳ v_f (a² − r_c²): r_c ≳ 2.59 µm at
+    0.8 and 3 µm/s. Below it the tube jams at packing and no supply tried delivers even
+    twice its secretion; above it the tube delivers most of the 10 ×."""
+    params = VesicleParameters(geometry="axisymmetric", spacing=0.4, mesh_size=0.6,
+                               flow="computed", binding="actin", binding_rate=5.0,
+                               core_radius=core)  # fmt: skip
+    radius = build_vesicle_model(params).wall.radius
+    threshold = radius * np.sqrt(0.8 / (0.8 + 3.0))
+    assert (core < threshold) == jams
+    with pytest.warns(SupplyWarning):
+        calibration = calibrated_supply(VesicleRun(vesicles=params))
+    model = calibration.run.make_model()
+    largest = model.density(model.steady_state()).data.max() * params.vesicle_volume
+    assert (largest > JAMMED * PACKING_LIMIT) == jams
+    assert (calibration.ratio < 2) == jams and (calibration.ratio > 8) != jams

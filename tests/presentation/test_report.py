@@ -10,7 +10,12 @@ from pollenpde.core.failures import failure_reason
 from pollenpde.physics.tip import TipNotConverged
 from pollenpde.physics.wall import NoTipError
 from pollenpde.presentation.report import claims_table, number
-from pollenpde.presentation.sweep_maps import save_claims_map, save_tip_map
+from pollenpde.presentation.sweep_maps import (
+    cargo_setting,
+    save_cargo_map,
+    save_claims_map,
+    save_tip_map,
+)
 from pollenpde.runs.results import result_row
 
 
@@ -128,6 +133,35 @@ def test_the_mechanical_tip_map_colours_by_the_fluidity_width(tmp_path):
     assert "length_99_over_radius" in MECHANICAL_TIP_OUTPUTS
     assert save_tip_map(tmp_path / "tip.png", rows) == "tip.png"
     assert (tmp_path / "tip.png").stat().st_size > 10_000
+
+
+def test_the_cargo_map_draws_each_layout_against_the_bound_share(tmp_path):
+    """A bound-and-free sweep's rows: one line per (r_c, w_c), its defaults named, a jammed
+    tube hollow, a failed point counted; rows without a bound fraction are not drawn."""
+    rows = []
+    for index, (on, core, jammed) in enumerate([(0.05, None, False), (5.0, None, False),
+                                                (0.05, 1.0, False), (5.0, 1.0, True)]):  # fmt: skip
+        values = {
+            "cargo_corridor_width": 5.6 if core is None else 2.0,
+            "jammed": jammed,
+            "bound_fraction": on,
+            "clear_zone_over_shank": 0.8,
+            "apex_over_peak": 0.2,
+        }
+        point = {"vesicles.binding_rate": on, "vesicles.core_radius": core}
+        outcome = {"status": "done", "error": "", "fingerprint": "f", "values": values}
+        rows.append(result_row(index, point, outcome))
+    rows.append(
+        result_row(
+            4,
+            {"vesicles.binding_rate": 0.5},
+            {"status": "failed", "error": "no steady state", "fingerprint": "f", "values": {}},
+        )
+    )
+    assert cargo_setting(rows[0]) == "r_c = a/2, w_c = a − r_c"
+    assert cargo_setting(rows[2]) == "r_c = 1, w_c = a − r_c" and rows[3]["jammed"] == 1
+    assert save_cargo_map(tmp_path / "cargo.png", rows) == "cargo.png"
+    assert (tmp_path / "cargo.png").stat().st_size > 10_000
 
 
 @pytest.mark.slow
