@@ -216,6 +216,24 @@ def measured_growth_lines(measured: dict | None) -> list[str]:
     ]
 
 
+#: How the report names the vesicles' velocity and their populations.
+FLOW_NAMES = {"prescribed": "the motors' prescribed field (part 4)",
+              "computed": "the computed Stokes streaming (part 7)"}  # fmt: skip
+BINDING_NAMES = {"none": "one population", "actin": "bound to the actin and free (part 9)"}
+
+
+def vesicle_line(vesicles: dict) -> str:
+    """The vesicles of the scorecard: their velocity, populations and the vesicle part's
+    supply, with how it was calibrated."""
+    ratio = vesicles["delivered_over_secretion"]
+    delivered = "no secretion" if ratio is None else f"delivered = {ratio:.3g} × secretion"
+    return (
+        f"Vesicles: {FLOW_NAMES[vesicles['flow']]}, {BINDING_NAMES[vesicles['binding']]}; "
+        f"the vesicle part's supply ρ_s = {vesicles['inflow_density']:.4g} vesicles/µm³ "
+        f"(calibration: {vesicles['supply_calibration']}; {delivered})."
+    )
+
+
 def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
     """Write ``report.md``: the comparison table and the figures."""
     rows = comparisons(summary)
@@ -223,6 +241,8 @@ def write_report(path: Path, summary: dict, figures: list[str]) -> Path:
         "# pollenpde: reproduction of Kroeger et al. (Biophys. J. 2009)",
         "",
         f"Fringe orientation used downstream: {summary['orientation_source']}.",
+        "",
+        vesicle_line(summary["vesicles"]),
         "",
         *measured_growth_lines(summary.get("measured_growth")),
         *scorecard_lines(_scorecards(summary)),

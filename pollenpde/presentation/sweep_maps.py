@@ -10,6 +10,7 @@ import numpy as np
 
 from ..physics.constants import PACKING_LIMIT
 from ..physics.vesicles import JAMMED
+from ..physics.vesicles.parameters import BINDING_RATES
 from ..runs.observations import SI_CLAIMS, si_claims
 from ..runs.results import FINISHED, claim_settings, value_label, value_order
 
@@ -325,8 +326,6 @@ def save_cargo_map(path, rows) -> str:
     """
     import matplotlib.pyplot as plt
 
-    from ..physics.vesicles.parameters import BINDING_RATES
-
     done = [row for row in rows if row["status"] in FINISHED and "bound_fraction" in row]
 
     def ratio(row):
@@ -337,7 +336,7 @@ def save_cargo_map(path, rows) -> str:
     fig, axes = plt.subplots(1, len(CARGO_PANELS), figsize=(3.6 * len(CARGO_PANELS), 3.4),
                              layout="constrained")  # fmt: skip
     for ax, (key, (label, (low, high))) in zip(axes, CARGO_PANELS.items()):
-        for setting, colour in zip(settings, plt.get_cmap("tab10").colors):
+        for setting, colour in zip(settings, plt.get_cmap("tab10")(np.arange(10) % 10)):
             line = sorted((ratio(row), row[key], row.get("jammed", 0) == 1) for row in done
                           if cargo_setting(row) == setting and key in row)  # fmt: skip
             if not line:

@@ -49,7 +49,12 @@ def test_a_shared_flow_is_the_flow_built_anew(empty, monkeypatch):
     np.testing.assert_array_equal(fresh.operator.velocity, shared.operator.velocity)
 
 
-def test_the_flows_kept_are_bounded(empty):
-    for speed in np.linspace(1.5, 3.0, build.FLOWS_KEPT + 2):
-        _flow(streaming_speed=float(speed))
-    assert len(build._FLOWS) == build.FLOWS_KEPT
+def test_the_flows_kept_are_bounded(empty, monkeypatch):
+    """The oldest flow goes first: the most recently used stay."""
+    monkeypatch.setattr(build, "FLOWS_KEPT", 2)
+    first = _flow(streaming_speed=1.5)
+    second = _flow(streaming_speed=2.0)
+    assert _flow(streaming_speed=1.5) is first  # (used again: now the newest)
+    _flow(streaming_speed=2.5)
+    assert len(build._FLOWS) == 2 and _flow(streaming_speed=1.5) is first
+    assert _flow(streaming_speed=2.0) is not second  # (dropped, built anew)

@@ -161,3 +161,20 @@ def test_the_fixed_point_converges_under_refinement():
     assert abs(k1 / k2 - 1) < 1e-2 and abs(v1 / v2 - 1) < 1e-2
     assert abs(l1 / l2 - 1) < 1e-2
     assert abs(v1 / v2 - 1) < abs(v2 / v4 - 1)  # converging
+
+
+def test_on_the_computed_flow_the_tip_moves_its_wall_at_its_own_growth_rate():
+    """The mechanical tip on bound and free cargo riding the computed flow: its flow's wall
+    moves in the tip frame at the tip's own v_g (the previous dome's, equal at the fixed
+    point to 1e-4), not at [wall]'s 7 µm/min; the largest volume fraction is the total
+    cargo's."""
+    transport = VesicleParameters(spacing=0.4, mesh_size=0.8, flow="computed", binding="actin")
+    solution = solve_tip(WallParameters(), transport, TipParameters())
+    flow = solution.delivery.model.flow
+    assert flow.wall_speed == pytest.approx(solution.growth_rate, rel=1e-4)
+    assert solution.growth_rate * 60 < 0.5 * WallParameters().growth_rate_per_min
+    values, _ = tip_summary(solution)
+    model, state = solution.delivery.model, solution.delivery.state
+    total = (state[0].data + state[1].data).max() * model.params.vesicle_volume
+    assert values["max_volume_fraction"] == pytest.approx(total, rel=1e-12)
+    assert total > max(field.data.max() for field in state) * model.params.vesicle_volume

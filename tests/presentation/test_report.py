@@ -175,6 +175,8 @@ def test_the_computed_chain_runs_at_the_defaults(tmp_path):
     assert set(summary["observations"]) == set(summary["observations_eq22"])
     report = (tmp_path / "report.md").read_text()
     assert "Fringe orientation used downstream: fitted." in report
+    assert "Vesicles: the motors' prescribed field (part 4), one population; the vesicle" in report
+    assert "(calibration: run; delivered = 10 × secretion)" in report
     assert "2-D section, fitted | holds | 2-D section, eq. 22 | holds" in report
     eq22 = summary["observations_eq22"]["2-D section"]["delivered / secretion"]["value"]
     assert eq22 == pytest.approx(10.0, rel=1e-3)  # eq. 22's flow is the calibrated one
@@ -184,9 +186,10 @@ def test_the_computed_chain_runs_at_the_defaults(tmp_path):
 def test_the_chain_on_the_computed_flow_runs_at_the_defaults(tmp_path):
     """`reproduce --actin-orientation --flow computed` (issue 31): the actin run's fitted
     orientation sets the fringe's force, the force the flow, the flow moves the vesicles;
-    calibrated to 3 µm/s backward. At eq. 22 (the defaults) the supply is 3–30 × the
-    secretion in both geometries; the fitted chain's 2-D section delivers 31 × (docs/model.md,
-    part 7)."""
+    calibrated to 3 µm/s backward. The supply is calibrated for each chain and geometry
+    (issue 39): delivered = 10 × secretion to 5 % in the 3-D tube; the 2-D section's
+    computed flow delivers at least 10.4 × (eq. 22) and 12.4 × (fitted) its secretion at
+    any supply that feeds it, so there the nearest (docs/model.md, part 9)."""
     command = ["reproduce", "--actin-orientation", "--flow", "computed", "--out", str(tmp_path)]
     assert cli.main(command) == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
@@ -201,8 +204,12 @@ def test_the_chain_on_the_computed_flow_runs_at_the_defaults(tmp_path):
             assert rows["apex depleted: apex / peak density in the dome"]["holds"]
             assert rows["motor speeds (µm/s)"]["holds"]
             assert rows["largest volume fraction"]["holds"]
-        assert summary["observations_eq22"][geometry]["delivered / secretion"]["holds"]
-    assert summary["observations"]["3-D tube"]["delivered / secretion"]["holds"]
+        for scorecard, nearest in (("observations", 12.5), ("observations_eq22", 10.5)):
+            ratio = summary[scorecard][geometry]["delivered / secretion"]["value"]
+            if geometry == "3-D tube":
+                assert ratio == pytest.approx(10, rel=0.05)
+            else:
+                assert 10 < ratio < nearest
     assert summary["tip"]["flow"] == "computed"
 
 

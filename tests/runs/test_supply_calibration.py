@@ -37,7 +37,7 @@ def test_bound_and_free_cargo_on_the_computed_flow_is_calibrated(geometry):
     calibration = calibrated_supply(VesicleRun(vesicles=params))
     assert calibration.how == "run" and calibration.ratio == pytest.approx(10, rel=1e-3)
     assert _ratio(calibration.run) == pytest.approx(calibration.ratio, rel=1e-12)
-    rows = scorecard(VesicleRun(vesicles=params))
+    rows = scorecard(calibration.run)  # (its ρ_s given: not calibrated again)
     assert len(rows) == 12 and all(row.value is not None for row in rows.values())
     assert rows["delivered / secretion"].value == pytest.approx(10, rel=0.05)
 
@@ -48,6 +48,7 @@ def test_a_given_supply_is_kept():
     assert calibration.run is run and calibration.how == "given"
 
 
+@pytest.mark.slow
 def test_a_target_no_supply_meets_takes_the_nearest_and_says_so():
     """On the computed 2-D flow the least supply that still feeds the prescribed secretion
     delivers more than 10 × it: the nearest supply tried is taken, with a warning naming

@@ -20,7 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from pde import ScalarField
+from pde.fields.base import FieldBase
 
 from ..tube import TubeGeometry
 from ..vesicles import JAMMED, VesicleParameters, VesicleTransportPDE, build_vesicle_model
@@ -41,7 +41,8 @@ class WallDelivery:
 
     Attributes:
         model: The vesicle model on the dome.
-        state: Its steady density (vesicles/µm³).
+        state: Its steady state (ρ, or bound and free cargo: ``model.density`` is ρ;
+            vesicles/µm³).
         face_arc_length: s of each dome face (µm).
         face_density: ρ of the cell behind each dome face (vesicles/µm³).
         face_flux: Vesicles/s fusing through each dome face.
@@ -53,7 +54,7 @@ class WallDelivery:
     """
 
     model: VesicleTransportPDE
-    state: ScalarField
+    state: FieldBase
     face_arc_length: np.ndarray
     face_density: np.ndarray
     face_flux: np.ndarray
@@ -101,7 +102,7 @@ def transport_on(wall: WallShape, vesicles: VesicleParameters) -> VesicleParamet
 
 def deliver(
     wall: WallShape, vesicles: VesicleParameters, tip: TipParameters,
-    zone_end: float | None = None,
+    zone_end: float | None = None, growth_rate: float | None = None,
 ) -> WallDelivery:  # fmt: skip
     """The steady transport of the tip's vesicles to `wall` and its fusion flux.
 
@@ -113,6 +114,8 @@ def deliver(
             zone and ρ_w then live on the whole wall, shank included
             (:meth:`~pollenpde.physics.vesicles.fusion.FusionZone.velocity`). None: on
             the dome only.
+        growth_rate: v_g in µm/s at which a computed flow's wall moves in the tip frame
+            (None: the SI's 7 µm/min).
 
     Raises:
         ~pollenpde.physics.wall.deposition.NoTipError: if the dome outgrows the modelled
@@ -136,7 +139,7 @@ def deliver(
     def fusion(s):
         return zone.velocity(s, end_of_zone, whole)
 
-    model = build_vesicle_model(params, wall=wall, fusion=fusion)
+    model = build_vesicle_model(params, wall=wall, fusion=fusion, growth_rate=growth_rate)
     state = model.steady_state()
     values = model.domain_values(state)
     cargo = model.total(values)  # (both populations, where the cargo is bound and free)

@@ -125,6 +125,8 @@ class ShapeStep:
         self.zone_end = start.arc_length if tip.mechanical else None
         # the last held solve's w_Φ or Φ₁, the start of the next one
         self.held_input: float | None = None
+        # v_g (µm/s) at which a computed flow's wall moves: [wall]'s, then the last dome's
+        self.wall_speed = wall.growth_rate
 
     def encode(self, dome: Meridian) -> np.ndarray:
         """The iterate of `dome` (its meridian: any tip's, the mechanics' included)."""
@@ -139,9 +141,14 @@ class ShapeStep:
         return dome_of_angles(phi, self.radius * x[-1] if self.predicted else self.radius)
 
     def build(self, dome: WallShape) -> tuple[WallDelivery, WallShape, MechanicalShape | None]:
-        """(the transport's delivery to `dome`, the dome it builds, its mechanics)."""
-        delivery = deliver(dome, self.transport, self.tip, self.zone_end)
+        """(the transport's delivery to `dome`, the dome it builds, its mechanics).
+
+        A computed flow's wall moves at the v_g of the dome built before (``wall_speed``;
+        the first at [wall]'s): at the fixed point, at the tip's own v_g to the loop's
+        tolerance."""
+        delivery = deliver(dome, self.transport, self.tip, self.zone_end, self.wall_speed)
         if not self.tip.mechanical:
+            self.wall_speed = delivery.growth_rate(self.wall.thickness)
             return delivery, grown_dome(delivery, self.radius), None
         pressure, thickness = self.wall.pressure, self.wall.thickness
         try:
@@ -153,6 +160,7 @@ class ShapeStep:
                 )
         except MechanicsNotConverged as err:  # the solver, not the tip
             raise TipNotConverged(f"{err}: {mechanics_advice(self.tip)}", err.reason) from err
+        self.wall_speed = built.growth_rate
         return delivery, self.decode(self.encode(built)), built
 
     def __call__(self, x: np.ndarray) -> np.ndarray:

@@ -104,7 +104,7 @@ def tip_summary(solution: TipSolution, reference_name: str = "the SI's dome") ->
         ),
         "capillary_length": delivery.capillary_length,
         "max_volume_fraction": float(
-            delivery.state.data.max() * delivery.model.params.vesicle_volume
+            delivery.model.density(delivery.state).data.max() * delivery.model.params.vesicle_volume
         ),
         "reference_dome": reference_name,
         "flow": delivery.model.params.flow,
