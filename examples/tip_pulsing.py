@@ -4,8 +4,8 @@
 Part 6's tip under the fresh law (fresh wall hardening at k, on an apical fusion zone of
 width w) is a saddle without a regulator, at every w and k of the left map (λ₁ ∝ k: the
 law's symmetry). A lumped calcium that sets the exocytosis stabilises it in a window of
-its gain χ, and past the window's Hopf point (χ = 7.15 at τ_C = 2 s, 7.76 at the
-measured 7 s) the tip pulses with a period of 200–260 s: the middle map, and on the
+its gain χ, and past the window's Hopf point (χ = 7.62 at τ_C = 2 s) the tip pulses
+with a period of about 200 s: the middle map, and on the
 right v_g(t) and the calcium of the pulsing tip (χ = 9, τ_C = 2 s). Run time: about
 35 s.
 """

@@ -134,14 +134,15 @@ def test_a_dome_the_transport_cannot_serve_ends_the_run_as_no_tip(pulsed, monkey
 
 def test_a_tip_with_no_steady_state_under_its_transport_says_so():
     """The fresh law's tip (apex zone of 2 µm) on 60 nodes: on the way to its own
-    transport's fixed point Newton's steady state turns singular (measured); the run is
-    refused with that reason, not a linear-algebra traceback."""
+    transport's fixed point the transport jams at packing (measured: φ = 0.636); the run
+    is refused with that reason, not a traceback."""
     fresh = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
     solution = solve_tip(WALL, COARSE, fresh)
     transport = DomeTransport(WALL, COARSE, fresh, solution)
     dynamics = DynamicsParameters(nodes=60, deposition="transport", perturbation="none")
-    with pytest.raises(RuntimeError, match="no steady state under the transport re-solved"):
+    with pytest.raises(NoTipError, match="jammed") as refused:
         steady_tip_in_time(solution, dynamics, transport)
+    assert refused.value.reason == "jammed"
 
 
 def test_a_transport_is_asked_for_or_refused(part6):

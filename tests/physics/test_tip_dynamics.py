@@ -49,6 +49,16 @@ def fresh():
     return solve_tip(WallParameters(), COARSE, FRESH)
 
 
+def test_a_singular_newton_step_is_no_steady_state_with_its_reason(secretion):
+    """A start Newton's method cannot step from (here a thickness that is not a number)
+    is a RuntimeError that says so, not a linear-algebra error."""
+    tip, start = _grid(secretion, 20)
+    broken = start.copy()
+    broken[tip.nodes + 3] = np.nan
+    with pytest.raises(RuntimeError, match="no steady state near its start: Newton's step 1"):
+        tip.steady_state(broken)
+
+
 @pytest.mark.slow
 def test_the_steady_limit_is_part_6s_tip_at_second_order(secretion):
     """∂t = 0 gives back part 6: the discrete steady state's radius and the factor on Φ
@@ -221,15 +231,15 @@ def test_the_secretion_laws_tip_is_stable_at_other_fluidity_zones(width, leading
 
 def test_the_fresh_tip_is_a_saddle_of_its_own(fresh):
     """Under the fresh law the whole tip is unstable, faster than its frozen apex: the
-    shape's response does not stabilise the saddle (leading 0.0152 against 0.0134 1/s at
-    100 nodes, 0.0150 against 0.0132 at 200 and 400), and the eigenvalue is real: the tip
-    departs without pulsing."""
+    shape's response does not stabilise the saddle (leading 0.0155 against 0.0135 1/s at
+    100 nodes, 0.0153 against 0.0134 at 200), and the eigenvalue is real: the tip departs
+    without pulsing."""
     tip, start = _grid(fresh, 100)
     state, steady = tip.steady_state(start)
     leading = steady.leading_eigenvalue(state)
     frozen = steady.frozen_spectrum(state)[0].real
     assert leading.imag == 0 and leading.real > frozen > 0
-    assert leading.real == pytest.approx(0.0150, rel=0.03)
+    assert leading.real == pytest.approx(0.01545, rel=0.01)
 
 
 @pytest.mark.slow
@@ -329,33 +339,34 @@ def test_the_fresh_laws_symmetry_holds_with_its_calcium(fresh):
 
 def test_calcium_driven_exocytosis_makes_the_fresh_tip_pulse(fresh):
     """τ_C = 2 s, δ = 0.1: calcium that sets the exocytosis stabilises the fresh saddle at
-    χ = 5, and at χ_H = 7.15 (7.05 at 200 nodes) a complex pair crosses the axis with the
-    period 200 s (203 s) at onset; there the calcium leads growth by 17 s and the pole's
-    thickness lags it by 18 s (observed: calcium a few s behind, the wall ahead)."""
+    χ = 5 (on 100 nodes; at 200 it is just unstable there, +4.8e-5 1/s), and at χ_H = 7.62
+    a complex pair crosses the axis with the period 195 s at onset; there the calcium
+    leads growth by 17 s and the pole's thickness lags it by 18 s (observed: calcium a few
+    s behind, the wall ahead)."""
     tip, start = _grid(fresh, 100)
     state, steady = tip.steady_state(start)
     setting = Regulator("calcium-exocytosis", relaxation_time=2.0)
     stable = RegulatedTip.at_steady(steady, state, dataclasses.replace(setting, gain=5.0))
     assert stable[0].leading_eigenvalue(stable[1]).real < 0
     gain, crossing = hopf_point(steady, state, setting, 5.0, 10.0, 16, along="gain")
-    assert gain == pytest.approx(7.15, rel=0.01)
-    assert 2 * np.pi / abs(crossing.imag) == pytest.approx(200.0, rel=0.01)
+    assert gain == pytest.approx(7.62, rel=0.01)
+    assert 2 * np.pi / abs(crossing.imag) == pytest.approx(195.0, rel=0.01)
     onset = dataclasses.replace(setting, gain=gain)
     phases = onset_phases(*RegulatedTip.at_steady(steady, state, onset))
     assert phases["calcium"] == pytest.approx(-16.7, abs=0.5)
-    assert phases["pole_thickness"] == pytest.approx(18.2, abs=0.5)
+    assert phases["pole_thickness"] == pytest.approx(17.6, abs=0.5)
 
 
 @pytest.mark.slow
 def test_the_fresh_tip_with_slow_calcium_has_a_hopf_point(fresh):
-    """χ = 10, δ = 0.1: a complex pair crosses the axis at τ_C = 156 s (159 s at 200 nodes)
-    with the period 510 s at onset (509 s): the wall and its calcium pulse only with a
-    calcium 15 times slower than measured, and then with λ = v̄T = 35 µm a cycle."""
+    """χ = 10, δ = 0.1: a complex pair crosses the axis at τ_C = 152 s with the period 497 s
+    at onset: the wall and its calcium pulse only with a calcium 15 times slower than
+    measured, and then with λ = v̄T = 35 µm a cycle."""
     tip, start = _grid(fresh, 100)
     state, steady = tip.steady_state(start)
     time, crossing = hopf_point(steady, state, Regulator(gain=10.0), 60.0, 200.0, 14)
-    assert time == pytest.approx(156.0, rel=0.03)
-    assert 2 * np.pi / abs(crossing.imag) == pytest.approx(510.0, rel=0.02)
+    assert time == pytest.approx(152.0, rel=0.03)
+    assert 2 * np.pi / abs(crossing.imag) == pytest.approx(497.0, rel=0.02)
     with pytest.raises(ValueError, match="no crossing"):
         hopf_point(steady, state, Regulator(gain=10.0), 2.0, 60.0)
 
@@ -443,19 +454,19 @@ def test_a_runs_lag_is_its_cross_correlations_peak(delay):
 @pytest.mark.slow
 def test_the_pulsing_tip_is_seen_by_a_microscope_as_it_pulses(fresh):
     """χ = 9, τ_C = 2 s on 100 nodes: the tip pulses for 6000 s without bursting, v_g
-    varying by 15 % with the period 202 s (the onset's 198 s) and λ = v̄T = 14.2 µm, the
-    calcium 16 s ahead of growth and the pole's thickness 17 s behind it; the
+    varying by 6.5 % with the period 196.5 s (the onset's 194 s) and λ = v̄T = 14.2 µm,
+    the calcium 16.5 s ahead of growth and the pole's thickness 17 s behind it; the
     growth job's analysis of its microscope record (0.216-µm pixels, 4-s frames) finds it
     oscillating with that period and that mean rate, each to 2 % (measured: the
-    periodogram's 200.0 s, the wavelet's 203.2 s; 4.224 µm/min against 4.222)."""
+    periodogram's 193.5 s, the wavelet's 197.4 s; 4.326 µm/min against 4.324)."""
     run = grow_tip(steady_tip_in_time(fresh, PULSING), PULSING)
     values, _ = growing_summary(run, PULSING)
     assert values["outcome"] == "oscillating"
-    assert values["period_s"] == pytest.approx(202.0, rel=0.02)
-    assert 1.1 < values["growth_ratio_max_min"] < 1.2
-    # of the run itself: the calcium leads growth by 16.2 s, the pole's thickness lags it
-    assert values["calcium_lag_s"] == pytest.approx(-16.2, abs=1.0)
-    assert values["pole_thickness_lead_s"] == pytest.approx(-16.8, abs=1.0)
+    assert values["period_s"] == pytest.approx(196.5, rel=0.02)
+    assert 1.04 < values["growth_ratio_max_min"] < 1.1
+    # of the run itself: the calcium leads growth by 16.5 s, the pole's thickness lags it
+    assert values["calcium_lag_s"] == pytest.approx(-16.5, abs=1.0)
+    assert values["pole_thickness_lead_s"] == pytest.approx(-17.1, abs=1.0)
     record, scope = run.record, Microscope()
     image = scope.kymograph(record.times, record.advance, record.growth_rate)
     seen, _ = growth_summary(analyse_growth(Kymograph(image, 0.216, 4.0)))

@@ -58,7 +58,9 @@ def test_the_loop_s_wall_holds_the_pole_identity_and_mass_balance(default_tip):
     tip = solution.mechanics
     identity = (1 - tip.nu[0]) * tip.pressure * tip.fluidity[0] / tip.deposition[0]
     assert tip.kappa_s[0] == pytest.approx(identity, rel=1e-6)
-    s, rate = wall_deposition(solution.delivery, TipParameters())
+    deposition, end = wall_deposition(solution.delivery, TipParameters())
+    s = np.linspace(0.0, end, 4001)
+    rate = deposition(s)
     r = np.interp(s, tip.s, tip.r, right=tip.radius)
     total = integrate.simpson(2 * math.pi * r * rate, x=s)
     assert total == pytest.approx(2 * math.pi * tip.radius * tip.mass_flux, rel=1e-5)

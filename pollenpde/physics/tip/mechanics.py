@@ -17,6 +17,7 @@ Units: µm, s, MPa; R in µm/s.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -37,9 +38,12 @@ ZONE_END_REACH = 1e-6
 RADIUS_SOLVES = 20
 
 
-def wall_deposition(delivery: WallDelivery, tip: TipParameters) -> tuple[np.ndarray, np.ndarray]:
-    """(s in µm, R(s) in µm/s) of `delivery` on the whole modelled wall, from the pole
-    to the shank's cut, every quarter of the grid's spacing.
+def wall_deposition(delivery: WallDelivery, tip: TipParameters) -> tuple[Callable, float]:
+    """(R(s) in µm/s, a callable of s in µm; its end in µm) of `delivery` on the whole
+    modelled wall, from the pole to the shank's cut, checked on samples every quarter of
+    the grid's spacing. The mechanics takes the callable itself: R sampled there and
+    interpolated linearly put the fresh law's tip off by 0.95 % in a and 1.9 % in v_g
+    (its apex reads the interpolant's kink at the pole; the secretion law's by 3e-9).
 
     Raises:
         ~pollenpde.physics.wall.deposition.NoTipError: if the zone still fuses at the
@@ -55,9 +59,8 @@ def wall_deposition(delivery: WallDelivery, tip: TipParameters) -> tuple[np.ndar
             reason="zone at the cut",
         )
     s = np.linspace(0.0, end, math.ceil(end / (0.25 * delivery.model.params.spacing)) + 1)
-    rate = delivery.deposition(s)
-    check_convex_apex(rate)
-    return s, rate
+    check_convex_apex(delivery.deposition(s))
+    return delivery.deposition, end
 
 
 def _law_input(tip: TipParameters) -> float | None:
@@ -68,7 +71,7 @@ def _law_input(tip: TipParameters) -> float | None:
 
 
 def _solve(profile, tip: TipParameters, pressure: float, thickness: float, value):
-    """shape_from_mechanics of the (s, R) `profile` with the tip's ν and extensibility law
+    """shape_from_mechanics of the (R(s), end) `profile` with the tip's ν and extensibility law
     (w_Φ = `value`, or None for Φ ∝ R; or the fresh law's Φ₁ = `value` and k), its
     failures as the loop's."""
     if tip.extensibility_law == "fresh":
@@ -76,7 +79,9 @@ def _solve(profile, tip: TipParameters, pressure: float, thickness: float, value
     else:
         law = dict(thickness=thickness, fluidity_width=value)
     try:
-        return shape_from_mechanics(profile, pressure=pressure, nu=tip.flow_coupling, **law)
+        deposition, end = profile
+        return shape_from_mechanics(deposition, arc_length=end, pressure=pressure,
+                                    nu=tip.flow_coupling, **law)  # fmt: skip
     except NoTubeError as err:  # (its message says why there is no tube)
         raise NoTipError(str(err), reason=err.reason) from err
 
