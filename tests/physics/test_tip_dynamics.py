@@ -501,3 +501,25 @@ def test_the_pulse_at_twice_k_is_twice_as_fast_and_as_long(fresh):
         2 * base["mean_growth_rate_per_min"], rel=0.01
     )
     assert doubled["advance_per_cycle_um"] == pytest.approx(base["advance_per_cycle_um"], rel=0.01)
+
+
+def test_the_fresh_steady_limit_is_part_6s_tip(fresh):
+    """∂t = 0 under the fresh law gives back part 6's tip (measured on ε = 0.25: a off by
+    −0.058 %, +0.054 %, +0.036 % and v_g by 1.0 %, 0.38 %, 0.14 % at N = 100, 200, 400),
+    now that part 6 reads R(s) itself: sampled every 0.1 µm and interpolated linearly it
+    was 0.95 % off in a, and part 8 and 6 disagreed by that on every grid."""
+    from pollenpde.physics.tip.mechanics import wall_deposition
+    from pollenpde.physics.wall.mechanics import shape_from_mechanics
+
+    tip, start = _grid(fresh, 100, 0.25)
+    state, steady = tip.steady_state(start)
+    kinematics = steady.kinematics(state)
+    shape = fresh.mechanics
+    assert kinematics["r"][-1] == pytest.approx(shape.radius, rel=1e-3)
+    assert kinematics["growth_rate"] == pytest.approx(shape.growth_rate, rel=0.015)
+    deposition, end = wall_deposition(fresh.delivery, FRESH)
+    s = np.linspace(0.0, end, 431)  # (the old sampling, every quarter of 0.4 µm)
+    sampled = shape_from_mechanics((s, deposition(s)), pressure=0.2, nu=0.5, law="fresh",
+                                   fluidity=shape.fresh_fluidity,
+                                   hardening_rate=FRESH.hardening_rate)  # fmt: skip
+    assert sampled.radius / shape.radius - 1 == pytest.approx(0.0095, abs=0.001)
