@@ -69,19 +69,21 @@ class DomeTransport:
 
     def deposition(self, tip: TipInTime, wall_state: np.ndarray) -> np.ndarray:
         """R(s_j) in µm/s at the nodes of `tip`, delivered by the steady transport to the
-        dome of its state `wall_state`.
+        dome of its state `wall_state` (a computed flow's wall moving at the state's v_g).
 
         Raises:
             ~pollenpde.physics.wall.deposition.NoTipError: if the transport jams on the
                 dome, or the dome outgrows the modelled tube.
         """
         moving = tip.kinematics(wall_state)
-        return self.delivery(self.dome(tip.s, moving["phi"], moving["r"])).deposition(tip.s)
+        dome = self.dome(tip.s, moving["phi"], moving["r"])
+        return self.delivery(dome, float(moving["growth_rate"])).deposition(tip.s)
 
-    def delivery(self, dome: WallShape) -> WallDelivery:
-        """Part 6's steady transport to `dome` (its fusion zone on the whole wall)."""
+    def delivery(self, dome: WallShape, growth_rate: float | None = None) -> WallDelivery:
+        """Part 6's steady transport to `dome` (its fusion zone on the whole wall), a
+        computed flow's wall moving at `growth_rate` v_g (µm/s; None: the SI's)."""
         step = self.step
-        return deliver(dome, step.transport, step.tip, step.zone_end)
+        return deliver(dome, step.transport, step.tip, step.zone_end, growth_rate)
 
     def steady_state(self, tip: TipInTime, start: np.ndarray) -> tuple[np.ndarray, TipInTime]:
         """(state, tip): the steady state of `tip` (from `start`) under the R(s) that the
