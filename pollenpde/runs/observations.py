@@ -255,7 +255,7 @@ def calibrated_supply(run, target: float = SUPPLY_RATIO[0]) -> SupplyCalibration
         return SupplyCalibration(at(params.supply), None, 0, "table")
 
     low, high = 0.0, 0.95 * params.capacity  # (a supply at packing cannot enter)
-    supply, points, tried = params.supply, [], {}
+    supply, tried = params.supply, {}  # supply → delivered/secretion (0: cannot feed)
     for evaluation in range(1, SUPPLY_EVALUATIONS + 1):
         normal = at(supply, scenario="normal")  # (a property of the supply, whatever the scenario)
         ratio = tried[supply] = _outputs(normal).get("delivered_over_secretion", 0.0)
@@ -263,10 +263,8 @@ def calibrated_supply(run, target: float = SUPPLY_RATIO[0]) -> SupplyCalibration
             return SupplyCalibration(
                 at(supply), ratio, evaluation, "table" if evaluation == 1 else "run"
             )
-        if ratio > 0:
-            points.append((math.log(supply), math.log(ratio)))
         low, high = (supply, high) if ratio < target else (low, supply)
-        supply = _next_supply(points, target, low, high)
+        supply = _next_supply(tried, target, low, high)
         # the bracket closed; 1 % wide on the edge of the supplies that feed the wall
         width = SUPPLY_TOLERANCE if tried.get(low, 0.0) > 0 else 10 * SUPPLY_TOLERANCE
         if high / max(low, 1e-300) < 1 + width:
@@ -285,9 +283,11 @@ def calibrated_supply(run, target: float = SUPPLY_RATIO[0]) -> SupplyCalibration
     return SupplyCalibration(at(supply), fed[supply], len(tried), "nearest")
 
 
-def _next_supply(points, target: float, low: float, high: float) -> float:
-    """The secant step of the last two (ln ρ_s, ln ratio) `points` (slope 1 from one),
-    or the bracket's geometric middle where the step leaves (low, high)."""
+def _next_supply(tried: dict, target: float, low: float, high: float) -> float:
+    """The secant step in (ln ρ_s, ln ratio) of the last two supplies `tried` that fed the
+    wall (slope 1 from one), or the bracket's geometric middle where the step leaves
+    (low, high)."""
+    points = [(math.log(s), math.log(r)) for s, r in tried.items() if r > 0]
     x1, y1 = points[-1] if points else (math.log(high), 0.0)
     slope = 1.0
     if len(points) > 1 and points[-2][0] != x1:

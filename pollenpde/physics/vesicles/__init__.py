@@ -32,7 +32,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         transport_summary,
     )
     from .build import build_vesicle_model, check_streaming_speed, computed_flow, tube_geometry
-    from .cargo import CargoTransportPDE, cargo_transport
+    from .cargo import CargoTransportPDE
     from .fusion import FUSION_ZONES, FusionZone
     from .model import PackingWarning, VesicleTransportPDE, dome_total
     from .parameters import (

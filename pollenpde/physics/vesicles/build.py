@@ -84,24 +84,33 @@ def tube_geometry(
     return tube, theta
 
 
-def check_streaming_speed(params: VesicleParameters, growth_rate: float) -> None:
+def wall_speed(params: VesicleParameters, growth_rate: float | None) -> float:
+    """The wall's backward speed in the tip frame (µm/s): v_g = `growth_rate` (None: the
+    SI's 7 µm/min) in normal growth, 0 where the tube does not grow (growth arrest, and
+    blocked secretion, which leaves the wall no material)."""
+    if params.scenario != "normal":
+        return 0.0
+    return GROWTH_RATE_PER_MIN / 60 if growth_rate is None else float(growth_rate)
+
+
+def check_streaming_speed(params: VesicleParameters, growth_rate: float | None) -> None:
     """Refuse a computed flow whose ``streaming_speed`` the wall's own speed reaches: in
     the tip frame the wall moves backwards at v_g, so the flow's fastest backward speed
     is at least v_g without any motor, and no force can be calibrated to a slower one.
 
     Args:
         params: The vesicle parameters (checked only where ``flow = "computed"``).
-        growth_rate: v_g in µm/s (0 where the tube does not grow).
+        growth_rate: v_g in µm/s (None: the SI's; :func:`wall_speed`).
 
     Raises:
         ValueError: naming both speeds and the keys to change.
     """
-    wall_speed = growth_rate if params.scenario == "normal" else 0.0
-    if params.flow == "computed" and params.streaming_speed <= wall_speed:
+    speed = wall_speed(params, growth_rate)
+    if params.flow == "computed" and params.streaming_speed <= speed:
         raise ValueError(
             f"streaming_speed = {params.streaming_speed} µm/s is not faster than the wall "
             f"itself moves in the tip frame ([wall] growth_rate_per_min = "
-            f"{60 * wall_speed:.4g} µm/min = {wall_speed:.4g} µm/s): the motors must drive "
+            f"{60 * speed:.4g} µm/min = {speed:.4g} µm/s): the motors must drive "
             f"the cytoplasm faster than the wall; raise streaming_speed (STICS: 1–3 µm/s)"
         )
 
@@ -126,14 +135,13 @@ def computed_flow(
     """
     from ..streaming import CytoplasmicFlow  # lazy: scikit-fem only where a flow is computed
 
-    growth_rate = GROWTH_RATE_PER_MIN / 60 if growth_rate is None else growth_rate
     params = params.at_radius(tube.radius)
     check_streaming_speed(params, growth_rate)
+    speed = wall_speed(params, growth_rate)
     return CytoplasmicFlow(
         tube, theta, params.bundle_layout(tube.radius),
         planar=params.geometry == "cartesian", mesh_size=params.mesh_size,
-        backward_speed=params.streaming_speed,
-        wall_speed=growth_rate if params.scenario == "normal" else 0.0,
+        backward_speed=params.streaming_speed, wall_speed=speed,
     )  # fmt: skip
 
 
@@ -154,15 +162,13 @@ def _shared_flow(params, wall: WallShape, profile, growth_rate, build: Callable)
     profile by its data, any other hashable callable by itself; an unhashable one is not
     shared). A calibration, a scorecard and
     their scenarios build the same tube's flow ten times over; it is solved once."""
-    speed = (GROWTH_RATE_PER_MIN / 60 if growth_rate is None else growth_rate) * (
-        params.scenario == "normal"
-    )
+    speed = wall_speed(params, growth_rate)
     shared = replace(params, **{name: VesicleParameters.__dataclass_fields__[name].default
                                 for name in NOT_THE_FLOWS})  # fmt: skip
     meridian = tuple(
         np.asarray(points, dtype=float).tobytes() for points in (wall.r, wall.z, wall.s)
     )
-    key = (shared, float(speed), meridian, profile)
+    key = (shared, speed, meridian, profile)
     try:
         hash(key)
     except TypeError:  # (a profile that cannot be a key: built each time)

@@ -57,7 +57,7 @@ class CargoTransportPDE(VesicleTransportPDE):
         self.motor_velocity = np.stack(self._velocity(lateral, axial)) * self.domain_mask
         if flow is None:
             self.velocity = np.zeros_like(self.velocity)  # (the free cargo only diffuses)
-        self.crowding = cargo_transport(self)
+        self.crowding = _cargo_transport(self)
 
     @property
     def cargo(self) -> BoundFreeTransport:
@@ -107,7 +107,7 @@ class CargoTransportPDE(VesicleTransportPDE):
 
     def resampled(self, coarse: VesicleTransportPDE, values: np.ndarray) -> np.ndarray:
         """Each population of the `coarse` model's state vector on this model's cells."""
-        parts = np.split(values, 2)
+        parts = coarse.cargo.split(values)  # type: ignore[attr-defined]
         return np.concatenate([coarse.raster.resample(part, self.raster) for part in parts])
 
     def initial_state(self) -> FieldCollection:
@@ -140,29 +140,14 @@ def _components(grid, planar: np.ndarray) -> np.ndarray:
     return np.concatenate([planar, np.zeros((1, *planar.shape[1:]))])
 
 
-def cargo_transport(model: VesicleTransportPDE, binding_rate: float | None = None,
-                    unbinding_rate: float | None = None) -> BoundFreeTransport:  # fmt: skip
-    """The bound and free cargo of `model`'s tube (module docstring).
-
-    Args:
-        model: A crowded part-4 model, on the prescribed field or the computed flow.
-        binding_rate: k_on where the filaments are (1/s, ≥ 0; None: the parameters').
-        unbinding_rate: k_off (1/s, ≥ 0, not both 0; None: the parameters').
-
-    Raises:
-        ValueError: for the linear model, or no exchange at all.
-    """
+def _cargo_transport(model: VesicleTransportPDE) -> BoundFreeTransport:
+    """The bound and free cargo of `model`'s tube (module docstring), at its parameters'
+    k_on and k_off (checked by :class:`~pollenpde.physics.vesicles.VesicleParameters`)."""
     params = model.params
-    k_on = params.binding_rate if binding_rate is None else binding_rate
-    k_off = params.unbinding_rate if unbinding_rate is None else unbinding_rate
-    if params.max_volume_fraction is None:
-        raise ValueError("bound and free cargo exclude each other: set max_volume_fraction")
-    if k_on + k_off <= 0:
-        raise ValueError("binding_rate and unbinding_rate cannot both be 0: no cargo exchanges")
     raster, op = model.raster, model.operator
     lateral, axial = np.meshgrid(*model.grid.axes_coords, indexing="ij")
     filaments, _ = model.geometry.zones(lateral, axial, params.smoothing)
-    share = k_on / (k_on + k_off)
+    share = params.bound_share
     uptake = np.asarray(op.wall_rate.sum(axis=1)).ravel()
 
     def operator(interior, cut, density) -> TransportOperator:
@@ -177,5 +162,6 @@ def cargo_transport(model: VesicleTransportPDE, binding_rate: float | None = Non
     return BoundFreeTransport(
         operator(motors[0], motors[1], share * params.inflow_density),
         operator(fluid[0], fluid[1], (1 - share) * params.inflow_density),
-        k_on * raster.to_domain(filaments), k_off, params.capacity, op.wall_fixed,
+        params.binding_rate * raster.to_domain(filaments), params.unbinding_rate,
+        params.capacity, op.wall_fixed,
     )  # fmt: skip
