@@ -10,9 +10,8 @@ import numpy as np
 
 from ..physics.constants import PACKING_LIMIT
 from ..physics.vesicles import JAMMED
-from ..physics.vesicles.parameters import BINDING_RATES
 from ..runs.observations import SI_CLAIMS, si_claims
-from ..runs.results import FINISHED, claim_settings, value_label, value_order
+from ..runs.results import FINISHED, NOT_SWEPT, claim_settings, value_label, value_order
 
 #: Small type for a sweep's grid of panels, in force while the axes are made and
 #: labelled (restyling each axis afterwards makes its ticks anew: a third of the time).
@@ -306,11 +305,16 @@ CARGO_PANELS = {
 
 def cargo_setting(row) -> str:
     """A cargo sweep's layout of one row: the core radius r_c and the cortex's width w_c
-    as swept (``a/2`` and ``a − r_c``: none, their defaults)."""
-    core, cortex = row.get("vesicles.core_radius"), row.get("vesicles.cortex_width")
-    core_label = "a/2" if core is None else value_label(core)
-    cortex_label = "a − r_c" if cortex is None else value_label(cortex)
-    return f"r_c = {core_label}, w_c = {cortex_label}"
+    as swept (``a/2`` and ``a − r_c``: swept as none, their defaults; a key not swept
+    reads :data:`~pollenpde.runs.results.NOT_SWEPT`)."""
+
+    def label(key, default):
+        if key not in row:
+            return NOT_SWEPT
+        return default if row[key] is None else value_label(row[key])
+
+    core = label("vesicles.core_radius", "a/2")
+    return f"r_c = {core}, w_c = {label('vesicles.cortex_width', 'a − r_c')}"
 
 
 def save_cargo_map(path, rows) -> str:
@@ -322,15 +326,14 @@ def save_cargo_map(path, rows) -> str:
     Args:
         path: PNG file to write.
         rows: Rows of a vesicle sweep with ``binding = "actin"`` (``results.csv``), with
-            ``vesicles.binding_rate`` and ``vesicles.unbinding_rate`` swept or not.
+            the runs' ``binding_rate`` and ``unbinding_rate``.
     """
     import matplotlib.pyplot as plt
 
     done = [row for row in rows if row["status"] in FINISHED and "bound_fraction" in row]
 
-    def ratio(row):
-        on = row.get("vesicles.binding_rate", BINDING_RATES[0])
-        return on / row.get("vesicles.unbinding_rate", BINDING_RATES[1])
+    def ratio(row):  # (the run's own rates, from its summary)
+        return row["binding_rate"] / row["unbinding_rate"]
 
     settings = list(dict.fromkeys(cargo_setting(row) for row in done))
     fig, axes = plt.subplots(1, len(CARGO_PANELS), figsize=(3.6 * len(CARGO_PANELS), 3.4),

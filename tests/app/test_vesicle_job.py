@@ -177,3 +177,26 @@ def test_a_bad_outline_stops_the_vesicles_before_any_transport(tmp_path, capsys)
     err = capsys.readouterr().err
     assert "top.csv" in err and "never becomes straight" in err and "Traceback" not in err
     assert not (out / "summary.json").exists()
+
+
+def test_the_vesicle_job_runs_bound_and_free_cargo(tmp_path):
+    """`pollenpde vesicles --flow computed --binding actin`: the cargo's summary (its bound
+    part, rates, corridor beside the fluid's, calibrated supply), a time run on the
+    (ρ_b, ρ_f) collection that reaches the steady solve, and a replay of its storage."""
+    config = tmp_path / "cargo.toml"
+    config.write_text("[vesicles]\nspacing = 0.5\nmesh_size = 0.8\nt_end = 20000.0\n"
+                      "interval = 1000.0\n")  # fmt: skip
+    out = tmp_path / "run"
+    command = ["vesicles", "--config", str(config), "--geometry", "axisymmetric",
+               "--flow", "computed", "--binding", "actin", "--out", str(out)]  # fmt: skip
+    assert cli.main(command) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["binding"] == "actin" and 0.05 < summary["bound_fraction"] < 0.95
+    assert (summary["binding_rate"], summary["unbinding_rate"]) == (0.5, 0.5)
+    assert summary["cargo_corridor_width"] == summary["corridor_width"] > 0
+    assert summary["flow_corridor_width"] > 0 and summary["supply_calibration"] == "run"
+    assert summary["delivered_over_secretion"] == pytest.approx(10, rel=1e-3)
+    assert summary["time_run_difference"] < 1e-4
+    assert cli.main(["replay", str(out / "vesicles.h5"), "--out", str(tmp_path / "re")]) == 0
+    replayed = json.loads((tmp_path / "re" / "summary.json").read_text())
+    assert replayed["secretion"] == pytest.approx(summary["secretion"], rel=1e-9)

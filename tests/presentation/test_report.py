@@ -136,8 +136,9 @@ def test_the_mechanical_tip_map_colours_by_the_fluidity_width(tmp_path):
 
 
 def test_the_cargo_map_draws_each_layout_against_the_bound_share(tmp_path):
-    """A bound-and-free sweep's rows: one line per (r_c, w_c), its defaults named, a jammed
-    tube hollow, a failed point counted; rows without a bound fraction are not drawn."""
+    """A bound-and-free sweep's rows: one line per (r_c, w_c), its defaults named (a key
+    not swept as configured), a jammed tube hollow, a failed point counted; rows without a
+    bound fraction are not drawn; k_on/k_off the runs' own (their summaries')."""
     rows = []
     for index, (on, core, jammed) in enumerate([(0.05, None, False), (5.0, None, False),
                                                 (0.05, 1.0, False), (5.0, 1.0, True)]):  # fmt: skip
@@ -147,8 +148,11 @@ def test_the_cargo_map_draws_each_layout_against_the_bound_share(tmp_path):
             "bound_fraction": on,
             "clear_zone_over_shank": 0.8,
             "apex_over_peak": 0.2,
+            "binding_rate": on,
+            "unbinding_rate": 0.5,
         }
-        point = {"vesicles.binding_rate": on, "vesicles.core_radius": core}
+        point = {"vesicles.binding_rate": on, "vesicles.core_radius": core,
+                 "vesicles.cortex_width": None}  # fmt: skip
         outcome = {"status": "done", "error": "", "fingerprint": "f", "values": values}
         rows.append(result_row(index, point, outcome))
     rows.append(
@@ -160,6 +164,7 @@ def test_the_cargo_map_draws_each_layout_against_the_bound_share(tmp_path):
     )
     assert cargo_setting(rows[0]) == "r_c = a/2, w_c = a − r_c"
     assert cargo_setting(rows[2]) == "r_c = 1, w_c = a − r_c" and rows[3]["jammed"] == 1
+    assert cargo_setting({"vesicles.core_radius": 1.0}) == "r_c = 1, w_c = as configured"
     assert save_cargo_map(tmp_path / "cargo.png", rows) == "cargo.png"
     assert (tmp_path / "cargo.png").stat().st_size > 10_000
 

@@ -255,6 +255,8 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
     values["binding"] = params.binding
     values["cargo_corridor_width"] = values["corridor_width"]
     values["bound_fraction"] = model.bound_fraction(steady) if params.binding == "actin" else None
+    if params.binding == "actin":
+        values.update(binding_rate=params.binding_rate, unbinding_rate=params.unbinding_rate)
     per = "per µm depth" if isinstance(model.grid, CartesianGrid) else "3-D"
     rates = ("inflow", "outflow", "secretion", "secretion_clear_zone", "delivered", "retrieved",
              "rate_of_content", "residual", "secretion_continuous")  # fmt: skip
@@ -280,6 +282,7 @@ def transport_summary(model, steady, normal, arrest) -> tuple[dict, dict]:
         cargo_corridor_width="µm, where the cargo's flux (bound and free) points backward "
         "(what vSTICS measures; the fluid's is flow_corridor_width)",
         bound_fraction="Σ V ρ_b / Σ V ρ (none without binding)",
+        binding_rate="1/s (k_on where the filaments are)", unbinding_rate="1/s (k_off)",
     )  # fmt: skip
     if model.flow is not None:
         flow_values, flow_units = model.flow.summary()
