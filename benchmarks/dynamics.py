@@ -2,13 +2,13 @@
 
 Run as ``python benchmarks/dynamics.py [--quick]``. Prints a table of wall-clock times and
 their ratio to part 6's steady tip (``solve_tip`` at 0.4 µm) measured in the same run, so
-the numbers compare across noisy machines; the last row repeats the spectrum while two
-other processes keep the cores busy. ``--quick`` runs 100 nodes, one a/v_g, one
-cycle of the pulsing tip and one of the re-solved transport on 40 nodes (the CI's check
-that it runs); the full mode runs the issue's 200 nodes, 10 a/v_g and 10 cycles (the
-fresh tip whose calcium sets the exocytosis, χ = 9, τ_C = 2 s: T ≈ 202 s, on 100 nodes,
-recorded every 10 s), and as long a run of the default tip on 100 nodes with its
-transport re-solved on the dome at every record.
+the numbers compare across noisy machines; the last two rows repeat the spectrum and the
+pulsing tip while two other processes keep the cores busy. ``--quick`` runs 100 nodes,
+one a/v_g, one cycle of the pulsing tip and one of the re-solved transport on 40 nodes
+(the CI's check that it runs); the full mode runs the issue's 200 nodes, 10 a/v_g and 10
+cycles (the fresh tip whose calcium sets the exocytosis, χ = 9, τ_C = 2 s: T ≈ 196.5 s,
+on 100 nodes, recorded every 10 s), and as long a run of the default tip on 100 nodes
+with its transport re-solved on the dome at every record.
 """
 
 import argparse
@@ -26,7 +26,7 @@ from pollenpde.physics.tip.growing import grow_tip, growing_summary, steady_tip_
 #: The pulsing tip: the fresh law on the apex zone, calcium setting the exocytosis.
 PULSING_TIP = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
 #: Its period (s), measured (tests/physics/test_tip_dynamics.py).
-PULSING_PERIOD = 202.0
+PULSING_PERIOD = 196.5
 
 
 def timed(function):
@@ -62,10 +62,12 @@ def main():
     load = [busy(60) for _ in range(2)]
     try:
         seconds, _ = timed(lambda: steady.leading_eigenvalue(state))
+        rows.append((f"the spectrum, {nodes} nodes, two busy processes", seconds, None))
+        name, seconds, result = _pulsing(1 if quick else 10)
+        rows.append((f"{name}, two busy processes", seconds, result))
     finally:
         for process in load:
             process.terminate()
-    rows.append((f"the spectrum, {nodes} nodes, two busy processes", seconds, None))
     print(f"{'case':<52} {'time (s)':>9} {'ratio':>7}  result")
     for name, seconds, result in rows:
         print(f"{name:<52} {seconds:>9.2f} {seconds / base:>7.2f}  {result or ''}")
@@ -87,7 +89,7 @@ def _pulsing(cycles: int):
 
 
 def _re_solved(cycles: int, nodes: int):
-    """The row of `cycles` periods of the pulsing tip's time (202 s each) of the default tip
+    """The row of `cycles` periods of the pulsing tip's time (196.5 s each) of the default tip
     on `nodes` with its transport re-solved on the dome at every 10-s record (its steady
     tip and spectrum, 3 `nodes` transport solves, not timed). The pulsing tip itself does
     not pulse so: it arrests (docs/model.md, part 8)."""

@@ -7,6 +7,7 @@ import itertools
 
 import numpy as np
 import pytest
+from pde import MemoryStorage
 from scipy import linalg
 
 from pollenpde import VesicleParameters, WallParameters
@@ -418,7 +419,7 @@ def test_a_regulated_tip_oscillates_in_time_as_its_spectrum_says(fresh):
     assert growth == pytest.approx(values[lead].real, rel=0.01)
 
 
-#: The fresh tip whose calcium sets the exocytosis, past its Hopf point (χ_H = 7.15).
+#: The fresh tip whose calcium sets the exocytosis, past its Hopf point (χ_H = 7.62).
 PULSING = DynamicsParameters(
     nodes=100, t_end=6000.0, interval=10.0, regulator="calcium-exocytosis", gain=9.0,
     relaxation_time=2.0, perturbation="calcium-step", perturbation_size=0.05,
@@ -427,18 +428,35 @@ PULSING = DynamicsParameters(
 
 def test_the_runs_error_falls_in_proportion_to_its_tolerance(secretion):
     """From part 6's default tip with a pulse of exocytosis, 600 s on 100 nodes: the pole's
-    thickness is off a run at rtol = atol = 1e-11 by about five times the tolerance
-    (measured 4.6e-6 at 1e-6, 4.9e-8 at 1e-8): order 1.0 in the tolerance."""
+    thickness is off a run at rtol = atol = 1e-11 by a fraction of the tolerance
+    (measured 4.3e-7 at 1e-6, 1.0e-9 at 1e-9): order 0.9 in the tolerance."""
     pole = {}
-    for tolerance in (1e-11, 1e-6, 1e-8):
+    for tolerance in (1e-11, 1e-6, 1e-9):
         dynamics = DynamicsParameters(nodes=100, t_end=600.0, interval=50.0, tolerance=tolerance)
         run = grow_tip(steady_tip_in_time(secretion, dynamics), dynamics)
         pole[tolerance] = np.array(run.record.pole_thickness)
     errors = {
-        tol: np.abs(pole[tol] - pole[1e-11]).max() / pole[1e-11].max() for tol in (1e-6, 1e-8)
+        tol: np.abs(pole[tol] - pole[1e-11]).max() / pole[1e-11].max() for tol in (1e-6, 1e-9)
     }
-    assert 1e-6 < errors[1e-6] < 1e-5 and 1e-8 < errors[1e-8] < 1e-7
-    assert np.log10(errors[1e-6] / errors[1e-8]) / 2 == pytest.approx(1.0, abs=0.15)
+    assert 1e-7 < errors[1e-6] < 2e-6 and 1e-10 < errors[1e-9] < 2e-9
+    assert np.log10(errors[1e-6] / errors[1e-9]) / 3 == pytest.approx(0.9, abs=0.15)
+
+
+def test_a_resumed_run_agrees_with_the_unbroken_one_to_its_tolerance(secretion):
+    """One BDF steps through a run with the steady profile (numerics.unbroken_implicit);
+    resumed from a stored record it starts anew there, and its records agree with the
+    unbroken run's to ten times the tolerance of 1e-8 (measured 1.4e-9 in v_g, 1.5e-8 in
+    the pole's thickness): not to round-off, because the method's history is not stored."""
+    dynamics = DynamicsParameters(nodes=100, t_end=600.0, interval=50.0)
+    setting = steady_tip_in_time(secretion, dynamics)
+    storage = MemoryStorage()
+    whole = grow_tip(setting, dynamics, [storage.tracker(dynamics.interval)])
+    k = 4
+    resumed = grow_tip(setting, dynamics, start=(storage.times[k], storage[k]))
+    for key in ("growth_rate", "pole_thickness"):
+        ours, unbroken = np.array(getattr(resumed.record, key)), getattr(whole.record, key)[k:]
+        assert np.abs(ours / unbroken - 1).max() < 1e-7
+        assert not np.array_equal(ours, unbroken)
 
 
 @pytest.mark.parametrize("delay", [13.0, -27.0, 0.0])

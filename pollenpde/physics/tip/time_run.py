@@ -1,8 +1,10 @@
 """The tip in time as a py-pde PDE (part 8): the state is a :class:`~pde.FieldCollection`
 of φ, τ (and m, and a regulator's calcium c as a uniform field) on a grid whose cells are
 centred on L ξ_j, the nodes s_j of :class:`~pollenpde.physics.tip.dynamics.TipInTime` on
-its even coordinate (φ(0) stays 0), solved by an implicit method of lines: py-pde's
-``solver="scipy"`` with ``method="BDF"``, error control, and the rates' Jacobian.
+its even coordinate (φ(0) stays 0), solved by an implicit method of lines: scipy's BDF
+with error control and the rates' Jacobian, one integrator through the run
+(:class:`~pollenpde.numerics.unbroken_implicit.UnbrokenImplicitSolver`), or py-pde's
+``solver="scipy"`` started anew at each record where the records re-solve R(s).
 
 Units: µm, s.
 """
@@ -17,6 +19,7 @@ from threadpoolctl import threadpool_limits
 
 from ...core.checks import check_positive
 from ...numerics.time_run import frame_interrupts, solve_tracked
+from ...numerics.unbroken_implicit import UnbrokenImplicitSolver
 from ..wall.deposition import NoTipError
 from .compiled_dynamics import rates_function, regulation_code
 from .dome_transport import DomeTransport
@@ -195,8 +198,9 @@ def solve_in_time(
 ) -> tuple[np.ndarray, TipTracker]:  # fmt: skip
     """Evolve `tip` (with its calcium if `regulated`) from the state vector `start` (at 0,
     or at `t_start` for a resumed run) to `t_end` (s) by the implicit method of lines
-    (py-pde's scipy solver, BDF, with the rates' Jacobian; relative and absolute error
-    `tolerance`; one BLAS thread: its dense LU factors are small), recording every
+    (BDF with the rates' Jacobian, one integrator through the run, or anew at each
+    record with the `transport`; relative and absolute error `tolerance`; one BLAS
+    thread: its dense LU factors are small), recording every
     `interval` s into `record` (default: a new :class:`TipTracker`) and any other py-pde
     `trackers` (which may end the run, or store it), with a progress bar if `progress`.
     The rates are the compiled kernel's (py-pde's numba backend; the Jacobian is the numpy
@@ -215,10 +219,14 @@ def solve_in_time(
     resumed = None if t_start is None else (t_start, None)
     pde = DynamicTipPDE(tip, regulated, transport)
     tracker = record or TipTracker(pde, interrupts=frame_interrupts(interval, resumed))
+    method = dict(method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
+                  atol=tolerance)  # fmt: skip
+    if transport is None:  # (rates that the records do not change: one BDF for the run)
+        method.update(solver=UnbrokenImplicitSolver, t_bound=t_end, backend="numba")
+    else:  # (R(s) set at each record: BDF anew from each)
+        method.update(solver="scipy", backend="numpy")
     final, tracker.timing = solve_tracked(  # (a FieldCollection: the state's kind)
         pde, pde.state_of(np.asarray(start, dtype=float)), (t_start or 0.0, t_end),
-        [tracker, *trackers], interval, resumed, progress,
-        dict(solver="scipy", method="BDF", jac=lambda _t, y: pde.flat_jacobian(y),
-             rtol=tolerance, atol=tolerance, backend="numpy" if transport else "numba"),
+        [tracker, *trackers], interval, resumed, progress, method,
     )  # fmt: skip
     return pde.vector_of(final), tracker  # type: ignore[arg-type]
