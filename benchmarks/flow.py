@@ -50,6 +50,7 @@ def best_of(count: int, work) -> tuple[float, object]:
 def build_vesicle_model(params, **kwargs):
     """The vesicle model with its own flow: the process's shared flows cleared first."""
     build._FLOWS.clear()
+    build._PARTS.clear()
     return build.build_vesicle_model(params, **kwargs)
 
 

@@ -264,3 +264,29 @@ def test_bundle_layout_defaults_and_refusals(wall):
     with pytest.raises(ValueError, match="bundles"):
         VesicleParameters(bundles="core")
     assert isinstance(layout, BundleLayout)
+
+
+def test_a_flows_probes_are_remembered_as_copies(wall):
+    """Probing the same points again gives the solution's values there (remembered, not
+    recomputed), and changing what a probe returned changes nothing remembered."""
+    *_, flow = _flow(wall, geometry="axisymmetric", mesh_size=0.8)
+    lateral, axial = np.array([0.5, 1.0, -2.0]), np.array([-3.0, -10.0, -20.0])
+    first = flow.velocity_at(lateral, axial)
+    first[:] = np.nan
+    again = flow.velocity_at(lateral, axial)
+    direct = flow.solution.velocity_at(flow._inside(lateral, axial))
+    np.testing.assert_array_equal(again[1], direct[1])
+    np.testing.assert_array_equal(again[0], direct[0] * np.array([1, 1, -1]))
+    assert len(flow._probes) == 1
+
+
+def test_the_boundaries_are_the_triangulations_segments():
+    """Each named side of a triangulated polygon is the set of mesh facets along it."""
+    square = {"bottom": np.array([[0, 0], [1, 0]]), "right": np.array([[1, 0], [1, 1]]),
+              "top": np.array([[1, 1], [0, 1]]), "left": np.array([[0, 1], [0, 0]])}  # fmt: skip
+    meridian = MeridianMesh.triangulate(square, 0.25)
+    mesh = meridian.mesh
+    for name, (fixed, value) in {"bottom": (1, 0), "right": (0, 1), "top": (1, 1),
+                                 "left": (0, 0)}.items():  # fmt: skip
+        expected = mesh.facets_satisfying(lambda x, f=fixed, v=value: np.abs(x[f] - v) < 1e-12)
+        np.testing.assert_array_equal(np.sort(meridian.boundaries[name]), np.sort(expected))

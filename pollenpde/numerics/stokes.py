@@ -38,6 +38,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import triangle
@@ -70,7 +71,7 @@ class TriangleMesh(MeshTri1):
     cell centres of the default 2-D grid, against 0.1 s)."""
 
     def element_finder(self, mapping=None):
-        finder = Triangulation(self.p[0], self.p[1], self.t.T).get_trifinder()
+        finder = self._trifinder
 
         def find(x, y):
             cells = np.asarray(finder(x, y))
@@ -79,6 +80,12 @@ class TriangleMesh(MeshTri1):
             return cells
 
         return find
+
+    @cached_property
+    def _trifinder(self):
+        """The mesh's trapezoid map, built once (each probe of a basis asks for a finder:
+        the nested steady solve and every model on a shared flow probe the same mesh)."""
+        return Triangulation(self.p[0], self.p[1], self.t.T).get_trifinder()
 
 
 @dataclass(frozen=True)
@@ -122,10 +129,24 @@ class MeridianMesh:
         mesh = TriangleMesh(
             np.ascontiguousarray(result["vertices"].T), np.ascontiguousarray(result["triangles"].T)
         )
-        facet_of = {tuple(pair): i for i, pair in enumerate(np.sort(mesh.facets.T, axis=1))}
         marked = result["segment_markers"].ravel()
-        facets = np.array([facet_of[tuple(sorted(pair))] for pair in result["segments"]])
+        facets = _facets_of(mesh, result["segments"])
         return cls(mesh, {name: facets[marked == index + 1] for index, name in enumerate(names)})
+
+
+def _facets_of(mesh: MeshTri1, segments: np.ndarray) -> np.ndarray:
+    """The index of the mesh's facet joining each pair of vertices in `segments` (n, 2)."""
+
+    def keys(pairs):  # (an edge's two vertices, smaller first, as one integer)
+        pairs = np.sort(np.asarray(pairs, dtype=np.int64), axis=1)
+        return pairs[:, 0] * mesh.p.shape[1] + pairs[:, 1]
+
+    known = keys(mesh.facets.T)
+    order = np.argsort(known)
+    found = order[np.searchsorted(known, keys(segments), sorter=order)]
+    if not np.array_equal(known[found], keys(segments)):
+        raise ValueError("a boundary segment is not an edge of the mesh")
+    return found
 
 
 def _forms(planar: bool):

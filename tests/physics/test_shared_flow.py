@@ -1,6 +1,7 @@
 """The computed flow is built once for each distinct key (pollenpde.physics.vesicles.build):
 models that differ only in what the flow does not depend on share it, and any change of
-what it depends on builds another."""
+what it depends on builds another; flows of one tube at different wall speeds share their
+Stokes solves."""
 
 import dataclasses
 
@@ -18,6 +19,7 @@ TUBE = VesicleParameters(geometry="axisymmetric", spacing=0.5, flow="computed", 
 def empty(monkeypatch):
     """No flow built before the test."""
     monkeypatch.setattr(build, "_FLOWS", type(build._FLOWS)())
+    monkeypatch.setattr(build, "_PARTS", type(build._PARTS)())
 
 
 def _flow(**changes):
@@ -44,9 +46,33 @@ def test_what_the_flow_depends_on_builds_another(empty, changes):
 def test_a_shared_flow_is_the_flow_built_anew(empty, monkeypatch):
     shared = build_vesicle_model(TUBE)
     monkeypatch.setattr(build, "_FLOWS", type(build._FLOWS)())
+    monkeypatch.setattr(build, "_PARTS", type(build._PARTS)())
     fresh = build_vesicle_model(TUBE)
     assert fresh.flow is not shared.flow
     np.testing.assert_array_equal(fresh.operator.velocity, shared.operator.velocity)
+
+
+def test_flows_at_other_wall_speeds_share_their_stokes_solves(empty, monkeypatch):
+    """Stokes flow is linear in v_g: the growing tube's flow and the arrested one's (and
+    one at the tip's own v_g) are two flows on one set of solves, each equal to the flow
+    solved anew at its speed to round-off; another tube solves its own."""
+    growing = build_vesicle_model(TUBE)
+    arrested = build_vesicle_model(dataclasses.replace(TUBE, scenario="arrest"))
+    slower = build_vesicle_model(TUBE, growth_rate=0.02)
+    assert len({id(model.flow) for model in (growing, arrested, slower)}) == 3
+    assert growing.flow.parts is arrested.flow.parts is slower.flow.parts
+    assert _flow(core_radius=2.0).parts is not growing.flow.parts
+    for model, changes in ((arrested, dict(scenario="arrest")), (slower, {})):
+        monkeypatch.setattr(build, "_PARTS", type(build._PARTS)())
+        monkeypatch.setattr(build, "_FLOWS", type(build._FLOWS)())
+        rate = None if changes else 0.02
+        alone = build_vesicle_model(dataclasses.replace(TUBE, **changes), growth_rate=rate).flow
+        assert alone.parts is not model.flow.parts
+        scale = np.abs(alone.solution.velocity).max()
+        np.testing.assert_allclose(model.flow.solution.velocity, alone.solution.velocity,
+                                   rtol=0, atol=1e-12 * scale)  # fmt: skip
+        assert model.flow.force_per_viscosity == pytest.approx(alone.force_per_viscosity,
+                                                               rel=1e-12)  # fmt: skip
 
 
 def test_the_flows_kept_are_bounded(empty, monkeypatch):

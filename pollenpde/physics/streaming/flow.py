@@ -37,7 +37,9 @@ Units: µm, s; f₀/μ in 1/(µm s).
 from __future__ import annotations
 
 import warnings
+from collections import OrderedDict
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -52,9 +54,48 @@ from .shank import developed_profile, zero_crossings
 #: Points across the shank's mid-section where the corridor is measured.
 SECTION_POINTS = 801
 
+#: How many sets of probed points a flow remembers (:meth:`CytoplasmicFlow.velocity_at`,
+#: :meth:`CytoplasmicFlow.stream_at`): the cells and the faces of three nested grids.
+PROBES_KEPT = 8
+
 #: How far inside the wall (µm) points are pulled before the mesh is probed: the
 #: polygon lies within 3·10⁻⁴ µm of the SI dome (:mod:`.domain`).
 WALL_MARGIN = 1e-3
+
+
+@dataclass(frozen=True)
+class StreamingParts:
+    """The Stokes solves of one tube and bundle layout that every wall speed shares
+    (Stokes flow is linear in f₀/μ and in v_g): the assembled operator, the flow the bundles
+    drive at f₀/μ = 1 1/(µm s) past a wall at rest, and the flow the wall drags at
+    v_g = 1 µm/s with no force."""
+
+    operator: StokesOperator
+    driven: StokesFlow
+    dragged: StokesFlow
+
+
+def solve_streaming_parts(
+    geometry: TubeGeometry, orientation: Callable, layout: BundleLayout, *, planar: bool,
+    mesh_size: float,
+) -> StreamingParts:  # fmt: skip
+    """The :class:`StreamingParts` of `geometry` meshed at `mesh_size` (µm), its bundles
+    `layout` with the fringe's band along Θ(∣x∣) = `orientation` (rad)."""
+    operator = StokesOperator(
+        tube_mesh(geometry, mesh_size),
+        {
+            "axis": BoundaryVelocity((0,)),
+            "wall": BoundaryVelocity((0, 1), lambda points: _wall_velocity(geometry, points)),
+            "cut": BoundaryVelocity((0,)),
+        },
+        planar=planar,
+        stream_boundaries=("axis", "wall"),
+    )
+    driven = operator.solve(
+        lambda x: actin_force(geometry, orientation, layout, x[0], x[1]),
+        moving_boundaries=False,
+    )
+    return StreamingParts(operator, driven, operator.solve())
 
 
 class CytoplasmicFlow:
@@ -64,6 +105,8 @@ class CytoplasmicFlow:
         geometry: The :class:`~pollenpde.physics.tube.TubeGeometry`.
         layout: The :class:`~.forcing.BundleLayout`.
         planar: True for the 2-D section, False for the axisymmetric tube.
+        parts: Its :class:`StreamingParts` (which a flow of the same tube at another wall
+            speed may share).
         operator: The assembled :class:`~pollenpde.numerics.stokes.StokesOperator`.
         solution: The calibrated :class:`~pollenpde.numerics.stokes.StokesFlow` (µm/s).
         force_per_viscosity: The calibrated f₀/μ in 1/(µm s).
@@ -81,6 +124,7 @@ class CytoplasmicFlow:
         mesh_size: float,
         backward_speed: float,
         wall_speed: float,
+        parts: StreamingParts | None = None,
     ):
         """
         Args:
@@ -91,29 +135,22 @@ class CytoplasmicFlow:
             mesh_size: The finite elements' edge length in µm.
             backward_speed: The calibration's target max(−u_z) in µm/s.
             wall_speed: The wall's backward speed v_g in the tip frame, µm/s.
+            parts: The Stokes solves of this tube, layout, orientation, geometry and mesh
+                (:func:`solve_streaming_parts`), or None: solved here.
 
         Raises:
             ValueError: if the layout drives no backward flow to calibrate.
         """
         self.geometry, self.layout, self.planar = geometry, layout, planar
         self.backward_speed, self.wall_speed = backward_speed, wall_speed
-        self.operator = StokesOperator(
-            tube_mesh(geometry, mesh_size),
-            {
-                "axis": BoundaryVelocity((0,)),
-                "wall": BoundaryVelocity((0, 1), self._wall_velocity),
-                "cut": BoundaryVelocity((0,)),
-            },
-            planar=planar,
-            stream_boundaries=("axis", "wall"),
-        )
-        driven = self.operator.solve(
-            lambda x: actin_force(geometry, orientation, layout, x[0], x[1]),
-            moving_boundaries=False,
-        )
-        dragged = self.operator.solve() if wall_speed > 0 else driven.scaled(0.0)
-        self.force_per_viscosity = _calibrate(driven, dragged, backward_speed)
-        self.solution = driven.scaled(self.force_per_viscosity, dragged)
+        if parts is None:
+            parts = solve_streaming_parts(geometry, orientation, layout, planar=planar,
+                                          mesh_size=mesh_size)  # fmt: skip
+        self.parts, self.operator = parts, parts.operator
+        self._probes: OrderedDict = OrderedDict()
+        dragged = parts.dragged.scaled(wall_speed)
+        self.force_per_viscosity = _calibrate(parts.driven, dragged, backward_speed)
+        self.solution = parts.driven.scaled(self.force_per_viscosity, dragged)
         fastest = self.fastest_speed
         if fastest > MYOSIN_XI_SPEED:
             warnings.warn(
@@ -129,12 +166,6 @@ class CytoplasmicFlow:
         velocity = self.solution.velocity.reshape(-1, 2)
         return float(np.max(np.hypot(velocity[:, 0], velocity[:, 1])))
 
-    def _wall_velocity(self, points: np.ndarray) -> np.ndarray:
-        """v_g sin φ (cos φ, −sin φ) at wall points (2, n); φ = π/2 on the shank."""
-        wall = self.geometry.wall
-        phi = np.interp(-points[1], -wall.z, wall.phi, right=np.pi / 2)
-        return self.wall_speed * np.sin(phi) * np.stack((np.cos(phi), -np.sin(phi)))
-
     def _inside(self, lateral: np.ndarray, axial: np.ndarray) -> np.ndarray:
         """Points (∣x∣, y) pulled just inside the wall, shape (2, n)."""
         axial = np.minimum(axial, -WALL_MARGIN)
@@ -146,15 +177,28 @@ class CytoplasmicFlow:
         lateral, axial = (
             np.ravel(np.asarray(v, float)) for v in np.broadcast_arrays(lateral, axial)
         )
-        velocity = self.solution.velocity_at(self._inside(lateral, axial))
+        velocity = self._probed("velocity", self._inside(lateral, axial))
         velocity[0] *= np.where(lateral < 0, -1.0, 1.0)
         return velocity
 
     def stream_at(self, lateral, axial) -> np.ndarray:
         """ψ at points (µm): µm³/s axisymmetric (flux 2πΔψ), µm²/s planar (odd in x)."""
         lateral, axial = np.asarray(lateral, float), np.asarray(axial, float)
-        psi = self.solution.stream_at(self._inside(lateral, axial))
+        psi = self._probed("stream", self._inside(lateral, axial))
         return psi * np.where(lateral < 0, -1.0, 1.0)
+
+    def _probed(self, field: str, points: np.ndarray) -> np.ndarray:
+        """The solution's `field` (``"velocity"`` or ``"stream"``) at `points` (2, n) inside
+        the mesh, remembered for the last :data:`PROBES_KEPT` sets of points: every model
+        on one raster, and each level of a nested steady solve, probes the same points."""
+        key = (field, points.shape, points.tobytes())
+        if key not in self._probes:
+            probe = self.solution.velocity_at if field == "velocity" else self.solution.stream_at
+            self._probes[key] = probe(points)
+            while len(self._probes) > PROBES_KEPT:
+                self._probes.popitem(last=False)
+        self._probes.move_to_end(key)
+        return self._probes[key].copy()
 
     def face_velocity(self, raster: Raster, faces: Faces) -> np.ndarray:
         """Velocity along +axis at `faces` of `raster` (µm/s), from ψ at their corners.
@@ -251,6 +295,14 @@ class CytoplasmicFlow:
         solution = self.solution
         norm = max(solution.velocity_norm(), 1e-300)
         return solution.divergence_norm() * self.geometry.radius / norm
+
+
+def _wall_velocity(geometry: TubeGeometry, points: np.ndarray) -> np.ndarray:
+    """sin φ (cos φ, −sin φ) at wall points (2, n), φ = π/2 on the shank: the wall's
+    velocity in the tip frame per µm/s of v_g."""
+    wall = geometry.wall
+    phi = np.interp(-points[1], -wall.z, wall.phi, right=np.pi / 2)
+    return np.sin(phi) * np.stack((np.cos(phi), -np.sin(phi)))
 
 
 class FlowSpeedWarning(UserWarning):

@@ -116,8 +116,9 @@ def check_streaming_speed(params: VesicleParameters, growth_rate: float | None) 
 
 
 def computed_flow(
-    params: VesicleParameters, tube: TubeGeometry, theta: Callable, growth_rate: float | None = None
-):
+    params: VesicleParameters, tube: TubeGeometry, theta: Callable,
+    growth_rate: float | None = None, parts=None,
+):  # fmt: skip
     """The streaming that the bundles of `params` drive in `tube` (docs/model.md, part 7),
     the fringe's force along Θ(∣x∣) = `theta`, calibrated to ``streaming_speed``: a
     :class:`~pollenpde.physics.streaming.flow.CytoplasmicFlow` (not annotated, so that
@@ -128,6 +129,8 @@ def computed_flow(
         growth_rate: v_g in µm/s, the wall's backward speed in the tip frame (None: the
             SI's 7 µm/min); 0 unless the tube grows (growth arrest, and blocked
             secretion, which leaves the wall no material).
+        parts: The Stokes solves of this tube and layout at any wall speed
+            (:class:`~pollenpde.physics.streaming.flow.StreamingParts`), or None: solved.
 
     Raises:
         ValueError: for a layout that drives no backward flow, or a streaming speed
@@ -141,13 +144,16 @@ def computed_flow(
     return CytoplasmicFlow(
         tube, theta, params.bundle_layout(tube.radius),
         planar=params.geometry == "cartesian", mesh_size=params.mesh_size,
-        backward_speed=params.streaming_speed, wall_speed=speed,
+        backward_speed=params.streaming_speed, wall_speed=speed, parts=parts,
     )  # fmt: skip
 
 
 #: The computed flows built in this process, most recent last (:func:`_shared_flow`).
 _FLOWS: OrderedDict = OrderedDict()
-#: How many :data:`_FLOWS` keeps (a flow holds its mesh and solution: about a megabyte).
+#: Their Stokes solves, which flows of one tube at different wall speeds share.
+_PARTS: OrderedDict = OrderedDict()
+#: How many :data:`_FLOWS` (and :data:`_PARTS`) keeps (a flow holds its mesh and
+#: solution: about a megabyte).
 FLOWS_KEPT = 8
 #: The vesicle parameters that a computed flow does not depend on and that one run varies:
 #: the supply (calibrated), where the dome secretes, and the scenario (the flow takes
@@ -156,30 +162,32 @@ NOT_THE_FLOWS = ("inflow_density", "secretion_profile", "scenario")
 
 
 def _shared_flow(params, wall: WallShape, profile, growth_rate, build: Callable):
-    """The computed flow `build` makes, built once for each distinct key: the vesicle
-    parameters but :data:`NOT_THE_FLOWS`, the wall's speed in the tip frame, the dome's
-    meridian (its points' bytes) and the band's orientation (a named one's key, a measured
-    profile by its data, any other hashable callable by itself; an unhashable one is not
-    shared). A calibration, a scorecard and
+    """The computed flow ``build(parts)`` makes, built once for each distinct key: the
+    vesicle parameters but :data:`NOT_THE_FLOWS`, the wall's speed in the tip frame, the
+    dome's meridian (its points' bytes) and the band's orientation (a named one's key, a
+    measured profile by its data, any other hashable callable by itself; an unhashable one
+    is not shared). Its Stokes solves, `parts` (None: not yet solved), are shared by the
+    flows of every wall speed under the rest of that key. A calibration, a scorecard and
     their scenarios build the same tube's flow ten times over; it is solved once."""
-    speed = wall_speed(params, growth_rate)
     shared = replace(params, **{name: VesicleParameters.__dataclass_fields__[name].default
                                 for name in NOT_THE_FLOWS})  # fmt: skip
     meridian = tuple(
         np.asarray(points, dtype=float).tobytes() for points in (wall.r, wall.z, wall.s)
     )
-    key = (shared, speed, meridian, profile)
+    tube = (shared, meridian, profile)
+    key = (tube, wall_speed(params, growth_rate))
     try:
         hash(key)
     except TypeError:  # (a profile that cannot be a key: built each time)
-        return build()
-    if key in _FLOWS:
-        _FLOWS.move_to_end(key)
-        return _FLOWS[key]
-    flow = _FLOWS[key] = build()
-    while len(_FLOWS) > FLOWS_KEPT:
-        _FLOWS.popitem(last=False)
-    return flow
+        return build(None)
+    if key not in _FLOWS:
+        _FLOWS[key] = build(_PARTS.get(tube))
+        _PARTS[tube] = _FLOWS[key].parts
+    for cache, name in ((_FLOWS, key), (_PARTS, tube)):
+        cache.move_to_end(name)
+        while len(cache) > FLOWS_KEPT:
+            cache.popitem(last=False)
+    return _FLOWS[key]
 
 
 def build_vesicle_model(
@@ -223,8 +231,10 @@ def build_vesicle_model(
     params = (VesicleParameters() if params is None else params).calibrated().at_radius(wall.radius)
     tube, theta = tube_geometry(wall, params, profile)
     raster = tube.rasterize(tube.make_grid(params.geometry, params.spacing))
-    flow = _shared_flow(params, wall, profile, growth_rate, lambda: computed_flow(
-        params, tube, theta, growth_rate)) if params.flow == "computed" else None  # fmt: skip
+    flow = None
+    if params.flow == "computed":
+        flow = _shared_flow(params, wall, profile, growth_rate, lambda parts: computed_flow(
+            params, tube, theta, growth_rate, parts))  # fmt: skip
     deposition = np.zeros_like(wall.s)
     if params.scenario == "normal":
         deposition = wall.calibrated_deposition_rate(params.mean_fusion_rate)
