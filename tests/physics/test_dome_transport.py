@@ -151,3 +151,25 @@ def test_a_transport_is_asked_for_or_refused(part6):
         steady_tip_in_time(solution, DynamicsParameters(nodes=60, deposition="transport"))
     with pytest.raises(ValueError, match="takes no transport"):
         steady_tip_in_time(solution, DynamicsParameters(nodes=60), transport)
+
+
+@pytest.mark.slow
+def test_the_phases_are_those_of_the_mode_the_transport_makes_leading():
+    """The fresh tip with calcium setting the exocytosis (χ = 3, τ_C = 2 s) on 100 nodes:
+    under the carried R its leading eigenvalue is real (measured +0.00807 1/s), under its
+    re-solved transport a pair (+0.01205 ± 0.0538i 1/s). The onset's phases are the pair's,
+    its period 2π/Im λ, where they raised an error that the leading eigenvalue is real (the
+    regulated tip's own, without the transport's response)."""
+    fresh = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
+    solution = solve_tip(WALL, COARSE, fresh)
+    transport = DomeTransport(WALL, COARSE, fresh, solution)
+    dynamics = DynamicsParameters(nodes=100, deposition="transport", gain=3.0,
+                                  regulator="calcium-exocytosis", relaxation_time=2.0)  # fmt: skip
+    setting = steady_tip_in_time(solution, dynamics, transport)
+    own = setting.regulated.leading_eigenvalue(setting.steady)
+    assert own.imag == 0 and setting.leading_eigenvalue.imag != 0
+    period = 2 * np.pi / abs(setting.leading_eigenvalue.imag)
+    assert setting.phases["period"] == pytest.approx(period, rel=1e-9)
+    assert setting.phases["growth_rate_of_eigenvalue"] == pytest.approx(
+        setting.leading_eigenvalue.real, rel=1e-9
+    )

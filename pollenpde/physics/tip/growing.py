@@ -100,7 +100,7 @@ def steady_tip_in_time(
     regulator if it has one). With ``deposition = "transport"``, the `transport` re-solved
     on the moving dome: the steady tip is then the one under the R(s) its own dome gets
     (:meth:`~pollenpde.physics.tip.dome_transport.DomeTransport.steady_state`), and the
-    spectrum counts R's response to the dome (the onset's phases do not).
+    spectrum and the onset's phases count R's response to the dome.
 
     Raises:
         ValueError: for a tip the orthogonal step built (it has no mechanics to evolve),
@@ -131,7 +131,7 @@ def steady_tip_in_time(
         jacobian[: len(state), : len(state)] += transport.coupling(tip, state)
     spectrum = rightmost_first(jacobian)
     leading = complex(spectrum[0]) if regulated else tip.leading_eigenvalue(state, jacobian)
-    phases = onset_phases(regulated, steady) if regulated and leading.imag else None
+    phases = onset_phases(regulated, steady, jacobian) if regulated and leading.imag else None
     start, run_tip, run_regulated = _perturbed(tip, regulated, steady, dynamics)
     if transport is not None:  # (the run's R(s) is re-solved: the steady tip keeps its own)
         run_tip = run_tip.with_law(run_tip.law)

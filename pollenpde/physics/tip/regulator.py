@@ -200,10 +200,14 @@ def hopf_point(
     return 0.5 * (low + high), crossing
 
 
-def onset_phases(regulated: RegulatedTip, state: np.ndarray) -> dict:
+def onset_phases(
+    regulated: RegulatedTip, state: np.ndarray, jacobian: np.ndarray | None = None
+) -> dict:
     """The phases of the regulated tip's leading oscillation at `state` (its steady state
     near a Hopf point): of its eigenvector, each quantity q = Re(q̂ e^{iωt}) lags the growth
-    rate by Δt = −arg(q̂/v̂_g)/ω, taken in (−T/2, T/2].
+    rate by Δt = −arg(q̂/v̂_g)/ω, taken in (−T/2, T/2]. The oscillation is that of the
+    rates' `jacobian` at `state` (default: the regulated tip's own; with the transport
+    re-solved on the dome, the one that counts R's response to it).
 
     Returns:
         dict with ``period`` (2π/ω, s), ``growth_rate_of_eigenvalue`` (Re λ, 1/s), and the
@@ -213,7 +217,7 @@ def onset_phases(regulated: RegulatedTip, state: np.ndarray) -> dict:
     Raises:
         ValueError: if the leading eigenvalue is real (no oscillation).
     """
-    values, vectors = linalg.eig(regulated.jacobian(state))
+    values, vectors = linalg.eig(regulated.jacobian(state) if jacobian is None else jacobian)
     lead = int(np.argmax(values.real))
     value, vector = values[lead], vectors[:, lead]
     if value.imag == 0:
