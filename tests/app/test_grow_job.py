@@ -90,6 +90,27 @@ def test_the_transport_re_solved_on_the_dome_runs_and_replays(tmp_path):
         assert replayed[key] == summary[key]
 
 
+def test_the_rings_finite_volumes_close_the_budget_and_replay(tmp_path, grown):
+    """[dynamics] balances = "conservative": the same tip to the grid's error (its leading
+    eigenvalue −5.63e-3 1/s against the differenced run's −5.80e-3 on 40 nodes, both
+    converging to −5.73e-3), its wall's budget closed to round-off over the records, and
+    its replay gives its numbers back."""
+    config, out = tmp_path / "grow.toml", tmp_path / "out"
+    config.write_text(QUICK + 'balances = "conservative"\n')
+    assert cli.main(["grow", "--config", str(config), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    differenced = grown[1]
+    assert summary["outcome"] == "steady"
+    assert summary["wall_budget_error"] < 1e-13 < differenced["wall_budget_error"]
+    for key in ("leading_eigenvalue_real", "mean_growth_rate_per_min"):
+        assert summary[key] == pytest.approx(differenced[key], rel=0.04)
+    again = tmp_path / "replay"
+    assert cli.main(["replay", str(out / "grow.h5"), "--out", str(again)]) == 0
+    replayed = json.loads((again / "summary.json").read_text(encoding="utf-8"))
+    for key in ("outcome", "mean_growth_rate_per_min", "wall_budget_error", "record"):
+        assert replayed[key] == summary[key]
+
+
 def test_a_labs_record_is_set_beside_the_run(tmp_path, public_data):
     """grow --compare RECORD: the growth job's analysis of the lab's record beside the
     model's (Damineli et al. 2017's 190815-A: 3.235 µm/min, a periodogram period of

@@ -169,6 +169,56 @@ def test_the_compiled_rates_are_the_numpy_references(
         assert np.all(compiled[-1] == compiled[-1, 0])
 
 
+def _rings(solution, nodes, pole_spacing=1.0):
+    """The tip in time with the rings' finite volumes, and its discrete steady state."""
+    tip = TipInTime(WallLaw.of(solution.mechanics), solution.delivery.deposition,
+                    solution.delivery.wall_end, nodes, pole_spacing, "conservative")  # fmt: skip
+    return tip.steady_state(tip.state_of(solution.mechanics))
+
+
+def test_the_rings_conserve_the_wall_and_its_fresh_material_to_round_off(fresh):
+    """balances = "conservative": over 600 s after a pulse of exocytosis (the fresh tip
+    departs along its saddle), both budgets close at every record to round-off (measured
+    2.4e-16 and 5.6e-18 of the deposition), where the differenced balances miss them by
+    the grid's error (6.7e-3 and 2.0e-3)."""
+    errors = {}
+    for balances in ("conservative", "differenced"):
+        dynamics = DynamicsParameters(nodes=100, t_end=600.0, interval=10.0, balances=balances)
+        record = grow_tip(steady_tip_in_time(fresh, dynamics), dynamics).record
+        errors[balances] = (record.budget_error(), record.budget_error(fresh=True))
+    assert max(errors["conservative"]) < 1e-13
+    assert min(errors["differenced"]) > 1e-4
+
+
+def test_the_rings_converge_at_second_order_to_the_differenced_tip(secretion):
+    """The rings' steady tip and spectrum approach part 6's at order 2 (measured: a off by
+    7.6e-3, 1.9e-3, 4.8e-4 and the leading eigenvalue −5.6676, −5.7125, −5.7236e-3 1/s at
+    N = 50, 100, 200 on the even grid, where the differenced balances' approaches at
+    order 1.2), and the two schemes' eigenvalues agree to the grid's error (0.26 % at
+    200)."""
+    radius, leading = [], []
+    for nodes in (50, 100, 200):
+        state, tip = _rings(secretion, nodes)
+        radius.append(tip.kinematics(state)["r"][-1] / secretion.mechanics.radius - 1)
+        leading.append(tip.leading_eigenvalue(state).real)
+    for values in (radius, np.diff(leading)):
+        orders = np.log2(np.abs(values[:-1]) / np.abs(values[1:]))
+        assert np.all((orders > 1.8) & (orders < 2.3))
+    differenced, start = _grid(secretion, 200)
+    state, steady = differenced.steady_state(start)
+    assert leading[-1] == pytest.approx(steady.leading_eigenvalue(state).real, rel=5e-3)
+
+
+def test_the_rings_run_on_numpys_rates_and_a_scheme_is_named():
+    with pytest.raises(ValueError, match="balances must be one of"):
+        TipInTime(WallLaw(0.2, 0.5, lambda s: s), lambda s: s, 10.0, 20, balances="fluxes")
+    tip = TipInTime(WallLaw(0.2, 0.5, lambda s: 0 * s + 1.0), lambda s: 0 * s + 1e-3, 10.0,
+                    20, balances="conservative")  # fmt: skip
+    pde = DynamicTipPDE(tip)
+    with pytest.raises(ValueError, match="numpy backend"):
+        pde.make_evolution_rate(pde.state_of(np.ones(41)), "numba")
+
+
 def test_the_fresh_laws_symmetry_is_exact(fresh):
     """(t, k, V, τ, m) → (t/α, αk, αV, τ/α, m/α): at k → 2k and (φ, τ/2, m/2) the rates of
     φ double and those of τ and m stay, so T·k and λ = v̄T do not depend on k."""

@@ -60,6 +60,8 @@ from ...core.checks import check_count, check_positive
 from ..wall.mechanical_shape import MechanicalShape
 from ..wall.shape import membrane_stresses
 from ..wall.shots import flow_law
+from .dynamics_parameters import BALANCES
+from .wall_volumes import WallVolumes
 
 #: Relative step of the finite-difference Jacobian of the rates.
 JACOBIAN_STEP = 1e-7
@@ -170,14 +172,23 @@ class TipInTime:
     """
 
     def __init__(self, law: WallLaw, deposition: Callable, length: float, nodes: int = 200,
-                 pole_spacing: float = 1.0):  # fmt: skip
+                 pole_spacing: float = 1.0, balances: str = "differenced"):  # fmt: skip
         self.law = law
         self.nodes = check_count("nodes", nodes, 8)
         self.length = check_positive("length", length)
         if not 0 < pole_spacing <= 1:
             raise ValueError(f"pole_spacing must be in (0, 1], got {pole_spacing}")
+        if balances not in BALANCES:
+            raise ValueError(f"balances must be one of {BALANCES}, got {balances!r}")
         xi, grading = np.linspace(0.0, 1.0, nodes + 1), pole_spacing
         self.s = length * (grading * xi + (1 - grading) * xi**3)
+        middle = xi[:-1] + 0.5 / nodes
+        #: The rings' finite volumes (``balances = "conservative"``), or None: differenced.
+        self.volumes = None
+        if balances == "conservative":
+            self.volumes = WallVolumes(
+                self.s, length * (grading * middle + (1 - grading) * middle**3)
+            )
         #: ds/dξ at the nodes (µm), and the even step of ξ
         self.metric = length * (grading + 3 * (1 - grading) * xi**2)
         self.step = 1.0 / nodes
@@ -289,10 +300,13 @@ class TipInTime:
 
     def rates_of(self, tip: dict) -> np.ndarray:
         """d(state)/dt of the tip whose :meth:`kinematics` are `tip`."""
-        areal = tip["meridional_strain_rate"] + tip["hoop_strain_rate"]
         relative = tip["speed"] - tip["sliding"]  # the material's speed past the nodes
         # (V_n carries the shape on the shank, V_n ≈ V_s δφ: its derivative from upwind)
         phi_rate = tip["sliding"] * tip["kappa_s"] - self._upwind(tip["normal_speed"], relative)
+        if self.volumes is not None:
+            balances = self._ring_balances(self.volumes, tip, phi_rate)
+            return np.concatenate([phi_rate[..., 1:], *balances], axis=-1)
+        areal = tip["meridional_strain_rate"] + tip["hoop_strain_rate"]
         tau = tip["thickness"]
         tau_rate = self.deposition - tau * areal - relative * self._upwind(tau, relative)
         parts = [phi_rate[..., 1:], tau_rate]
@@ -304,6 +318,31 @@ class TipInTime:
             )  # fmt: skip
         return np.concatenate(parts, axis=-1)
 
+    def _ring_terms(self, volumes: WallVolumes, tip: dict, phi_rate: np.ndarray) -> dict:
+        """The rings' areas A_j (µm²), dA_j/dt, the areal flux Φ through their outer faces
+        (µm²/s) and each ring's deposition ∫2πrR ds (µm³/s) (:mod:`.wall_volumes`)."""
+        ring = 2 * np.pi * tip["r"]
+        area, area_rate = volumes.integral(ring), volumes.integral(self._ring_rate(tip, phi_rate))
+        strained = volumes.integral(
+            ring * (tip["meridional_strain_rate"] + tip["hoop_strain_rate"])
+        )
+        return dict(area=area, area_rate=area_rate, flux=volumes.areal_flux(strained, area_rate),
+                    deposited=volumes.integral(ring * self.deposition))  # fmt: skip
+
+    def _ring_balances(self, volumes: WallVolumes, tip: dict, phi_rate: np.ndarray) -> list:
+        """[∂t τ, (∂t m)] of the rings' finite volumes (``balances = "conservative"``)."""
+        terms = self._ring_terms(volumes, tip, phi_rate)
+        carried = (terms["area"], terms["area_rate"], terms["flux"])
+        rates = [volumes.rate(tip["thickness"], terms["deposited"], *carried)]
+        if self.law.fresh:
+            sink = self.law.hardening_rate * tip["fresh"] * terms["area"]
+            rates.append(volumes.rate(tip["fresh"], terms["deposited"] - sink, *carried))
+        return rates
+
+    def _ring_rate(self, tip: dict, phi_rate: np.ndarray) -> np.ndarray:
+        """∂t(2πr) at the nodes (µm/s): −2π∫₀ˢ sin φ ∂t φ ds′."""
+        return -2 * np.pi * self._integral(np.sin(tip["phi"]) * phi_rate)
+
     def budget_errors(self, tip: dict) -> tuple[float, float | None]:
         r"""How far the balances of the tip whose :meth:`kinematics` are `tip` are from
         conserving the wall: the residual of
@@ -314,11 +353,14 @@ class TipInTime:
 
         d/dt at the nodes (∂t r = −∫₀ˢ sin φ ∂t φ ds′ with ∂t τ from the rates), over
         ∫R dA; and the same of the fresh material (its hardening ∫km dA a sink; None
-        under the secretion law). Exactly 0 for the equations; the balances are
-        differenced, not conserved, so this is the grid's error (Simpson's rule)."""
+        under the secretion law). Exactly 0 for the equations; the differenced balances do
+        not conserve, so this is the grid's error (Simpson's rule); the rings' finite
+        volumes (``balances = "conservative"``) do, to round-off, on their own rings."""
         phi_rate, tau_rate, *fresh_rate = self.split(self.rates_of(tip))
+        if self.volumes is not None:
+            return self._ring_budgets(self.volumes, tip, phi_rate, tau_rate, fresh_rate)
         ring = 2 * np.pi * tip["r"]
-        ring_rate = -2 * np.pi * self._integral(np.sin(tip["phi"]) * phi_rate)
+        ring_rate = self._ring_rate(tip, phi_rate)
         through = ring[-1] * (tip["speed"][-1] - tip["sliding"][-1])
         total = lambda values: float(integrate.simpson(values, x=self.s))  # noqa: E731
         deposited = total(ring * self.deposition)
@@ -331,6 +373,18 @@ class TipInTime:
         change = total(ring_rate * m + ring * fresh_rate[0])
         lost = total(ring * self.law.hardening_rate * m) + through * m[-1]
         return wall, abs(change - deposited + lost) / deposited
+
+    def _ring_budgets(self, volumes, tip, phi_rate, tau_rate, fresh_rate):
+        """The budget errors (:meth:`budget_errors`) of the rings' finite volumes."""
+        terms = self._ring_terms(volumes, tip, phi_rate)
+        carried = (terms["area"], terms["area_rate"], terms["flux"])
+        deposited = float(np.sum(terms["deposited"]))
+        wall = volumes.budget_residual(tip["thickness"], tau_rate, terms["deposited"], *carried)
+        if not self.law.fresh:
+            return abs(wall) / deposited, None
+        source = terms["deposited"] - self.law.hardening_rate * tip["fresh"] * terms["area"]
+        fresh = volumes.budget_residual(tip["fresh"], fresh_rate[0], source, *carried)
+        return abs(wall) / deposited, abs(fresh) / deposited
 
     def jacobian(self, state: np.ndarray) -> np.ndarray:
         """∂(rates)/∂(state) by forward differences (dense, 1/s)."""

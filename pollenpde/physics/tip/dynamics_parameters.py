@@ -17,6 +17,10 @@ REGULATORS = ("none", "calcium-hardening", "calcium-exocytosis")
 #: (:mod:`pollenpde.physics.tip.dome_transport`).
 DEPOSITIONS = ("carried", "transport")
 
+#: How the balances of τ and m are discretised: differenced at the nodes (upwind), or as
+#: the rings' finite volumes (:mod:`~pollenpde.physics.tip.wall_volumes`: conserved).
+BALANCES = ("differenced", "conservative")
+
 #: What the tip in time starts from: part 6's steady tip, or that tip with a pulse of
 #: exocytosis (τ + size × R × interval), a step of turgor (p × (1 + size)) or a step of
 #: the regulator's calcium (c = 1 + size).
@@ -36,6 +40,12 @@ class DynamicsParameters:
         1.0, "ε, the grid's spacing at the pole as a part of the even one (the cut's: 3 − 2ε "
         "times); 1: even", source="choice: 0.5 converges the default tip's spectrum to 0.04 % "
         "at 50–200 nodes, 1 to 0.9 % (docs/model.md, part 8)", low=0.0, low_open=True, high=1.0,
+    )  # fmt: skip
+    balances: str = parameter(
+        "differenced", "How the balances of τ and m are discretised: differenced at the nodes "
+        "from upwind, or as finite volumes on the nodes' rings, which conserve the wall to "
+        "round-off (run on numpy's rates)", source="choice: both converge to the same tip; "
+        "the rings' at second order (docs/model.md, part 8)", choices=BALANCES,
     )  # fmt: skip
     t_end: float = parameter(
         3000.0, "Duration of the time run", unit="s",

@@ -118,7 +118,7 @@ def steady_tip_in_time(
     shape = solution.mechanics
     delivery = solution.delivery
     grid = TipInTime(WallLaw.of(shape), delivery.deposition, delivery.wall_end, dynamics.nodes,
-                     dynamics.pole_spacing)  # fmt: skip
+                     dynamics.pole_spacing, dynamics.balances)  # fmt: skip
     state, tip = grid.steady_state(grid.state_of(shape))
     if transport is not None:
         state, tip = transport.steady_state(tip, state)

@@ -97,8 +97,16 @@ class DynamicTipPDE(PDEBase):
 
     def make_evolution_rate(self, state: FieldCollection, backend):
         """The rates of the fields for py-pde's numba backend (the compiled kernel,
-        :func:`~pollenpde.physics.tip.compiled_dynamics.rates_function`)."""
+        :func:`~pollenpde.physics.tip.compiled_dynamics.rates_function`: the differenced
+        balances).
+
+        Raises:
+            ValueError: for the rings' finite volumes, which run on numpy's rates.
+        """
         tip, law = self.tip, self.tip.law
+        if tip.volumes is not None:
+            raise ValueError("the compiled rates difference the balances: the rings' finite "
+                             "volumes run on the numpy backend")  # fmt: skip
         calcium, kind = (0.0,) * 4, None
         if self.regulated:
             regulator = self.regulated.regulator
@@ -206,7 +214,8 @@ def solve_in_time(
     The rates are the compiled kernel's (py-pde's numba backend; the Jacobian is the numpy
     reference's, differenced on a stack of states at once), or, with the `transport`
     re-solved on the moving dome at the records (:class:`DynamicTipPDE`), the numpy
-    reference's, which read the R(s) the records set.
+    reference's, which read the R(s) the records set, and so are the rings' finite
+    volumes' (``tip.volumes``).
 
     Returns:
         (the state vector at the end, the :class:`TipTracker`).
@@ -221,8 +230,10 @@ def solve_in_time(
     tracker = record or TipTracker(pde, interrupts=frame_interrupts(interval, resumed))
     method = dict(method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
                   atol=tolerance)  # fmt: skip
+    compiled = tip.volumes is None  # (the kernel holds the differenced balances)
     if transport is None:  # (rates that the records do not change: one BDF for the run)
-        method.update(solver=UnbrokenImplicitSolver, t_bound=t_end, backend="numba")
+        method.update(solver=UnbrokenImplicitSolver, t_bound=t_end,
+                      backend="numba" if compiled else "numpy")  # fmt: skip
     else:  # (R(s) set at each record: BDF anew from each)
         method.update(solver="scipy", backend="numpy")
     final, tracker.timing = solve_tracked(  # (a FieldCollection: the state's kind)
