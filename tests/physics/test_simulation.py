@@ -78,17 +78,21 @@ def _frames(path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    "job, text, other, at, interval, name",
+    "job, text, other, at, interval, name, agreement",
     [("actin", SMALL_ACTIN.format(t_end=40.0), SMALL_ACTIN.format(t_end=10.0), 21.0, 2.0,
-      "actin.h5"),
+      "actin.h5", 1e-12),
      ("vesicles", SMALL_VESICLES, SMALL_VESICLES + "diffusivity = 0.3\n", 700.0, 100.0,
-      "vesicles.h5"),
-     ("grow", SMALL_GROW, SMALL_GROW + "perturbation_size = 0.2\n", 300.0, 50.0, "grow.h5")],
+      "vesicles.h5", 1e-12),
+     ("grow", SMALL_GROW, SMALL_GROW + "perturbation_size = 0.2\n", 300.0, 50.0, "grow.h5",
+      1e-7)],
 )  # fmt: skip
 def test_sigint_stops_at_a_frame_and_the_printed_command_resumes(
-    tmp_path, monkeypatch, capsys, job, text, other, at, interval, name
+    tmp_path, monkeypatch, capsys, job, text, other, at, interval, name, agreement
 ):
-    """Ctrl-C in a folder that held another run, then the command the message prints."""
+    """Ctrl-C in a folder that held another run, then the command the message prints. The
+    resumed frames are the unbroken run's to round-off (`agreement`), the tip in time's to
+    ten times its tolerance: its BDF keeps its history between records, and starts anew
+    where a run resumes."""
     config, earlier = tmp_path / "run.toml", tmp_path / "other.toml"
     config.write_text(text)
     earlier.write_text(other)
@@ -111,7 +115,8 @@ def test_sigint_stops_at_a_frame_and_the_printed_command_resumes(
     assert cli.main([*command, "--out", str(whole)]) == 0
     resumed, reference = _frames(cut / name), _frames(whole / name)
     np.testing.assert_allclose(resumed[0], reference[0], atol=1e-9)  # the same frames ...
-    np.testing.assert_allclose(resumed[1], reference[1], rtol=1e-12, atol=1e-300)  # ... equal
+    scale = agreement * np.abs(reference[1]).max()  # (... and the same states)
+    np.testing.assert_allclose(resumed[1], reference[1], rtol=agreement, atol=scale)
 
 
 LONG_ACTIN = SMALL_ACTIN.format(t_end=15000.0) + "interval = 10.0\n"
