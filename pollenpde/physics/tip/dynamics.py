@@ -169,6 +169,10 @@ class TipInTime:
         length: The cut L, in µm of arc from the pole (beyond the growth zone).
         nodes: N, the grid's intervals.
         pole_spacing: ε, the spacing at the pole as a part of the even one, in (0, 1].
+        balances: How the balances of τ and m are discretised: ``"differenced"`` at the
+            nodes from upwind (the module docstring), or ``"conservative"``, the nodes'
+            rings as finite volumes (:mod:`~pollenpde.physics.tip.wall_volumes`: the
+            budgets close to round-off).
     """
 
     def __init__(self, law: WallLaw, deposition: Callable, length: float, nodes: int = 200,
