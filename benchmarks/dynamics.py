@@ -7,8 +7,9 @@ pulsing tip while two other processes keep the cores busy. ``--quick`` runs 100 
 one a/v_g, one cycle of the pulsing tip and one of the re-solved transport on 40 nodes
 (the CI's check that it runs); the full mode runs the issue's 200 nodes, 10 a/v_g and 10
 cycles (the fresh tip whose calcium sets the exocytosis, χ = 9, τ_C = 2 s: T ≈ 196.5 s,
-on 100 nodes, recorded every 10 s), and as long a run of the default tip on 100 nodes
-with its transport re-solved on the dome at every record.
+on 100 nodes, recorded every 10 s; again with the rings' finite volumes, which conserve
+the wall to round-off), and as long a run of the default tip on 100 nodes with its
+transport re-solved on the dome at every record.
 """
 
 import argparse
@@ -58,6 +59,7 @@ def main():
     rows.append((f"{spans} a/v_g in time ({end:.0f} s), steady profile", seconds,
                  f"v_g {60 * record.growth_rate[-1]:.4f} µm/min"))  # fmt: skip
     rows.append(_pulsing(1 if quick else 10))
+    rows.append(_pulsing(1 if quick else 10, "conservative", 0.25))
     rows.append(_re_solved(1, 40) if quick else _re_solved(10, 100))
     load = [busy(60) for _ in range(2)]
     try:
@@ -68,24 +70,31 @@ def main():
     finally:
         for process in load:
             process.terminate()
-    print(f"{'case':<52} {'time (s)':>9} {'ratio':>7}  result")
+    width = max(len(name) for name, *_ in rows)
+    print(f"{'case':<{width}} {'time (s)':>9} {'ratio':>7}  result")
     for name, seconds, result in rows:
-        print(f"{name:<52} {seconds:>9.2f} {seconds / base:>7.2f}  {result or ''}")
+        print(f"{name:<{width}} {seconds:>9.2f} {seconds / base:>7.2f}  {result or ''}")
     print("ratio: against part 6's steady tip in the same run")
 
 
-def _pulsing(cycles: int):
-    """The row of `cycles` periods of the pulsing tip in time (its steady tip not timed)."""
+def _pulsing(cycles: int, balances: str = "differenced", pole_spacing: float = 1.0):
+    """The row of `cycles` periods of the pulsing tip in time (its steady tip not timed),
+    its balances differenced (the compiled rates) or the rings' finite volumes (numpy's; on
+    the even grid of 100 nodes their fresh apex is 5 % narrow: graded, 0.56 %)."""
     solution = solve_tip(WallParameters(), VesicleParameters(spacing=0.4), PULSING_TIP)
     dynamics = DynamicsParameters(
         nodes=100, t_end=cycles * PULSING_PERIOD, interval=10.0, regulator="calcium-exocytosis",
         gain=9.0, relaxation_time=2.0, perturbation="calcium-step", perturbation_size=0.05,
+        balances=balances, pole_spacing=pole_spacing,
     )  # fmt: skip
     setting = steady_tip_in_time(solution, dynamics)
     seconds, run = timed(lambda: grow_tip(setting, dynamics))
     values, _ = growing_summary(run, dynamics)
     name = f"{cycles} cycle{'s' if cycles > 1 else ''} of the pulsing tip, steady profile"
-    return name, seconds, f"{values['outcome']}, v̄ {values['mean_growth_rate_per_min']:.3f} µm/min"
+    if balances != "differenced":
+        name += f", rings, ε = {pole_spacing:g}"
+    return name, seconds, (f"{values['outcome']}, v̄ {values['mean_growth_rate_per_min']:.3f} "
+                           f"µm/min, budget {values['wall_budget_error']:.1e}")  # fmt: skip
 
 
 def _re_solved(cycles: int, nodes: int):
