@@ -94,8 +94,8 @@ class WallVolumes:
 
     def budget_residual(self, values, rate, source, area, area_rate, flux) -> float:
         """d/dt Σ_j values_j A_j − Σ source + what the material carries out through the cut,
-        for the field's `rate` (0 to round-off: the field's budget; µm³/s per µm of the
-        field's own unit)."""
+        for the field's `rate`: the residual of its budget (µm³/s for τ and m; 0 to
+        round-off)."""
         change = np.sum(area * rate + values * area_rate)
         return float(change - np.sum(source) + self.carried(values, flux)[-1])
 
