@@ -4,6 +4,7 @@ its spectrum says how the tip departs."""
 
 import dataclasses
 import itertools
+import types
 
 import numpy as np
 import pytest
@@ -20,7 +21,13 @@ from pollenpde.physics.tip.dynamics import (
     frozen_apex,
 )
 from pollenpde.physics.tip.dynamics_parameters import DynamicsParameters
-from pollenpde.physics.tip.growing import _lag, grow_tip, growing_summary, steady_tip_in_time
+from pollenpde.physics.tip.growing import (
+    _course,
+    _lag,
+    grow_tip,
+    growing_summary,
+    steady_tip_in_time,
+)
 from pollenpde.physics.tip.microscope import Microscope
 from pollenpde.physics.tip.regulator import RegulatedTip, Regulator, hopf_point, onset_phases
 from pollenpde.physics.tip.time_run import DynamicTipPDE, solve_in_time
@@ -507,6 +514,20 @@ def test_a_resumed_run_agrees_with_the_unbroken_one_to_its_tolerance(secretion):
         ours, unbroken = np.array(getattr(resumed.record, key)), getattr(whole.record, key)[k:]
         assert np.abs(ours / unbroken - 1).max() < 1e-7
         assert not np.array_equal(ours, unbroken)
+
+
+@pytest.mark.parametrize(
+    "decay, outcome", [(0.0, "oscillating"), (-1e-4, "oscillating"), (-1e-3, "damped")]
+)
+def test_a_run_that_oscillates_is_told_from_one_whose_oscillation_dies_out(decay, outcome):
+    """v_g = v*(1 + 0.05 e^{γt} sin(2πt/400 s)) over 6000 s: sustained (γ = 0) or slowly
+    damped (γ = −1e-4 1/s: its swing falls by e^{−0.15} from the third quarter to the last)
+    it oscillates; damped at −1e-3 1/s (e^{−1.5}) it dies out (as the fresh tip with calcium
+    hardening does below its Hopf point, χ = 10, τ_C = 120 s)."""
+    times = np.arange(0.0, 6000.0 + 5.0, 10.0)
+    rates = 1e-2 * (1 + 0.05 * np.exp(decay * times) * np.sin(2 * np.pi * times / 400.0))
+    record = types.SimpleNamespace(growth_rate=rates)
+    assert _course(record, 1e-2) == outcome
 
 
 @pytest.mark.parametrize("delay", [13.0, -27.0, 0.0])

@@ -29,6 +29,9 @@ BURST_THICKNESS = 0.05
 ARREST_GROWTH = 0.05
 #: Relative amplitude of v_g above which a run that crosses its mean 4 times oscillates.
 OSCILLATION_AMPLITUDE = 1e-3
+#: An oscillation whose swing of v_g falls below this part of its third quarter's over the
+#: run's last quarter is dying out: damped, not a pulse the run sustains.
+DAMPED_SWING = 0.5
 #: A run whose v_g varies by less than this part over its last quarter (and does not
 #: oscillate) has settled (under the secretion law perhaps at another v_g: its thickness
 #: scale is neutral).
@@ -150,7 +153,7 @@ class GrowingTip:
     Attributes:
         setting: The steady tip it started from, perturbed (:class:`SteadyTip`).
         record: The :class:`~pollenpde.physics.tip.time_run.TipTracker` of the run.
-        outcome: ``"steady"``, ``"oscillating"``, ``"departing"``, ``"burst"``,
+        outcome: ``"steady"``, ``"oscillating"``, ``"damped"``, ``"departing"``, ``"burst"``,
             ``"arrest"`` or ``"no tip"``.
         outcome_time: When a burst, an arrest or a failed transport ended the run (s),
             else None.
@@ -234,16 +237,19 @@ def _perturbed(tip: TipInTime, regulated, steady: np.ndarray, dynamics: Dynamics
     return start, tip, regulated
 
 
-def _course(record: TipTracker, growth_rate: float) -> str:
+def _course(record, growth_rate: float) -> str:
     """What a run that neither burst nor arrested did: oscillate (v_g crosses its mean
     over the run's second half 4 times or more, by more than
-    :data:`OSCILLATION_AMPLITUDE` of the steady v_g), settle (v_g varies by less than
-    :data:`STEADY_GROWTH` over the last quarter), or depart."""
+    :data:`OSCILLATION_AMPLITUDE` of the steady v_g), and keep oscillating or die out
+    (``"damped"``: its swing over the last quarter below :data:`DAMPED_SWING` of the
+    third's), settle (v_g varies by less than :data:`STEADY_GROWTH` over the last
+    quarter), or depart. `record` has the records' ``growth_rate`` (µm/s)."""
     rates = np.array(record.growth_rate) / growth_rate
-    second, last = rates[len(rates) // 2 :], rates[3 * len(rates) // 4 :]
+    half, quarter = len(rates) // 2, 3 * len(rates) // 4
+    second, third, last = rates[half:], rates[half:quarter], rates[quarter:]
     crossings = np.count_nonzero(np.diff(np.sign(second - second.mean())))
     if crossings >= 4 and np.ptp(second) > OSCILLATION_AMPLITUDE:
-        return "oscillating"
+        return "damped" if np.ptp(last) < DAMPED_SWING * np.ptp(third) else "oscillating"
     return "steady" if np.ptp(last) < STEADY_GROWTH * np.abs(last).max() else "departing"
 
 
@@ -283,9 +289,11 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "time_stepping": record.timing.get("stepping"),
     }
     units = {
-        "outcome": "steady, oscillating, departing, burst, arrest or no tip",
+        "outcome": "steady, oscillating, damped (an oscillation dying out), departing, "
+        "burst, arrest or no tip",
         "outcome_time_s": "s (when a burst, an arrest or a failed transport ended the run)",
-        "oscillating": "v_g crosses its mean ≥ 4 times in the run's second half",
+        "oscillating": "v_g crosses its mean ≥ 4 times in the run's second half, its swing "
+        "not halving from the third quarter to the last",
         "period_s": "s (the peak of v_g's periodogram over the run's second half)",
         "mean_growth_rate_per_min": "µm/min (v̄ over the run)",
         "growth_ratio_max_min": "max v_g / min v_g",
