@@ -107,7 +107,6 @@ class CytoplasmicFlow:
         planar: True for the 2-D section, False for the axisymmetric tube.
         parts: Its :class:`StreamingParts` (which a flow of the same tube at another wall
             speed may share).
-        operator: The assembled :class:`~pollenpde.numerics.stokes.StokesOperator`.
         solution: The calibrated :class:`~pollenpde.numerics.stokes.StokesFlow` (µm/s).
         force_per_viscosity: The calibrated f₀/μ in 1/(µm s).
         backward_speed: The calibration's target, max(−u_z), in µm/s.
@@ -146,7 +145,7 @@ class CytoplasmicFlow:
         if parts is None:
             parts = solve_streaming_parts(geometry, orientation, layout, planar=planar,
                                           mesh_size=mesh_size)  # fmt: skip
-        self.parts, self.operator = parts, parts.operator
+        self.parts = parts
         self._probes: OrderedDict = OrderedDict()
         dragged = parts.dragged.scaled(wall_speed)
         self.force_per_viscosity = _calibrate(parts.driven, dragged, backward_speed)
@@ -159,6 +158,11 @@ class CytoplasmicFlow:
                 f"streaming_speed or change the bundles",
                 FlowSpeedWarning, stacklevel=2,
             )  # fmt: skip
+
+    @property
+    def operator(self) -> StokesOperator:
+        """The assembled :class:`~pollenpde.numerics.stokes.StokesOperator` (its parts')."""
+        return self.parts.operator
 
     @property
     def fastest_speed(self) -> float:

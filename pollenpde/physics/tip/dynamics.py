@@ -304,12 +304,10 @@ class TipInTime:
 
     def rates_of(self, tip: dict) -> np.ndarray:
         """d(state)/dt of the tip whose :meth:`kinematics` are `tip`."""
-        relative = tip["speed"] - tip["sliding"]  # the material's speed past the nodes
-        # (V_n carries the shape on the shank, V_n ≈ V_s δφ: its derivative from upwind)
-        phi_rate = tip["sliding"] * tip["kappa_s"] - self._upwind(tip["normal_speed"], relative)
+        phi_rate, relative = self._shape_rate(tip)
         if self.volumes is not None:
-            balances = self._ring_balances(self.volumes, tip, phi_rate)
-            return np.concatenate([phi_rate[..., 1:], *balances], axis=-1)
+            rings = self._rings(self.volumes, tip, phi_rate)
+            return np.concatenate([phi_rate[..., 1:], *rings["rates"]], axis=-1)
         areal = tip["meridional_strain_rate"] + tip["hoop_strain_rate"]
         tau = tip["thickness"]
         tau_rate = self.deposition - tau * areal - relative * self._upwind(tau, relative)
@@ -322,26 +320,34 @@ class TipInTime:
             )  # fmt: skip
         return np.concatenate(parts, axis=-1)
 
-    def _ring_terms(self, volumes: WallVolumes, tip: dict, phi_rate: np.ndarray) -> dict:
-        """The rings' areas A_j (µm²), dA_j/dt, the areal flux Φ through their outer faces
-        (µm²/s) and each ring's deposition ∫2πrR ds (µm³/s) (:mod:`.wall_volumes`)."""
+    def _shape_rate(self, tip: dict) -> tuple[np.ndarray, np.ndarray]:
+        """(∂t φ at the nodes in 1/s, the material's speed past them V_s − α in µm/s)."""
+        relative = tip["speed"] - tip["sliding"]
+        # (V_n carries the shape on the shank, V_n ≈ V_s δφ: its derivative from upwind)
+        phi_rate = tip["sliding"] * tip["kappa_s"] - self._upwind(tip["normal_speed"], relative)
+        return phi_rate, relative
+
+    def _rings(self, volumes: WallVolumes, tip: dict, phi_rate: np.ndarray) -> dict:
+        """The rings' finite volumes (``balances = "conservative"``, :mod:`.wall_volumes`):
+        their areas A_j (µm²), dA_j/dt, the areal flux Φ through their outer faces
+        (µm²/s), and of τ (and m) the `fields`, their rings' `sources` (∫2πrR ds, less
+        the hardening k m A; µm³/s) and `rates` (µm/s)."""
         ring = 2 * np.pi * tip["r"]
         area, area_rate = volumes.integral(ring), volumes.integral(self._ring_rate(tip, phi_rate))
         strained = volumes.integral(
             ring * (tip["meridional_strain_rate"] + tip["hoop_strain_rate"])
         )
-        return dict(area=area, area_rate=area_rate, flux=volumes.areal_flux(strained, area_rate),
-                    deposited=volumes.integral(ring * self.deposition))  # fmt: skip
-
-    def _ring_balances(self, volumes: WallVolumes, tip: dict, phi_rate: np.ndarray) -> list:
-        """[∂t τ, (∂t m)] of the rings' finite volumes (``balances = "conservative"``)."""
-        terms = self._ring_terms(volumes, tip, phi_rate)
-        carried = (terms["area"], terms["area_rate"], terms["flux"])
-        rates = [volumes.rate(tip["thickness"], terms["deposited"], *carried)]
+        flux = volumes.areal_flux(strained, area_rate)
+        deposited = volumes.integral(ring * self.deposition)
+        fields, sources = [tip["thickness"]], [deposited]
         if self.law.fresh:
-            sink = self.law.hardening_rate * tip["fresh"] * terms["area"]
-            rates.append(volumes.rate(tip["fresh"], terms["deposited"] - sink, *carried))
-        return rates
+            fields.append(tip["fresh"])
+            sources.append(deposited - self.law.hardening_rate * tip["fresh"] * area)
+        rates = [
+            volumes.rate(f, source, area, area_rate, flux) for f, source in zip(fields, sources)
+        ]
+        return dict(area=area, area_rate=area_rate, flux=flux, fields=fields, sources=sources,
+                    rates=rates)  # fmt: skip
 
     def _ring_rate(self, tip: dict, phi_rate: np.ndarray) -> np.ndarray:
         """∂t(2πr) at the nodes (µm/s): −2π∫₀ˢ sin φ ∂t φ ds′."""
@@ -360,9 +366,9 @@ class TipInTime:
         under the secretion law). Exactly 0 for the equations; the differenced balances do
         not conserve, so this is the grid's error (Simpson's rule); the rings' finite
         volumes (``balances = "conservative"``) do, to round-off, on their own rings."""
-        phi_rate, tau_rate, *fresh_rate = self.split(self.rates_of(tip))
         if self.volumes is not None:
-            return self._ring_budgets(self.volumes, tip, phi_rate, tau_rate, fresh_rate)
+            return self._ring_budgets(self.volumes, tip)
+        phi_rate, tau_rate, *fresh_rate = self.split(self.rates_of(tip))
         ring = 2 * np.pi * tip["r"]
         ring_rate = self._ring_rate(tip, phi_rate)
         through = ring[-1] * (tip["speed"][-1] - tip["sliding"][-1])
@@ -378,17 +384,16 @@ class TipInTime:
         lost = total(ring * self.law.hardening_rate * m) + through * m[-1]
         return wall, abs(change - deposited + lost) / deposited
 
-    def _ring_budgets(self, volumes, tip, phi_rate, tau_rate, fresh_rate):
+    def _ring_budgets(self, volumes: WallVolumes, tip: dict) -> tuple[float, float | None]:
         """The budget errors (:meth:`budget_errors`) of the rings' finite volumes."""
-        terms = self._ring_terms(volumes, tip, phi_rate)
-        carried = (terms["area"], terms["area_rate"], terms["flux"])
-        deposited = float(np.sum(terms["deposited"]))
-        wall = volumes.budget_residual(tip["thickness"], tau_rate, terms["deposited"], *carried)
-        if not self.law.fresh:
-            return abs(wall) / deposited, None
-        source = terms["deposited"] - self.law.hardening_rate * tip["fresh"] * terms["area"]
-        fresh = volumes.budget_residual(tip["fresh"], fresh_rate[0], source, *carried)
-        return abs(wall) / deposited, abs(fresh) / deposited
+        rings = self._rings(volumes, tip, self._shape_rate(tip)[0])
+        carried = (rings["area"], rings["area_rate"], rings["flux"])
+        deposited = float(np.sum(rings["sources"][0]))
+        errors = [
+            abs(volumes.budget_residual(field, rate, source, *carried)) / deposited
+            for field, rate, source in zip(rings["fields"], rings["rates"], rings["sources"])
+        ]
+        return errors[0], (errors[1] if self.law.fresh else None)
 
     def jacobian(self, state: np.ndarray) -> np.ndarray:
         """∂(rates)/∂(state) by forward differences (dense, 1/s)."""
