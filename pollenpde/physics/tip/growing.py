@@ -306,7 +306,8 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "leading_eigenvalue_imag": "1/s",
         "hopf_period_s": "s (2π/Im λ₁, where λ₁ is complex)",
         "wall_budget_error": "max over the records of |d/dt ∫τ dA − ∫R dA + the cut's "
-        "outflow| / ∫R dA (the balances are differenced, not conserved: the grid's error)",
+        "outflow| / ∫R dA (differenced balances: the grid's error; the rings' finite "
+        "volumes, balances = 'conservative': round-off)",
         "fresh_budget_error": "the same of the fresh material ∫m dA, its hardening a sink",
         "hardening_rate": "1/s (k of the fresh law)",
         "regulator": "[dynamics] regulator (its parameters: the definition's)",
