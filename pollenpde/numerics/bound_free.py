@@ -36,11 +36,54 @@ vesicles/µm³, k in 1/s.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy import sparse
 
-from .finite_volume import TransportOperator, face_matrix
+from .finite_volume import TransportOperator
+
+
+@dataclass(frozen=True)
+class _Pattern:
+    """A CSR sparsity of (row, column) triplets and the slot of each triplet in it."""
+
+    indptr: np.ndarray
+    indices: np.ndarray
+    slots: np.ndarray
+    shape: tuple[int, int]
+
+    @classmethod
+    def of(cls, rows: np.ndarray, columns: np.ndarray, shape: tuple[int, int]) -> _Pattern:
+        keys, slots = np.unique(rows * shape[1] + columns, return_inverse=True)
+        counts = np.bincount(keys // shape[1], minlength=shape[0])
+        indptr = np.concatenate([[0], np.cumsum(counts)])
+        return cls(indptr, keys % shape[1], slots, shape)
+
+
+@dataclass(frozen=True)
+class _DivergenceEntries:
+    """The entries of one population's divergence D (cells × interior faces), each with what
+    the Jacobian needs of its face: the entry's `cell`, its face's `low` and `high` cells,
+    `conductance` D A/h and advective coefficients `forward`, `backward` (µm³/s), and
+    `weights`, the entry's value (1/µm³) twice (for the low and the high cell's column)."""
+
+    cell: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    conductance: np.ndarray
+    forward: np.ndarray
+    backward: np.ndarray
+    weights: np.ndarray
+
+    @classmethod
+    def of(cls, op: TransportOperator) -> _DivergenceEntries:
+        # (a copy: a CSR matrix may sort its own indices in place, which its COO would share)
+        entries = op.divergence.tocoo(copy=True)
+        face, interior = entries.col, op.raster.interior
+        return cls(entries.row, interior.cell[face], interior.neighbor[face],
+                   op.conductance[face], op.forward[face], op.backward[face],
+                   np.tile(entries.data, 2))  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -142,43 +185,96 @@ class BoundFreeTransport:
         return np.concatenate(rates)
 
     def jacobian(self, values: np.ndarray) -> sparse.csr_matrix:
-        """∂(d(ρ_b, ρ_f)/dt)/∂(ρ_b, ρ_f) as a sparse matrix (1/s)."""
+        """∂(d(ρ_b, ρ_f)/dt)/∂(ρ_b, ρ_f) as a sparse matrix (1/s): the entries' values
+        scattered into :attr:`_pattern` (one sum, not a product of sparse matrices)."""
+        pattern = self._pattern
+        data = np.bincount(pattern.slots, self._entries(values), len(pattern.indices))
+        # (copies: scipy may sort a matrix's indices in place)
+        indices, indptr = pattern.indices.copy(), pattern.indptr.copy()
+        return sparse.csr_matrix((data, indices, indptr), shape=pattern.shape)
+
+    def _entries(self, values: np.ndarray) -> np.ndarray:
+        """The Jacobian's entries in the order of :attr:`_pattern`'s triplets.
+
+        Population p's rate is D_p F_p (D_p its divergence, cells × faces) plus its
+        boundary, inflow, exchange and secretion terms. Its face flux F_p depends on its own
+        ρ_p at the face's low and high cell (∂F/∂ρ_p,i = c + a⁺(1 − ρ_j/ρ_max), ∂F/∂ρ_p,j =
+        −c − a⁻(1 − ρ_i/ρ_max)) and on the total's free room (∂F/∂ρ_i = a⁻ρ_p,j/ρ_max,
+        ∂F/∂ρ_j = −a⁺ρ_p,i/ρ_max, by either population)."""
         populations, total = self._populations(values)
-        n, m = self.cells, self.capacity
-        cut, volume = self.bound.raster.cut, self.bound.raster.cell_volume
-        blocks = []
-        for op, own in populations:
-            low, high = op.raster.interior.cell, op.raster.interior.neighbor
-            c, forward, backward = op.conductance, op.forward, op.backward
-            # F_p by its own ρ_p (at the low and the high cell) and by the total's room
-            by_low = c + forward * (1 - total[high] / m)
-            by_high = -c - backward * (1 - total[low] / m)
-            room_low, room_high = backward * own[high] / m, -forward * own[low] / m
-            faces = np.arange(len(low))
-            rows, cols = np.concatenate([faces] * 2), np.concatenate([low, high])
-            own_face = face_matrix(rows, cols, np.concatenate([by_low, by_high]), (len(low), n))
-            room_face = face_matrix(rows, cols, np.concatenate([room_low, room_high]),
-                                    (len(low), n))  # fmt: skip
-            inflow = sparse.diags(np.bincount(cut.cell, op.cut_inflow / m, n) / volume)
-            shared = op.divergence @ room_face - inflow  # (by either population's ρ)
-            blocks.append((op.divergence @ own_face + op.boundary + shared, shared))
-        (bound_own, bound_shared), (free_own, free_shared) = blocks
-        on, off = sparse.diags(self.binding), sparse.identity(n) * self.unbinding
+        m, parts = self.capacity, []
+        for (_, own), d in zip(populations, self._divergences):
+            by_low = d.conductance + d.forward * (1 - total[d.high] / m)
+            by_high = -d.conductance - d.backward * (1 - total[d.low] / m)
+            room_low, room_high = d.backward * own[d.high] / m, -d.forward * own[d.low] / m
+            room = np.concatenate([room_low, room_high]) * d.weights
+            parts += [np.concatenate([by_low, by_high]) * d.weights, room, room]
         (bb, bf), (fb, ff) = self._secretion_jacobian(values)
-        return sparse.bmat([
-            [bound_own - off - bb, bound_shared + on - bf],
-            [free_shared + off - fb, free_own - on - ff],
-        ]).tocsr()  # fmt: skip
+        return np.concatenate([*parts, self._constant_entries, -bb, -bf, -fb, -ff])
+
+    @cached_property
+    def _divergences(self) -> list[_DivergenceEntries]:
+        """Each population's divergence D as its entries (:class:`_DivergenceEntries`)."""
+        return [_DivergenceEntries.of(op) for op in (self.bound, self.free)]
+
+    @cached_property
+    def _constant_entries(self) -> np.ndarray:
+        """The entries that do not depend on ρ: each population's boundary, its inflow
+        (into the total's room, by either population's ρ) and the exchange, in the order of
+        :meth:`_constant_triplets`."""
+        return np.concatenate([values for _, _, values in self._constant_triplets])
+
+    @cached_property
+    def _constant_triplets(self) -> list:
+        """(rows, columns, values) of the entries that do not depend on ρ."""
+        n, m, cut = self.cells, self.capacity, self.bound.raster.cut
+        volume, cells = self.bound.raster.cell_volume, np.arange(self.cells)
+        triplets = []
+        for block, op in enumerate((self.bound, self.free)):
+            boundary = op.boundary.tocoo(copy=True)
+            triplets.append((boundary.row + block * n, boundary.col + block * n, boundary.data))
+            inflow = -np.bincount(cut.cell, op.cut_inflow / m, n) / volume
+            for other in range(2):
+                triplets.append((cells + block * n, cells + other * n, inflow))
+        off, on = np.full(n, self.unbinding), self.binding
+        triplets += [(cells, cells, -off), (cells, cells + n, on), (cells + n, cells, off),
+                     (cells + n, cells + n, -on)]  # fmt: skip
+        return triplets
+
+    @cached_property
+    def _pattern(self) -> _Pattern:
+        """The Jacobian's sparsity and where each entry of :meth:`_entries` goes."""
+        n, rows, columns = self.cells, [], []
+        for block, d in enumerate(self._divergences):
+            row = np.tile(d.cell, 2) + block * n
+            for other in (block, 0, 1):  # (own ρ_p, then the room by ρ_b and by ρ_f)
+                rows.append(row)
+                columns.append(np.concatenate([d.low, d.high]) + other * n)
+        for row, column, _ in self._constant_triplets:
+            rows.append(row)
+            columns.append(column)
+        cells = self._wall_cells
+        for block, other in ((0, 0), (0, 1), (1, 0), (1, 1)):  # (the secretion's diagonals)
+            rows.append(cells + block * n)
+            columns.append(cells + other * n)
+        return _Pattern.of(np.concatenate(rows), np.concatenate(columns), (2 * n, 2 * n))
+
+    @cached_property
+    def _wall_cells(self) -> np.ndarray:
+        """The cells behind the wall's faces, each once (ascending)."""
+        return np.unique(self.bound.raster.wall.cell)
 
     def _secretion_jacobian(self, values: np.ndarray):
-        """The blocks ∂(S ρ_p/ρ / V)/∂ρ_q of the shared secretion, [[bb, bf], [fb, ff]]:
-        ∂(ρ_b/ρ)/∂ρ_b = ρ_f/ρ², ∂(ρ_b/ρ)/∂ρ_f = −ρ_b/ρ², and so for ρ_f."""
+        """The diagonals of the blocks ∂(S ρ_p/ρ / V)/∂ρ_q of the shared secretion,
+        [[bb, bf], [fb, ff]], at :attr:`_wall_cells`: ∂(ρ_b/ρ)/∂ρ_b = ρ_f/ρ², ∂(ρ_b/ρ)/∂ρ_f =
+        −ρ_b/ρ², and so for ρ_f."""
         bound, free, total = self._shares(values)
-        wall, volume = self.bound.raster.wall, self.bound.raster.cell_volume
+        wall, volume = self.bound.raster.wall.cell, self.bound.raster.cell_volume
+        cells = self._wall_cells
         scale = self.secretion / total**2
 
         def block(weight):
-            return sparse.diags(np.bincount(wall.cell, scale * weight, self.cells) / volume)
+            return np.bincount(wall, scale * weight, self.cells)[cells] / volume[cells]
 
         return (block(free), block(-bound)), (block(-free), block(bound))
 

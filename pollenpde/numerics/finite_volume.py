@@ -413,7 +413,11 @@ def solve_crowded(
     times a step), so the iteration follows the physical transient far from
     the solution, where a damped Newton method stalls at the bounds, and
     becomes Newton's method near it. A step that does not converge within
-    eight factorisations is retried with Δτ / 4.
+    eight factorisations, or whose full Newton steps ask for ρ < 0
+    :data:`BLOCKED_ITERATIONS` iterations running when it needs new factors,
+    is retried shorter: the k-th failure in a row divides Δτ by 4ᵏ. A step
+    that converges hands its LU factors to the next (chord iterations, in
+    :func:`_implicit_step`).
 
     Raises:
         Infeasible: if Δτ must shrink 10⁶-fold because the steps want ρ < 0
@@ -426,20 +430,22 @@ def solve_crowded(
     values = np.clip(np.asarray(initial, dtype=float), 1e-9 * capacity, 0.99 * capacity)
     pseudo_step = initial_step / np.abs(transport.jacobian(values).diagonal()).max()
     smallest, solves, factorizations, previous = pseudo_step / 1e6, 0, 0, None
+    failures, factors = 0, None  # (consecutive failures; the last step's LU)
     for _ in range(max_steps):
         residual = relative_residual(transport, values)
         if residual < tolerance:
             return SteadySolution(values, solves, factorizations, residual)
         if previous is not None:
             pseudo_step *= min(100.0, max(1.5, previous / residual))
-        step = _implicit_step(transport, values, pseudo_step)
+        step = _implicit_step(transport, values, pseudo_step, factors)
         solves, factorizations = solves + step.solves, factorizations + step.factorizations
         if step.values is None:
-            pseudo_step, previous = pseudo_step / 4, None
+            failures += 1
+            pseudo_step, previous, factors = pseudo_step / 4**failures, None, None
             if pseudo_step < smallest:
                 raise Infeasible(step.lowest)
         else:
-            values, previous = step.values, residual
+            values, previous, failures, factors = step.values, residual, 0, step.factors
     raise NotConverged(max_steps, relative_residual(transport, values))
 
 
@@ -452,34 +458,61 @@ class _Step:
     solves: int
     factorizations: int
     lowest: float
+    factors: _Factors | None = None
 
 
-def _implicit_step(transport, start, pseudo_step, max_factorizations=8, contraction=0.5):
+@dataclass(frozen=True)
+class _Factors:
+    """The LU of a Newton matrix I − Δτ ∂G/∂ρ and its Δτ (s)."""
+
+    lu: sparse_linalg.SuperLU
+    pseudo_step: float
+
+    def step(self, mismatch: np.ndarray, pseudo_step: float) -> np.ndarray:
+        """The chord step of the mismatch of a step of `pseudo_step` (s): its Newton matrix
+        is about this one times pseudo_step/Δτ where Δτ ∣∂G/∂ρ∣ ≫ 1, as near the
+        steady state."""
+        return self.lu.solve(-mismatch) * (self.pseudo_step / pseudo_step)
+
+
+#: Consecutive Newton iterations whose full step asks for ρ < 0 after which an implicit
+#: step is given up (and retried shorter).
+BLOCKED_ITERATIONS = 2
+
+
+def _implicit_step(transport, start, pseudo_step, factors=None, max_factorizations=8,
+                   contraction=0.5):  # fmt: skip
     """Solve ρ − start − Δτ G(ρ) = 0 by Newton iterations kept inside the bounds.
 
-    The LU factors of the Newton matrix I − Δτ ∂G/∂ρ are reused (chord
-    iterations: one solve costs about 1/30 of a factorisation) while each
-    iteration shrinks the mismatch at least `contraction`-fold, and renewed
+    The LU factors of the Newton matrix I − Δτ ∂G/∂ρ (`factors`: the last step's, if
+    any) are reused (chord iterations: one solve costs about 1/30 of a factorisation)
+    while each iteration shrinks the mismatch at least `contraction`-fold, and renewed
     when it does not. The step has converged when a full Newton step
-    changes ρ by less than 10⁻⁹ relative.
+    changes ρ by less than 10⁻⁹ relative. It is given up after
+    `max_factorizations`, or when it needs new factors and its last
+    :data:`BLOCKED_ITERATIONS` full steps, taken with factors of its own, all asked
+    for ρ < 0: held at the bound by the fraction to it, such a step creeps towards
+    ρ = 0 and fails (where a supply cannot feed the secretion, every step does).
     """
-    values, lowest, factors, previous = start.copy(), np.inf, None, np.inf
-    solves = factorizations = 0
+    values, lowest, previous = start.copy(), np.inf, np.inf
+    solves = factorizations = blocked = 0
     while True:
         mismatch = values - start - pseudo_step * transport.rate(values)
         size = float(np.linalg.norm(mismatch))
         if factors is None or size > contraction * previous:
-            if factorizations == max_factorizations:
+            held = blocked >= BLOCKED_ITERATIONS and factorizations > 0  # (by its own LU)
+            if factorizations == max_factorizations or held:
                 return _Step(None, solves, factorizations, lowest)
-            factors = implicit_factors(transport, values, pseudo_step)
+            factors = _Factors(implicit_factors(transport, values, pseudo_step), pseudo_step)
             factorizations += 1
-        change = factors.solve(-mismatch)
+        change = factors.step(mismatch, pseudo_step)
         solves, previous = solves + 1, size
-        lowest = min(lowest, float((values + change).min()))
+        asked = float((values + change).min())
+        lowest, blocked = min(lowest, asked), (blocked + 1 if asked < 0 else 0)
         length = _fraction_to_boundary(values, change, 0.0, transport.capacity, 0.95)
         values = values + length * change
         if length == 1 and np.linalg.norm(change) <= 1e-9 * np.linalg.norm(values):
-            return _Step(values, solves, factorizations, lowest)
+            return _Step(values, solves, factorizations, lowest, factors)
 
 
 def implicit_factors(transport, values: np.ndarray, step: float):

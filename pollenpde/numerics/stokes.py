@@ -64,6 +64,44 @@ COMPONENTS = ("u^1", "u^2")
 #: of degree 5), and accurate for the hoop term u_r v_r / r and the force.
 QUADRATURE_ORDER = 6
 
+#: SuperLU's partial pivoting in symmetric mode (:class:`SymmetricFactors`): a diagonal
+#: pivot is kept unless it is below this fraction of its column's largest entry.
+DIAGONAL_PIVOT_THRESHOLD = 1e-3
+#: Largest ‖Ax − b‖/‖b‖ a solve by the symmetric-mode factors may leave before the matrix
+#: is factorised again with partial pivoting (measured at 0.3–0.8 µm: 10⁻¹⁴–10⁻¹³).
+SOLVE_RESIDUAL = 1e-10
+
+
+class SymmetricFactors:
+    """The sparse LU of a matrix whose pattern and values are symmetric (the Stokes saddle
+    point, ψ's Laplacian), in SuperLU's symmetric mode: ordered on A + Aᵀ (minimum degree)
+    with diagonal pivots where they are not below :data:`DIAGONAL_PIVOT_THRESHOLD` of
+    their column. Measured on the 3-D tube at 0.4 µm (24 032 unknowns): fill 2.72 · 10⁶
+    against 5.78 · 10⁶ with the default column ordering, 0.18 s against 0.31 s, residual
+    1.3 · 10⁻¹³ against 1.5 · 10⁻¹³ (``benchmarks/flow.py``).
+
+    Every solve is checked: a residual above :data:`SOLVE_RESIDUAL` (a diagonal pivot that
+    grew the factors) factorises the matrix again with SuperLU's partial pivoting, once,
+    and solves again (``pivoted`` says so).
+    """
+
+    def __init__(self, matrix):
+        self.matrix = matrix.tocsc()
+        self.pivoted = False
+        self._lu = sparse_linalg.splu(
+            self.matrix, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=DIAGONAL_PIVOT_THRESHOLD,
+            options={"SymmetricMode": True},
+        )  # fmt: skip
+
+    def solve(self, right: np.ndarray) -> np.ndarray:
+        """x with A x = `right`, to :data:`SOLVE_RESIDUAL`."""
+        solution = self._lu.solve(right)
+        miss = np.linalg.norm(self.matrix @ solution - right)
+        if not self.pivoted and miss > SOLVE_RESIDUAL * np.linalg.norm(right):
+            self._lu, self.pivoted = sparse_linalg.splu(self.matrix), True
+            solution = self._lu.solve(right)
+        return solution
+
 
 class TriangleMesh(MeshTri1):
     """A scikit-fem triangle mesh that locates points with matplotlib's trapezoid map
@@ -214,7 +252,7 @@ class StokesOperator:
         self._fixed = self._fixed_dofs()
         self._free = np.setdiff1d(np.arange(system.shape[0]), self._fixed)
         self._system = system
-        self._lu = sparse_linalg.splu(system[self._free][:, self._free].tocsc())
+        self._factors = SymmetricFactors(system[self._free][:, self._free])
         self._stream = _StreamProjection(self, stream_boundaries) if stream_boundaries else None
 
     def _fixed_dofs(self) -> np.ndarray:
@@ -244,18 +282,20 @@ class StokesOperator:
         giving (2, ...), per viscosity) and, if `moving_boundaries`, the
         boundaries' prescribed velocities (else those are zero)."""
         right = np.zeros(self._system.shape[0])
-        if force is not None:
+        if force is not None:  # (evaluated once at the quadrature points, not per shape)
+            points = self.velocity_basis.global_coordinates()
 
             @LinearForm
             def load(v, w):
-                return dot(np.asarray(force(w.x)), v) * self._weight(w.x)
+                return dot(w.force, v) * self._weight(w.x)
 
-            right[: self._size] = asm(load, self.velocity_basis)
+            right[: self._size] = asm(load, self.velocity_basis,
+                                      force=np.asarray(force(points)))  # fmt: skip
         solution = np.zeros_like(right)
         if moving_boundaries:
             solution[: self._size] = self._boundary_values()
         right = right - self._system @ solution
-        solution[self._free] = self._lu.solve(right[self._free])
+        solution[self._free] = self._factors.solve(right[self._free])
         velocity, pressure = solution[: self._size], solution[self._size :]
         stream = None if self._stream is None else self._stream.project(velocity)
         return StokesFlow(self, velocity, pressure, stream)
@@ -279,7 +319,7 @@ class _StreamProjection:
                             for b in boundaries])
         )  # fmt: skip
         self._free = np.setdiff1d(np.arange(matrix.shape[0]), fixed)
-        self._lu = sparse_linalg.splu(matrix[self._free][:, self._free].tocsc())
+        self._factors = SymmetricFactors(matrix[self._free][:, self._free])
 
     def project(self, velocity: np.ndarray) -> np.ndarray:
         field = self.operator.velocity_basis.interpolate(velocity)
@@ -290,7 +330,7 @@ class _StreamProjection:
 
         right = asm(curl, self.basis, u=field)
         stream = np.zeros(self.basis.N)
-        stream[self._free] = self._lu.solve(right[self._free])
+        stream[self._free] = self._factors.solve(right[self._free])
         return stream
 
 

@@ -92,6 +92,16 @@ def test_the_jacobian_is_the_rates_derivative(model, rng, assert_jacobian):
     assert_jacobian(cargo, state, columns=16)
 
 
+def test_the_jacobian_at_a_state_is_the_same_after_a_steady_solve(model, rng):
+    """Its scattered entries do not go stale: the solve's sparse algebra (which sorts and
+    shares the operators' index arrays) leaves the Jacobian of a state unchanged."""
+    cargo = _cargo(model, 0.3, 0.1, 0.6, secretion=0.01)
+    state = rng.uniform(0.05, 0.45, 2 * cargo.cells) * cargo.capacity
+    before = cargo.jacobian(state).toarray()
+    _steady(cargo)
+    np.testing.assert_array_equal(cargo.jacobian(state).toarray(), before)
+
+
 def test_the_cargos_velocity_is_the_density_weighted_mean():
     bound, free = np.array([3.0, 0.0, 1.0]), np.array([1.0, 0.0, 3.0])
     motors = np.array([[2.0, 5.0, -1.0], [0.0, 0.0, 4.0]])
