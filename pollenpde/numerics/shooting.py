@@ -99,7 +99,9 @@ def newton_match(
 
     Raises:
         ShotsLeftTheDomain: if a mismatch at a Newton point is not finite.
-        ShotsDidNotMeet: if `max_steps` points pass without a match.
+        ShotsDidNotMeet: if `max_steps` points pass without a match, or if the
+            differenced Jacobian is singular (a mismatch that no unknown moves: Newton's
+            step does not exist).
     """
     x = np.array(start, dtype=float)
     size = np.inf
@@ -116,7 +118,12 @@ def newton_match(
             shifted[j] += RELATIVE_SHIFT * abs(x[j])
             moved = mismatch(shifted, (j, shots))[0]
             jacobian[:, j] = (moved - residual) / (shifted[j] - x[j])
-        x = x - np.linalg.solve(jacobian, residual)
+        try:
+            x = x - np.linalg.solve(jacobian, residual)
+        except np.linalg.LinAlgError:
+            raise ShotsDidNotMeet(
+                f"the shots' Jacobian is singular at {x} (mismatch {size:.3g})", size
+            ) from None
         if accept is not None:
             accept(x)
     raise ShotsDidNotMeet(

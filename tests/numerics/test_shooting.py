@@ -121,6 +121,13 @@ def test_a_shot_that_leaves_the_domain_or_never_meets_is_told_apart():
         newton_match(never, [0.5], tolerance=1e-10, max_steps=7)
     assert failed.value.mismatch >= 1.0
 
+    def flat(x, base):  # the second component moves with neither unknown
+        return np.array([x[0] + x[1], 1.0]), None
+
+    with pytest.raises(ShotsDidNotMeet, match="Jacobian is singular") as failed:
+        newton_match(flat, [0.5, 0.5], tolerance=1e-10, max_steps=7)
+    assert failed.value.mismatch == 1.0
+
     def refused(x):
         if x[0] < 0:
             raise ValueError("x left its domain")

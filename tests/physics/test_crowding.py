@@ -1,12 +1,20 @@
 """Tests of vesicle crowding: the exclusion flux, its steady state and its bounds (issue 9)."""
 
+import dataclasses
 import warnings
 
 import numpy as np
 import pytest
 from scipy.sparse import linalg as sparse_linalg
 
-from pollenpde import VesicleParameters, balance, build_vesicle_model, simulate_vesicles
+from pollenpde import (
+    VesicleParameters,
+    WallParameters,
+    balance,
+    build_vesicle_model,
+    simulate_vesicles,
+)
+from pollenpde.numerics import finite_volume
 from pollenpde.numerics.finite_volume import (
     ADVECTION_SCHEMES,
     CrowdedTransport,
@@ -134,6 +142,27 @@ def test_supply_below_the_secretion_is_a_clear_error():
         model.steady_state()
 
 
+@pytest.mark.parametrize("supply, feasible", [(21.36, False), (21.45, True)])
+def test_giving_up_blocked_steps_finds_the_edge_of_the_feasible_supplies(
+    monkeypatch, supply, feasible
+):
+    """The 2-D tube at 0.4 µm feeds its secretion from ρ_s = 21.40 vesicles/µm³ up
+    (bisected to 0.05 %, measured): 0.2 % either side, the solver that gives up a step
+    whose Newton steps keep asking for ρ < 0 decides as the one that spends all eight
+    factorisations on it."""
+    model = build_vesicle_model(VesicleParameters(spacing=0.4, inflow_density=supply))
+    decisions = []
+    for blocked in (finite_volume.BLOCKED_ITERATIONS, 10**9):
+        monkeypatch.setattr(finite_volume, "BLOCKED_ITERATIONS", blocked)
+        try:
+            model.steady_state()
+            decisions.append(True)
+        except ValueError as err:
+            assert "prescribed secretion takes more vesicles" in str(err)
+            decisions.append(False)
+    assert decisions == [feasible, feasible]
+
+
 def test_every_scheme_is_consistent_and_monotone(rng):
     """a⁺ − a⁻ = A u (consistency) and D A/h + a± ≥ 0 (monotone) for every scheme; the
     hybrid one is central (a⁺ + a⁻ = 0) where ∣Pe∣ ≤ 2 and just monotone above."""
@@ -186,3 +215,41 @@ def test_resampling_keeps_linear_fields_and_the_range():
     deep = fine.to_domain((np.abs(lateral) < 2.0) & (axial < -3.0) & (axial > -15.0))
     assert deep.sum() > 100
     np.testing.assert_allclose(values[deep], linear(fine)[deep], rtol=1e-12)
+
+
+@pytest.mark.parametrize("geometry", ["cartesian", "axisymmetric"])
+def test_a_start_near_the_steady_state_reaches_the_same_one(geometry):
+    """Started from the steady state of a nearby tube (here one whose wall is 2 % wider,
+    as the domes of the tip's loop are), Newton converges to the cold start's state in
+    fewer factorisations; a start it cannot follow falls back to the cold one."""
+    params = VesicleParameters(geometry=geometry, spacing=0.4)
+    model = build_vesicle_model(params)
+    reference = model.steady_state(nested=False)
+    cold = model.steady_info
+    wider = build_vesicle_model(params, wall=WallParameters(radius=5.76).make_shape())
+    near = (wider, wider.steady_state())
+    steady = model.steady_state(near=near)
+    assert model.steady_info["factorizations"] < cold["factorizations"]
+    mask = model.domain_mask
+    error = np.linalg.norm(steady.data[mask] - reference.data[mask])
+    assert error <= 1e-8 * np.linalg.norm(reference.data[mask])
+    packed = build_vesicle_model(dataclasses.replace(params, inflow_density=5.0))
+    with pytest.raises(ValueError, match="prescribed secretion takes more vesicles"):
+        packed.steady_state(near=near)  # (infeasible from the near start and from scratch)
+
+
+def test_a_near_start_that_fails_falls_back_to_the_cold_start(monkeypatch):
+    model = build_vesicle_model(VesicleParameters(spacing=0.4))
+    reference = model.steady_state(nested=False)
+    solved, starts = model._solved_from, []
+
+    def failing_first(crowding, start, step, source):
+        starts.append(source)
+        if len(starts) == 1:
+            raise ValueError("the start was too far")
+        return solved(crowding, start, step, source)
+
+    monkeypatch.setattr(model, "_solved_from", failing_first)
+    steady = model.steady_state(nested=False, near=(model, reference))
+    assert starts == [0.4, None]  # (the near start, then the filled tube)
+    np.testing.assert_allclose(steady.data, reference.data, rtol=1e-12)

@@ -103,6 +103,7 @@ def transport_on(wall: WallShape, vesicles: VesicleParameters) -> VesicleParamet
 def deliver(
     wall: WallShape, vesicles: VesicleParameters, tip: TipParameters,
     zone_end: float | None = None, growth_rate: float | None = None,
+    near: WallDelivery | None = None,
 ) -> WallDelivery:  # fmt: skip
     """The steady transport of the tip's vesicles to `wall` and its fusion flux.
 
@@ -116,6 +117,9 @@ def deliver(
             the dome only.
         growth_rate: v_g in µm/s at which a computed flow's wall moves in the tip frame
             (None: the SI's 7 µm/min).
+        near: The delivery to a nearby dome (the loop's last, or part 6's for the tip in
+            time), whose steady state starts this one's solve (the same steady state, to
+            the solve's tolerance, in fewer steps).
 
     Raises:
         ~pollenpde.physics.wall.deposition.NoTipError: if the dome outgrows the modelled
@@ -140,7 +144,7 @@ def deliver(
         return zone.velocity(s, end_of_zone, whole)
 
     model = build_vesicle_model(params, wall=wall, fusion=fusion, growth_rate=growth_rate)
-    state = model.steady_state()
+    state = model.steady_state(near=None if near is None else (near.model, near.state))
     values = model.domain_values(state)
     cargo = model.total(values)  # (both populations, where the cargo is bound and free)
     packing = params.max_volume_fraction or math.inf  # (the tip's transport is crowded)

@@ -14,9 +14,11 @@ record,
 The dome is the meridian from the pole to part 6's dome length S (the nodes keep their
 arc length from the pole), sampled as part 6's dome, of the radius r(S) it has then; the
 transport, the fusion zone and the zone's end are part 6's
-(:class:`~pollenpde.physics.tip.step.ShapeStep` of the same setting). R_k depends only on
-the state at t_k, so a run resumed from a stored record re-solves the same R_k, and a
-stored run's records are evaluated under the R that ran.
+(:class:`~pollenpde.physics.tip.step.ShapeStep` of the same setting), and each solve
+starts from part 6's steady transport (Newton's method from the first step, the dome in
+time being near part 6's). R_k depends only on the state at t_k, so a run resumed from a
+stored record re-solves the same R_k, and a stored run's records are evaluated under the
+R that ran.
 
 Units: µm, s; R in µm/s.
 """
@@ -60,6 +62,8 @@ class DomeTransport:
         self.step = ShapeStep(wall, tip_transport(vesicles), tip, solution.reference)
         self.dome_length = solution.shape.arc_length
         self.points = len(solution.shape.s)
+        #: Part 6's delivery, whose steady transport starts every solve.
+        self.start = solution.delivery
 
     def dome(self, s: np.ndarray, phi: np.ndarray, r: np.ndarray) -> WallShape:
         """The dome of a meridian φ(s), r(s) on [0, L ≥ S]: its first S of arc (µm)."""
@@ -81,9 +85,10 @@ class DomeTransport:
 
     def delivery(self, dome: WallShape, growth_rate: float | None = None) -> WallDelivery:
         """Part 6's steady transport to `dome` (its fusion zone on the whole wall), a
-        computed flow's wall moving at `growth_rate` v_g (µm/s; None: the SI's)."""
+        computed flow's wall moving at `growth_rate` v_g (µm/s; None: the SI's), solved
+        from part 6's (:attr:`start`)."""
         step = self.step
-        return deliver(dome, step.transport, step.tip, step.zone_end, growth_rate)
+        return deliver(dome, step.transport, step.tip, step.zone_end, growth_rate, self.start)
 
     def steady_state(self, tip: TipInTime, start: np.ndarray) -> tuple[np.ndarray, TipInTime]:
         """(state, tip): the steady state of `tip` (from `start`) under the R(s) that the

@@ -127,6 +127,8 @@ class ShapeStep:
         self.held_input: float | None = None
         # v_g (µm/s) at which a computed flow's wall moves: [wall]'s, then the last dome's
         self.wall_speed = wall.growth_rate
+        # the last dome's delivery, whose steady transport starts the next one's solve
+        self.last_delivery: WallDelivery | None = None
 
     def encode(self, dome: Meridian) -> np.ndarray:
         """The iterate of `dome` (its meridian: any tip's, the mechanics' included)."""
@@ -146,7 +148,9 @@ class ShapeStep:
         A computed flow's wall moves at the v_g of the dome built before (``wall_speed``;
         the first at [wall]'s): at the fixed point, at the tip's own v_g to the loop's
         tolerance."""
-        delivery = deliver(dome, self.transport, self.tip, self.zone_end, self.wall_speed)
+        delivery = deliver(dome, self.transport, self.tip, self.zone_end, self.wall_speed,
+                           self.last_delivery)  # fmt: skip
+        self.last_delivery = delivery
         if not self.tip.mechanical:
             self.wall_speed = delivery.growth_rate(self.wall.thickness)
             return delivery, grown_dome(delivery, self.radius), None

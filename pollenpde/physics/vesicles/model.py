@@ -351,9 +351,12 @@ class VesicleTransportPDE(PDEBase):
         return ScalarField(self.grid, density.astype(float), label="vesicle density")
 
     @threadpool_limits.wrap(limits=1, user_api="blas")
-    def steady_state(self, nested: bool = True) -> FieldBase:
+    def steady_state(self, nested: bool = True, near: tuple | None = None) -> FieldBase:
         """The steady density (vesicles/µm³); `nested`: a large grid may start from the
-        steady state at twice the spacing (below), else from the filled tube.
+        steady state at twice the spacing (below), else from the filled tube; `near`: a
+        (model, steady state) of a nearby tube (another dome of the tip's loop, or of the
+        tip in time), whose state carried onto this model's cells is the start instead
+        (Newton's method from the first step), or, if that solve fails, as above.
 
         It runs with one BLAS thread: SuperLU's dense kernels gain nothing
         from OpenBLAS's threads on these matrices, and with two other busy
@@ -381,35 +384,7 @@ class VesicleTransportPDE(PDEBase):
             self.steady_info = {"iterations": 1, "factorizations": 1, "residual": residual,
                                 "start_spacing": None}  # fmt: skip
         else:
-            coarse = self._coarsened() if nested else None
-            if coarse is None:
-                start, step, source = (
-                    self.domain_values(self.initial_state()),
-                    FAR_START_STEP,
-                    None,
-                )
-            else:
-                guess = coarse.domain_values(coarse.steady_state())
-                start = self.resampled(coarse, guess)
-                step, source = NEAR_START_STEP, coarse.params.spacing
-            try:
-                solution = solve_crowded(self.crowding, start, initial_step=step)
-            except Infeasible as err:
-                raise ValueError(self._overdrawn(err.lowest)) from err
-            except NotConverged as err:
-                raise ValueError(
-                    f"{err}; the transport is extreme for this grid (Péclet number "
-                    f"{self.params.forward_speed * self.wall.radius / self.params.diffusivity:.3g})"
-                    f": use a finer spacing, a diffusivity nearer 0.1–1 µm²/s, or "
-                    f"max_volume_fraction = 'none' (the linear model)"
-                ) from err
-            values = solution.values
-            self.steady_info = {
-                "iterations": solution.iterations,
-                "factorizations": solution.factorizations,
-                "residual": solution.residual,
-                "start_spacing": source,
-            }
+            values = self._crowded_steady_state(self.crowding, nested, near)
         lowest = values.min()
         if lowest < -1e-9 * max(abs(values).max(), 1e-300):
             raise ValueError(self._overdrawn(lowest))
@@ -422,6 +397,47 @@ class VesicleTransportPDE(PDEBase):
                 PackingWarning, stacklevel=2,
             )  # fmt: skip
         return self.state_of(values)
+
+    def _crowded_steady_state(self, crowding, nested: bool, near: tuple | None) -> np.ndarray:
+        """The steady state vector of the `crowding` transport (:meth:`steady_state`)."""
+        if near is not None:
+            other, state = near
+            try:
+                start = self.resampled(other, other.domain_values(state))
+                return self._solved_from(crowding, start, NEAR_START_STEP, other.params.spacing)
+            except ValueError:  # (the start was too far for Newton's first steps)
+                pass
+        coarse = self._coarsened() if nested else None
+        if coarse is None:
+            start = self.domain_values(self.initial_state())
+            return self._solved_from(crowding, start, FAR_START_STEP, None)
+        guess = coarse.domain_values(coarse.steady_state())
+        return self._solved_from(crowding, self.resampled(coarse, guess), NEAR_START_STEP,
+                                 coarse.params.spacing)  # fmt: skip
+
+    def _solved_from(self, crowding, start: np.ndarray, step: float,
+                     source: float | None) -> np.ndarray:  # fmt: skip
+        """The steady state of `crowding` from `start` with a first pseudo-time step of `step`
+        explicit steps (`source`: the start's spacing, None for the filled tube), its
+        work kept in ``steady_info``."""
+        try:
+            solution = solve_crowded(crowding, start, initial_step=step)
+        except Infeasible as err:
+            raise ValueError(self._overdrawn(err.lowest)) from err
+        except NotConverged as err:
+            raise ValueError(
+                f"{err}; the transport is extreme for this grid (Péclet number "
+                f"{self.params.forward_speed * self.wall.radius / self.params.diffusivity:.3g})"
+                f": use a finer spacing, a diffusivity nearer 0.1–1 µm²/s, or "
+                f"max_volume_fraction = 'none' (the linear model)"
+            ) from err
+        self.steady_info = {
+            "iterations": solution.iterations,
+            "factorizations": solution.factorizations,
+            "residual": solution.residual,
+            "start_spacing": source,
+        }
+        return solution.values
 
     def _coarsened(self) -> VesicleTransportPDE | None:
         """This model at twice the spacing, if this grid is large enough to need it."""
