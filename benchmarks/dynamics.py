@@ -79,8 +79,8 @@ def main():
 
 def _pulsing(cycles: int, balances: str = "differenced", pole_spacing: float = 1.0):
     """The row of `cycles` periods of the pulsing tip in time (its steady tip not timed),
-    its balances differenced (the compiled rates) or the rings' finite volumes (numpy's; on
-    the even grid of 100 nodes their fresh apex is 5 % narrow: graded, 0.56 %)."""
+    its balances differenced or the rings' finite volumes (both compiled; on the even grid
+    of 100 nodes the rings' fresh apex is 5 % narrow: graded, 0.56 %)."""
     solution = solve_tip(WallParameters(), VesicleParameters(spacing=0.4), PULSING_TIP)
     dynamics = DynamicsParameters(
         nodes=100, t_end=cycles * PULSING_PERIOD, interval=10.0, regulator="calcium-exocytosis",

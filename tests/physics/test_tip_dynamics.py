@@ -146,20 +146,23 @@ def test_the_wall_budget_closes_to_the_grids_second_order_error(secretion):
     assert errors[0] / errors[1] > 3.4  # (order ≥ 1.75)
 
 
+@pytest.mark.parametrize("balances", ["differenced", "conservative"])
 @pytest.mark.parametrize(
     "law, regulator, pole_spacing",
     [("secretion", None, 1.0), ("secretion", "calcium-exocytosis", 0.5), ("fresh", None, 0.3),
      ("fresh", "calcium-exocytosis", 1.0), ("fresh", "calcium-hardening", 0.5)],
 )  # fmt: skip
 def test_the_compiled_rates_are_the_numpy_references(
-    law, regulator, pole_spacing, secretion, fresh
+    law, regulator, pole_spacing, balances, secretion, fresh
 ):
     """py-pde's numba backend (make_evolution_rate) gives the numpy reference's rates
-    (evolution_rate) to round-off, on even and graded grids, off the steady state (each
-    entry of the state moved by 1e-3 of itself), with φ's rate at the pole 0 and the
-    calcium's uniform."""
-    tip, start = _grid(fresh if law == "fresh" else secretion, 60, pole_spacing)
-    state, steady = tip.steady_state(start)
+    (evolution_rate) to round-off, with the balances differenced and as the rings' finite
+    volumes, on even and graded grids, off the steady state (each entry of the state
+    moved by 1e-3 of itself), with φ's rate at the pole 0 and the calcium's uniform."""
+    solution = fresh if law == "fresh" else secretion
+    tip = TipInTime(WallLaw.of(solution.mechanics), solution.delivery.deposition,
+                    solution.delivery.wall_end, 60, pole_spacing, balances)  # fmt: skip
+    state, steady = tip.steady_state(tip.state_of(solution.mechanics))
     regulated = None
     if regulator:
         setting = Regulator(regulator, gain=9.0, relaxation_time=2.0)
@@ -216,14 +219,9 @@ def test_the_rings_converge_at_second_order_to_the_differenced_tip(secretion):
     assert leading[-1] == pytest.approx(steady.leading_eigenvalue(state).real, rel=5e-3)
 
 
-def test_the_rings_run_on_numpys_rates_and_a_scheme_is_named():
+def test_a_scheme_of_the_balances_is_named():
     with pytest.raises(ValueError, match="balances must be one of"):
         TipInTime(WallLaw(0.2, 0.5, lambda s: s), lambda s: s, 10.0, 20, balances="fluxes")
-    tip = TipInTime(WallLaw(0.2, 0.5, lambda s: 0 * s + 1.0), lambda s: 0 * s + 1e-3, 10.0,
-                    20, balances="conservative")  # fmt: skip
-    pde = DynamicTipPDE(tip)
-    with pytest.raises(ValueError, match="numpy backend"):
-        pde.make_evolution_rate(pde.state_of(np.ones(41)), "numba")
 
 
 def test_the_fresh_laws_symmetry_is_exact(fresh):

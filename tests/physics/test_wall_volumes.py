@@ -47,3 +47,24 @@ def test_the_balances_telescope():
     area, area_rate, flux = 1 + rng.random(13), rng.standard_normal(13), rng.standard_normal(13)
     rate = volumes.rate(tau, source, area, area_rate, flux)
     assert abs(volumes.budget_residual(tau, rate, source, area, area_rate, flux)) < 1e-13
+
+
+def test_the_compiled_rings_are_the_numpy_references():
+    """The compiled kernel's ring integrals and balances (pollenpde.physics.tip.
+    compiled_dynamics, from WallVolumes.packed) equal WallVolumes' to round-off, with the
+    areal flux outwards through some faces and inwards through others (the tip's own
+    runs carry it outwards everywhere)."""
+    from pollenpde.physics.tip.compiled_dynamics import _ring_balance, _ring_integral
+
+    volumes, rng = WallVolumes(S, FACES), np.random.default_rng(3)
+    packed = volumes.packed()
+    values, source = 1 + rng.random(len(S)), rng.standard_normal(len(S))
+    area, area_rate = 1 + rng.random(len(S)), rng.standard_normal(len(S))
+    flux = rng.standard_normal(len(S))
+    assert np.any(flux > 0) and np.any(flux < 0)
+    np.testing.assert_allclose(_ring_integral(packed, values), volumes.integral(values),
+                               rtol=1e-14)  # fmt: skip
+    out = np.empty(len(S))
+    _ring_balance(packed, values, source, area, area_rate, flux, out)
+    np.testing.assert_allclose(out, volumes.rate(values, source, area, area_rate, flux),
+                               rtol=1e-13, atol=1e-15)  # fmt: skip

@@ -81,8 +81,60 @@ def _integral(cumulative, values):  # pragma: no cover (compiled)
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _ring_integral(rings, values):  # pragma: no cover (compiled)
+    """∫ values ds over each ring (values linear between the nodes): the ring weights'
+    tridiagonal matrix (`rings`' first three rows) on `values`: WallVolumes.integral."""
+    n = len(values) - 1
+    out = rings[1] * values
+    out[1:] += rings[0, 1:] * values[:-1]
+    out[:n] += rings[2, :n] * values[1:]
+    return out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _ring_balance(rings, values, source, area, area_rate, flux, out):  # pragma: no cover
+    """d(values)/dt of a field whose ring totals gain `source`, carried by the areal `flux`
+    through each ring's outer face at the face's upwind value (linear from the ring
+    behind, mirrored at the pole; the cut's inflow the last node's): WallVolumes.rate."""
+    n = len(values) - 1
+    inner = 0.0  # (what the material carries in through the ring's inner face)
+    for j in range(n + 1):
+        if flux[j] >= 0:
+            mirrored = values[j - 1] if j >= 1 else values[1]
+            face = values[j] + rings[3, j] * (values[j] - mirrored) / rings[4, j]
+        elif j < n:
+            ahead = values[j + 2] if j + 2 <= n else values[n]
+            face = values[j + 1] + rings[5, j] * (ahead - values[j + 1]) / rings[6, j]
+        else:
+            face = values[n]
+        carried = flux[j] * face
+        out[j] = (source[j] - (carried - inner) - values[j] * area_rate[j]) / area[j]
+        inner = carried
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rings_rates(
+    data, out, rings, rate, hardening, cumulative, r, phi_rate, areal, fresh
+):  # pragma: no cover (compiled)
+    """The rates of τ (and m) into `out`'s rows 1 (and 2) by the rings' finite volumes
+    (:mod:`~pollenpde.physics.tip.wall_volumes`; TipInTime._rings): their areas, dA/dt
+    (∂t(2πr) = −2π∫₀ˢ sin φ ∂tφ ds′), the areal flux through their outer faces and the
+    deposition on each."""
+    ring = 2 * np.pi * r
+    area = _ring_integral(rings, ring)
+    ring_rate = -2 * np.pi * _integral(cumulative, np.sin(data[0]) * phi_rate)
+    area_rate = _ring_integral(rings, ring_rate)
+    flux = np.cumsum(_ring_integral(rings, ring * areal) - area_rate)
+    deposited = _ring_integral(rings, ring * rate)
+    _ring_balance(rings, data[1], deposited, area, area_rate, flux, out[1])
+    if fresh:
+        m = data[2]
+        _ring_balance(rings, m, deposited - hardening * m * area, area, area_rate, flux, out[2])
+
+
+@numba.njit(cache=True, error_model="numpy")
 def tip_rates(
-    data, out, deposition, fluidity, cumulative, grid, constants, regulation
+    data, out, deposition, fluidity, cumulative, grid, constants, regulation, rings
 ):  # pragma: no cover (compiled)
     """d(data)/dt into `out` (module docstring).
 
@@ -95,6 +147,9 @@ def tip_rates(
             nodes (µm).
         constants: (p, ν, Φ₁, k, χ, τ_C, δ, ε̇*).
         regulation: :data:`NO_REGULATOR`, :data:`HARDENING` or :data:`EXOCYTOSIS`.
+        rings: The rings' finite volumes (``balances = "conservative"``,
+            :meth:`~pollenpde.physics.tip.wall_volumes.WallVolumes.packed`, (7, N + 1)),
+            or empty: the balances differenced from upwind.
     """
     pressure, nu, fresh_fluidity, hardening = constants[0], constants[1], constants[2], constants[3]
     fresh = len(fluidity) == 0
@@ -133,13 +188,16 @@ def tip_rates(
     gradient = np.empty(n + 1)
     _upwind(normal, relative, step, metric, gradient)
     out[0] = sliding * kappa_s - gradient
+    if rings.shape[1] > 0:
+        _rings_rates(data, out, rings, rate, hardening, cumulative, r, out[0], areal, fresh)
+    else:
+        _upwind(tau, relative, step, metric, gradient)
+        out[1] = rate - tau * areal - relative * gradient
+        if fresh:
+            m = data[2]
+            _upwind(m, relative, step, metric, gradient)
+            out[2] = rate - hardening * m - m * areal - relative * gradient
     out[0, 0] = 0.0
-    _upwind(tau, relative, step, metric, gradient)
-    out[1] = rate - tau * areal - relative * gradient
-    if fresh:
-        m = data[2]
-        _upwind(m, relative, step, metric, gradient)
-        out[2] = rate - hardening * m - m * areal - relative * gradient
     if regulation != NO_REGULATOR:
         out[data.shape[0] - 1] = calcium_rate(
             calcium, areal[0], constants[7], constants[6], constants[5]
@@ -147,12 +205,13 @@ def tip_rates(
 
 
 #: The kernel's C signature: (data, out, fields, N + 1, R, Φ, len Φ, Simpson's matrix,
-#: the grid, constants, regulation), the arrays as pointers to float64.
+#: the grid, constants, regulation, the rings, their count: N + 1 or 0), the arrays as
+#: pointers to float64.
 _SIGNATURE = types.void(
     types.CPointer(types.float64), types.CPointer(types.float64), types.intp, types.intp,
     types.CPointer(types.float64), types.CPointer(types.float64), types.intp,
     types.CPointer(types.float64), types.CPointer(types.float64), types.CPointer(types.float64),
-    types.intp,
+    types.intp, types.CPointer(types.float64), types.intp,
 )  # fmt: skip
 
 
@@ -163,31 +222,32 @@ def _kernel():
     code calls without linking the kernel in."""
 
     def kernel(data, out, fields, size, deposition, fluidity, zone, cumulative, grid,
-               constants, regulation):  # fmt: skip  # pragma: no cover (compiled)
+               constants, regulation, rings, count):  # fmt: skip  # pragma: no cover
         tip_rates(carray(data, (fields, size)), carray(out, (fields, size)),
                   carray(deposition, (size,)), carray(fluidity, (zone,)),
                   carray(cumulative, (size, size)), carray(grid, (size + 2,)),
-                  carray(constants, (8,)), regulation)  # fmt: skip
+                  carray(constants, (8,)), regulation, carray(rings, (7, count)))  # fmt: skip
 
     return numba.cfunc(_SIGNATURE, cache=True)(kernel)
 
 
-def rates_function(deposition, fluidity, cumulative, grid, constants, regulation: int):
+def rates_function(deposition, fluidity, cumulative, grid, constants, regulation: int,
+                   rings):  # fmt: skip
     """rates(data, t) of :func:`tip_rates` with these arguments, for py-pde to compile: the
     arrays are copied to contiguous float64 and held by the returned function."""
     kernel = _kernel().ctypes
-    deposition, fluidity, cumulative, grid, constants = (
+    deposition, fluidity, cumulative, grid, constants, rings = (
         np.ascontiguousarray(values, dtype=float)
-        for values in (deposition, fluidity, cumulative, grid, constants)
+        for values in (deposition, fluidity, cumulative, grid, constants, rings)
     )
-    size, zone = len(deposition), len(fluidity)
+    size, zone, count = len(deposition), len(fluidity), rings.shape[1]
 
     def rates(state_data, t=0):
         data = np.ascontiguousarray(state_data)  # (py-pde's fields are views)
         out = np.empty_like(data)
         kernel(data.ctypes, out.ctypes, data.shape[0], size, deposition.ctypes,
                fluidity.ctypes, zone, cumulative.ctypes, grid.ctypes, constants.ctypes,
-               regulation)  # fmt: skip
+               regulation, rings.ctypes, count)  # fmt: skip
         return out
 
     return rates

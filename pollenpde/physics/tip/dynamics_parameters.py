@@ -44,7 +44,7 @@ class DynamicsParameters:
     balances: str = parameter(
         "differenced", "How the balances of τ and m are discretised: differenced at the nodes "
         "from upwind, or as finite volumes on the nodes' rings, which conserve the wall to "
-        "round-off (run on numpy's rates)", source="choice: both converge to the same tip, the "
+        "round-off", source="choice: both converge to the same tip, the "
         "rings' at second order; under the fresh law they want pole_spacing = 0.25 "
         "(docs/model.md, part 8)", choices=BALANCES,
     )  # fmt: skip

@@ -97,16 +97,9 @@ class DynamicTipPDE(PDEBase):
 
     def make_evolution_rate(self, state: FieldCollection, backend):
         """The rates of the fields for py-pde's numba backend (the compiled kernel,
-        :func:`~pollenpde.physics.tip.compiled_dynamics.rates_function`: the differenced
-        balances).
-
-        Raises:
-            ValueError: for the rings' finite volumes, which run on numpy's rates.
-        """
+        :func:`~pollenpde.physics.tip.compiled_dynamics.rates_function`: the balances
+        differenced, or the rings' finite volumes)."""
         tip, law = self.tip, self.tip.law
-        if tip.volumes is not None:
-            raise ValueError("the compiled rates difference the balances: the rings' finite "
-                             "volumes run on the numpy backend")  # fmt: skip
         calcium, kind = (0.0,) * 4, None
         if self.regulated:
             regulator = self.regulated.regulator
@@ -116,8 +109,9 @@ class DynamicTipPDE(PDEBase):
         constants = (law.pressure, law.nu, law.fresh_fluidity, law.hardening_rate, *calcium)
         fluidity = np.zeros(0) if law.fresh else tip.zone_fluidity()
         grid = np.concatenate([[tip.step, tip.s[1]], tip.metric])
+        rings = np.zeros((7, 0)) if tip.volumes is None else tip.volumes.packed()
         return rates_function(tip.deposition, fluidity, tip._cumulative, grid, constants,
-                              regulation_code(kind))  # fmt: skip
+                              regulation_code(kind), rings)  # fmt: skip
 
     def flat_jacobian(self, state_flat: np.ndarray) -> np.ndarray:
         """The rates' Jacobian on the fields' flat data, for :func:`scipy.integrate.solve_ivp`:
@@ -214,8 +208,7 @@ def solve_in_time(
     The rates are the compiled kernel's (py-pde's numba backend; the Jacobian is the numpy
     reference's, differenced on a stack of states at once), or, with the `transport`
     re-solved on the moving dome at the records (:class:`DynamicTipPDE`), the numpy
-    reference's, which read the R(s) the records set, and so are the rings' finite
-    volumes' (``tip.volumes``).
+    reference's, which read the R(s) the records set.
 
     Returns:
         (the state vector at the end, the :class:`TipTracker`).
@@ -230,10 +223,8 @@ def solve_in_time(
     tracker = record or TipTracker(pde, interrupts=frame_interrupts(interval, resumed))
     method = dict(method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
                   atol=tolerance)  # fmt: skip
-    compiled = tip.volumes is None  # (the kernel holds the differenced balances)
     if transport is None:  # (rates that the records do not change: one BDF for the run)
-        method.update(solver=UnbrokenImplicitSolver, t_bound=t_end,
-                      backend="numba" if compiled else "numpy")  # fmt: skip
+        method.update(solver=UnbrokenImplicitSolver, t_bound=t_end, backend="numba")
     else:  # (R(s) set at each record: BDF anew from each)
         method.update(solver="scipy", backend="numpy")
     final, tracker.timing = solve_tracked(  # (a FieldCollection: the state's kind)

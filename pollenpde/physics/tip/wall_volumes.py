@@ -57,6 +57,21 @@ class WallVolumes:
         self._inward = self.faces - self.s[1:]
         self._inward_span = ahead - self.s[1:]
 
+    def packed(self) -> np.ndarray:
+        """The rings for the compiled rates (:mod:`.compiled_dynamics`), (7, N + 1): the
+        ring weights' three diagonals (W_{j,j−1}, W_{j,j}, W_{j,j+1}; 0 past the ends), then
+        of each face the outward offset and span of its upwind slope and the inward ones
+        (the cut's inward entries 0 and 1: the cut takes the last node's value)."""
+        count = len(self.s)
+        packed = np.zeros((7, count))
+        packed[0, 1:] = np.diagonal(self.weights, -1)
+        packed[1] = np.diagonal(self.weights)
+        packed[2, :-1] = np.diagonal(self.weights, 1)
+        packed[3], packed[4] = self._outward, self._outward_span
+        packed[5, :-1], packed[6] = self._inward, 1.0
+        packed[6, :-1] = self._inward_span
+        return packed
+
     def integral(self, values: np.ndarray) -> np.ndarray:
         """∫ values ds over each ring (values at the nodes, linear between them; of each of
         a stack of fields too, their last axis the nodes)."""
