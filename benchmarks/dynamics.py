@@ -6,9 +6,9 @@ the numbers compare across noisy machines; the last two rows repeat the spectrum
 pulsing tip while two other processes keep the cores busy. ``--quick`` runs 100 nodes,
 one a/v_g, one cycle of the pulsing tip and one of the re-solved transport on 40 nodes
 (the CI's check that it runs); the full mode runs the issue's 200 nodes, 10 a/v_g and 10
-cycles (the fresh tip whose calcium sets the exocytosis, χ = 9, τ_C = 2 s: T ≈ 196.5 s,
-on 100 nodes, recorded every 10 s; again with the rings' finite volumes, which conserve
-the wall to round-off), and as long a run of the default tip on 100 nodes with its
+cycles (the fresh tip whose calcium sets the exocytosis, χ = 9, τ_C = 2 s: T ≈ 200 s,
+on 100 nodes, recorded every 10 s, with the default rings' finite volumes on the graded
+grid; again with the balances differenced on the even grid), and as long a run of the default tip on 100 nodes with its
 transport re-solved on the dome at every record.
 """
 
@@ -26,7 +26,8 @@ from pollenpde.physics.tip.growing import grow_tip, growing_summary, steady_tip_
 
 #: The pulsing tip: the fresh law on the apex zone, calcium setting the exocytosis.
 PULSING_TIP = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
-#: Its period (s), measured (tests/physics/test_tip_dynamics.py).
+#: Its period (s), measured on the even grid with the balances differenced
+#: (tests/physics/test_tip_dynamics.py; 201.5 s on the default rings, docs/model.md part 8).
 PULSING_PERIOD = 196.5
 
 
@@ -59,7 +60,7 @@ def main():
     rows.append((f"{spans} a/v_g in time ({end:.0f} s), steady profile", seconds,
                  f"v_g {60 * record.growth_rate[-1]:.4f} µm/min"))  # fmt: skip
     rows.append(_pulsing(1 if quick else 10))
-    rows.append(_pulsing(1 if quick else 10, "conservative", 0.25))
+    rows.append(_pulsing(1 if quick else 10, balances="differenced", pole_spacing=1.0))
     rows.append(_re_solved(1, 40) if quick else _re_solved(10, 100))
     load = [busy(60) for _ in range(2)]
     try:
@@ -77,22 +78,21 @@ def main():
     print("ratio: against part 6's steady tip in the same run")
 
 
-def _pulsing(cycles: int, balances: str = "differenced", pole_spacing: float = 1.0):
+def _pulsing(cycles: int, **grid):
     """The row of `cycles` periods of the pulsing tip in time (its steady tip not timed),
-    its balances differenced or the rings' finite volumes (both compiled; on the even grid
-    of 100 nodes the rings' fresh apex is 5 % narrow: graded, 0.56 %)."""
+    on the default grid and balances or on `grid`'s (pole_spacing, balances)."""
     solution = solve_tip(WallParameters(), VesicleParameters(spacing=0.4), PULSING_TIP)
     dynamics = DynamicsParameters(
         nodes=100, t_end=cycles * PULSING_PERIOD, interval=10.0, regulator="calcium-exocytosis",
         gain=9.0, relaxation_time=2.0, perturbation="calcium-step", perturbation_size=0.05,
-        balances=balances, pole_spacing=pole_spacing,
+        **grid,
     )  # fmt: skip
     setting = steady_tip_in_time(solution, dynamics)
     seconds, run = timed(lambda: grow_tip(setting, dynamics))
     values, _ = growing_summary(run, dynamics)
     name = f"{cycles} cycle{'s' if cycles > 1 else ''} of the pulsing tip, steady profile"
-    if balances != "differenced":
-        name += f", rings, ε = {pole_spacing:g}"
+    if grid:
+        name += f", {dynamics.balances}, ε = {dynamics.pole_spacing:g}"
     return name, seconds, (f"{values['outcome']}, v̄ {values['mean_growth_rate_per_min']:.3f} "
                            f"µm/min, budget {values['wall_budget_error']:.1e}")  # fmt: skip
 

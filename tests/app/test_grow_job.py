@@ -21,13 +21,14 @@ def grown(tmp_path_factory):
 
 def test_the_default_tip_grows_back_to_steady(grown):
     """A pulse of exocytosis on the default tip relaxes (its spectrum says so: the rightmost
-    eigenvalue real and negative), and the summary, its storage and its figures say so."""
+    eigenvalue real and negative: measured −5.64e-3 1/s on 40 nodes of the rings on the
+    graded grid, v̄ 1.208 µm/min), and the summary, its storage and its figures say so."""
     out, summary = grown
     assert summary["outcome"] == "steady" and not summary["oscillating"]
     assert summary["time_compilation"] < summary["time_stepping"] < summary["time_run"]
-    assert summary["leading_eigenvalue_real"] == pytest.approx(-5.8e-3, rel=0.05)
+    assert summary["leading_eigenvalue_real"] == pytest.approx(-5.64e-3, rel=0.01)
     assert summary["leading_eigenvalue_imag"] == 0 and summary["period_s"] is None
-    assert summary["mean_growth_rate_per_min"] == pytest.approx(1.20, rel=0.05)
+    assert summary["mean_growth_rate_per_min"] == pytest.approx(1.208, rel=0.01)
     assert summary["definition"]["dynamics"]["nodes"] == 40
     assert summary["storage"] == "grow.h5" and (out / "grow.h5").is_file()
     for name in ("time_course", "spectrum", "shapes", "kymograph"):
@@ -91,16 +92,17 @@ def test_the_transport_re_solved_on_the_dome_runs_and_replays(tmp_path):
 
 
 def test_the_rings_finite_volumes_close_the_budget_and_replay(tmp_path, grown):
-    """[dynamics] balances = "conservative": the same tip to the grid's error (its leading
-    eigenvalue −5.63e-3 1/s against the differenced run's −5.80e-3 on 40 nodes, both
-    converging to −5.73e-3), its wall's budget closed to round-off over the records, and
-    its replay gives its numbers back."""
+    """The default balances, the rings' finite volumes on the graded grid: the same tip
+    as the differenced balances on the even grid to the grid's error (its leading
+    eigenvalue on 40 nodes −5.64e-3 1/s against −5.80e-3, both converging to −5.73e-3),
+    its wall's budget closed to round-off over the records, and its replay gives its
+    numbers back."""
     config, out = tmp_path / "grow.toml", tmp_path / "out"
-    config.write_text(QUICK + 'balances = "conservative"\n')
+    config.write_text(QUICK + 'balances = "differenced"\npole_spacing = 1.0\n')
     assert cli.main(["grow", "--config", str(config), "--out", str(out)]) == 0
-    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
-    differenced = grown[1]
-    assert summary["outcome"] == "steady"
+    differenced = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    out, summary = grown
+    assert summary["outcome"] == differenced["outcome"] == "steady"
     assert summary["wall_budget_error"] < 1e-13 < differenced["wall_budget_error"]
     for key in ("leading_eigenvalue_real", "mean_growth_rate_per_min"):
         assert summary[key] == pytest.approx(differenced[key], rel=0.04)

@@ -15,6 +15,9 @@ from pollenpde.physics.tip.growing import grow_tip, steady_tip_in_time
 from pollenpde.physics.wall.deposition import NoTipError
 
 WALL, COARSE, TIP = WallParameters(), VesicleParameters(spacing=0.4), TipParameters()
+#: The grid and balances on which these numbers were measured (the defaults until the
+#: rings on the graded grid; docs/model.md, part 8).
+EVEN_DIFFERENCED = dict(pole_spacing=1.0, balances="differenced")
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +30,7 @@ def part6():
 def _setting(part6, **dynamics):
     """The steady tip in time whose transport is re-solved (60 nodes), and its dynamics."""
     solution, transport = part6
-    dynamics = DynamicsParameters(nodes=60, deposition="transport", **dynamics)
+    dynamics = DynamicsParameters(**EVEN_DIFFERENCED, nodes=60, deposition="transport", **dynamics)
     return steady_tip_in_time(solution, dynamics, transport), dynamics
 
 
@@ -77,7 +80,9 @@ def test_the_transport_answering_the_dome_slows_the_tips_return(part6, unperturb
     its slowest mode −3.7e-4 1/s against the carried R's −5.8e-3, and a damped pair
     −4.0e-3 ± 0.0116i 1/s (T = 540 s) where the carried spectrum's three rightmost are real."""
     setting, _ = unperturbed
-    carried = steady_tip_in_time(part6[0], DynamicsParameters(nodes=60, perturbation="none"))
+    carried = steady_tip_in_time(
+        part6[0], DynamicsParameters(**EVEN_DIFFERENCED, nodes=60, perturbation="none")
+    )
     assert carried.leading_eigenvalue.real == pytest.approx(-5.8e-3, rel=0.05)
     assert setting.leading_eigenvalue.real == pytest.approx(-3.7e-4, rel=0.2)
     pairs = setting.spectrum[np.abs(setting.spectrum.imag) > 1e-6]
@@ -139,7 +144,9 @@ def test_a_tip_with_no_steady_state_under_its_transport_says_so():
     fresh = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
     solution = solve_tip(WALL, COARSE, fresh)
     transport = DomeTransport(WALL, COARSE, fresh, solution)
-    dynamics = DynamicsParameters(nodes=60, deposition="transport", perturbation="none")
+    dynamics = DynamicsParameters(
+        **EVEN_DIFFERENCED, nodes=60, deposition="transport", perturbation="none"
+    )
     with pytest.raises(NoTipError, match="jammed") as refused:
         steady_tip_in_time(solution, dynamics, transport)
     assert refused.value.reason == "jammed"
@@ -148,9 +155,11 @@ def test_a_tip_with_no_steady_state_under_its_transport_says_so():
 def test_a_transport_is_asked_for_or_refused(part6):
     solution, transport = part6
     with pytest.raises(ValueError, match="needs transport"):
-        steady_tip_in_time(solution, DynamicsParameters(nodes=60, deposition="transport"))
+        steady_tip_in_time(
+            solution, DynamicsParameters(**EVEN_DIFFERENCED, nodes=60, deposition="transport")
+        )
     with pytest.raises(ValueError, match="takes no transport"):
-        steady_tip_in_time(solution, DynamicsParameters(nodes=60), transport)
+        steady_tip_in_time(solution, DynamicsParameters(**EVEN_DIFFERENCED, nodes=60), transport)
 
 
 @pytest.mark.slow
@@ -163,7 +172,7 @@ def test_the_phases_are_those_of_the_mode_the_transport_makes_leading():
     fresh = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
     solution = solve_tip(WALL, COARSE, fresh)
     transport = DomeTransport(WALL, COARSE, fresh, solution)
-    dynamics = DynamicsParameters(nodes=100, deposition="transport", gain=3.0,
+    dynamics = DynamicsParameters(**EVEN_DIFFERENCED, nodes=100, deposition="transport", gain=3.0,
                                   regulator="calcium-exocytosis", relaxation_time=2.0)  # fmt: skip
     setting = steady_tip_in_time(solution, dynamics, transport)
     own = setting.regulated.leading_eigenvalue(setting.steady)

@@ -37,11 +37,12 @@ COARSE = VesicleParameters(spacing=0.4)
 FRESH = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
 
 
-def _grid(solution, nodes, pole_spacing=1.0):
+def _grid(solution, nodes, pole_spacing=1.0, balances="differenced"):
     """The tip in time on `nodes` intervals to the modelled wall's cut (graded to the
-    `pole_spacing`), and part 6's steady state on it."""
+    `pole_spacing`; by default the even grid and the differenced balances, on which the
+    numbers of these tests were measured), and part 6's steady state on it."""
     tip = TipInTime(WallLaw.of(solution.mechanics), solution.delivery.deposition,
-                    solution.delivery.wall_end, nodes, pole_spacing)  # fmt: skip
+                    solution.delivery.wall_end, nodes, pole_spacing, balances)  # fmt: skip
     return tip, tip.state_of(solution.mechanics)
 
 
@@ -474,10 +475,14 @@ def test_a_regulated_tip_oscillates_in_time_as_its_spectrum_says(fresh):
     assert growth == pytest.approx(values[lead].real, rel=0.01)
 
 
+#: The grid and balances on which part 8's numbers were first measured (the defaults
+#: until the rings on the graded grid, docs/model.md, part 8).
+EVEN_DIFFERENCED = dict(pole_spacing=1.0, balances="differenced")
 #: The fresh tip whose calcium sets the exocytosis, past its Hopf point (χ_H = 7.62).
 PULSING = DynamicsParameters(
     nodes=100, t_end=6000.0, interval=10.0, regulator="calcium-exocytosis", gain=9.0,
     relaxation_time=2.0, perturbation="calcium-step", perturbation_size=0.05,
+    **EVEN_DIFFERENCED,
 )  # fmt: skip
 
 
@@ -487,7 +492,8 @@ def test_the_runs_error_falls_in_proportion_to_its_tolerance(secretion):
     (measured 4.3e-7 at 1e-6, 1.0e-9 at 1e-9): order 0.9 in the tolerance."""
     pole = {}
     for tolerance in (1e-11, 1e-6, 1e-9):
-        dynamics = DynamicsParameters(nodes=100, t_end=600.0, interval=50.0, tolerance=tolerance)
+        dynamics = DynamicsParameters(nodes=100, t_end=600.0, interval=50.0, tolerance=tolerance,
+                                      **EVEN_DIFFERENCED)  # fmt: skip
         run = grow_tip(steady_tip_in_time(secretion, dynamics), dynamics)
         pole[tolerance] = np.array(run.record.pole_thickness)
     errors = {

@@ -60,7 +60,7 @@ from ...core.checks import check_count, check_positive
 from ..wall.mechanical_shape import MechanicalShape
 from ..wall.shape import membrane_stresses
 from ..wall.shots import flow_law
-from .dynamics_parameters import BALANCES
+from .dynamics_parameters import BALANCES, DynamicsParameters
 from .wall_volumes import WallVolumes
 
 #: Relative step of the finite-difference Jacobian of the rates.
@@ -69,6 +69,8 @@ JACOBIAN_STEP = 1e-7
 STEADY_ROUND_OFF = 1e-11
 #: An eigenvector this aligned with (0, τ) is the secretion law's neutral thickness scale.
 NEUTRAL_ALIGNMENT = 0.99
+#: The grid of ``[dynamics]``'s defaults (nodes, pole_spacing, balances).
+_GRID = DynamicsParameters()
 
 
 @dataclass(frozen=True)
@@ -175,8 +177,9 @@ class TipInTime:
             budgets close to round-off).
     """
 
-    def __init__(self, law: WallLaw, deposition: Callable, length: float, nodes: int = 200,
-                 pole_spacing: float = 1.0, balances: str = "differenced"):  # fmt: skip
+    def __init__(self, law: WallLaw, deposition: Callable, length: float,
+                 nodes: int = _GRID.nodes, pole_spacing: float = _GRID.pole_spacing,
+                 balances: str = _GRID.balances):  # fmt: skip
         self.law = law
         self.nodes = check_count("nodes", nodes, 8)
         self.length = check_positive("length", length)

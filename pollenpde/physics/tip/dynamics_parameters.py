@@ -37,16 +37,15 @@ class DynamicsParameters:
         "(docs/model.md, part 8)", low=8, high=2000,
     )  # fmt: skip
     pole_spacing: float = parameter(
-        1.0, "ε, the grid's spacing at the pole as a part of the even one (the cut's: 3 − 2ε "
-        "times); 1: even", source="choice: 0.5 converges the default tip's spectrum to 0.04 % "
-        "at 50–200 nodes, 1 to 0.9 % (docs/model.md, part 8)", low=0.0, low_open=True, high=1.0,
+        0.25, "ε, the grid's spacing at the pole as a part of the even one (the cut's: 3 − 2ε "
+        "times); 1: even", source="choice: the rings resolve the fresh law's apex zone only "
+        "graded (docs/model.md, part 8)", low=0.0, low_open=True, high=1.0,
     )  # fmt: skip
     balances: str = parameter(
-        "differenced", "How the balances of τ and m are discretised: differenced at the nodes "
+        "conservative", "How the balances of τ and m are discretised: differenced at the nodes "
         "from upwind, or as finite volumes on the nodes' rings, which conserve the wall to "
-        "round-off", source="choice: both converge to the same tip, the "
-        "rings' at second order; under the fresh law they want pole_spacing = 0.25 "
-        "(docs/model.md, part 8)", choices=BALANCES,
+        "round-off", source="choice: both converge to the same tip, the rings' spectrum at "
+        "second order (docs/model.md, part 8)", choices=BALANCES,
     )  # fmt: skip
     t_end: float = parameter(
         3000.0, "Duration of the time run", unit="s",
