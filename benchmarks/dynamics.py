@@ -8,8 +8,8 @@ one a/v_g, one cycle of the pulsing tip and one of the re-solved transport on 40
 (the CI's check that it runs); the full mode runs the issue's 200 nodes, 10 a/v_g and 10
 cycles (the fresh tip whose calcium sets the exocytosis, χ = 9, τ_C = 2 s: T ≈ 200 s,
 on 100 nodes, recorded every 10 s, with the default rings' finite volumes on the graded
-grid; again with the balances differenced on the even grid), and as long a run of the default tip on 100 nodes with its
-transport re-solved on the dome at every record.
+grid; again with the balances differenced on the even grid), and as long a run of the
+default tip on 100 nodes with its transport re-solved on the dome at every record.
 """
 
 import argparse
