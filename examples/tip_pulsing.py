@@ -4,10 +4,10 @@
 Part 6's tip under the fresh law (fresh wall hardening at k, on an apical fusion zone of
 width w) is a saddle without a regulator, at every w and k of the left map (λ₁ ∝ k: the
 law's symmetry). A lumped calcium that sets the exocytosis stabilises it in a window of
-its gain χ, and past the window's Hopf point (χ = 7.62 at τ_C = 2 s) the tip pulses
-with a period of about 200 s: the middle map, and on the
-right v_g(t) and the calcium of the pulsing tip (χ = 9, τ_C = 2 s). Run time: about
-35 s.
+its gain χ, only for a calcium faster than about 5 s, and just past the window's Hopf point
+(χ = 7.40 at τ_C = 2 s, on 100 nodes) the tip pulses with a period of about 200 s: the
+middle map, and on the right v_g(t) and the calcium of the pulsing tip (χ = 7.9, τ_C =
+2 s: a limit cycle of ±2 %). Run time: about 40–75 s.
 """
 
 import dataclasses
@@ -57,12 +57,12 @@ print(f"Hopf point at χ = {gain:.3f} (τ_C = 2 s), period {2 * np.pi / abs(cros
 
 # the pulsing tip in time, past the Hopf point
 dynamics = DynamicsParameters(
-    nodes=NODES, t_end=2000.0, interval=10.0, regulator="calcium-exocytosis", gain=9.0,
+    nodes=NODES, t_end=4000.0, interval=10.0, regulator="calcium-exocytosis", gain=7.9,
     relaxation_time=2.0, perturbation="calcium-step", perturbation_size=0.05,
 )  # fmt: skip
 run = grow_tip(steady_tip_in_time(solution, dynamics), dynamics)
 values, _ = growing_summary(run, dynamics)
-print(f"χ = 9: {values['outcome']}, period {values['period_s']} s, "
+print(f"χ = 7.9: {values['outcome']}, period {values['period_s']} s, "
       f"v_g max/min {values['growth_ratio_max_min']:.3f}")  # fmt: skip
 
 fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), layout="constrained")
@@ -79,5 +79,5 @@ axes[2].set_ylabel("v_g (µm/min)", color="C0")
 twin = axes[2].twinx()
 twin.plot(record.times, record.calcium, color="C2", lw=0.8)
 twin.set_ylabel("calcium c", color="C2")
-axes[2].set_title("the pulsing tip, χ = 9, τ_C = 2 s")
+axes[2].set_title("the pulsing tip, χ = 7.9, τ_C = 2 s")
 fig.savefig("tip_pulsing.png", dpi=110)

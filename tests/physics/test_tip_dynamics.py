@@ -545,6 +545,35 @@ def test_a_runs_lag_is_its_cross_correlations_peak(delay):
 
 
 @pytest.mark.slow
+def test_the_calcium_exocytosis_window_closes_at_a_slower_calcium(fresh):
+    """On the default grid (the rings, ε = 0.25) at 200 nodes, converged (docs/model.md,
+    part 8): calcium that sets the exocytosis holds the fresh tip stable in a window of
+    its gain at τ_C = 2 s (Re λ₁ −0.51e-3 1/s at χ = 7), with its high-gain Hopf point at
+    χ = 7.435 and T = 199.0 s, but at τ_C = 7 s at no gain (its least Re λ₁ +0.23e-3 1/s,
+    at χ = 8), where the even grid with the differenced balances on 100 nodes put a
+    window (Re λ₁ −0.55e-3 1/s at χ = 8: its grid error)."""
+    tip = TipInTime(WallLaw.of(fresh.mechanics), fresh.delivery.deposition,
+                    fresh.delivery.wall_end, 200)  # fmt: skip
+    state, steady = tip.steady_state(tip.state_of(fresh.mechanics))
+
+    def leading(gain, relaxation_time, on=(steady, state)):
+        setting = Regulator("calcium-exocytosis", gain=gain, relaxation_time=relaxation_time)
+        regulated, start = RegulatedTip.at_steady(*on, setting)
+        return regulated.leading_eigenvalue(start)
+
+    assert leading(7.0, 2.0).real == pytest.approx(-0.51e-3, rel=0.05)
+    slow = [leading(gain, 7.0).real for gain in (7.0, 8.0, 9.0)]
+    assert min(slow) == pytest.approx(0.23e-3, rel=0.05) and min(slow) == slow[1]
+    even, start = _grid(fresh, 100)
+    on_even = leading(8.0, 7.0, even.steady_state(start)[::-1])
+    assert on_even.real == pytest.approx(-0.55e-3, rel=0.05)
+    setting = Regulator("calcium-exocytosis", relaxation_time=2.0)
+    gain, crossing = hopf_point(steady, state, setting, 7.4, 7.5, 7, along="gain")
+    assert gain == pytest.approx(7.435, abs=0.002)
+    assert 2 * np.pi / abs(crossing.imag) == pytest.approx(199.0, rel=2e-3)
+
+
+@pytest.mark.slow
 def test_the_pulsing_tip_is_seen_by_a_microscope_as_it_pulses(fresh):
     """χ = 9, τ_C = 2 s on 100 nodes: the tip pulses for 6000 s without bursting, v_g
     varying by 6.5 % with the period 196.5 s (the onset's 194 s) and λ = v̄T = 14.2 µm,
