@@ -299,12 +299,17 @@ def test_the_fresh_tip_is_a_saddle_of_its_own(fresh):
     assert leading.real == pytest.approx(0.01545, rel=0.01)
 
 
+#: The default grid and balances, and those on which part 8 was first measured.
+SCHEMES = pytest.mark.parametrize("grid", [(0.25, "conservative"), (1.0, "differenced")])
+
+
 @pytest.mark.slow
-def test_an_unstable_tip_departs_at_its_leading_eigenvalue(fresh):
+@SCHEMES
+def test_an_unstable_tip_departs_at_its_leading_eigenvalue(fresh, grid):
     """Perturbed along its leading eigenvector by 1e-6, the fresh law's tip departs at
-    the eigenvalue's rate to 5 % (measured: 0.015 %), in time, by the implicit method of
-    lines with error control."""
-    tip, start = _grid(fresh, 100)
+    the eigenvalue's rate to 5 % (measured on the even grid: 0.015 %), in time, by the
+    implicit method of lines with error control, on the default grid and on the even."""
+    tip, start = _grid(fresh, 100, *grid)
     state, steady = tip.steady_state(start)
     values, vectors = linalg.eig(steady.jacobian(state))
     lead = np.argmax(values.real)
@@ -320,14 +325,16 @@ def test_an_unstable_tip_departs_at_its_leading_eigenvalue(fresh):
 
 
 @pytest.mark.slow
-def test_started_on_part_6s_tip_the_stable_tip_stays(secretion):
+@SCHEMES
+def test_started_on_part_6s_tip_the_stable_tip_stays(secretion, grid):
     """Started on part 6's tip (interpolated on 400 nodes), over 10 a/v_g the radius stays
     within 1e-4 of part 6's and τ∞ v_g (what the neutral thickness scale leaves set: part
-    6's thickness × growth rate) within 1e-4 (measured: 9.7e-5 and 6.2e-6). v_g itself
-    settles 1.06e-4 off: the start's τ is 1e-4 off part 6's at the meridian's end, and
-    the thickness scale keeps what it is given."""
+    6's thickness × growth rate) within 1e-4 (measured on the even grid: 9.7e-5 and
+    6.2e-6), on the default grid and on the even. v_g itself settles 1.06e-4 off on the
+    even grid: the start's τ is 1e-4 off part 6's at the meridian's end, and the
+    thickness scale keeps what it is given."""
     shape = secretion.mechanics
-    tip, start = _grid(secretion, 400)
+    tip, start = _grid(secretion, 400, *grid)
     _, steady = tip.steady_state(start)  # (the law's discrete Π)
     end = 10 * shape.radius / shape.growth_rate
     final, record = solve_in_time(steady, start, end, end / 20)
