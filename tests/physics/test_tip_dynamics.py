@@ -58,6 +58,18 @@ def fresh():
     return solve_tip(WallParameters(), COARSE, FRESH)
 
 
+def test_a_start_that_is_steady_to_round_off_is_its_steady_state(fresh):
+    """Newton's steps from a discrete steady state leave its rates at round-off, which
+    grows as N² (two differences; 1.9e-11 of max R at 200 nodes, where a floor of 1e-11
+    called the fresh tip's own steady state 'no steady state', and so broke its transport
+    re-solved on the dome)."""
+    tip = TipInTime(WallLaw.of(fresh.mechanics), fresh.delivery.deposition,
+                    fresh.delivery.wall_end, 200)  # fmt: skip
+    state, steady = tip.steady_state(tip.state_of(fresh.mechanics))
+    again, _ = steady.steady_state(state)
+    np.testing.assert_allclose(again, state, rtol=1e-9)
+
+
 def test_a_singular_newton_step_is_no_steady_state_with_its_reason(secretion):
     """A start Newton's method cannot step from (here a thickness that is not a number)
     is a RuntimeError that says so, not a linear-algebra error."""

@@ -65,8 +65,10 @@ from .wall_volumes import WallVolumes
 
 #: Relative step of the finite-difference Jacobian of the rates.
 JACOBIAN_STEP = 1e-7
-#: Rates this small a part of the largest deposition R are round-off: a steady state.
-STEADY_ROUND_OFF = 1e-11
+#: Rates this small a part of the largest deposition R, times N², are round-off: a steady
+#: state. (Two differences of the state, each ∝ N: Newton's steps from the fresh law's
+#: discrete steady state leave 1.0e-11, 1.9e-11, 9.7e-11 of max R at N = 100, 200, 400.)
+STEADY_ROUND_OFF = 2e-15
 #: An eigenvector this aligned with (0, τ) is the secretion law's neutral thickness scale.
 NEUTRAL_ALIGNMENT = 0.99
 #: The grid of ``[dynamics]``'s defaults (nodes, pole_spacing, balances).
@@ -426,8 +428,8 @@ class TipInTime:
 
         Raises:
             RuntimeError: if the rates do not fall by `reduction` (or to
-                :data:`STEADY_ROUND_OFF` of max R, for a start that is steady already) in
-                `steps` steps.
+                :data:`STEADY_ROUND_OFF` N² of max R, for a start that is steady already)
+                in `steps` steps.
         """
         law, cut = self.law, 2 * self.nodes  # (τ at the cut: φ takes N entries, τ N + 1)
         if law.fresh:
@@ -441,10 +443,10 @@ class TipInTime:
                 return np.concatenate([tip.rates(x[..., :-1]), held], axis=-1)
 
         first = np.abs(self.rates(np.asarray(start, dtype=float))).max()
-        scale = np.abs(self.deposition).max()  # (µm/s: the rates' own size)
+        floor = STEADY_ROUND_OFF * self.nodes**2 * np.abs(self.deposition).max()  # (µm/s)
         residual = equations(unknowns)
         for step in range(steps):
-            if np.abs(residual).max() <= max(reduction * first, STEADY_ROUND_OFF * scale):
+            if np.abs(residual).max() <= max(reduction * first, floor):
                 break
             jacobian = differenced(equations, unknowns, stacked=True)
             try:  # (an ill-conditioned step is judged by the residual it leaves)
