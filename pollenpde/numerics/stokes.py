@@ -43,7 +43,7 @@ from functools import cached_property
 import numpy as np
 import triangle
 from matplotlib.tri import Triangulation
-from scipy.sparse import bmat
+from scipy.sparse import bmat, coo_matrix
 from scipy.sparse import linalg as sparse_linalg
 from skfem import (
     Basis,
@@ -55,7 +55,7 @@ from skfem import (
     MeshTri1,
     asm,
 )
-from skfem.helpers import ddot, dot, grad
+from skfem.helpers import dot, grad
 
 #: scikit-fem's names of the velocity's components (0: lateral, 1: axial).
 COMPONENTS = ("u^1", "u^2")
@@ -187,23 +187,59 @@ def _facets_of(mesh: MeshTri1, segments: np.ndarray) -> np.ndarray:
     return found
 
 
-def _forms(planar: bool):
-    """The viscous and the divergence form, and the weight w, of one geometry."""
+def _weight(planar: bool) -> Callable:
+    """The weak forms' weight w(x) of one geometry: 1 planar, r axisymmetric."""
 
     def weight(x):
         return np.ones_like(x[0]) if planar else x[0]
 
-    @BilinearForm
-    def viscous(u, v, w):
-        hoop = 0.0 if planar else u[0] * v[0] / w.x[0]
-        return ddot(grad(u), grad(v)) * weight(w.x) + hoop
+    return weight
+
+
+def _assembled(velocity: Basis, pressure: Basis, planar: bool):
+    """(the viscous matrix, the divergence matrix) of the module docstring's weak form on
+    the vector P2 `velocity` and the P1 `pressure` bases, assembled component by
+    component: ∫ ∇φ_i·∇φ_j w on each component (and ∫ φ_i φ_j / r on u_r, axisymmetric),
+    ∫ (∂_r φ_j w + φ_j [axisymmetric]) q_i and ∫ ∂_z φ_j w q_i, placed at each component's
+    dofs: the vector forms' matrices to round-off, in half their time (a vector form
+    pairs 12 × 12 local functions, each component's 6 × 6)."""
+    weight, scalar = _weight(planar), velocity.split_bases()[0]
+    lateral, axial = velocity.split_indices()
 
     @BilinearForm
-    def divergence(u, q, w):
-        hoop = 0.0 if planar else u[0]
-        return ((u.grad[0][0] + u.grad[1][1]) * weight(w.x) + hoop) * q
+    def laplacian(u, v, w):
+        return dot(grad(u), grad(v)) * weight(w.x)
 
-    return viscous, divergence, weight
+    @BilinearForm
+    def hoop(u, v, w):
+        return u * v / w.x[0]
+
+    @BilinearForm
+    def lateral_divergence(u, q, w):
+        return (u.grad[0] * weight(w.x) + (0.0 if planar else u)) * q
+
+    @BilinearForm
+    def axial_divergence(u, q, w):
+        return u.grad[1] * weight(w.x) * q
+
+    size, cells = velocity.N, np.arange(pressure.N)
+    scalar_stiffness = asm(laplacian, scalar)
+    lateral_stiffness = scalar_stiffness if planar else scalar_stiffness + asm(hoop, scalar)
+    stiffness = _placed(lateral_stiffness, lateral, lateral, (size, size)) + _placed(
+        scalar_stiffness, axial, axial, (size, size)
+    )
+    constraint = _placed(asm(lateral_divergence, scalar, pressure), cells, lateral,
+                         (pressure.N, size)) + _placed(
+        asm(axial_divergence, scalar, pressure), cells, axial, (pressure.N, size)
+    )  # fmt: skip
+    return stiffness.tocsr(), constraint.tocsr()
+
+
+def _placed(matrix, rows: np.ndarray, columns: np.ndarray, shape: tuple[int, int]):
+    """`matrix` with its rows and columns moved to the indices `rows` and `columns` of a
+    sparse matrix of `shape` (COO)."""
+    entries = matrix.tocoo()
+    return coo_matrix((entries.data, (rows[entries.row], columns[entries.col])), shape=shape)
 
 
 @dataclass(frozen=True)
@@ -244,9 +280,8 @@ class StokesOperator:
         mesh = meridian.mesh
         self.velocity_basis = Basis(mesh, ElementVector(ElementTriP2()), intorder=QUADRATURE_ORDER)
         self.pressure_basis = Basis(mesh, ElementTriP1(), intorder=QUADRATURE_ORDER)
-        viscous, divergence, self._weight = _forms(planar)
-        stiffness = asm(viscous, self.velocity_basis)
-        constraint = asm(divergence, self.velocity_basis, self.pressure_basis)
+        self._weight = _weight(planar)
+        stiffness, constraint = _assembled(self.velocity_basis, self.pressure_basis, planar)
         self._size = stiffness.shape[0]
         system = bmat([[stiffness, -constraint.T], [-constraint, None]], format="csc")
         self._fixed = self._fixed_dofs()
