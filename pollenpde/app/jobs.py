@@ -624,8 +624,7 @@ def run_grow(
     storage, start = start_time_run(path, run, resume)
     setting = _steady_tip_in_time(run)
     print(f"grow: the tip in time to t = {run.dynamics.t_end:g} s ...", flush=True)
-    frames = frame_interrupts(run.dynamics.interval, start)
-    ran = grow_tip(setting, run.dynamics, [storage.tracker(frames)], start, progress=True)
+    ran = grow_tip(setting, run.dynamics, start=start, progress=True, storage=storage)
     storage.annotate(ended=list(ran.ending))
     growing = ran
     if start is not None:  # (a resumed run's record begins at its start: all its frames)

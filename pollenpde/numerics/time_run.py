@@ -16,7 +16,7 @@ import signal
 import threading
 
 from pde.trackers import ProgressTracker
-from pde.trackers.base import TrackerBase
+from pde.trackers.base import FinishedSimulation, TrackerBase
 from pde.trackers.interrupts import ConstantInterrupts
 
 from .backward_euler import BackwardEulerSolver
@@ -85,6 +85,23 @@ class InterruptTracker(TrackerBase):
             raise StopIteration("interrupted by SIGINT")
 
 
+class PausingTracker(TrackerBase):
+    """Ends a call of :func:`solve_tracked` at a frame without ending its run, once
+    :meth:`pause` is called (from :meth:`handle`: py-pde's trackers all take the frame
+    first); `paused_at` holds its time, and the caller continues the run from there (on a
+    remeshed grid, say). The storage is not marked finished."""
+
+    def __init__(self, interrupts=1.0):
+        super().__init__(interrupts=interrupts)
+        self.paused_at: float | None = None
+
+    def pause(self, t: float) -> None:
+        """End this call of the run at the frame t (py-pde's FinishedSimulation: not a
+        failure)."""
+        self.paused_at = float(t)
+        raise FinishedSimulation(f"paused at t = {t:g}")
+
+
 def _storages(trackers) -> list:
     """The storages of the storage trackers among `trackers`."""
     storages = (getattr(tracker, "storage", None) for tracker in trackers)
@@ -130,7 +147,8 @@ def solve_tracked(eq, state, t_range, trackers, interval, start, progress, metho
 
     Diagnostics: ``compilation`` (s: building the stepper, the kernel loaded from
     numba's cache or compiled), ``stepping`` (s), ``steps`` (where the solver counts
-    them) and ``t_final``.
+    them) and ``t_final``. A :class:`PausingTracker` among the `trackers` that paused the
+    run leaves its storage unfinished: the caller continues it.
 
     Raises:
         RunInterrupted: after SIGINT, at the next frame (once it is stored).
@@ -147,7 +165,9 @@ def solve_tracked(eq, state, t_range, trackers, interval, start, progress, metho
             raise
     if stop.stopped_at is not None:
         raise RunInterrupted(stop.stopped_at)
-    finish_storage(trackers)
+    paused = (tracker for tracker in trackers if isinstance(tracker, PausingTracker))
+    if all(tracker.paused_at is None for tracker in paused):
+        finish_storage(trackers)
     controller = eq.diagnostics["controller"]
     return final, {
         "compilation": float(controller["profiler"].get("compilation", 0.0)),

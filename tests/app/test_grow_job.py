@@ -5,6 +5,7 @@ import json
 import pytest
 
 from pollenpde.app import cli
+from pollenpde.runs.storage import read_run
 
 QUICK = "[vesicles]\nspacing = 0.4\n[dynamics]\nnodes = 40\nt_end = 600.0\ninterval = 50.0\n"
 
@@ -202,3 +203,27 @@ def test_bad_dynamics_exit_2_before_anything_runs(tmp_path, capsys, section, mes
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert not (out / "summary.json").exists()
+
+
+def test_a_remeshed_run_stores_each_frames_nodes_and_replays(tmp_path, grown):
+    """A run that remeshes (here at a coarsening of 0.1 %, far below what the runs of part
+    8 need) goes on in parts into one grow.h5, finished, whose frames each hold their nodes;
+    its replay gives its numbers back, remeshes and all, and it is the fixed-node run's
+    to the grid's error."""
+    config, out = tmp_path / "grow.toml", tmp_path / "out"
+    config.write_text(QUICK + "remesh_tolerance = 0.001\n")
+    assert cli.main(["grow", "--config", str(config), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    _, definition = grown
+    assert summary["remeshes"] > 0 and definition["remeshes"] == 0
+    assert summary["mean_growth_rate_per_min"] == pytest.approx(
+        definition["mean_growth_rate_per_min"], rel=1e-3
+    )
+    _, stored = read_run(out / "grow.h5")
+    assert stored.info["finished"] is True and len(stored) == 600 / 50 + 1
+    assert len({frame["arc_length"].data.tobytes() for frame in stored}) == summary["remeshes"] + 1
+    again = tmp_path / "replay"
+    assert cli.main(["replay", str(out / "grow.h5"), "--out", str(again)]) == 0
+    replayed = json.loads((again / "summary.json").read_text(encoding="utf-8"))
+    for key in ("outcome", "mean_growth_rate_per_min", "remeshes", "record"):
+        assert replayed[key] == summary[key]

@@ -109,7 +109,7 @@ def test_a_resumed_run_re_solves_the_same_deposition_and_takes_the_same_steps(pu
     unbroken run did there, and continues to its records to 1e-12."""
     setting, dynamics = pulsed
     storage = MemoryStorage()
-    whole = grow_tip(setting, dynamics, [storage.tracker(dynamics.interval)])
+    whole = grow_tip(setting, dynamics, storage=storage)
     k = 5
     resumed = grow_tip(setting, dynamics, start=(storage.times[k], storage[k]))
     np.testing.assert_allclose(resumed.record.growth_rate, whole.record.growth_rate[k:],

@@ -530,7 +530,7 @@ def test_a_resumed_run_agrees_with_the_unbroken_one_to_its_tolerance(secretion):
     dynamics = DynamicsParameters(nodes=100, t_end=600.0, interval=50.0)
     setting = steady_tip_in_time(secretion, dynamics)
     storage = MemoryStorage()
-    whole = grow_tip(setting, dynamics, [storage.tracker(dynamics.interval)])
+    whole = grow_tip(setting, dynamics, storage=storage)
     k = 4
     resumed = grow_tip(setting, dynamics, start=(storage.times[k], storage[k]))
     for key in ("growth_rate", "pole_thickness"):

@@ -46,6 +46,7 @@ Units: µm, s; ρ in vesicles/µm³; R in µm/s; k in µm/s.
    dynamics
    regulator
    time_run
+   remeshing
 """
 
 from typing import TYPE_CHECKING
@@ -65,6 +66,7 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         onset_phases,
         stability_map,
     )
+    from .remeshing import GridFollower, carried_state
     from .solve import TipSolution, convergence_advice, solve_tip
     from .step import (
         ShapeStep,

@@ -54,7 +54,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import integrate, linalg
+from scipy import integrate, interpolate, linalg
 
 from ...core.checks import check_count, check_positive
 from ..wall.mechanical_shape import MechanicalShape
@@ -158,9 +158,12 @@ class TipInTime:
         s_j = L\left[\epsilon\,\xi_j + (1 - \epsilon)\,\xi_j^3\right], \qquad
         \xi_j = j/N,
 
-    the pole's spacing ε times the even one L/N and the cut's (3 − 2ε) times (ε = 1: even).
-    s(ξ) is odd, so the fields' symmetry at the pole is their symmetry in ξ, and every
-    difference and integral is taken in ξ with the metric ds/dξ.
+    the pole's spacing ε times the even one L/N and the cut's (3 − 2ε) times (ε = 1: even),
+    or any other nodes s_j (`arc_length`: a remeshed grid,
+    :mod:`~pollenpde.physics.tip.remeshing`). The map s(ξ) is the cubic spline through the
+    nodes continued oddly past the pole (the cubic above exactly), so the fields' symmetry
+    at the pole is their symmetry in ξ, and every difference and integral is taken in ξ
+    with the metric ds/dξ, the spline's derivative at the nodes.
 
     The state is one array: φ at the nodes 1 … N (φ(0) = 0), then τ at 0 … N, then
     (fresh law) m at 0 … N; :meth:`kinematics` and :meth:`rates` also take a stack of
@@ -177,36 +180,53 @@ class TipInTime:
             nodes from upwind (the module docstring), or ``"conservative"``, the nodes'
             rings as finite volumes (:mod:`~pollenpde.physics.tip.wall_volumes`: the
             budgets close to round-off).
+        arc_length: The nodes s_0 = 0 < s_1 < … < s_N = L (µm), instead of the graded
+            ones (`nodes` and `pole_spacing` are then theirs).
     """
 
     def __init__(self, law: WallLaw, deposition: Callable, length: float,
                  nodes: int = _GRID.nodes, pole_spacing: float = _GRID.pole_spacing,
-                 balances: str = _GRID.balances):  # fmt: skip
+                 balances: str = _GRID.balances, arc_length: np.ndarray | None = None):  # fmt: skip
         self.law = law
-        self.nodes = check_count("nodes", nodes, 8)
         self.length = check_positive("length", length)
-        if not 0 < pole_spacing <= 1:
-            raise ValueError(f"pole_spacing must be in (0, 1], got {pole_spacing}")
         if balances not in BALANCES:
             raise ValueError(f"balances must be one of {BALANCES}, got {balances!r}")
-        xi, grading = np.linspace(0.0, 1.0, nodes + 1), pole_spacing
-        self.s = length * (grading * xi + (1 - grading) * xi**3)
-        middle = xi[:-1] + 0.5 / nodes
+        if arc_length is None:
+            self.nodes = check_count("nodes", nodes, 8)
+            if not 0 < pole_spacing <= 1:
+                raise ValueError(f"pole_spacing must be in (0, 1], got {pole_spacing}")
+            xi = np.linspace(0.0, 1.0, nodes + 1)
+            arc_length = length * (pole_spacing * xi + (1 - pole_spacing) * xi**3)
+        self.s = _checked_nodes(arc_length, length)
+        self.nodes = len(self.s) - 1
+        self.balances = balances
+        #: ds/dξ at the nodes (µm), and the even step of ξ
+        self.step = 1.0 / self.nodes
+        mapping = _odd_map(self.s)
+        self.metric = mapping(np.linspace(0.0, 1.0, self.nodes + 1), 1)
         #: The rings' finite volumes (``balances = "conservative"``), or None: differenced.
         self.volumes = None
         if balances == "conservative":
             self.volumes = WallVolumes(
-                self.s, length * (grading * middle + (1 - grading) * middle**3)
+                self.s, mapping(np.arange(self.nodes) * self.step + 0.5 * self.step)
             )
-        #: ds/dξ at the nodes (µm), and the even step of ξ
-        self.metric = length * (grading + 3 * (1 - grading) * xi**2)
-        self.step = 1.0 / nodes
+        #: R(s) in µm/s, a vectorised callable of the arc length from the pole, and its
+        #: values at the nodes
+        self.profile = deposition
         self.deposition = np.asarray(deposition(self.s), dtype=float)
         self.fields = 3 if law.fresh else 2
         # ∫₀ˢ f ds′ = ∫₀^ξ f ds/dξ dξ′ by the cumulative Simpson rule, a linear map of f
+        xi = np.linspace(0.0, 1.0, self.nodes + 1)
         self._cumulative = (
-            integrate.cumulative_simpson(np.eye(nodes + 1), x=xi, axis=0, initial=0.0) * self.metric
+            integrate.cumulative_simpson(np.eye(self.nodes + 1), x=xi, axis=0, initial=0.0)
+            * self.metric
         )
+
+    def on_nodes(self, arc_length: np.ndarray, deposition: Callable | None = None) -> TipInTime:
+        """This law and these balances on other nodes s_j (µm, from 0 to the same cut L), with
+        the deposition `deposition` (a callable of s in µm/s; default this tip's)."""
+        return TipInTime(self.law, deposition or self.profile, self.length, balances=self.balances,
+                         arc_length=arc_length)  # fmt: skip
 
     def state_of(self, shape: MechanicalShape) -> np.ndarray:
         """Part 6's steady `shape` on this grid, continued past its end by its shank (a
@@ -414,6 +434,7 @@ class TipInTime:
         """This grid and law with another deposition R(s_j) (µm/s, at the nodes)."""
         tip = self.with_law(self.law)
         tip.deposition = np.asarray(deposition, dtype=float)
+        tip.profile = interpolate.PchipInterpolator(self.s, tip.deposition, extrapolate=False)
         return tip
 
     def steady_state(self, start: np.ndarray, reduction: float = 1e-9, steps: int = 20):
@@ -491,6 +512,25 @@ class TipInTime:
         """The eigenvalues (1/s) of τ (and m) with the shape frozen, rightmost first."""
         block = self.jacobian(state)[self.nodes :, self.nodes :]
         return rightmost_first(block)
+
+
+def _checked_nodes(arc_length, length: float) -> np.ndarray:
+    """The nodes s_j as floats, checked: 0 first, the cut `length` last, increasing, 9 or
+    more of them."""
+    s = np.asarray(arc_length, dtype=float)
+    if s.ndim != 1 or len(s) < 9:
+        raise ValueError(f"the grid needs 9 or more nodes, got {s.shape}")
+    if s[0] != 0 or not np.isclose(s[-1], length, rtol=1e-12) or np.any(np.diff(s) <= 0):
+        raise ValueError(f"the nodes must rise from 0 to the cut L = {length:g} µm")
+    s[-1] = length
+    return s
+
+
+def _odd_map(s: np.ndarray) -> interpolate.CubicSpline:
+    """s(ξ) on ξ_j = j/N: the cubic spline through the nodes and their mirror images
+    s(−ξ) = −s(ξ) (not-a-knot at ξ = ±1: a cubic s(ξ) exactly)."""
+    xi = np.linspace(0.0, 1.0, len(s))
+    return interpolate.CubicSpline(np.concatenate([-xi[:0:-1], xi]), np.concatenate([-s[:0:-1], s]))
 
 
 def rightmost_first(matrix: np.ndarray) -> np.ndarray:

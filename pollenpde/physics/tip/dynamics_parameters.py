@@ -47,6 +47,13 @@ class DynamicsParameters:
         "round-off", source="choice: both converge to the same tip, the rings' spectrum at "
         "second order (docs/model.md, part 8)", choices=BALANCES,
     )  # fmt: skip
+    remesh_tolerance: float = parameter(
+        0.0, "How much coarser than the grid that follows the tip's curvature, strain rates "
+        "and thickness gradient the grid may be anywhere, as a part of the local spacing, "
+        "before the run remeshes; 0: the run keeps its nodes",
+        source="choice: the runs of part 8 stay within 0.11 of it until a burst "
+        "(docs/model.md, part 8)", low=0.0, high=100.0,
+    )  # fmt: skip
     t_end: float = parameter(
         3000.0, "Duration of the time run", unit="s",
         source="choice: about 10 a/v_g of the default tip", low=0.0, low_open=True,

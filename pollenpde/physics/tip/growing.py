@@ -20,6 +20,7 @@ from .dome_transport import DomeTransport
 from .dynamics import TipInTime, WallLaw, rightmost_first
 from .dynamics_parameters import DynamicsParameters
 from .regulator import RegulatedTip, Regulator, onset_phases
+from .remeshing import GridFollower
 from .solve import TipSolution
 from .time_run import DynamicTipPDE, TipTracker, solve_in_time
 
@@ -177,6 +178,10 @@ class GrowingTip:
         judged on them unless it `ended` = (outcome, time) as a burst or an arrest."""
         record = TipTracker(setting.run)
         for time, field in frames.items():
+            pde = record.pde.for_stored(field)
+            if pde is not record.pde and record.times:  # (remeshed after the last record)
+                record.remeshes.append(record.times[-1])
+            record.pde = pde
             record.handle(field, time)
         outcome = ended[0] or _course(record, setting.growth_rate)
         return cls(setting, record, outcome, ended[1])
@@ -184,30 +189,39 @@ class GrowingTip:
 
 def grow_tip(
     setting: SteadyTip, dynamics: DynamicsParameters, trackers=(), start=None,
-    progress: bool = False,
+    progress: bool = False, storage=None,
 ) -> GrowingTip:  # fmt: skip
     """Run the tip in time of `setting` to `dynamics`' t_end, recorded by py-pde
-    `trackers` too (a storage), from its perturbed start or from the stored frame
-    `start` = (t, state) of a resumed run. A burst or an arrest ends the run as its
-    outcome (:class:`FateTracker`), and so does a dome that the re-solved transport
-    cannot serve (``"no tip"``: jammed, or outgrowing the modelled tube).
+    `trackers` too, and into the py-pde `storage` with each frame's nodes
+    (:meth:`~pollenpde.physics.tip.time_run.DynamicTipPDE.stored`), from its perturbed
+    start or from the stored frame `start` = (t, state) of a resumed run (on that frame's
+    nodes). It remeshes where its features leave the grid behind
+    (:mod:`~pollenpde.physics.tip.remeshing`, ``remesh_tolerance``). A burst or an
+    arrest ends the run as its outcome (:class:`FateTracker`), and so does a dome that
+    the re-solved transport cannot serve (``"no tip"``: jammed, or outgrowing the
+    modelled tube).
 
     Raises:
         RunInterrupted: after SIGINT, at the next frame.
     """
-    pde = setting.run
+    pde = setting.run if start is None else setting.run.for_stored(start[1])
     t_start = None if start is None else float(start[0])
     begin = setting.start if start is None else pde.vector_of(start[1])
     record = TipTracker(pde, interrupts=frame_interrupts(dynamics.interval, start))
     fate = FateTracker(record, setting.pole_thickness, setting.growth_rate,
                        frame_interrupts(dynamics.interval, start))  # fmt: skip
+    if storage is not None:
+        stored = storage.tracker(frame_interrupts(dynamics.interval, start),
+                                 transformation=record.stored)  # fmt: skip
+        trackers = [*trackers, stored]
     if t_start is not None:  # (the stored frame it resumes from, recorded again)
         record.handle(start[1], t_start)
     if t_start is None or t_start < dynamics.t_end - 0.5 * dynamics.interval:
         try:
             solve_in_time(pde.tip, begin, dynamics.t_end, dynamics.interval,
                           dynamics.tolerance, pde.regulated, [fate, *trackers], record,
-                          t_start, progress, pde.transport)  # fmt: skip
+                          t_start, progress, pde.transport,
+                          _follower(setting, dynamics))  # fmt: skip
         except ScipySolverError:  # the steps shrank to nothing between two records: it ran away
             finish_storage(trackers)  # (an outcome: a resumed run would run away again)
             thinner = record.pole_thickness[-1] < setting.pole_thickness
@@ -219,6 +233,15 @@ def grow_tip(
         finish_storage(trackers)
     outcome = fate.outcome or _course(record, setting.growth_rate)
     return GrowingTip(setting, record, outcome, fate.time)
+
+
+def _follower(setting: SteadyTip, dynamics: DynamicsParameters) -> GridFollower | None:
+    """The grid that follows the run's tip from its steady one (``remesh_tolerance`` > 0),
+    or None: the run keeps its nodes."""
+    if dynamics.remesh_tolerance == 0:
+        return None
+    wall = setting.steady[:-1] if setting.regulated else setting.steady
+    return GridFollower(setting.tip, wall, dynamics.remesh_tolerance)
 
 
 def _perturbed(tip: TipInTime, regulated, steady: np.ndarray, dynamics: DynamicsParameters):
@@ -281,6 +304,7 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "hopf_period_s": 2 * np.pi / abs(leading.imag) if leading.imag else None,
         "wall_budget_error": record.budget_error(),
         "fresh_budget_error": record.budget_error(fresh=True) if fresh else None,
+        "remeshes": len(record.remeshes),
         "hardening_rate": growing.setting.tip.law.hardening_rate or None,
         "regulator": dynamics.regulator,
         "deposition": dynamics.deposition,
@@ -309,6 +333,8 @@ def growing_summary(growing: GrowingTip, dynamics: DynamicsParameters) -> tuple[
         "outflow| / ∫R dA (differenced balances: the grid's error; the rings' finite "
         "volumes, balances = 'conservative': round-off)",
         "fresh_budget_error": "the same of the fresh material ∫m dA, its hardening a sink",
+        "remeshes": "records at which the run moved its nodes to follow the tip "
+        "([dynamics] remesh_tolerance; 0 never does)",
         "hardening_rate": "1/s (k of the fresh law)",
         "regulator": "[dynamics] regulator (its parameters: the definition's)",
         "deposition": "[dynamics] deposition: carried with the pole, or the transport "

@@ -14,17 +14,19 @@ from __future__ import annotations
 import numpy as np
 from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
 from pde.trackers.base import TrackerBase
+from pde.trackers.interrupts import ConstantInterrupts
 from scipy import integrate
 from threadpoolctl import threadpool_limits
 
 from ...core.checks import check_positive
-from ...numerics.time_run import frame_interrupts, solve_tracked
+from ...numerics.time_run import PausingTracker, frame_interrupts, solve_tracked
 from ...numerics.unbroken_implicit import UnbrokenImplicitSolver
 from ..wall.deposition import NoTipError
 from .compiled_dynamics import rates_function, regulation_code
 from .dome_transport import DomeTransport
 from .dynamics import TipInTime, differenced
 from .regulator import RegulatedTip
+from .remeshing import GridFollower, carried_state
 
 
 class DynamicTipPDE(PDEBase):
@@ -62,7 +64,8 @@ class DynamicTipPDE(PDEBase):
         return FieldCollection(fields, labels=labels)
 
     def vector_of(self, state: FieldCollection) -> np.ndarray:
-        """The fields' state vector (φ without the pole's 0; c from the first cell)."""
+        """The fields' state vector (φ without the pole's 0; c from the first cell; a
+        stored state's nodes left out)."""
         count = self.tip.fields
         parts = [state[0].data[1:], *(field.data for field in state[1:count])]
         if self.regulated:
@@ -85,6 +88,48 @@ class DynamicTipPDE(PDEBase):
         if self.transport is not None:
             wall = vector[:-1] if self.regulated else vector
             self.tip.deposition = self.transport.deposition(self.tip, wall)
+
+    def on_nodes(self, arc_length: np.ndarray, vector: np.ndarray) -> DynamicTipPDE:
+        """This PDE on other nodes s_j (µm, :meth:`~pollenpde.physics.tip.dynamics.
+        TipInTime.on_nodes`), whose state vector is `vector` there: its deposition carried
+        with the pole, or re-solved on that state's dome."""
+        tip = self.tip.on_nodes(arc_length)
+        regulated = None
+        if self.regulated is not None:
+            regulated = RegulatedTip(tip, self.regulated.regulator, self.regulated.reference)
+        pde = DynamicTipPDE(tip, regulated, self.transport)
+        pde.at_record(vector)
+        return pde
+
+    def remeshed(self, follower: GridFollower, vector: np.ndarray):
+        """(this PDE on the nodes that follow its tip, the state vector carried onto them)
+        where a remesh is due at `vector` (:mod:`~pollenpde.physics.tip.remeshing`), else
+        None."""
+        tip, wall = self.wall(vector)
+        nodes = follower.due(tip, wall)
+        if nodes is None:
+            return None
+        carried = carried_state(self.tip, self.tip.on_nodes(nodes), wall)
+        moved = np.concatenate([carried, vector[len(wall) :]])
+        return self.on_nodes(nodes, moved), moved
+
+    def for_stored(self, state: FieldCollection) -> DynamicTipPDE:
+        """This PDE on the nodes of a stored `state` (:meth:`stored`; itself where they are
+        its own, or the state has none)."""
+        if "arc_length" not in state.labels:
+            return self
+        nodes = state["arc_length"].data
+        if np.array_equal(nodes, self.tip.s):
+            return self
+        return self.on_nodes(nodes, self.vector_of(state))
+
+    def stored(self, state: FieldCollection, t: float = 0) -> FieldCollection:
+        """The state as a storage keeps it: its fields and the nodes s_j (µm) they are at
+        (``arc_length``), which a remeshed run changes."""
+        nodes = ScalarField(self.grid, self.tip.s, label="arc_length")
+        return FieldCollection(
+            [*state, nodes], labels=[*state.labels, "arc_length"], copy_fields=True
+        )  # (not the run's fields: they stay its state's)
 
     def rates(self, vector: np.ndarray) -> np.ndarray:
         """d(state vector)/dt."""
@@ -153,6 +198,13 @@ class TipTracker(TrackerBase):
         self.timing: dict = {}
         #: When the transport could not be re-solved on the dome (s), else None.
         self.failed_at: float | None = None
+        #: When the run remeshed (s; :mod:`~pollenpde.physics.tip.remeshing`).
+        self.remeshes: list[float] = []
+
+    def stored(self, state: FieldCollection, t: float = 0) -> FieldCollection:
+        """The state with the nodes of the PDE that runs it (:meth:`DynamicTipPDE.stored`):
+        a storage tracker's transformation."""
+        return self.pde.stored(state, t)
 
     def budget_error(self, fresh: bool = False) -> float | None:
         """The largest budget error of the wall (or, if `fresh`, of the fresh material)
@@ -191,24 +243,48 @@ class TipTracker(TrackerBase):
             self.calcium.append(float(vector[-1]))
 
 
+class RemeshTracker(PausingTracker):
+    """Pauses the run at a record before its last, `end` (s), where its grid should
+    follow the tip (:meth:`DynamicTipPDE.remeshed`); `remeshed` is then (the PDE on the
+    new nodes, the state carried onto them)."""
+
+    def __init__(self, pde: DynamicTipPDE, follower: GridFollower, interrupts, end: float):
+        super().__init__(interrupts=interrupts)
+        self.pde, self.follower, self.end = pde, follower, end
+        self.remeshed: tuple[DynamicTipPDE, np.ndarray] | None = None
+
+    def handle(self, field, t: float) -> None:
+        """Pause the run if the state at t is due a remesh (and t is not its end)."""
+        if t >= self.end:
+            return
+        self.remeshed = self.pde.remeshed(self.follower, self.pde.vector_of(field))
+        if self.remeshed is not None:
+            self.pause(t)
+
+
 @threadpool_limits.wrap(limits=1, user_api="blas")  # (2.4x faster on 2 cores than two)
 def solve_in_time(
     tip: TipInTime, start: np.ndarray, t_end: float, interval: float, tolerance: float = 1e-8,
     regulated: RegulatedTip | None = None, trackers=(), record: TipTracker | None = None,
     t_start: float | None = None, progress: bool = False,
-    transport: DomeTransport | None = None,
+    transport: DomeTransport | None = None, follower: GridFollower | None = None,
 ) -> tuple[np.ndarray, TipTracker]:  # fmt: skip
     """Evolve `tip` (with its calcium if `regulated`) from the state vector `start` (at 0,
     or at `t_start` for a resumed run) to `t_end` (s) by the implicit method of lines
     (BDF with the rates' Jacobian, one integrator through the run, or anew at each
     record with the `transport`; relative and absolute error `tolerance`; one BLAS
-    thread: its dense LU factors are small), recording every
-    `interval` s into `record` (default: a new :class:`TipTracker`) and any other py-pde
-    `trackers` (which may end the run, or store it), with a progress bar if `progress`.
-    The rates are the compiled kernel's (py-pde's numba backend; the Jacobian is the numpy
-    reference's, differenced on a stack of states at once), or, with the `transport`
-    re-solved on the moving dome at the records (:class:`DynamicTipPDE`), the numpy
-    reference's, which read the R(s) the records set.
+    thread: its dense LU factors are small), recording every `interval` s into `record`
+    (default: a new :class:`TipTracker`; its `pde` is the one that runs) and any other
+    py-pde `trackers` (which may end the run, or store it), with a progress bar if
+    `progress`. The rates are the compiled kernel's (py-pde's numba backend; the Jacobian
+    is the numpy reference's, differenced on a stack of states at once), or, with the
+    `transport` re-solved on the moving dome at the records (:class:`DynamicTipPDE`),
+    the numpy reference's, which read the R(s) the records set.
+
+    With a `follower`, the run remeshes at the records (and where it resumes) where the
+    grid has fallen behind the tip's features (:mod:`~pollenpde.physics.tip.remeshing`): it
+    continues from that record on the new nodes, with a new integrator, and
+    ``record.remeshes`` holds when.
 
     Returns:
         (the state vector at the end, the :class:`TipTracker`).
@@ -221,14 +297,41 @@ def solve_in_time(
     resumed = None if t_start is None else (t_start, None)
     pde = DynamicTipPDE(tip, regulated, transport)
     tracker = record or TipTracker(pde, interrupts=frame_interrupts(interval, resumed))
+    vector, time, timing = np.asarray(start, dtype=float), t_start or 0.0, dict[str, float]()
+    # (a resumed run remeshes at its start where the unbroken one did, after that frame)
+    remeshed = None if follower is None or t_start is None else pde.remeshed(follower, vector)
+    while True:
+        if remeshed is not None:
+            pde, vector = remeshed
+            tracker.remeshes.append(time)
+        tracker.pde = pde
+        pausing = []
+        if follower is not None:
+            last = t_end - 0.5 * interval  # (no remesh at the last record)
+            pausing = [RemeshTracker(pde, follower, frame_interrupts(interval, resumed), last)]
+        final, part = _solved(pde, vector, (time, t_end), [tracker, *trackers, *pausing],
+                              interval, resumed, progress, tolerance)  # fmt: skip
+        timing = {key: timing.get(key, 0) + value for key, value in part.items()}
+        vector, time = pde.vector_of(final), part["t_final"]
+        if not pausing or pausing[0].paused_at is None:
+            tracker.timing = {**timing, "t_final": time}
+            return vector, tracker
+        remeshed, resumed = pausing[0].remeshed, (time, None)  # (paused at a record: every
+        # tracker goes on after it)
+        for each in [tracker, *trackers]:
+            if isinstance(each.interrupt, ConstantInterrupts):
+                each.interrupt = frame_interrupts(each.interrupt.dt, resumed)
+
+
+def _solved(pde: DynamicTipPDE, vector, t_range, trackers, interval, resumed, progress,
+            tolerance):  # fmt: skip
+    """One call of the run of `pde` from the state `vector` over `t_range` (s)
+    (:func:`solve_in_time`): (the final FieldCollection, the diagnostics)."""
     method = dict(method="BDF", jac=lambda _t, y: pde.flat_jacobian(y), rtol=tolerance,
                   atol=tolerance)  # fmt: skip
-    if transport is None:  # (rates that the records do not change: one BDF for the run)
-        method.update(solver=UnbrokenImplicitSolver, t_bound=t_end, backend="numba")
+    if pde.transport is None:  # (rates that the records do not change: one BDF for the run)
+        method.update(solver=UnbrokenImplicitSolver, t_bound=t_range[1], backend="numba")
     else:  # (R(s) set at each record: BDF anew from each)
         method.update(solver="scipy", backend="numpy")
-    final, tracker.timing = solve_tracked(  # (a FieldCollection: the state's kind)
-        pde, pde.state_of(np.asarray(start, dtype=float)), (t_start or 0.0, t_end),
-        [tracker, *trackers], interval, resumed, progress, method,
-    )  # fmt: skip
-    return pde.vector_of(final), tracker  # type: ignore[arg-type]
+    return solve_tracked(pde, pde.state_of(vector), t_range, trackers, interval, resumed,
+                         progress, method)  # fmt: skip
