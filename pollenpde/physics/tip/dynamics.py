@@ -222,10 +222,10 @@ class TipInTime:
             * self.metric
         )
 
-    def on_nodes(self, arc_length: np.ndarray, deposition: Callable | None = None) -> TipInTime:
-        """This law and these balances on other nodes s_j (µm, from 0 to the same cut L), with
-        the deposition `deposition` (a callable of s in µm/s; default this tip's)."""
-        return TipInTime(self.law, deposition or self.profile, self.length, balances=self.balances,
+    def on_nodes(self, arc_length: np.ndarray) -> TipInTime:
+        """This law, deposition profile R(s) and balances on other nodes s_j (µm, from 0 to
+        the same cut L)."""
+        return TipInTime(self.law, self.profile, self.length, balances=self.balances,
                          arc_length=arc_length)  # fmt: skip
 
     def state_of(self, shape: MechanicalShape) -> np.ndarray:
@@ -517,7 +517,7 @@ class TipInTime:
 def _checked_nodes(arc_length, length: float) -> np.ndarray:
     """The nodes s_j as floats, checked: 0 first, the cut `length` last, increasing, 9 or
     more of them."""
-    s = np.asarray(arc_length, dtype=float)
+    s = np.array(arc_length, dtype=float)
     if s.ndim != 1 or len(s) < 9:
         raise ValueError(f"the grid needs 9 or more nodes, got {s.shape}")
     if s[0] != 0 or not np.isclose(s[-1], length, rtol=1e-12) or np.any(np.diff(s) <= 0):

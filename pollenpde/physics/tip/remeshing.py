@@ -18,11 +18,10 @@ has not changed keeps its nodes; one whose features moved gets nodes that moved 
 them, as many per feature as the start had. The run remeshes at a record where its
 grid is coarser somewhere than the one that follows the tip by more than `tolerance` of
 the local spacing (:class:`GridFollower`), and continues on the new nodes with the
-state carried over: φ by the odd cubic spline through the nodes, τ and m by the even
-one (differenced
-balances), or conservatively (the rings' finite volumes: each new ring's volume of
-wall ∫τ dA and of fresh material from the old rings' cumulative volume, so the totals
-are unchanged to round-off).
+state carried over (:func:`carried_state`): φ by the odd cubic spline through the
+nodes, τ and m by the even one (differenced balances), or conservatively (the rings'
+finite volumes: each new ring's volume of wall ∫τ dA and of fresh material from the old
+rings' cumulative volume, so the totals are unchanged to round-off).
 
 Units: µm, s.
 """

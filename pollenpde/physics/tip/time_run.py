@@ -93,7 +93,10 @@ class DynamicTipPDE(PDEBase):
         """This PDE on other nodes s_j (µm, :meth:`~pollenpde.physics.tip.dynamics.
         TipInTime.on_nodes`), whose state vector is `vector` there: its deposition carried
         with the pole, or re-solved on that state's dome."""
-        tip = self.tip.on_nodes(arc_length)
+        return self._with(self.tip.on_nodes(arc_length), vector)
+
+    def _with(self, tip: TipInTime, vector: np.ndarray) -> DynamicTipPDE:
+        """This PDE's regulator and transport about another `tip`, at the state `vector`."""
         regulated = None
         if self.regulated is not None:
             regulated = RegulatedTip(tip, self.regulated.regulator, self.regulated.reference)
@@ -109,9 +112,9 @@ class DynamicTipPDE(PDEBase):
         nodes = follower.due(tip, wall)
         if nodes is None:
             return None
-        carried = carried_state(self.tip, self.tip.on_nodes(nodes), wall)
-        moved = np.concatenate([carried, vector[len(wall) :]])
-        return self.on_nodes(nodes, moved), moved
+        tip = self.tip.on_nodes(nodes)
+        moved = np.concatenate([carried_state(self.tip, tip, wall), vector[len(wall) :]])
+        return self._with(tip, moved), moved
 
     def for_stored(self, state: FieldCollection) -> DynamicTipPDE:
         """This PDE on the nodes of a stored `state` (:meth:`stored`; itself where they are
@@ -316,9 +319,8 @@ def solve_in_time(
         if not pausing or pausing[0].paused_at is None:
             tracker.timing = {**timing, "t_final": time}
             return vector, tracker
-        remeshed, resumed = pausing[0].remeshed, (time, None)  # (paused at a record: every
-        # tracker goes on after it)
-        for each in [tracker, *trackers]:
+        remeshed, resumed = pausing[0].remeshed, (time, None)
+        for each in [tracker, *trackers]:  # (paused at a record: each goes on after it)
             if isinstance(each.interrupt, ConstantInterrupts):
                 each.interrupt = frame_interrupts(each.interrupt.dt, resumed)
 
