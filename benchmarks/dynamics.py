@@ -8,7 +8,8 @@ one a/v_g, one cycle of the pulsing tip and one of the re-solved transport on 40
 (the CI's check that it runs); the full mode runs the issue's 200 nodes, 10 a/v_g and 10
 cycles (the fresh tip whose calcium sets the exocytosis, χ = 9, τ_C = 2 s: T ≈ 200 s,
 on 100 nodes, recorded every 10 s, with the default rings' finite volumes on the graded
-grid; again with the balances differenced on the even grid), and as long a run of the
+grid; again with the balances differenced on the even grid, and remeshed at a coarsening
+of 0.5 %), and as long a run of the
 default tip on 100 nodes with its transport re-solved on the dome at every record.
 """
 
@@ -29,6 +30,9 @@ PULSING_TIP = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusio
 #: Its period (s), measured on the even grid with the balances differenced
 #: (tests/physics/test_tip_dynamics.py; 201.5 s on the default rings, docs/model.md part 8).
 PULSING_PERIOD = 196.5
+#: A remeshing tolerance far below what the runs need, so that the pulsing tip remeshes
+#: often: what each remesh (a new integrator and compiled rates) costs.
+REMESHED = 0.005
 
 
 def timed(function):
@@ -61,6 +65,7 @@ def main():
                  f"v_g {60 * record.growth_rate[-1]:.4f} µm/min"))  # fmt: skip
     rows.append(_pulsing(1 if quick else 10))
     rows.append(_pulsing(1 if quick else 10, balances="differenced", pole_spacing=1.0))
+    rows.append(_pulsing(1 if quick else 10, remesh_tolerance=REMESHED))
     rows.append(_re_solved(1, 40) if quick else _re_solved(10, 100))
     load = [busy(60) for _ in range(2)]
     try:
@@ -91,8 +96,10 @@ def _pulsing(cycles: int, **grid):
     seconds, run = timed(lambda: grow_tip(setting, dynamics))
     values, _ = growing_summary(run, dynamics)
     name = f"{cycles} cycle{'s' if cycles > 1 else ''} of the pulsing tip, steady profile"
-    if grid:
+    if "balances" in grid:
         name += f", {dynamics.balances}, ε = {dynamics.pole_spacing:g}"
+    if "remesh_tolerance" in grid:
+        name += f", remeshed at {dynamics.remesh_tolerance:g} ({values['remeshes']} times)"
     return name, seconds, (f"{values['outcome']}, v̄ {values['mean_growth_rate_per_min']:.3f} "
                            f"µm/min, budget {values['wall_budget_error']:.1e}")  # fmt: skip
 

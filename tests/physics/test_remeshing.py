@@ -12,6 +12,7 @@ from pde import MemoryStorage
 
 from pollenpde import VesicleParameters, WallParameters
 from pollenpde.physics.tip import TipParameters, solve_tip
+from pollenpde.physics.tip.dome_transport import DomeTransport
 from pollenpde.physics.tip.dynamics import TipInTime, WallLaw
 from pollenpde.physics.tip.dynamics_parameters import DynamicsParameters
 from pollenpde.physics.tip.growing import GrowingTip, grow_tip, steady_tip_in_time
@@ -172,9 +173,26 @@ def test_a_remeshed_run_resumes_on_its_stored_nodes(pulse):
     setting, storage, remeshed, _ = pulse
     k = int(np.searchsorted(storage.times, remeshed.record.remeshes[0])) + 2
     resumed = grow_tip(setting, GROWING_PULSE, start=(storage.times[k], storage[k]))
-    np.testing.assert_array_equal(resumed.record.pde.tip.s.size, setting.tip.s.size)
+    assert not np.array_equal(storage[k]["arc_length"].data, setting.tip.s)  # (remeshed)
     assert resumed.record.times[0] == storage.times[k]
     np.testing.assert_allclose(resumed.record.growth_rate[0], remeshed.record.growth_rate[k],
                                rtol=1e-14)  # fmt: skip
     unbroken = np.array(remeshed.record.growth_rate[k:])
     assert np.abs(np.array(resumed.record.growth_rate) / unbroken - 1).max() < 1e-7
+
+
+def test_a_remeshed_run_re_solves_the_transport_on_its_new_nodes():
+    """With the transport re-solved on the dome, a remesh re-solves it on the new nodes
+    (the default tip, 40 nodes, remeshed at a coarsening of 0.1 %: 5 times in 200 s): its
+    records stay within 1e-4 of v_g of the run on fixed nodes (measured 4.1e-5)."""
+    wall, vesicles, tip = WallParameters(), VesicleParameters(spacing=0.4), TipParameters()
+    solution = solve_tip(wall, vesicles, tip)
+    transport = DomeTransport(wall, vesicles, tip, solution)
+    dynamics = DynamicsParameters(nodes=40, t_end=200.0, interval=20.0, deposition="transport",
+                                  remesh_tolerance=0.001)  # fmt: skip
+    setting = steady_tip_in_time(solution, dynamics, transport)
+    remeshed = grow_tip(setting, dynamics)
+    fixed = grow_tip(setting, dataclasses.replace(dynamics, remesh_tolerance=0.0))
+    ours, theirs = np.array(remeshed.record.growth_rate), np.array(fixed.record.growth_rate)
+    assert len(remeshed.record.remeshes) > 2
+    assert 0 < np.abs(ours / theirs - 1).max() < 1e-4
