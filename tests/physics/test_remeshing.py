@@ -17,6 +17,7 @@ from pollenpde.physics.tip.dynamics import TipInTime, WallLaw
 from pollenpde.physics.tip.dynamics_parameters import DynamicsParameters
 from pollenpde.physics.tip.growing import GrowingTip, grow_tip, steady_tip_in_time
 from pollenpde.physics.tip.remeshing import GridFollower, carried_state
+from pollenpde.physics.tip.time_run import RemeshWarning
 
 FRESH = TipParameters(extensibility_law="fresh", fusion_zone="apex", fusion_width=2.0)
 #: The fresh tip whose calcium sets the exocytosis past its Hopf point, whose pulse grows;
@@ -67,6 +68,9 @@ def test_nodes_that_do_not_rise_to_the_cut_are_refused(fresh):
         tip.on_nodes(tip.s[::-1])
     with pytest.raises(ValueError, match="rise from 0 to the cut"):
         tip.on_nodes(0.5 * tip.s)
+    jumping = np.concatenate([np.linspace(0, 0.01, 15), np.linspace(0.02, tip.length, 6)[1:]])
+    with pytest.raises(ValueError, match="too uneven"):  # (spacings 7e-4 µm, then 9 µm)
+        tip.on_nodes(jumping)
 
 
 def test_a_tip_whose_features_stay_keeps_its_nodes(fresh):
@@ -196,3 +200,16 @@ def test_a_remeshed_run_re_solves_the_transport_on_its_new_nodes():
     ours, theirs = np.array(remeshed.record.growth_rate), np.array(fixed.record.growth_rate)
     assert len(remeshed.record.remeshes) > 2
     assert 0 < np.abs(ours / theirs - 1).max() < 1e-4
+
+
+def test_nodes_too_uneven_to_follow_are_kept_with_a_warning(fresh, monkeypatch):
+    """Where the nodes that follow the tip would make no smooth grid, the run keeps its
+    own and says so, instead of failing or running on a map that turns back."""
+    setting = steady_tip_in_time(fresh, GROWING_PULSE)
+    pde, state = setting.run, setting.start
+    tip = pde.tip
+    jumping = np.concatenate([np.linspace(0, 0.01, 90), np.linspace(0.02, tip.length, 12)[1:]])
+    follower = GridFollower(tip, state[:-1], 0.005)
+    monkeypatch.setattr(follower, "due", lambda *_: jumping)
+    with pytest.warns(RemeshWarning, match="keeps its nodes: the nodes are too uneven"):
+        assert pde.remeshed(follower, state) is None

@@ -84,6 +84,6 @@ if TYPE_CHECKING:  # the public names, imported on first use (pollenpde.core.laz
         meridian_distance,
         tip_summary,
     )
-    from .time_run import DynamicTipPDE, TipTracker, solve_in_time
+    from .time_run import DynamicTipPDE, RemeshWarning, TipTracker, solve_in_time
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

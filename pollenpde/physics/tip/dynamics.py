@@ -204,12 +204,16 @@ class TipInTime:
         self.step = 1.0 / self.nodes
         mapping = _odd_map(self.s)
         self.metric = mapping(np.linspace(0.0, 1.0, self.nodes + 1), 1)
+        faces = mapping(np.arange(self.nodes) * self.step + 0.5 * self.step)
+        if np.any(self.metric <= 0) or np.any(faces <= self.s[:-1]) or np.any(faces >= self.s[1:]):
+            raise ValueError(
+                "the nodes are too uneven for a smooth map s(ξ): its spline turns back between "
+                "them (space them more evenly)"
+            )
         #: The rings' finite volumes (``balances = "conservative"``), or None: differenced.
         self.volumes = None
         if balances == "conservative":
-            self.volumes = WallVolumes(
-                self.s, mapping(np.arange(self.nodes) * self.step + 0.5 * self.step)
-            )
+            self.volumes = WallVolumes(self.s, faces)
         #: R(s) in µm/s, a vectorised callable of the arc length from the pole, and its
         #: values at the nodes
         self.profile = deposition

@@ -11,6 +11,8 @@ Units: µm, s.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from pde import CartesianGrid, FieldCollection, PDEBase, ScalarField
 from pde.trackers.base import TrackerBase
@@ -27,6 +29,10 @@ from .dome_transport import DomeTransport
 from .dynamics import TipInTime, differenced
 from .regulator import RegulatedTip
 from .remeshing import GridFollower, carried_state
+
+
+class RemeshWarning(UserWarning):
+    """The grid that follows the tip could not be used (the run keeps its nodes)."""
 
 
 class DynamicTipPDE(PDEBase):
@@ -107,12 +113,17 @@ class DynamicTipPDE(PDEBase):
     def remeshed(self, follower: GridFollower, vector: np.ndarray):
         """(this PDE on the nodes that follow its tip, the state vector carried onto them)
         where a remesh is due at `vector` (:mod:`~pollenpde.physics.tip.remeshing`), else
-        None."""
+        None (also, with a :class:`RemeshWarning`, where those nodes are too uneven for
+        a smooth grid)."""
         tip, wall = self.wall(vector)
         nodes = follower.due(tip, wall)
         if nodes is None:
             return None
-        tip = self.tip.on_nodes(nodes)
+        try:
+            tip = self.tip.on_nodes(nodes)
+        except ValueError as err:  # (a grid the spline cannot map: keep the nodes)
+            warnings.warn(f"the run keeps its nodes: {err}", RemeshWarning, stacklevel=2)
+            return None
         moved = np.concatenate([carried_state(self.tip, tip, wall), vector[len(wall) :]])
         return self._with(tip, moved), moved
 
