@@ -107,12 +107,13 @@ class RunStorage(FileStorage):
         if write_mode == "truncate":
             with frame_lock(path, exclusive=True):
                 Path(path).unlink(missing_ok=True)
+        # (truncated once: a run that goes on in parts, remeshed, appends to its own file)
         super().__init__(
             str(path),
             info=run_info(definition),
             keep_opened=False,
             write_mode="truncate_once" if write_mode == "truncate" else write_mode,
-        )  # fmt: skip  (truncated once: a run that continues in parts, remeshed, appends)
+        )
         self.info.update(run_info(definition))  # not the info read from an existing file
         self._pending: list[tuple[np.ndarray, float]] = []
         self._first_pending = 0.0

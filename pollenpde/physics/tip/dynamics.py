@@ -161,9 +161,9 @@ class TipInTime:
     the pole's spacing ε times the even one L/N and the cut's (3 − 2ε) times (ε = 1: even),
     or any other nodes s_j (`arc_length`: a remeshed grid,
     :mod:`~pollenpde.physics.tip.remeshing`). The map s(ξ) is the cubic spline through the
-    nodes continued oddly past the pole (the cubic above exactly), so the fields' symmetry
-    at the pole is their symmetry in ξ, and every difference and integral is taken in ξ
-    with the metric ds/dξ, the spline's derivative at the nodes.
+    nodes continued oddly past the pole (:func:`mirrored_spline`: the cubic above exactly),
+    so the fields' symmetry at the pole is their symmetry in ξ, and every difference and
+    integral is taken in ξ with the metric ds/dξ, the spline's derivative at the nodes.
 
     The state is one array: φ at the nodes 1 … N (φ(0) = 0), then τ at 0 … N, then
     (fresh law) m at 0 … N; :meth:`kinematics` and :meth:`rates` also take a stack of
@@ -192,7 +192,7 @@ class TipInTime:
         if balances not in BALANCES:
             raise ValueError(f"balances must be one of {BALANCES}, got {balances!r}")
         if arc_length is None:
-            self.nodes = check_count("nodes", nodes, 8)
+            check_count("nodes", nodes, 8)
             if not 0 < pole_spacing <= 1:
                 raise ValueError(f"pole_spacing must be in (0, 1], got {pole_spacing}")
             xi = np.linspace(0.0, 1.0, nodes + 1)
@@ -202,9 +202,10 @@ class TipInTime:
         self.balances = balances
         #: ds/dξ at the nodes (µm), and the even step of ξ
         self.step = 1.0 / self.nodes
-        mapping = _odd_map(self.s)
-        self.metric = mapping(np.linspace(0.0, 1.0, self.nodes + 1), 1)
-        faces = mapping(np.arange(self.nodes) * self.step + 0.5 * self.step)
+        xi = np.linspace(0.0, 1.0, self.nodes + 1)
+        mapping = mirrored_spline(xi, self.s, odd=True)  # (s(ξ), odd)
+        self.metric = mapping(xi, 1)
+        faces = mapping(xi[:-1] + 0.5 * self.step)
         if np.any(self.metric <= 0) or np.any(faces <= self.s[:-1]) or np.any(faces >= self.s[1:]):
             raise ValueError(
                 "the nodes are too uneven for a smooth map s(ξ): its spline turns back between "
@@ -220,7 +221,6 @@ class TipInTime:
         self.deposition = np.asarray(deposition(self.s), dtype=float)
         self.fields = 3 if law.fresh else 2
         # ∫₀ˢ f ds′ = ∫₀^ξ f ds/dξ dξ′ by the cumulative Simpson rule, a linear map of f
-        xi = np.linspace(0.0, 1.0, self.nodes + 1)
         self._cumulative = (
             integrate.cumulative_simpson(np.eye(self.nodes + 1), x=xi, axis=0, initial=0.0)
             * self.metric
@@ -530,11 +530,14 @@ def _checked_nodes(arc_length, length: float) -> np.ndarray:
     return s
 
 
-def _odd_map(s: np.ndarray) -> interpolate.CubicSpline:
-    """s(ξ) on ξ_j = j/N: the cubic spline through the nodes and their mirror images
-    s(−ξ) = −s(ξ) (not-a-knot at ξ = ±1: a cubic s(ξ) exactly)."""
-    xi = np.linspace(0.0, 1.0, len(s))
-    return interpolate.CubicSpline(np.concatenate([-xi[:0:-1], xi]), np.concatenate([-s[:0:-1], s]))
+def mirrored_spline(x: np.ndarray, values: np.ndarray, odd: bool) -> interpolate.CubicSpline:
+    """The cubic spline of `values` at the points 0 = x_0 < x_1 < … and at their mirror
+    images −x_j, where the values are mirrored too (odd: −values; even: values), so the
+    spline has the field's symmetry at 0 (not-a-knot at the ends: a cubic exactly)."""
+    sign = -1.0 if odd else 1.0
+    return interpolate.CubicSpline(
+        np.concatenate([-x[:0:-1], x]), np.concatenate([sign * values[:0:-1], values])
+    )
 
 
 def rightmost_first(matrix: np.ndarray) -> np.ndarray:

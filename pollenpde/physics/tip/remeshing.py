@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import interpolate
 
-from .dynamics import TipInTime
+from .dynamics import TipInTime, mirrored_spline
 
 #: Passes of the (1, 2, 1)/4 filter that smooth the monitor over the nodes.
 SMOOTHING = 4
@@ -107,24 +107,15 @@ def carried_state(old: TipInTime, new: TipInTime, state: np.ndarray) -> np.ndarr
     docstring: φ by the odd spline, τ and m by the even one or, on the rings,
     conserving their volumes)."""
     phi, *fields = old.split(state)
-    moved = _spline(old.s, phi, odd=True)(new.s)
+    moved = mirrored_spline(old.s, phi, odd=True)(new.s)
     rings = (old.volumes, new.volumes)
     if rings[0] is None or rings[1] is None:
-        carried = [_spline(old.s, values, odd=False)(new.s) for values in fields]
+        carried = [mirrored_spline(old.s, values, odd=False)(new.s) for values in fields]
     else:
         area = rings[1].integral(2 * np.pi * new._integral(np.cos(moved)))
         old_area = rings[0].integral(2 * np.pi * old._integral(np.cos(phi)))
         carried = [_ring_volumes(*rings, values * old_area) / area for values in fields]
     return np.concatenate([moved[1:], *carried])
-
-
-def _spline(s: np.ndarray, values: np.ndarray, odd: bool) -> interpolate.CubicSpline:
-    """The cubic spline of `values` at the nodes `s`, mirrored past the pole (odd, or
-    even)."""
-    sign = -1.0 if odd else 1.0
-    return interpolate.CubicSpline(
-        np.concatenate([-s[:0:-1], s]), np.concatenate([sign * values[:0:-1], values])
-    )
 
 
 def _ring_volumes(old, new, volumes: np.ndarray) -> np.ndarray:
@@ -133,7 +124,9 @@ def _ring_volumes(old, new, volumes: np.ndarray) -> np.ndarray:
     ∝ s² at the pole, which a monotone cubic's slopes miss by a fixed part), so that
     their sum is the old one."""
     faces = np.concatenate([old.faces, old.s[-1:]])
-    cumulative = _spline(np.concatenate([[0.0], faces]), np.append(0.0, np.cumsum(volumes)), False)
+    cumulative = mirrored_spline(
+        np.concatenate([[0.0], faces]), np.append(0.0, np.cumsum(volumes)), False
+    )
     at = cumulative(np.concatenate([new.faces, new.s[-1:]]))
     at[-1] = np.sum(volumes)
     return np.diff(np.concatenate([[0.0], at]))

@@ -325,8 +325,8 @@ def solve_in_time(
             pausing = [RemeshTracker(pde, follower, frame_interrupts(interval, resumed), last)]
         final, part = _solved(pde, vector, (time, t_end), [tracker, *trackers, *pausing],
                               interval, resumed, progress, tolerance)  # fmt: skip
+        vector, time = pde.vector_of(final), part.pop("t_final")
         timing = {key: timing.get(key, 0) + value for key, value in part.items()}
-        vector, time = pde.vector_of(final), part["t_final"]
         if not pausing or pausing[0].paused_at is None:
             tracker.timing = {**timing, "t_final": time}
             return vector, tracker
